@@ -124,6 +124,8 @@ export function formats(gl: WebGL2RenderingContext) {
     rgba32f: { internalFormat: gl.RGBA32F, format: gl.RGBA, type: gl.FLOAT, bytesPerTexel: 16 },
     r16f: { internalFormat: gl.R16F, format: gl.RED, type: gl.HALF_FLOAT, bytesPerTexel: 2 },
     r32f: { internalFormat: gl.R32F, format: gl.RED, type: gl.FLOAT, bytesPerTexel: 4 },
+    /** Integer target (no blending, no filtering): peel's triangle index per pixel. */
+    r32ui: { internalFormat: gl.R32UI, format: gl.RED_INTEGER, type: gl.UNSIGNED_INT, bytesPerTexel: 4 },
     rg32f: { internalFormat: gl.RG32F, format: gl.RG, type: gl.FLOAT, bytesPerTexel: 8 },
   } satisfies Record<string, AttachmentSpec>;
 }

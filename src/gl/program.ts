@@ -118,6 +118,10 @@ export class Program implements Restorable {
     this.ctx.gl.uniform1i(this.loc(name), v);
   }
 
+  uint(name: string, v: number): void {
+    this.ctx.gl.uniform1ui(this.loc(name), v);
+  }
+
   vec3(name: string, x: number, y: number, z: number): void {
     this.ctx.gl.uniform3f(this.loc(name), x, y, z);
   }

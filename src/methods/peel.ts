@@ -10,7 +10,8 @@ import peelVert from '../gl/shaders/peel.vert?raw';
 import peelFrag from '../gl/shaders/peel.frag?raw';
 import copyFrag from '../gl/shaders/peel-copy.frag?raw';
 import { bindSampler, FullscreenTriangle, TextureBlit, unbindSamplers } from './fullscreen';
-import { drawObjects, ObjectUniforms } from './object-uniforms';
+import { drawObjects, ObjectUniforms, setShadingUniforms } from './object-uniforms';
+import { TriangleSoups } from './triangle-soup';
 import type { Frame, MethodDescriptor, MethodOptions, RenderObject, RenderTarget, TransparencyMethod } from './types';
 
 /** Vertex source of both peeling methods' geometry passes (shared shading + invariant position). */
@@ -20,11 +21,16 @@ export const PEEL_DEFAULT_MAX_LAYERS = 128;
 
 export type AccumulationFormat = 'rgba16f' | 'rgba32f';
 
+/** What peel does with fragments at exactly equal depth on a pixel (see peel.frag). */
+export type TieMode = 'keep' | 'merge';
+
 export interface PeelOptions {
   /** Layers peeled at most per frame; hitting it is reported as `extra.capped`. */
   maxLayers: number;
   /** Format of the front-to-back accumulation target ('auto' resolves with the caps). */
   accumulation: AccumulationFormat;
+  /** 'keep' (default): every fragment is a layer; 'merge': equal depths count once (classic). */
+  ties: TieMode;
 }
 
 /** Reads an integer option that may arrive as a number or a numeric string (CLI). */
@@ -55,7 +61,9 @@ export function parsePeelOptions(options: MethodOptions, caps: Capabilities): Pe
   if (acc !== 'auto' && acc !== 'rgba16f' && acc !== 'rgba32f') throw new Error(`option accumulation=${acc}: expected auto, rgba16f or rgba32f`);
   if (acc === 'rgba32f' && !caps.floatBlend) throw new Error('option accumulation=rgba32f needs EXT_float_blend (blending into RGBA32F)');
   const accumulation: AccumulationFormat = acc === 'auto' ? (caps.floatBlend ? 'rgba32f' : 'rgba16f') : acc;
-  return { maxLayers, accumulation };
+  const ties = String(options.ties ?? 'keep');
+  if (ties !== 'keep' && ties !== 'merge') throw new Error(`option ties=${ties}: expected keep or merge`);
+  return { maxLayers, accumulation, ties };
 }
 
 /**
@@ -63,9 +71,10 @@ export function parsePeelOptions(options: MethodOptions, caps: Capabilities): Pe
  * truth, intersecting triangles and overlapping objects included: every layer pass draws all
  * objects of the frame together, so the object order given to render() does not matter.
  *
- * Targets (bytes per pixel, RGBA32F accumulation; 40 in all):
- *   layer[0], layer[1]  RGBA16F colour (8) + DEPTH_COMPONENT32F texture (4), ping-pong: a
- *                       pass writes one while its fragment shader reads the other's depth.
+ * Targets (bytes per pixel, RGBA32F accumulation; 48 in all, 40 with ties=merge):
+ *   layer[0], layer[1]  RGBA16F colour (8) + R32UI triangle index (4, ties=keep only) +
+ *                       DEPTH_COMPONENT32F texture (4), ping-pong: a pass writes one while
+ *                       its fragment shader reads the other's depth and triangle index.
  *   accum               RGBA32F (16) or RGBA16F (8): premultiplied colour, front to back.
  *   probe               RGBA8 at 1/16 x 1/16 (~0.016).
  * Per layer: a geometry pass (depth LESS into a fresh depth buffer, discarding everything at
@@ -81,9 +90,16 @@ export function parsePeelOptions(options: MethodOptions, caps: Capabilities): Pe
  * layer + the composite; extra = { layers, capped }. `capped` means maxLayers layers were
  * peeled and more may exist (the cap stops before the pass that would tell).
  *
- * Known limit: fragments at exactly equal depth at one pixel (coplanar duplicates) count
- * once, as in every depth-peeling implementation; fragments at depth exactly 1.0 (the far
- * plane) never pass LESS against the cleared buffer.
+ * Equal depths (ties=keep, the default): classic depth peeling counts fragments at exactly
+ * equal depth on a pixel once. That is not rare: where a surface folds over at its silhouette,
+ * its two sheets meet at float32 depths that are often bit-equal on the pixels next to the
+ * fold, and the CPU reference (float64 depths) keeps both. So peel orders fragments by
+ * (depth, triangle index in the frame), each one its own layer (peel.frag). The index needs a
+ * triangle identity in the shader, which WebGL2 lacks in indexed draws, so peel draws every
+ * mesh as a triangle soup (src/methods/triangle-soup.ts: 72 bytes per triangle, reported in
+ * byteLength). ties=merge is the classic algorithm, indexed, for comparison.
+ * Known limit: fragments at depth exactly 1.0 (the far plane) never pass the depth test
+ * against the cleared buffer.
  */
 export class DepthPeelMethod implements TransparencyMethod {
   readonly id = 'peel';
@@ -95,25 +111,31 @@ export class DepthPeelMethod implements TransparencyMethod {
   private readonly layers: [Framebuffer, Framebuffer];
   private readonly accum: Framebuffer;
   private readonly uniforms = new ObjectUniforms();
+  private readonly soups: TriangleSoups;
   private disposed = false;
 
   constructor(private readonly ctx: GlContext, options: MethodOptions = {}) {
     this.options = parsePeelOptions(options, ctx.caps);
     const f = formats(ctx.gl);
     const accumSpec: AttachmentSpec = this.options.accumulation === 'rgba32f' ? f.rgba32f : f.rgba16f;
-    this.geometry = new Program(ctx, 'peel:layer', { vertex: PEEL_VERTEX, fragment: peelFrag });
+    this.geometry = new Program(ctx, 'peel:layer', { vertex: PEEL_VERTEX, fragment: peelFrag, defines: this.options.ties === 'keep' ? ['#define KEEP_TIES 1'] : [] });
     this.copy = new TextureBlit(ctx, 'peel:copy', copyFrag);
     this.fullscreen = new FullscreenTriangle(ctx, 'peel:fullscreen');
     this.probe = new TexelProbe(ctx, 'peel:probe', 'depth', this.fullscreen);
-    this.layers = [0, 1].map((i) => new Framebuffer(ctx, `peel:layer${i}`, { colors: [f.rgba16f], depth: 'texture' })) as [Framebuffer, Framebuffer];
+    const keepTies = this.options.ties === 'keep';
+    this.soups = new TriangleSoups(ctx, 'peel');
+    const layerColors = keepTies ? [f.rgba16f, f.r32ui] : [f.rgba16f];
+    this.layers = [0, 1].map((i) => new Framebuffer(ctx, `peel:layer${i}`, { colors: layerColors, depth: 'texture' })) as [Framebuffer, Framebuffer];
     this.accum = new Framebuffer(ctx, 'peel:accum', { colors: [accumSpec] });
   }
 
   get byteLength(): number {
-    return this.layers[0].byteLength + this.layers[1].byteLength + this.accum.byteLength + this.probe.byteLength;
+    return this.layers[0].byteLength + this.layers[1].byteLength + this.accum.byteLength + this.probe.byteLength + this.soups.byteLength;
   }
 
-  prepare(_mesh: GpuMesh): void {}
+  prepare(mesh: GpuMesh): void {
+    if (this.options.ties === 'keep') this.soups.add(mesh);
+  }
 
   resize(width: number, height: number): void {
     for (const l of this.layers) l.resize(width, height);
@@ -137,7 +159,7 @@ export class DepthPeelMethod implements TransparencyMethod {
       }
       const layer = this.layers[layers % 2];
       const previous = this.layers[(layers + 1) % 2];
-      this.peelLayer(frame, objects, layer, previous.depthTexture, layers === 0, counters);
+      this.peelLayer(frame, objects, layer, previous, layers === 0, counters);
       if (!this.probe.test(layer.depthTexture, counters).any) break;
       this.underBlend(layer, counters);
       layers++;
@@ -150,21 +172,46 @@ export class DepthPeelMethod implements TransparencyMethod {
     return counters;
   }
 
-  /** One geometry pass: the nearest fragments strictly behind `previousDepth`. */
-  private peelLayer(frame: Frame, objects: readonly RenderObject[], layer: Framebuffer, previousDepth: WebGLTexture | null, first: boolean, counters: FrameCounters): void {
+  /** One geometry pass: the nearest fragments behind the `previous` layer (in the key order of peel.frag). */
+  private peelLayer(frame: Frame, objects: readonly RenderObject[], layer: Framebuffer, previous: Framebuffer, first: boolean, counters: FrameCounters): void {
     const gl = this.ctx.gl;
+    const keepTies = this.options.ties === 'keep';
     layer.bind();
-    // Pass state first: clears obey the colour and depth write masks.
-    applyPassState(gl, { blend: null, depthTest: { func: gl.LESS, write: true }, cullFace: null });
+    // Pass state first: clears obey the colour and depth write masks. LEQUAL with ties kept:
+    // the last drawn of equal-depth survivors (the largest triangle index) wins.
+    applyPassState(gl, { blend: null, depthTest: { func: keepTies ? gl.LEQUAL : gl.LESS, write: true }, cullFace: null });
     gl.clearBufferfv(gl.COLOR, 0, [0, 0, 0, 0]);
+    if (keepTies) gl.clearBufferuiv(gl.COLOR, 1, [0, 0, 0, 0]);
     gl.clearBufferfv(gl.DEPTH, 0, [1]);
     this.geometry.use();
-    // The other ping-pong target's depth: never this pass's attachment (no feedback loop).
-    bindSampler(this.geometry, 'uPrevDepth', 0, previousDepth);
+    // The other ping-pong target's depth and indices: never this pass's attachments (no feedback loop).
+    bindSampler(this.geometry, 'uPrevDepth', 0, previous.depthTexture);
     this.geometry.int('uFirstLayer', first ? 1 : 0);
-    drawObjects(gl, this.geometry, this.uniforms, frame, objects, counters);
-    unbindSamplers(gl, 1);
+    if (keepTies) {
+      bindSampler(this.geometry, 'uPrevTriangle', 1, previous.colors[1]);
+      this.drawSoups(frame, objects, counters);
+    } else {
+      drawObjects(gl, this.geometry, this.uniforms, frame, objects, counters);
+    }
+    unbindSamplers(gl, keepTies ? 2 : 1);
     counters.passes++;
+  }
+
+  /** Every object as its triangle soup, in the given order; triangle indices count on across objects. */
+  private drawSoups(frame: Frame, objects: readonly RenderObject[], counters: FrameCounters): void {
+    const gl = this.ctx.gl;
+    let base = 0;
+    for (const o of objects) {
+      const soup = this.soups.get(o.mesh);
+      setShadingUniforms(this.geometry, frame, this.uniforms.update(frame, o));
+      this.geometry.uint('uTriangleBase', base);
+      soup.vertexArray.bind();
+      gl.drawArrays(gl.TRIANGLES, 0, soup.triangleCount * 3);
+      counters.drawCalls++;
+      counters.triangles += soup.triangleCount;
+      base += soup.triangleCount;
+    }
+    gl.bindVertexArray(null);
   }
 
   /** Blends a peeled layer under everything peeled before it. */
@@ -184,6 +231,7 @@ export class DepthPeelMethod implements TransparencyMethod {
     this.fullscreen.dispose();
     for (const l of this.layers) l.dispose();
     this.accum.dispose();
+    this.soups.dispose();
   }
 }
 

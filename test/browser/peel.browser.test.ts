@@ -274,18 +274,53 @@ describe('method peel', () => {
     });
   }
 
-  // Documented limit: two fragments at exactly the same depth at a pixel are one layer (LESS
-  // keeps one, the next pass discards the other). Here the two-quad case's near quad A lies
-  // in the plane of the stack's first quad, with the same position colour.
-  it('counts coplanar duplicates once (documented limit)', async () => {
+  // Fragments at exactly equal depth on a pixel. Here the two-quad case's near quad A lies
+  // in the plane of the stack's first quad, with the same position colour: with ties kept
+  // (the default) both are layers, as in the CPU reference; ties=merge (classic peeling, and
+  // dualpeel) counts them once.
+  it('keeps coplanar duplicates as separate layers; ties=merge counts them once', async () => {
     const models = [...stack(3, 0.1), ...twoQuads];
     const peel = await session().render(inlineRequest('peel', models, 0.5));
+    const merged = await session().render(inlineRequest('peel', models, 0.5, { ties: 'merge' }));
     const dual = await session().render(inlineRequest('dualpeel', models, 0.5));
     // At (2.2, 2.2): z = 0 twice (stack 0 and A), z = -0.1, -0.2, then B at z = -1.
-    const once = frontToBack([stackColour(0, 0.1), stackColour(1, 0.1), stackColour(2, 0.1), [1, 1, 0]], 0.5);
-    expectClose(at(peel, [2.2, 2.2, 0]), once);
-    expect(countDiff(peel, dual)).toBe(0);
-    expect(peel.info.counters.extra).toEqual({ layers: 4, capped: false });
+    const s = (i: number) => stackColour(i, 0.1);
+    expectClose(at(peel, [2.2, 2.2, 0]), frontToBack([s(0), s(0), s(1), s(2), [1, 1, 0]], 0.5));
+    expectClose(at(merged, [2.2, 2.2, 0]), frontToBack([s(0), s(1), s(2), [1, 1, 0]], 0.5));
+    expect(countDiff(merged, dual)).toBe(0);
+    expect(peel.info.counters.extra).toEqual({ layers: 5, capped: false });
+    expect(merged.info.counters.extra).toEqual({ layers: 4, capped: false });
+    expectNoErrors();
+  });
+
+  // Which of two tied fragments lies on top: the one submitted later, as when blending in
+  // submission order and in the CPU reference's stable sort. The quads differ in model space
+  // by a power-of-two scale, so their world positions (and depths) are bit-identical while
+  // their position colours differ.
+  it('puts the later-submitted of two equal-depth fragments on top, like the CPU reference', async () => {
+    const scaled = mat4.fromScaling(mat4.create(), [2, 2, 2]);
+    const models = [model('A', [quad(0.2, 0.8, 0)]), model('B', [quad(0.1, 0.4, 0)], scaled)];
+    const alpha = 0.5;
+    const peel = await session().render(inlineRequest('peel', models, alpha));
+    const merged = await session().render(inlineRequest('peel', models, alpha, { ties: 'merge' }));
+    const colourA = positionColour([0.5, 0.5, 0]);
+    const colourB = positionColour([0.25, 0.25, 0]);
+    // 3/255: the pixel's centre is up to half a pixel from (0.5, 0.5), where the colours were
+    // taken; the CPU reference below checks every pixel exactly.
+    expectClose(at(peel, [0.5, 0.5, 0]), frontToBack([colourB, colourA], alpha), 3);
+    expectClose(at(merged, [0.5, 0.5, 0]), frontToBack([colourA], alpha), 3);
+    // Wrong order would be about 8/255 off: the check above can tell.
+    const swapped = frontToBack([colourA, colourB], alpha), right = frontToBack([colourB, colourA], alpha);
+    expect(Math.abs(swapped[0] - right[0])).toBeGreaterThan(4);
+    const objects = models.map((m) => ({
+      model: prepareModel(m.name, 'inline', { positions: m.positions, indices: m.indices }, { keepUnits: true }),
+      modelMatrix: m.modelMatrix ?? Array.from(mat4.create()),
+    }));
+    const [width, height] = peel.info.size;
+    const ref = renderReference({ objects, view: peel.info.viewMatrix, projection: peel.info.projectionMatrix, width, height, alpha, background: [0, 0, 0], subpixelBits: 4 });
+    expect(countDiff(peel, { ...peel, pixels: Buffer.from(ref.data).toString('base64') })).toBeLessThanOrEqual(4);
+    expect(peel.info.counters.extra).toEqual({ layers: 2, capped: false });
+    expectNoErrors();
   });
 
   it('renders the same image after the context is lost and restored', async () => {
@@ -303,7 +338,9 @@ describe('method peel', () => {
 describe('method dualpeel', () => {
   /** Renders with peel and converged dualpeel; returns both and the pixels over 1/255 apart. */
   async function compare(req: Omit<RenderRequest, 'method'>) {
-    const peel = await session().render({ ...req, method: 'peel' });
+    // dualpeel is a classic peeler: fragments at equal depth count once, so its layer
+    // count equals peel's with ties merged (the images agree with either).
+    const peel = await session().render({ ...req, method: 'peel', methodOptions: { ties: 'merge' } });
     const dual = await session().render({ ...req, method: 'dualpeel' });
     return { peel, dual, diff: countDiff(peel, dual), pixels: req.width * req.height };
   }

@@ -15,7 +15,8 @@
 //   meet at a crease, and near the crease line the centroid keys of two such pieces need not
 //   be in ray order (see docs/results/split/README.md). It must drop by 10x or more.
 // Last, the CPU cross-check of `octosort quality --cpu-check`, which the results rely on to
-// tell peel's own errors (equal-depth fragments merged into one layer) from a method's.
+// tell the truth's own errors from a method's: classic peeling (ties=merge) merges
+// equal-depth fragments into one layer; peel with ties kept (the default) does not.
 import { mkdtempSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
@@ -94,21 +95,28 @@ describe('intersection split: the teapot seen through the spout, alpha 1', () =>
 });
 
 describe('octosort quality --cpu-check: errors of the truth told apart from the method\'s', () => {
-  it('default scene, alpha 0.5: sort is off peel only where peel is off the CPU reference; none is off both', async () => {
-    const report = await runQuality({
-      methods: [parseMethodSpec('sort'), parseMethodSpec('none')], truth: parseMethodSpec('peel'),
-      scene: { scene: 'default' }, views: '12', width: 256, height: 256, alpha: 0.5, background: 'dark',
-      shading: 'position', strips: 0, out: mkdtempSync(join(tmpdir(), 'octosort-split-')), prepare: 'none', cpuCheck: true,
-    }, session());
-    const [sort, none] = report.summary;
-    // Measured: peel is off the CPU reference on 0.098% (fragments of silhouette folds at equal
-    // float32 depth, merged into one layer); sort is off peel there too, off the reference on
-    // 0.003% (8-bit blending), and off both on none.
-    expect(sort.cpu!.truthOver2).toBeGreaterThan(0.03);
-    expect(sort.pctOver2).toBeGreaterThan(0.03);
-    expect(sort.cpu!.methodOver2).toBeLessThan(0.01);
-    expect(sort.cpu!.confirmedOver2).toBeLessThanOrEqual(0.001);
-    expect(none.cpu!.confirmedOver2).toBeGreaterThan(30);
-    expect(report.results.every((r) => r.cpu && r.cpu.confirmedOver2 <= r.pctOver2)).toBe(true);
+  const qualityRun = (truth: string) => runQuality({
+    methods: [parseMethodSpec('sort'), parseMethodSpec('none')], truth: parseMethodSpec(truth),
+    scene: { scene: 'default' }, views: '12', width: 256, height: 256, alpha: 0.5, background: 'dark',
+    shading: 'position', strips: 0, out: mkdtempSync(join(tmpdir(), 'octosort-split-')), prepare: 'none', cpuCheck: true,
+  }, session());
+
+  it('default scene, alpha 0.5: classic peeling (ties merged) is off the CPU reference where a surface folds; peel keeping ties is not', async () => {
+    const merged = await qualityRun('peel:ties=merge');
+    const [sortM, noneM] = merged.summary;
+    // Measured: classic peel is off the CPU reference on 0.098% (fragments of silhouette folds
+    // at equal float32 depth, merged into one layer); sort is off peel there too, off the
+    // reference on 0.003% (8-bit blending), and off both on none.
+    expect(sortM.cpu!.truthOver2).toBeGreaterThan(0.03);
+    expect(sortM.pctOver2).toBeGreaterThan(0.03);
+    expect(sortM.cpu!.methodOver2).toBeLessThan(0.01);
+    expect(sortM.cpu!.confirmedOver2).toBeLessThanOrEqual(0.001);
+    expect(noneM.cpu!.confirmedOver2).toBeGreaterThan(30);
+    expect(merged.results.every((r) => r.cpu && r.cpu.confirmedOver2 <= r.pctOver2)).toBe(true);
+    // peel with ties kept (the default; measured 0.003%): sort agrees with it as with the CPU reference.
+    const kept = await qualityRun('peel');
+    const [sortK] = kept.summary;
+    expect(sortK.cpu!.truthOver2).toBeLessThan(sortM.cpu!.truthOver2 / 5);
+    expect(sortK.pctOver2).toBeLessThan(0.01);
   });
 });

@@ -6,7 +6,19 @@
 invariant gl_Position;
 out vec4 vColor;
 
+#ifdef KEEP_TIES
+// peel's tie breaker for fragments at equal depth: the triangle's index in the frame, i.e.
+// its object's first triangle (uTriangleBase, objects in draw order) plus its index in the
+// mesh. Valid because peel draws triangle soups (src/methods/triangle-soup.ts): three
+// vertices per triangle, so gl_VertexID / 3 is the triangle. flat: all three agree anyway.
+uniform highp uint uTriangleBase;
+flat out highp uint vTriangle;
+#endif
+
 void main(void) {
     vColor = shadeVertexPremult();
+#ifdef KEEP_TIES
+    vTriangle = uTriangleBase + uint(gl_VertexID) / 3u;
+#endif
     gl_Position = transformVertex();
 }
