@@ -89,6 +89,11 @@ export class Demo {
     return this.settings.compare ? this.overlay.figureText : null;
   }
 
+  /** Which orders each shown model arrived with, built in the loading worker (for tests). */
+  prebuiltOrders(): Array<{ name: string; fixed: boolean; outside: boolean }> {
+    return (this.pipeline.scene?.scene.objects ?? []).map((o) => ({ name: o.name, fixed: !!o.model.fixedOrders, outside: !!o.model.outsideOrders }));
+  }
+
   get loading(): boolean {
     return this.loads > 0;
   }

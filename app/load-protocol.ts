@@ -8,7 +8,7 @@ import type { Scene } from '../src/core/scene';
 /** A user's file, or a built-in scene that needs preprocessing (splitting takes seconds). */
 export type LoadJob = { kind: 'file'; file: File; prepare: SplitMode } | { kind: 'scene'; name: string; prepare: SplitMode };
 
-/** read: bytes of the file so far; parse: the format reader; split: preprocessing for orders; orders: the 8 fixed orders. */
+/** read: bytes of the file so far; parse: the format reader; split: preprocessing for orders; orders: the 8 fixed orders (and the outside orders). */
 export type LoadStage = 'read' | 'parse' | 'split' | 'orders';
 
 export type LoadReply =
@@ -31,6 +31,7 @@ export function transferList(scene: Scene): Transferable[] {
       buffers.add(f.indices.buffer).add(f.reach.buffer);
       for (const t of f.triangleOrder) buffers.add(t.buffer);
     }
+    if (o.model.outsideOrders) buffers.add(o.model.outsideOrders.indices.buffer);
   }
   return [...buffers] as Transferable[];
 }

@@ -1,8 +1,8 @@
 // Reads, parses and preprocesses models off the main thread: a 1M-triangle file takes
 // seconds to tokenise, weld and normalise, and splitting (src/core/split) takes as long
 // again, while the page must keep rendering. The result's buffers are transferred back.
-import type { Model } from '../src/core/mesh';
-import { fixedOrdersFor } from '../src/core/orders';
+import { indexTypeFor, type Model } from '../src/core/mesh';
+import { allOutsideOrdersFit, fixedOrdersFor, outsideOrdersFor } from '../src/core/orders';
 import { prepareForOrdering } from '../src/core/prepared-model';
 import { singleModelScene } from '../src/core/scenes/default-scene';
 import type { Scene } from '../src/core/scene';
@@ -55,7 +55,10 @@ async function run(job: LoadJob): Promise<Scene> {
 
 /**
  * Builds the 8 fixed orders here too (about a second per million triangles), so the
- * fixed-order methods find them ready instead of building them on the page's thread.
+ * fixed-order methods find them ready instead of building them on the page's thread; and
+ * octosort's 18 outside orders where it keeps them all (its default 'auto' residency, when
+ * they fit the memory budget; larger meshes get theirs one at a time from octosort's own
+ * worker, src/methods/outside-order-worker.ts).
  */
 function withFixedOrders(scene: Scene): Scene {
   post({ type: 'progress', stage: 'orders', loaded: 0, total: 1 });
@@ -63,7 +66,10 @@ function withFixedOrders(scene: Scene): Scene {
   const objects = scene.objects.map((o) => {
     let model = done.get(o.model);
     if (!model) {
-      model = { ...o.model, fixedOrders: fixedOrdersFor(o.model) };
+      const triangles = o.model.mesh.indices.length / 3;
+      const indexBytes = indexTypeFor(o.model.mesh.positions.length / 3) === 'uint16' ? 2 : 4;
+      const outsideOrders = allOutsideOrdersFit(triangles, indexBytes) ? outsideOrdersFor(o.model) : undefined;
+      model = { ...o.model, fixedOrders: fixedOrdersFor(o.model), ...(outsideOrders ? { outsideOrders } : {}) };
       done.set(o.model, model);
     }
     return { ...o, model };

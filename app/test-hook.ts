@@ -17,6 +17,7 @@ export interface DemoTestHook {
   frameCount(): number;
   stats(): ReturnType<Demo['stats']['snapshot']>;
   setCameraMode(mode: CameraMode): boolean;
+  prebuiltOrders(): ReturnType<Demo['prebuiltOrders']>;
 }
 
 export function installTestHook(demo: Demo, notices: Notices): void {
@@ -32,6 +33,7 @@ export function installTestHook(demo: Demo, notices: Notices): void {
     }),
     frameCount: () => demo.loop.frames,
     stats: () => demo.stats.snapshot(performance.now()),
+    prebuiltOrders: () => demo.prebuiltOrders(),
     setCameraMode: (mode) => (CAMERA_MODES as readonly string[]).includes(mode) && demo.change('camera', mode),
   };
   (window as unknown as { octosortDemo: DemoTestHook }).octosortDemo = hook;

@@ -9,6 +9,8 @@ import { startServer } from './server';
  */
 export class HeadlessSession {
   readonly errors: string[] = [];
+  /** Console warnings (degraded modes, e.g. a worker that fell back to the page's thread). */
+  readonly warnings: string[] = [];
 
   private constructor(
     readonly url: string,
@@ -18,6 +20,7 @@ export class HeadlessSession {
   ) {
     page.on('console', (m) => {
       if (m.type() === 'error') this.errors.push(m.text());
+      if (m.type() === 'warning') this.warnings.push(m.text());
     });
     page.on('pageerror', (e) => this.errors.push(String(e)));
   }

@@ -1,4 +1,4 @@
-import type { FixedOrders } from './orders';
+import type { FixedOrders, OutsideOrders } from './orders';
 import type { Vec3 } from './vec';
 
 /** Axis-aligned bounds, inclusive. */
@@ -55,6 +55,8 @@ export interface Model {
   readonly report: MeshReport;
   /** The 8 fixed orders, when built ahead of time (e.g. in a worker); see `fixedOrdersFor`. */
   readonly fixedOrders?: FixedOrders;
+  /** The 18 outside orders, when built ahead of time (the app's worker); see `outsideOrdersFor`. */
+  readonly outsideOrders?: OutsideOrders;
 }
 
 export class MeshError extends Error {

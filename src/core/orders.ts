@@ -321,30 +321,62 @@ export interface OutsideOrders {
   readonly indices: Uint32Array;
 }
 
-/** Builds the 18 outside orders: key s·centroid, stable descending radix sort. */
+/**
+ * Outside order k of a mesh into `out` (3T indices): key s·centroid with s =
+ * OUTSIDE_DIRECTIONS[k], stable descending radix sort. `centroids` (triangleCentroids) and
+ * the sorter are the caller's, so building several orders computes them once.
+ */
+export function buildOutsideOrder(meshIndices: Uint32Array, centroids: Float32Array, k: number, sorter: RadixSorter, out: Uint32Array): Uint32Array {
+  const T = meshIndices.length / 3;
+  if (!(k >= 0 && k < OUTSIDE_ORDER_COUNT)) throw new RangeError(`outside order ${k}: expected 0..${OUTSIDE_ORDER_COUNT - 1}`);
+  const [sx, sy, sz] = OUTSIDE_DIRECTIONS[k];
+  const key = new Float32Array(T);
+  for (let t = 0; t < T; t++) {
+    key[t] = sx * centroids[t * 3] + sy * centroids[t * 3 + 1] + sz * centroids[t * 3 + 2];
+  }
+  const order = sorter.sort(key, 'descending');
+  writeSortedIndices(meshIndices, order, out);
+  return out;
+}
+
+/** Builds the 18 outside orders back to back (see buildOutsideOrder). */
 export function buildOutsideOrders(mesh: Mesh): OutsideOrders {
   const ix = mesh.indices;
   const T = ix.length / 3;
   const centroids = triangleCentroids(mesh);
   const sorter = new RadixSorter(T);
-  const key = new Float32Array(T);
-  const order = new Uint32Array(T);
   const indices = new Uint32Array(OUTSIDE_ORDER_COUNT * 3 * T);
-  for (let k = 0; k < OUTSIDE_ORDER_COUNT; k++) {
-    const [sx, sy, sz] = OUTSIDE_DIRECTIONS[k];
-    for (let t = 0; t < T; t++) {
-      key[t] = sx * centroids[t * 3] + sy * centroids[t * 3 + 1] + sz * centroids[t * 3 + 2];
-    }
-    sorter.sort(key, 'descending', order);
-    writeSortedIndices(ix, order, indices.subarray(k * 3 * T, (k + 1) * 3 * T));
-  }
+  for (let k = 0; k < OUTSIDE_ORDER_COUNT; k++) buildOutsideOrder(ix, centroids, k, sorter, indices.subarray(k * 3 * T, (k + 1) * 3 * T));
   return { triangleCount: T, indices };
+}
+
+/**
+ * GPU memory budget for keeping all 18 outside orders of one mesh resident: 64 MiB, i.e.
+ * up to 621k triangles with 16-bit indices or 310k with 32-bit ones. Above it octosort keeps
+ * only a few of them, built when the camera first needs them (octosort's `outside=auto`).
+ */
+export const OUTSIDE_ALL_MAX_BYTES = 64 * 1024 * 1024;
+
+/** Whether all 18 outside orders of a mesh of T triangles with 2- or 4-byte indices fit OUTSIDE_ALL_MAX_BYTES. */
+export function allOutsideOrdersFit(triangleCount: number, indexBytes: number): boolean {
+  return OUTSIDE_ORDER_COUNT * 3 * triangleCount * indexBytes <= OUTSIDE_ALL_MAX_BYTES;
 }
 
 const builtOutsideOrders = new WeakMap<Mesh, OutsideOrders>();
 
-/** The 18 outside orders of a model's mesh, built once per mesh and shared (like fixedOrdersFor). */
-export function outsideOrdersFor(model: { readonly mesh: Mesh }): OutsideOrders {
+/**
+ * The 18 outside orders of a model's mesh, built once per mesh and shared (like
+ * fixedOrdersFor); a model that arrives with `outsideOrders` (built in the app's loading
+ * worker) uses those.
+ */
+export function outsideOrdersFor(model: { readonly mesh: Mesh; readonly outsideOrders?: OutsideOrders }): OutsideOrders {
+  const given = model.outsideOrders;
+  if (given) {
+    if (given.triangleCount * 3 !== model.mesh.indices.length || given.indices.length !== OUTSIDE_ORDER_COUNT * given.triangleCount * 3) {
+      throw new Error(`outside orders for ${given.triangleCount} triangles do not fit a mesh of ${model.mesh.indices.length / 3}`);
+    }
+    return given;
+  }
   let orders = builtOutsideOrders.get(model.mesh);
   if (!orders) {
     orders = buildOutsideOrders(model.mesh);

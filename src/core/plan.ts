@@ -79,11 +79,16 @@ export class PassPlan {
   trianglesSubmitted = 0;
   /**
    * -1 for an octant plan. Otherwise the plan is one full pass of outside order k
-   * (OUTSIDE_DIRECTIONS[k] in orders.ts, set by `useOutsideOrder`); its pass has
-   * octant = OCTANTS + k, the order's index in a buffer holding the 8 octant orders and then
-   * the 18 outside orders back to back, and it is drawn plainly (no clip planes, no ray test).
+   * (OUTSIDE_DIRECTIONS[k] in orders.ts, set by `useOutsideOrder`); its pass's `octant` is
+   * the order's index in the method's index buffer (see useOutsideOrder), and it is drawn
+   * plainly (no clip planes, no ray test).
    */
   outsideOrder = -1;
+  /**
+   * The outside order the camera's region asked for (set by the method's planner, -1 when
+   * none); differs from outsideOrder when that order was not resident (octosort's slots).
+   */
+  outsideWanted = -1;
   private readonly outsidePass: Pass = { octant: OCTANTS, first: 0, count: 0 };
   private readonly slots: Pass[] = Array.from({ length: OCTANTS }, (_, octant) => ({ octant, first: 0, count: 0 }));
 
@@ -91,17 +96,19 @@ export class PassPlan {
   reset(): void {
     this.passes.length = 0;
     this.culledByBounds = this.culledByFrustum = this.culledByRange = this.trianglesSubmitted = 0;
-    this.outsideOrder = -1;
+    this.outsideOrder = this.outsideWanted = -1;
   }
 
   /**
-   * Replaces the passes with one full pass of outside order k over T triangles. The culling
-   * counters of the octant plan it replaces are kept.
+   * Replaces the passes with one full pass of outside order k over T triangles, found at
+   * order index `bufferOrder` of the index buffer (OCTANTS + k when all 18 follow the octant
+   * orders; OCTANTS + slot for resident slots). The culling counters of the octant plan it
+   * replaces are kept.
    */
-  useOutsideOrder(k: number, triangleCount: number): void {
+  useOutsideOrder(k: number, triangleCount: number, bufferOrder = OCTANTS + k): void {
     this.passes.length = 0;
     this.outsideOrder = k;
-    this.outsidePass.octant = OCTANTS + k;
+    this.outsidePass.octant = bufferOrder;
     this.outsidePass.first = 0;
     this.outsidePass.count = triangleCount;
     this.passes.push(this.outsidePass);

@@ -58,6 +58,22 @@ export class GpuBuffer implements Restorable {
     gl.bindBuffer(this.target, null);
   }
 
+  /**
+   * Replaces `data.byteLength` bytes from `byteOffset` (octosort's outside order slots), in
+   * the GL buffer and in the retained copy that restore() re-uploads after context loss.
+   */
+  updateRange(byteOffset: number, data: ArrayBufferView): void {
+    if (byteOffset < 0 || byteOffset + data.byteLength > this.data.byteLength) {
+      throw new Error(`${this.label}: update of ${data.byteLength} bytes at ${byteOffset} outside ${this.data.byteLength}`);
+    }
+    new Uint8Array(this.data.buffer, this.data.byteOffset + byteOffset, data.byteLength).set(new Uint8Array(data.buffer, data.byteOffset, data.byteLength));
+    const gl = this.ctx.gl;
+    gl.bindVertexArray(null);
+    gl.bindBuffer(this.target, this.buffer);
+    gl.bufferSubData(this.target, byteOffset, data);
+    gl.bindBuffer(this.target, null);
+  }
+
   dispose(): void {
     this.ctx.gl.deleteBuffer(this.buffer);
     this.ctx.untrack(this);

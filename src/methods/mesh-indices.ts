@@ -38,6 +38,11 @@ export class MeshIndexBuffers<T> {
     return e;
   }
 
+  /** Visits every mesh's method data (e.g. to release what it holds). */
+  forEach(visit: (data: T, mesh: GpuMesh) => void): void {
+    for (const [mesh, e] of this.entries) visit(e.data, mesh);
+  }
+
   get byteLength(): number {
     let n = 0;
     for (const e of this.entries.values()) n += e.indices.byteLength;

@@ -1,5 +1,6 @@
 import { emptyCounters, type FrameCounters } from '../core/counters';
 import {
+  allOutsideOrdersFit,
   fixedOrdersFor,
   OCTANTS,
   OUTSIDE_MIN_RAY_COSINE,
@@ -9,6 +10,7 @@ import {
   outsideRayCosine,
   type FixedOrders,
 } from '../core/orders';
+import { OutsideOrderCache } from '../core/outside-order-cache';
 import { ALL_CULLING, PassPlan, planPasses, type PlanOptions } from '../core/plan';
 import type { Bounds } from '../core/mesh';
 import type { Capabilities, GlContext } from '../gl/context';
@@ -21,6 +23,7 @@ import octosortFrag from '../gl/shaders/octosort.frag?raw';
 import { UNSORTED_PROGRAM } from './none';
 import { bindTarget, MeshIndexBuffers } from './mesh-indices';
 import { ObjectUniforms, setShadingUniforms } from './object-uniforms';
+import { createOutsideOrderSource, type OutsideOrderSource } from './outside-order-source';
 import type { Frame, MethodDescriptor, MethodOptions, RenderObject, RenderTarget, TransparencyMethod } from './types';
 
 export interface OctosortOptions {
@@ -50,21 +53,33 @@ export interface OctosortOptions {
   /**
    * Outside orders (core/orders.ts): for a camera outside an object's box in a face or edge
    * region (not a corner), one plain draw of the matching outside order, in full, instead of
-   * 2-4 clipped octant passes. They cost GPU memory: 18 more orders, 18 x 3T x indexBytes,
-   * so the mesh holds 3.25x the index memory of the 8 octant orders alone. 'auto' enables
-   * them for a mesh when those 18 orders fit in OUTSIDE_AUTO_MAX_BYTES (64 MiB).
+   * 2-4 clipped octant passes. They cost GPU memory: all 18 take 18 x 3T x indexBytes, so
+   * the mesh holds 3.25x the index memory of the 8 octant orders alone.
+   *   'on'    all 18, built up front (with the mesh's preparation).
+   *   'slots' `outsideSlots` of them resident, each built (in a worker) when the camera first
+   *           enters its region, the least recently used one replaced (core/outside-order-cache.ts);
+   *           until it is there the frame draws the octant passes (same image, more work).
+   *   'auto'  'on' when all 18 fit OUTSIDE_ALL_MAX_BYTES (64 MiB) for the mesh, else 'slots'.
+   *   'off'   octant passes only.
    */
-  outside: 'auto' | 'on' | 'off';
+  outside: 'auto' | 'on' | 'slots' | 'off';
+  /** Resident outside orders per mesh in 'slots' mode (1..18; default 2). */
+  outsideSlots: number;
 }
 
-/** 'auto' enables outside orders for a mesh when they take at most this many GPU bytes. */
-export const OUTSIDE_AUTO_MAX_BYTES = 64 * 1024 * 1024;
+/** How a mesh keeps its outside orders (see OctosortOptions.outside). */
+export type OutsideResidency = 'all' | 'slots' | 'none';
 
-/** Whether octosort keeps outside orders for a mesh of T triangles with 2- or 4-byte indices. */
+export function outsideResidency(mode: OctosortOptions['outside'], triangleCount: number, indexBytes: number): OutsideResidency {
+  if (mode === 'off') return 'none';
+  if (mode === 'on') return 'all';
+  if (mode === 'slots') return 'slots';
+  return allOutsideOrdersFit(triangleCount, indexBytes) ? 'all' : 'slots';
+}
+
+/** Whether octosort keeps all 18 outside orders of a mesh of T triangles resident from the start. */
 export function outsideOrdersEnabled(mode: OctosortOptions['outside'], triangleCount: number, indexBytes: number): boolean {
-  if (mode === 'off') return false;
-  if (mode === 'on') return true;
-  return OUTSIDE_ORDER_COUNT * 3 * triangleCount * indexBytes <= OUTSIDE_AUTO_MAX_BYTES;
+  return outsideResidency(mode, triangleCount, indexBytes) === 'all';
 }
 
 export function octosortOptions(o: MethodOptions = {}): OctosortOptions {
@@ -82,6 +97,8 @@ export function octosortOptions(o: MethodOptions = {}): OctosortOptions {
     if (v === false || v === 'false' || v === 'off') return false;
     throw new Error(`octosort: option ${k}=${v} is not true or false`);
   };
+  const slots = o.outsideSlots === undefined ? 2 : Number(o.outsideSlots);
+  if (!Number.isInteger(slots) || slots < 1 || slots > OUTSIDE_ORDER_COUNT) throw new Error(`octosort: option outsideSlots=${o.outsideSlots} is not an integer in 1..${OUTSIDE_ORDER_COUNT}`);
   const margin = o.clipMarginPx === undefined ? 0.25 : Number(o.clipMarginPx);
   if (!Number.isFinite(margin) || margin < 0) throw new Error(`octosort: option clipMarginPx=${o.clipMarginPx} is not a number >= 0`);
   return {
@@ -93,7 +110,8 @@ export function octosortOptions(o: MethodOptions = {}): OctosortOptions {
     clipMarginPx: margin,
     plainSinglePass: flag('plainSinglePass'),
     countKeepsRayTest: flag('countKeepsRayTest', false),
-    outside: pick('outside', ['auto', 'on', 'off'] as const, 'auto'),
+    outside: pick('outside', ['auto', 'on', 'slots', 'off'] as const, 'auto'),
+    outsideSlots: slots,
   };
 }
 
@@ -113,7 +131,8 @@ export function octosortOptions(o: MethodOptions = {}): OctosortOptions {
  *   order in full, plainly: exactly one plain draw's triangles and fragments.
  * The eight orders share one index buffer, order o at index offset o * 3T, 16-bit when the
  * mesh's vertices allow (8 x 3T x 2 bytes, else x 4); with outside orders the same buffer
- * holds the 18 outside orders after them, order k at (8 + k) * 3T (26 x 3T x 2 or 4 bytes).
+ * holds the 18 outside orders after them, order k at (8 + k) * 3T (26 x 3T x 2 or 4 bytes);
+ * with resident slots it holds S slots after them instead, slot j at (8 + j) * 3T.
  */
 export class OctosortMethod implements TransparencyMethod {
   readonly id = 'octosort';
@@ -131,6 +150,8 @@ export class OctosortMethod implements TransparencyMethod {
   private readonly counts = new Int32Array(8);
   private readonly offsets = new Int32Array(8);
   private readonly drawOctants = new Int32Array(8);
+  /** Builds outside orders for meshes in 'slots' residency; made on first need. */
+  private outsideSource: OutsideOrderSource | null = null;
 
   constructor(private readonly ctx: GlContext, private readonly options: OctosortOptions) {
     const caps = ctx.caps;
@@ -155,14 +176,34 @@ export class OctosortMethod implements TransparencyMethod {
   prepare(mesh: GpuMesh): void {
     if (this.meshes.has(mesh)) return;
     const orders = fixedOrdersFor(mesh.model);
-    const outside = outsideOrdersEnabled(this.options.outside, orders.triangleCount, mesh.indexBytes);
+    const T = orders.triangleCount;
+    const residency = outsideResidency(this.options.outside, T, mesh.indexBytes);
     let indices = orders.indices;
-    if (outside) {
-      indices = new Uint32Array((OCTANTS + OUTSIDE_ORDER_COUNT) * 3 * orders.triangleCount);
+    if (residency !== 'none') {
+      const extra = residency === 'all' ? OUTSIDE_ORDER_COUNT : this.options.outsideSlots;
+      indices = new Uint32Array((OCTANTS + extra) * 3 * T);
       indices.set(orders.indices);
-      indices.set(outsideOrdersFor(mesh.model).indices, orders.indices.length);
+      // Free slots hold zeros (degenerate triangles); they are never drawn before filled.
+      if (residency === 'all') indices.set(outsideOrdersFor(mesh.model).indices, orders.indices.length);
     }
-    this.meshes.add(mesh, mesh.narrow(indices), { orders, outside });
+    const data: { orders: FixedOrders; outside: OutsideLookup | null; cache: OutsideOrderCache | null } = { orders, outside: null, cache: null };
+    const entry = this.meshes.add(mesh, mesh.narrow(indices), data);
+    if (residency === 'all') data.outside = ALL_RESIDENT;
+    if (residency === 'slots') {
+      const slotBytes = 3 * T * mesh.indexBytes;
+      const source = (this.outsideSource ??= createOutsideOrderSource());
+      const cache = new OutsideOrderCache(
+        this.options.outsideSlots,
+        (k) => source.build(mesh.id, mesh.model.mesh, k),
+        (slot, order) => entry.indices.updateRange((OCTANTS + slot) * slotBytes, mesh.narrow(order)),
+        (message) => console.warn(`octosort: ${mesh.model.name}: ${message}`),
+      );
+      data.cache = cache;
+      data.outside = (k) => {
+        const slot = cache.lookup(k);
+        return slot < 0 ? -1 : OCTANTS + slot;
+      };
+    }
   }
 
   resize(): void {}
@@ -170,7 +211,7 @@ export class OctosortMethod implements TransparencyMethod {
   render(frame: Frame, objects: readonly RenderObject[], target: RenderTarget): FrameCounters {
     const gl = this.ctx.gl;
     const counters = emptyCounters();
-    let octantPasses = 0, culledByBounds = 0, culledByFrustum = 0, culledByRange = 0, singlePassObjects = 0, outsideObjects = 0;
+    let octantPasses = 0, culledByBounds = 0, culledByFrustum = 0, culledByRange = 0, singlePassObjects = 0, outsideObjects = 0, outsideMissing = 0;
     bindTarget(gl, target);
     applyPassState(gl, premultipliedOver(gl));
     // Clip distances are global enables, on only while the clipping program draws (a
@@ -189,6 +230,7 @@ export class OctosortMethod implements TransparencyMethod {
       culledByBounds += plan.culledByBounds;
       culledByFrustum += plan.culledByFrustum;
       culledByRange += plan.culledByRange;
+      if (plan.outsideWanted >= 0 && plan.outsideOrder < 0) outsideMissing++;
       const n = plan.passes.length;
       if (n === 0) continue;
       // One pass: every fragment of the object that can be seen lies in its octant (the
@@ -251,6 +293,7 @@ export class OctosortMethod implements TransparencyMethod {
       culledByRange,
       singlePassObjects,
       outsideObjects,
+      outsideMissing,
       clip: this.useClipDistance ? 'distance' : 'discard',
       multiDraw: this.useMultiDraw,
     };
@@ -258,16 +301,30 @@ export class OctosortMethod implements TransparencyMethod {
   }
 
   dispose(): void {
+    this.meshes.forEach((data) => data.cache?.dispose());
+    this.outsideSource?.dispose();
+    this.outsideSource = null;
     this.meshes.dispose();
     this.program.dispose();
     this.plainProgram.dispose();
   }
 }
 
-/** Per mesh: the 8 fixed orders and whether the index buffer also holds the 18 outside orders. */
+/**
+ * Where outside order k is in a mesh's index buffer (its order index, >= OCTANTS), or -1
+ * when it is not there now.
+ */
+export type OutsideLookup = (k: number) => number;
+
+/** All 18 follow the 8 octant orders. */
+export const ALL_RESIDENT: OutsideLookup = (k) => OCTANTS + k;
+
+/** Per mesh: the 8 fixed orders and where its outside orders are (null: none). */
 export interface OctosortMesh {
   readonly orders: FixedOrders;
-  readonly outside: boolean;
+  readonly outside: OutsideLookup | null;
+  /** The resident slots in 'slots' residency. */
+  readonly cache: OutsideOrderCache | null;
 }
 
 /**
@@ -275,11 +332,12 @@ export interface OctosortMesh {
  * called for this frame): the model-space camera and model -> clip matrix exactly as the
  * method uploads them. Exported so tests can predict the method's counters in Node.
  *
- * With `outside` (the mesh has outside orders, see `outsideOrdersEnabled`) and the camera in
- * a face or edge region of the box (`outsideDirection` >= 0) that no ray into the box grazes
- * (`outsideRayCosine` >= OUTSIDE_MIN_RAY_COSINE), an octant plan of 2 or more
- * passes is replaced by one full pass of that outside order (`plan.outsideOrder`). A plan of
- * 0 passes (culled) or 1 pass (already one plain, possibly range-limited draw) is kept.
+ * With `outside` (true: all 18 outside orders follow the octant orders; or a lookup of
+ * where each is) and the camera in a face or edge region of the box (`outsideDirection` >= 0)
+ * that no ray into the box grazes (`outsideRayCosine` >= OUTSIDE_MIN_RAY_COSINE), an octant
+ * plan of 2 or more passes asks for that outside order (`plan.outsideWanted`) and, where the
+ * lookup finds it, is replaced by one full pass of it (`plan.outsideOrder`). A plan of 0
+ * passes (culled) or 1 pass (already one plain, possibly range-limited draw) is kept.
  */
 export function planObject(
   u: ObjectUniforms,
@@ -287,12 +345,16 @@ export function planObject(
   orders: FixedOrders,
   options: PlanOptions,
   out: PassPlan = new PassPlan(),
-  outside = false,
+  outside: boolean | OutsideLookup | null = false,
 ): PassPlan {
   planPasses({ bounds, cameraModel: u.cameraModel, mvp: u.mvp, orders, options }, out);
   if (outside && out.passes.length > 1) {
     const k = outsideDirection(bounds, u.cameraModel);
-    if (k >= 0 && outsideRayCosine(bounds, u.cameraModel, k) >= OUTSIDE_MIN_RAY_COSINE) out.useOutsideOrder(k, orders.triangleCount);
+    if (k >= 0 && outsideRayCosine(bounds, u.cameraModel, k) >= OUTSIDE_MIN_RAY_COSINE) {
+      out.outsideWanted = k;
+      const at = outside === true ? OCTANTS + k : outside(k);
+      if (at >= 0) out.useOutsideOrder(k, orders.triangleCount, at);
+    }
   }
   return out;
 }

@@ -192,6 +192,8 @@ describe('demo page', () => {
     expect(await menuSelect('Scene').locator('option', { hasText: 'octahedron.obj' }).count()).toBe(1);
     const st2 = await demo<ReturnType<DemoTestHook['stats']>>('stats()');
     expect(st2.triangles).toBe(8);
+    // The worker built the 8 octant orders and, the mesh being small, all 18 outside orders.
+    expect(await demo('prebuiltOrders()')).toMatchObject([{ fixed: true, outside: true }]);
     expect(litPixels(await screenshot())).toBeGreaterThan(2000);
     expect(await s.page.locator('#load-error').isHidden()).toBe(true);
     expect(s.errors).toEqual([]);
@@ -276,6 +278,9 @@ describe('demo page', () => {
     expect(preparing!.frame - parsing!.frame).toBeGreaterThanOrEqual(2);
     await settle(2);
     expect((await demo<ReturnType<DemoTestHook['stats']>>('stats()')).triangles).toBe(1_008_200);
+    // Octant orders from the worker; outside orders over the memory budget are left to
+    // octosort's resident slots (built one at a time when the camera needs them).
+    expect(await demo<Array<{ fixed: boolean; outside: boolean }>>('prebuiltOrders()')).toMatchObject([{ fixed: true, outside: false }]);
     expect(s.errors).toEqual([]);
   });
 

@@ -53,7 +53,14 @@ describe('every method on the default scene', () => {
       }
       expect(err.none.pctOver8).toBeGreaterThan(10);
       expect(err.wboit.mae).toBeGreaterThan(err.sort.mae * 5);
-      expect(err.dualpeel.pctOver2).toBeLessThan(0.1);
+      // The sponge's cubes meet in coplanar faces: peel keeps both fragments at equal depth
+      // (as sort and the fixed orders draw both), classic peeling merges them (measured here:
+      // sort 0.77% of pixels over 2/255 off classic peel, 0.000% off peel). dualpeel is
+      // classic, so it equals peel:ties=merge.
+      expect(err.sort.pctOver2).toBeLessThan(0.1);
+      const classic = await image({ ...base, view, method: 'peel', methodOptions: { ties: 'merge' } });
+      expect(compareImages(classic, imgs.dualpeel, mask).pctOver2).toBeLessThan(0.1);
+      expect(compareImages(classic, imgs.sort, mask).pctOver2).toBeGreaterThan(0.1);
     }
   });
 

@@ -457,7 +457,7 @@ describe('method octosort: options', () => {
 
 describe('method octosort: index buffers', () => {
   /** The method's index memory, from a method made in the page for one built-in model. */
-  async function indexBytes(model: string): Promise<{ byteLength: number; triangles: number; vertices: number }> {
+  async function indexBytes(model: string, options: MethodOptions = {}): Promise<{ byteLength: number; triangles: number; vertices: number }> {
     // A string, so the test runner does not rewrite the page-side dynamic imports.
     return session().page.evaluate(`(async () => {
       const { GlContext } = await import('/src/gl/context.ts');
@@ -466,7 +466,7 @@ describe('method octosort: index buffers', () => {
       const { octosortMethod } = await import('/src/methods/octosort.ts');
       const ctx = new GlContext(document.createElement('canvas'));
       const mesh = new GpuMesh(ctx, await loadBuiltinModel(${JSON.stringify(model)}));
-      const method = octosortMethod.create(ctx, {});
+      const method = octosortMethod.create(ctx, ${JSON.stringify(options)});
       method.prepare(mesh);
       const result = { byteLength: method.byteLength, triangles: mesh.triangleCount, vertices: mesh.vertexCount };
       method.dispose();
@@ -485,6 +485,55 @@ describe('method octosort: index buffers', () => {
     expect(outsideOrdersEnabled('auto', b.triangles, 2)).toBe(true);
     expect(b.byteLength).toBe(expectedBytes(b.triangles, 2));
     expect(b.byteLength).toBe(26 * 3 * b.triangles * 2);
+    expectNoErrors();
+  });
+
+  it('keeps outsideSlots outside orders in slots mode: (8 + S) x 3T x 2 bytes', async () => {
+    for (const slots of [1, 2, 5]) {
+      const b = await indexBytes('teapot', { outside: 'slots', outsideSlots: slots });
+      expect(b.byteLength).toBe((8 + slots) * 3 * b.triangles * 2);
+    }
+    expect((await indexBytes('teapot', { outside: 'off' })).byteLength).toBe(8 * 3 * (await indexBytes('teapot')).triangles * 2);
+    expectNoErrors();
+  });
+
+  // Slots mode builds an outside order in a worker when the camera first needs it; the frames
+  // before draw the octant passes. Three face regions of the sphere with 2 slots: the third
+  // replaces the least recently used order, and that region then waits for a rebuild.
+  it('builds outside orders on demand in slots mode: octant passes until built, then one plain pass, LRU replaced', async () => {
+    const slots = { outside: 'slots', outsideSlots: 2 };
+    const face = (yaw: number): ViewSpec => ({ kind: 'orbit', yaw, pitch: 0, distance: 3 });
+    const base = (yaw: number) => ({ scene: 'sphere', view: face(yaw), width: 48, height: 40 });
+    const extra = (r: RenderResult) => r.info.counters.extra as { outsideObjects: number; outsideMissing: number };
+    /** Renders until the outside order is drawn (the worker's reply arrives between renders). */
+    async function untilBuilt(yaw: number): Promise<{ first: RenderResult; built: RenderResult; tries: number }> {
+      const first = await render({ ...base(yaw), method: 'octosort', methodOptions: slots });
+      let built = first, tries = 0;
+      while (extra(built).outsideObjects === 0 && tries++ < 100) {
+        await new Promise((r) => setTimeout(r, 30));
+        built = await render({ ...base(yaw), method: 'octosort', methodOptions: slots });
+      }
+      return { first, built, tries };
+    }
+    for (const yaw of [0, 90, 180]) {
+      const { first, built } = await untilBuilt(yaw);
+      const T = first.info.objects[0].triangles;
+      expect(extra(first), `yaw ${yaw} first frame`).toMatchObject({ outsideObjects: 0, outsideMissing: 1 });
+      expect(first.info.counters.triangles).toBeGreaterThan(T);
+      expect(extra(built), `yaw ${yaw} built`).toMatchObject({ outsideObjects: 1, outsideMissing: 0 });
+      expect(built.info.counters.triangles).toBe(T);
+      // The same order as the one built up front, drawn the same way: the same pixels.
+      const allResident = await render({ ...base(yaw), method: 'octosort', methodOptions: { outside: 'on' } });
+      expect(extra(allResident).outsideObjects).toBe(1);
+      expect(built.pixels).toEqual(allResident.pixels);
+      // Before it was built, the octant passes: the same image up to the order's ties.
+      expect(countDiff(first, built)).toBeLessThanOrEqual(48 * 40 * 0.001);
+    }
+    // Resident now: 90 and 180 (0 was the least recently used when 180 arrived).
+    expect(extra(await render({ ...base(90), method: 'octosort', methodOptions: slots }))).toMatchObject({ outsideObjects: 1 });
+    expect(extra(await render({ ...base(0), method: 'octosort', methodOptions: slots }))).toMatchObject({ outsideObjects: 0, outsideMissing: 1 });
+    // Built in the worker: no fallback to the page's thread was reported.
+    expect(session().warnings.filter((w) => /outside order/.test(w))).toEqual([]);
     expectNoErrors();
   });
 

@@ -14,7 +14,7 @@ import type { Mat4 } from '../../src/core/vec';
 import { cameraForView, insideViews, seededRandom, testPathViews, type ViewSpec } from '../../src/core/view';
 import { loadSuzanne } from '../../src/io/suzanne';
 import { ObjectUniforms } from '../../src/methods/object-uniforms';
-import { octosortOptions, outsideOrdersEnabled, planObject, windowToRayMatrix } from '../../src/methods/octosort';
+import { octosortOptions, outsideOrdersEnabled, outsideResidency, planObject, windowToRayMatrix } from '../../src/methods/octosort';
 import type { Frame, RenderObject } from '../../src/methods/types';
 
 type ModelName = 'sphere' | 'sponge' | 'teapot' | 'suzanne' | 'bunny';
@@ -126,6 +126,18 @@ describe('octosort work (issue 6 targets)', () => {
       console.log(`sphere face-on, aspect ${aspect.toFixed(2)}: ${before.passes.length} octant passes, ${(before.trianglesSubmitted / T).toFixed(3)}x T -> 1 outside pass, 1x T`);
       expect(before.passes.length).toBeGreaterThan(1);
       expect(before.outsideOrder).toBe(-1);
+      expect(before.outsideWanted).toBe(-1);
+      // Resident slots: where the lookup finds the order, its pass points at the slot; where
+      // not, the octant plan stays and the plan says which order it wanted.
+      const k = plan.outsideOrder;
+      const asked: number[] = [];
+      const inSlot = planObject(u, o.model.mesh.bounds, orders.get(o.model)!, ALL_CULLING, new PassPlan(), (d) => (asked.push(d), 9));
+      expect(inSlot.passes).toEqual([{ octant: 9, first: 0, count: T }]);
+      expect(inSlot).toMatchObject({ outsideOrder: k, outsideWanted: k });
+      const missing = planObject(u, o.model.mesh.bounds, orders.get(o.model)!, ALL_CULLING, new PassPlan(), (d) => (asked.push(d), -1));
+      expect(missing).toMatchObject({ outsideOrder: -1, outsideWanted: k, trianglesSubmitted: before.trianglesSubmitted });
+      expect(missing.passes.length).toBe(before.passes.length);
+      expect(asked).toEqual([k, k]);
     }
   });
 
@@ -234,6 +246,7 @@ describe('octosortOptions', () => {
       plainSinglePass: true,
       countKeepsRayTest: false,
       outside: 'auto',
+      outsideSlots: 2,
     });
   });
 
@@ -245,10 +258,17 @@ describe('octosortOptions', () => {
     expect(() => octosortOptions({ clipMarginPx: -1 })).toThrow(/clipMarginPx/);
     expect(octosortOptions({ outside: 'off' }).outside).toBe('off');
     expect(octosortOptions({ outside: true }).outside).toBe('on');
-    expect(() => octosortOptions({ outside: 'sometimes' })).toThrow(/outside=sometimes is not one of auto, on, off/);
+    expect(() => octosortOptions({ outside: 'sometimes' })).toThrow(/outside=sometimes is not one of auto, on, slots, off/);
+    expect(octosortOptions({ outside: 'slots', outsideSlots: '5' })).toMatchObject({ outside: 'slots', outsideSlots: 5 });
+    expect(() => octosortOptions({ outsideSlots: 0 })).toThrow(/outsideSlots=0/);
+    expect(() => octosortOptions({ outsideSlots: 19 })).toThrow(/outsideSlots=19/);
   });
 
-  it('enables outside orders under auto while their 18 x 3T x indexBytes fit in 64 MiB', () => {
+  it('keeps all outside orders under auto while their 18 x 3T x indexBytes fit in 64 MiB, else slots', () => {
+    expect(outsideResidency('auto', 621378, 2)).toBe('all');
+    expect(outsideResidency('auto', 621379, 2)).toBe('slots');
+    expect(outsideResidency('slots', 10, 2)).toBe('slots');
+    expect(outsideResidency('off', 1e7, 4)).toBe('none');
     expect(outsideOrdersEnabled('auto', 621378, 2)).toBe(true);
     expect(outsideOrdersEnabled('auto', 621379, 2)).toBe(false);
     expect(outsideOrdersEnabled('auto', 310689, 4)).toBe(true);

@@ -13,7 +13,7 @@ import { RadixSorter } from './radix';
  */
 
 /** Centroids (mean of the three vertex positions), 3 floats per triangle. */
-export function triangleCentroids(mesh: Mesh, out?: Float32Array): Float32Array {
+export function triangleCentroids(mesh: Pick<Mesh, 'positions' | 'indices'>, out?: Float32Array): Float32Array {
   const { positions: p, indices: ix } = mesh;
   const t = ix.length / 3;
   const c = out ?? new Float32Array(t * 3);
