@@ -55,14 +55,16 @@ describe('preprocessing growth (mode all, default k)', () => {
       const { mesh, report } = prepareMesh(model.mesh, { mode: 'all' });
       const growth = report.trianglesOut / report.trianglesIn;
       console.log(`[split-growth] ${c.name}: ${report.trianglesIn} -> ${report.trianglesOut} (x${growth.toFixed(3)}), ` +
-        `${report.longSplit} long-split, ${report.intersectingPairs} intersecting pairs, ${report.coplanarPairs} coplanar`);
+        `${report.longSplit} long-split, ${report.intersectingPairs} intersecting pairs, ${report.coplanarPairs} coplanar, ` +
+        `${report.closeSplit} close-layer split in ${report.closeRounds} rounds (${report.closeMs.toFixed(0)} ms)`);
       expect(growth).toBeLessThan(2);
       expect(report.constraintsFailed).toBe(0);
       expect(report.longRemaining).toBe(0);
       const a0 = totalArea(model.mesh.positions, model.mesh.indices);
       expect(Math.abs(totalArea(mesh.positions, mesh.indices) - a0) / a0).toBeLessThan(1e-6);
       if (c.clean) {
-        expect(mesh).toBe(model.mesh);
+        // Nothing long, nothing crossing: without the close-layer split the very same mesh.
+        expect(prepareMesh(model.mesh, { mode: 'all', closeLayers: null }).mesh).toBe(model.mesh);
       } else {
         expect(report.trianglesOut).toBeGreaterThan(report.trianglesIn);
       }

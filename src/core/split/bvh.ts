@@ -227,6 +227,33 @@ export function overlappingPairs(bvh: Bvh, sink: (pairs: Uint32Array, count: num
 }
 
 /**
+ * Writes to `out` the triangles whose boxes overlap `box` (6 floats at `at`), returns how many.
+ * `stack` is the caller's scratch (grown as needed and returned in `scratch.stack`), so
+ * a million queries allocate nothing.
+ */
+export function queryBox(bvh: Bvh, box: Float32Array, at: number, out: Uint32Array, scratch: { stack: Int32Array }): number {
+  const { nodeBox, nodeLeft, nodeStart, nodeSize, order, leafBoxes } = bvh;
+  if (bvh.nodeCount === 0 || nodeSize[0] === 0) return 0;
+  let stack = scratch.stack;
+  let sp = 0, n = 0;
+  stack[sp++] = 0;
+  while (sp > 0) {
+    const node = stack[--sp];
+    if (!boxesOverlap(nodeBox, node * 6, box, at)) continue;
+    const left = nodeLeft[node];
+    if (left < 0) {
+      const s0 = nodeStart[node], s1 = s0 + nodeSize[node];
+      for (let i = s0; i < s1; i++) if (boxesOverlap(leafBoxes, i * 6, box, at) && n < out.length) out[n++] = order[i];
+      continue;
+    }
+    if (sp + 2 > stack.length) { const g = new Int32Array(stack.length * 2); g.set(stack); stack = scratch.stack = g; }
+    stack[sp++] = left;
+    stack[sp++] = left + 1;
+  }
+  return n;
+}
+
+/**
  * Canonical id of every vertex: the lowest index with bit-identical coordinates (-0 folded into
  * +0). The pair test treats corners with the same canonical id as the same point, which is
  * exact (identical floats are the same point) and cheaper than an orientation test that would

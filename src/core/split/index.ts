@@ -1,6 +1,7 @@
-// Preprocessing that removes the two sources of ordering error left by the 8 fixed orders:
-// long triangles (split conformingly, long-edges.ts) and intersecting triangles (cut along
-// their intersection segments, intersections.ts + retriangulate.ts). Pure: no DOM, no GL.
+// Preprocessing that removes the sources of ordering error left by the 8 fixed orders:
+// long triangles (split conformingly, long-edges.ts), intersecting triangles (cut along
+// their intersection segments, intersections.ts + retriangulate.ts) and, in mode 'all',
+// coarse triangles lying close to another layer (close-layers.ts). Pure: no DOM, no GL.
 //
 // prepareMesh never mutates its input. When a stage finds nothing to do, it passes its input
 // arrays through, so a clean mesh comes back as the very same Mesh object.
@@ -9,6 +10,7 @@ import { computeBounds, type Mesh } from '../mesh';
 import { PairTable, splitLongEdges } from './long-edges';
 import { CHAIN, findIntersections, isDegenerate, LOC_EDGE, LOC_INSIDE, SLOT_HI, SLOT_LO, type CutSet } from './intersections';
 import { ConstrainedTriangulation, edgePoint } from './retriangulate';
+import { defaultCloseMinEdge, splitCloseLayers } from './close-layers';
 
 const SEGMENT_CHAIN: readonly (readonly number[])[] = [[SLOT_LO, SLOT_HI], [SLOT_LO, SLOT_HI]];
 
@@ -27,7 +29,33 @@ export interface PrepareMeshOptions {
    * one may straddle a partner's plane beyond the segment. 'segment' makes fewer triangles.
    */
   readonly cutAlong?: CutAlong;
+  /**
+   * The close-layer split of mode 'all' (close-layers.ts): triangles coarser than the median
+   * (by longest edge) are bisected while another layer faces them closer than their longest
+   * edge / factor. Default DEFAULT_CLOSE_LAYERS; null turns it off.
+   */
+  readonly closeLayers?: CloseLayerSettings | null;
 }
+
+export interface CloseLayerSettings {
+  readonly factor: number;
+  /** Rounds of bisection at most (each halves the flagged triangles' size). */
+  readonly rounds: number;
+  /** Minimum size, as a multiple of the median longest edge. */
+  readonly minEdgeOfMedian: number;
+  /** Cosine between the gap and a face normal below which the pair is side by side, no layer. */
+  readonly minFacing: number;
+}
+
+/**
+ * Chosen by CPU emulation against the exact reference (docs/results/split/README.md, 512x512,
+ * 24 inside views at alpha 1, where the close layers show): on the default scene octosort goes
+ * from 0.0248% of pixels over 2/255 to 0.0069% for +8% triangles; factor 4 with a minimum of
+ * 0.8 x the median reaches 0.0033% for +10%, factor 8 only 0.0125%, and a minimum of the
+ * median edge (nearly every triangle's longest edge exceeds it) costs 3x the time on 1M
+ * triangles for little gain. Two rounds: a third changed nothing measurable.
+ */
+export const DEFAULT_CLOSE_LAYERS: CloseLayerSettings = { factor: 4, rounds: 2, minEdgeOfMedian: 1, minFacing: 0.5 };
 
 export type CutAlong = 'chord' | 'segment';
 
@@ -60,6 +88,10 @@ export interface SplitReport {
   readonly candidatePairs: number;
   readonly longMs: number;
   readonly intersectMs: number;
+  /** Triangles (after the first two stages) bisected by the close-layer split, its rounds and time. */
+  readonly closeSplit: number;
+  readonly closeRounds: number;
+  readonly closeMs: number;
 }
 
 /**
@@ -116,6 +148,21 @@ export function prepareMesh(mesh: Mesh, options: PrepareMeshOptions): PreparedMe
     cut = r.stats;
   }
   const t2 = clock.now();
+  let closeSplit = 0, closeRounds = 0;
+  const close = options.closeLayers === undefined ? DEFAULT_CLOSE_LAYERS : options.closeLayers;
+  if (options.mode === 'all' && close) {
+    const r = splitCloseLayers(positions, normals, indices, {
+      factor: close.factor, maxRounds: close.rounds, minFacing: close.minFacing,
+      minEdge: close.minEdgeOfMedian * defaultCloseMinEdge(positions, indices),
+    });
+    if (r.indices !== indices && r.rounds > 0) {
+      const prev = source;
+      source = prev ? r.origin.map((t) => prev[t]) : r.origin;
+      ({ positions, normals, indices } = r);
+    }
+    closeSplit = r.split; closeRounds = r.rounds;
+  }
+  const t3 = clock.now();
   const changed = positions !== mesh.positions || indices !== mesh.indices;
   const out: Mesh = changed ? { positions, normals, indices, bounds: computeBounds(positions) } : mesh;
   const area = cut.droppedArea > 0 ? totalArea(mesh.positions, mesh.indices) : 0;
@@ -126,10 +173,11 @@ export function prepareMesh(mesh: Mesh, options: PrepareMeshOptions): PreparedMe
     report: {
       trianglesIn, trianglesOut: out.indices.length / 3, longSplit,
       intersectingPairs: cut.intersectingPairs, coplanarPairs: cut.coplanarPairs, degenerateSkipped: cut.degenerate,
-      ms: t2 - t0, longRounds, longRemaining, medianEdge, longLimit,
+      ms: t3 - t0, longRounds, longRemaining, medianEdge, longLimit,
       trianglesCut: cut.trianglesCut, sliversDropped: cut.slivers,
       droppedAreaFraction: area > 0 ? cut.droppedArea / area : 0, constraintsFailed: cut.failed,
       candidatePairs: cut.candidates, longMs: t1 - t0, intersectMs: t2 - t1,
+      closeSplit, closeRounds, closeMs: t3 - t2,
     },
   };
 }

@@ -160,15 +160,29 @@ interface Round {
 /** One round: null when no edge is long; with `apply` false only counts the long edges. */
 function refineOnce(pos: Float32Array, nrm: Float32Array, idx: Uint32Array, origin: Uint32Array,
   limit: number, apply: boolean, splitFlag: Uint8Array): Round | null {
-  const nt = idx.length / 3;
   // Cheap scan first: the common case (a well-shaped mesh) has no long edge at all.
   let any = false;
   for (let i = 0; i < idx.length && !any; i += 3) {
     for (let k = 0; k < 3; k++) if (edgeLength(pos, idx[i + k], idx[i + (k + 1) % 3]) > limit) { any = true; break; }
   }
   if (!any) return null;
+  const table = edgeTable(pos, idx);
+  const mark = new Uint8Array(table.count);
+  let marked = 0;
+  for (let e = 0; e < table.count; e++) if (table.len[e] > limit) { mark[e] = 1; marked++; }
+  if (!apply) return { positions: pos, normals: nrm, indices: idx, origin, marked };
+  return { ...bisectMarkedEdges(pos, nrm, idx, origin, table, mark, splitFlag), marked };
+}
 
-  // Geometric edge table: triEdge[3t + i] = id of edge i (corner i to i + 1) of triangle t.
+/** Geometric edges of a mesh: triEdge[3t + i] = id of edge i (corner i to i + 1) of triangle t, len[id] its length. */
+export interface EdgeTable {
+  readonly triEdge: Uint32Array;
+  readonly len: Float64Array;
+  readonly count: number;
+}
+
+export function edgeTable(pos: Float32Array, idx: Uint32Array): EdgeTable {
+  // Edges are identified by welded positions, so a seam of duplicated vertices is one edge.
   const canon = weldByPosition(pos);
   const edges = new PairTable(idx.length >> 1);
   const triEdge = new Uint32Array(idx.length);
@@ -176,23 +190,61 @@ function refineOnce(pos: Float32Array, nrm: Float32Array, idx: Uint32Array, orig
     const t = i - (i % 3);
     triEdge[i] = edges.getOrAdd(canon[idx[i]], canon[idx[t + ((i % 3) + 1) % 3]], edges.size);
   }
-  const ne = edges.size;
-  const len = new Float64Array(ne);
+  const len = new Float64Array(edges.size);
   for (let i = 0; i < idx.length; i++) {
     const t = i - (i % 3);
     len[triEdge[i]] = edgeLength(pos, idx[i], idx[t + ((i % 3) + 1) % 3]);
   }
-  const mark = new Uint8Array(ne);
-  let marked = 0;
-  for (let e = 0; e < ne; e++) if (len[e] > limit) { mark[e] = 1; marked++; }
-  if (!apply) return { positions: pos, normals: nrm, indices: idx, origin, marked };
+  return { triEdge, len, count: edges.size };
+}
 
-  // Longest edge of each triangle (ties: lowest local index, any choice is conforming).
+/** Longest edge of each triangle, as its local index 0..2 (ties: lowest local index, any choice is conforming). */
+function longestEdges(table: EdgeTable, nt: number): Uint8Array {
+  const { triEdge, len } = table;
   const longest = new Uint8Array(nt);
   for (let t = 0; t < nt; t++) {
     const l0 = len[triEdge[t * 3]], l1 = len[triEdge[t * 3 + 1]], l2 = len[triEdge[t * 3 + 2]];
     longest[t] = l0 >= l1 && l0 >= l2 ? 0 : l1 >= l2 ? 1 : 2;
   }
+  return longest;
+}
+
+/**
+ * Bisects the flagged triangles at their longest edge, conformingly (Rivara): a neighbour
+ * across a marked edge must split too, and a triangle is only split through its own longest
+ * edge, so marks spread along longest-edge paths until every triangle with a marked edge has
+ * its longest edge marked. The spread is short (paths of increasing length) on any mesh.
+ */
+export function bisectTriangles(pos: Float32Array, nrm: Float32Array, idx: Uint32Array, origin: Uint32Array,
+  flags: Uint8Array, splitFlag: Uint8Array): { positions: Float32Array; normals: Float32Array; indices: Uint32Array; origin: Uint32Array; marked: number } {
+  const nt = idx.length / 3;
+  const table = edgeTable(pos, idx);
+  const longest = longestEdges(table, nt);
+  const { triEdge } = table;
+  const mark = new Uint8Array(table.count);
+  // Triangles on each edge (at most a few: edges of a manifold have 2), for the spread.
+  const edgeTris: number[][] = Array.from({ length: table.count }, () => []);
+  for (let i = 0; i < idx.length; i++) edgeTris[triEdge[i]].push((i / 3) | 0);
+  const queue: number[] = [];
+  for (let t = 0; t < nt; t++) if (flags[t]) queue.push(t);
+  let marked = 0;
+  while (queue.length > 0) {
+    const t = queue.pop()!;
+    const e = triEdge[t * 3 + longest[t]];
+    if (mark[e]) continue;
+    mark[e] = 1;
+    marked++;
+    for (const u of edgeTris[e]) if (u !== t && !mark[triEdge[u * 3 + longest[u]]]) queue.push(u);
+  }
+  return { ...bisectMarkedEdges(pos, nrm, idx, origin, table, mark, splitFlag), marked };
+}
+
+/** Applies edge marks: every triangle whose longest edge is marked splits into 2-4 (see refineOnce's callers). */
+function bisectMarkedEdges(pos: Float32Array, nrm: Float32Array, idx: Uint32Array, origin: Uint32Array,
+  table: EdgeTable, mark: Uint8Array, splitFlag: Uint8Array): { positions: Float32Array; normals: Float32Array; indices: Uint32Array; origin: Uint32Array } {
+  const nt = idx.length / 3;
+  const { triEdge } = table;
+  const longest = longestEdges(table, nt);
   // Midpoint vertices, keyed by the actual index pair.
   const mids = new PairTable(64);
   const vIn = pos.length / 3;
@@ -242,5 +294,5 @@ function refineOnce(pos: Float32Array, nrm: Float32Array, idx: Uint32Array, orig
     if (mark2) { const m2 = mid(v2, v0); emit(v0, m0, m2, o); emit(m2, m0, v2, o); } else emit(v0, m0, v2, o);
     if (mark1) { const m1 = mid(v1, v2); emit(m0, v1, m1, o); emit(m0, m1, v2, o); } else emit(m0, v1, v2, o);
   }
-  return { positions: P, normals: N, indices: I, origin: O, marked };
+  return { positions: P, normals: N, indices: I, origin: O };
 }

@@ -1,0 +1,231 @@
+// The close-layer split: refines triangles that are large compared with their distance to
+// another, non-adjacent part of the mesh, because there the fixed orders' centroid key can
+// misorder two layers that no ray sees in the wrong order.
+//
+// Why the size/gap ratio decides: in octant s, a ray meets layer A at pA before layer B at pB,
+// so s·pA < s·pB, and the key difference s·(pB - pA) is at least |pB - pA| >= dist(A, B).
+// The fixed order compares s·centroid instead, which is off from s·p by at most
+// sqrt(3) x (centroid-to-point distance) per triangle. So once both triangles are small
+// compared with their gap (size x ~1.7 each below the gap, for the worst ray), no ray can see
+// them in the wrong order; a triangle of size L at gap d can, when L exceeds d by some factor.
+// Bisection halves the size each round. Neighbours that touch (a shared vertex, the pieces of
+// a cut, coplanar overlaps: distance zero) are left out: no split separates them.
+//
+// Cost control: only triangles whose longest edge exceeds `minEdge` are split (the default is
+// the median edge of the mesh: a mesh is refined only where it is coarse AND close to another
+// layer), and at most `maxRounds` rounds run.
+
+import { buildBvh, queryBox, triangleBoxes, weldByPosition } from './bvh';
+import { bisectTriangles, select } from './long-edges';
+import { closest, triangleDistance } from './triangle-distance';
+
+export interface CloseLayerOptions {
+  /** Split a triangle while its longest edge exceeds this many times its gap to another layer. */
+  readonly factor: number;
+  /** Never split a triangle whose longest edge is at most this (model units). */
+  readonly minEdge: number;
+  readonly maxRounds: number;
+  /**
+   * Only a gap that faces a layer counts: the closest-point direction must make at least this
+   * cosine with one of the two face normals. Neighbours on one smooth surface (the ring
+   * beyond the adjacent triangles) meet sideways, along the surface, and are no layers.
+   */
+  readonly minFacing: number;
+}
+
+export interface CloseLayerResult {
+  readonly positions: Float32Array;
+  readonly normals: Float32Array;
+  readonly indices: Uint32Array;
+  /** Output triangle -> input triangle. */
+  readonly origin: Uint32Array;
+  /** Input triangles that were subdivided. */
+  readonly split: number;
+  readonly rounds: number;
+  /** Non-adjacent triangle pairs whose gap was measured (over all rounds). */
+  readonly pairsMeasured: number;
+}
+
+/** Longest edge of every triangle. */
+function longestEdgeLengths(p: Float32Array, ix: Uint32Array): Float64Array {
+  const n = ix.length / 3;
+  const out = new Float64Array(n);
+  for (let t = 0; t < n; t++) {
+    let m = 0;
+    for (let k = 0; k < 3; k++) {
+      const a = ix[t * 3 + k] * 3, b = ix[t * 3 + (k + 1) % 3] * 3;
+      m = Math.max(m, Math.hypot(p[a] - p[b], p[a + 1] - p[b + 1], p[a + 2] - p[b + 2]));
+    }
+    out[t] = m;
+  }
+  return out;
+}
+
+/**
+ * Flags every triangle t with longest edge L > minEdge that has a non-adjacent triangle u at
+ * a distance d with 0 < d < L / factor, facing it (see minFacing). Candidates: a query of a
+ * BVH over the triangles' boxes with t's box grown by L / factor; only the triangles that may
+ * be flagged query, so a mesh that is fine everywhere costs one tree and a scan.
+ */
+export function flagCloseLayers(p: Float32Array, ix: Uint32Array, factor: number, minEdge: number, minFacing: number): { flags: Uint8Array; flagged: number; pairsMeasured: number } {
+  const n = ix.length / 3;
+  const L = longestEdgeLengths(p, ix);
+  const flags = new Uint8Array(n);
+  const ids: number[] = [];
+  for (let t = 0; t < n; t++) if (L[t] > 0) ids.push(t);
+  let flagged = 0, pairsMeasured = 0;
+  let anyLarge = false;
+  for (let t = 0; t < n && !anyLarge; t++) anyLarge = L[t] > minEdge;
+  if (!anyLarge) return { flags, flagged, pairsMeasured };
+  const normal = faceNormals(p, ix);
+  const boxes = triangleBoxes(p, ix);
+  const bvh = buildBvh(boxes, Uint32Array.from(ids));
+  const canon = weldByPosition(p);
+  const query = new Float32Array(6);
+  let found = new Uint32Array(256);
+  const scratch = { stack: new Int32Array(256) };
+  // Centroids and radii (largest centroid-corner distance): |cT - cU| - rT - rU is the
+  // cheapest lower bound of the distance, and it rejects the ring of triangles just beyond
+  // the adjacent ones on a smooth surface, the bulk of the candidates.
+  const cen = new Float64Array(n * 3), rad = new Float64Array(n);
+  for (let t = 0; t < n; t++) {
+    for (let k = 0; k < 3; k++) cen[t * 3 + k] = (p[ix[t * 3] * 3 + k] + p[ix[t * 3 + 1] * 3 + k] + p[ix[t * 3 + 2] * 3 + k]) / 3;
+    let r = 0;
+    for (let c = 0; c < 3; c++) {
+      const v = ix[t * 3 + c] * 3;
+      r = Math.max(r, Math.hypot(p[v] - cen[t * 3], p[v + 1] - cen[t * 3 + 1], p[v + 2] - cen[t * 3 + 2]));
+    }
+    rad[t] = r;
+  }
+  // A zero-area triangle draws no fragment: no order can be wrong against it.
+  const flat = (t: number) => normal[t * 3] === 0 && normal[t * 3 + 1] === 0 && normal[t * 3 + 2] === 0;
+  const large = (t: number) => L[t] > minEdge && !flat(t);
+  for (let t = 0; t < n; t++) {
+    if (!large(t)) continue;
+    const margin = L[t] / factor;
+    for (let k = 0; k < 3; k++) {
+      query[k] = boxes[t * 6 + k] - margin;
+      query[3 + k] = boxes[t * 6 + 3 + k] + margin;
+    }
+    let count = queryBox(bvh, query, 0, found, scratch);
+    while (count === found.length) {
+      found = new Uint32Array(found.length * 2);
+      count = queryBox(bvh, query, 0, found, scratch);
+    }
+    for (let i = 0; i < count; i++) {
+      const u = found[i];
+      // A pair of two large triangles is decided once, from the smaller id, for both.
+      if (u === t || (large(u) && u < t) || flat(u)) continue;
+      const marginU = large(u) ? L[u] / factor : 0;
+      const reach = Math.max(margin, marginU);
+      if (Math.hypot(cen[t * 3] - cen[u * 3], cen[t * 3 + 1] - cen[u * 3 + 1], cen[t * 3 + 2] - cen[u * 3 + 2]) - rad[t] - rad[u] >= reach) continue;
+      if (boxGap(boxes, t, u) >= reach) continue;
+      if (touches(canon, ix, t, u)) continue;
+      // How far u lies off t's plane and t off u's (a bound when wholly on one side).
+      const offT = planeOffset(p, ix, normal, t, u), offTMax = offset.max;
+      const offU = planeOffset(p, ix, normal, u, t), offUMax = offset.max;
+      // Both in one plane: the gap runs along it, facing neither normal (see minFacing).
+      if (offTMax <= COPLANAR * L[t] && offUMax <= COPLANAR * L[u]) continue;
+      if (Math.max(offT, offU) >= reach) continue;
+      pairsMeasured++;
+      const d = triangleDistance(p, ix, t, u);
+      if (!(d > 0) || d >= reach) continue;
+      const wx = (closest.b[0] - closest.a[0]) / d, wy = (closest.b[1] - closest.a[1]) / d, wz = (closest.b[2] - closest.a[2]) / d;
+      const facing = Math.max(
+        Math.abs(wx * normal[t * 3] + wy * normal[t * 3 + 1] + wz * normal[t * 3 + 2]),
+        Math.abs(wx * normal[u * 3] + wy * normal[u * 3 + 1] + wz * normal[u * 3 + 2]),
+      );
+      if (facing < minFacing) continue;
+      if (d < margin && !flags[t]) { flags[t] = 1; flagged++; }
+      if (d < marginU && !flags[u]) { flags[u] = 1; flagged++; }
+    }
+  }
+  return { flags, flagged, pairsMeasured };
+}
+
+/** Below this plane offset (relative to the triangle's size) two triangles count as coplanar. */
+const COPLANAR = 1e-6;
+const offset = { min: 0, max: 0 };
+
+/**
+ * Distances of u's corners from t's plane: returns the smallest when all are on one side (a
+ * lower bound on the triangles' distance), else 0; leaves the largest in `offset.max`.
+ */
+function planeOffset(p: Float32Array, ix: Uint32Array, normal: Float64Array, t: number, u: number): number {
+  const nx = normal[t * 3], ny = normal[t * 3 + 1], nz = normal[t * 3 + 2];
+  const a = ix[t * 3] * 3;
+  let lo = Infinity, hi = -Infinity;
+  for (let k = 0; k < 3; k++) {
+    const v = ix[u * 3 + k] * 3;
+    const h = (p[v] - p[a]) * nx + (p[v + 1] - p[a + 1]) * ny + (p[v + 2] - p[a + 2]) * nz;
+    if (h < lo) lo = h;
+    if (h > hi) hi = h;
+  }
+  offset.max = Math.max(Math.abs(lo), Math.abs(hi));
+  offset.min = lo > 0 ? lo : hi < 0 ? -hi : 0;
+  return offset.min;
+}
+
+/** Distance between the boxes of triangles t and u (0 when they overlap). */
+function boxGap(b: Float32Array, t: number, u: number): number {
+  let s = 0;
+  for (let k = 0; k < 3; k++) {
+    const g = Math.max(b[t * 6 + k] - b[u * 6 + 3 + k], b[u * 6 + k] - b[t * 6 + 3 + k], 0);
+    s += g * g;
+  }
+  return Math.sqrt(s);
+}
+
+/** Unit face normals (zero for a degenerate triangle, which then faces nothing). */
+function faceNormals(p: Float32Array, ix: Uint32Array): Float64Array {
+  const n = ix.length / 3;
+  const out = new Float64Array(n * 3);
+  for (let t = 0; t < n; t++) {
+    const a = ix[t * 3] * 3, b = ix[t * 3 + 1] * 3, c = ix[t * 3 + 2] * 3;
+    const ux = p[b] - p[a], uy = p[b + 1] - p[a + 1], uz = p[b + 2] - p[a + 2];
+    const vx = p[c] - p[a], vy = p[c + 1] - p[a + 1], vz = p[c + 2] - p[a + 2];
+    const nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
+    const l = Math.hypot(nx, ny, nz);
+    if (l > 0) { out[t * 3] = nx / l; out[t * 3 + 1] = ny / l; out[t * 3 + 2] = nz / l; }
+  }
+  return out;
+}
+
+/** Whether triangles t and u share a corner position. */
+function touches(canon: Uint32Array, ix: Uint32Array, t: number, u: number): boolean {
+  for (let i = 0; i < 3; i++) {
+    const a = canon[ix[t * 3 + i]];
+    if (a === canon[ix[u * 3]] || a === canon[ix[u * 3 + 1]] || a === canon[ix[u * 3 + 2]]) return true;
+  }
+  return false;
+}
+
+export function splitCloseLayers(positions: Float32Array, normals: Float32Array, indices: Uint32Array, options: CloseLayerOptions): CloseLayerResult {
+  let pos = positions, nrm = normals, idx = indices;
+  let origin: Uint32Array = new Uint32Array(indices.length / 3);
+  for (let t = 0; t < origin.length; t++) origin[t] = t;
+  const splitFlag = new Uint8Array(indices.length / 3);
+  let rounds = 0, pairsMeasured = 0;
+  while (rounds < options.maxRounds) {
+    const f = flagCloseLayers(pos, idx, options.factor, options.minEdge, options.minFacing);
+    pairsMeasured += f.pairsMeasured;
+    if (f.flagged === 0) break;
+    const r = bisectTriangles(pos, nrm, idx, origin, f.flags, splitFlag);
+    pos = r.positions; nrm = r.normals; idx = r.indices; origin = r.origin;
+    rounds++;
+  }
+  let split = 0;
+  for (let t = 0; t < splitFlag.length; t++) split += splitFlag[t];
+  return { positions: pos, normals: nrm, indices: idx, origin, split, rounds, pairsMeasured };
+}
+
+/**
+ * The default minimum size: the median over the triangles of their longest edge, so only the
+ * coarser half of a mesh is refined (and only where it lies close to another layer). The
+ * median of all edges would be smaller than nearly every triangle's longest edge.
+ */
+export function defaultCloseMinEdge(positions: Float32Array, indices: Uint32Array): number {
+  const L = longestEdgeLengths(positions, indices);
+  const nonzero = L.filter((x) => x > 0);
+  return nonzero.length ? select(nonzero, nonzero.length >> 1) : 0;
+}
