@@ -66,6 +66,8 @@ describe('intersection split: the teapot seen through the spout, alpha 1', () =>
     expect(s?.coplanarPairs).toBe(0);
     expect(split.info.objects[0].triangles).toBe(s?.trianglesOut);
     expect(s!.trianglesOut).toBeGreaterThan(plain.info.objects[0].triangles);
+    // Measured 1.42x: 1.19x from the intersection cuts, the rest the close-layer split (the lid in
+    // the rim, the spout and handle ends inside the wall).
     expect(s!.trianglesOut).toBeLessThan(1.5 * plain.info.objects[0].triangles);
   });
 

@@ -48,14 +48,20 @@ export interface CloseLayerSettings {
 }
 
 /**
- * Chosen by CPU emulation against the exact reference (docs/results/split/README.md, 512x512,
- * 24 inside views at alpha 1, where the close layers show): on the default scene octosort goes
- * from 0.0248% of pixels over 2/255 to 0.0069% for +8% triangles; factor 4 with a minimum of
- * 0.8 x the median reaches 0.0033% for +10%, factor 8 only 0.0125%, and a minimum of the
- * median edge (nearly every triangle's longest edge exceeds it) costs 3x the time on 1M
- * triangles for little gain. Two rounds: a third changed nothing measurable.
+ * Chosen by CPU emulation of octosort against the exact reference (docs/results/split/
+ * scripts/emulate.mts), which matched the GPU runs to the pixel. Two effects pull apart:
+ * - Ordering (512x512, 24 inside views, alpha 1, where close layers show most): default scene
+ *   0.0248% of pixels over 2/255 without the split, 0.0087% with one round (+5% triangles over
+ *   the other two stages), 0.0069% with two (+8%); teapot 0.0128% -> 0.0046% (one round, +20%).
+ * - Re-tessellation (1024x1024, 24 Test-path views, alpha 0.5): every new vertex on an edge is
+ *   snapped to the rasteriser's 1/16-pixel grid on its own, so a split silhouette edge bends by
+ *   up to 1/32 pixel and the pixels whose centres lie that close to it change coverage (the
+ *   truth is the unsplit mesh). Teapot: 0.0039% from the other stages, 0.0079% with one round
+ *   of this split, 0.0156% with two.
+ * One round keeps both under the 0.01% target. Factor 8 left 0.0125% (ordering); a minimum of
+ * 0.8 x the median cost 3x the time on the 1M sponge, whose triangles all sit at the median.
  */
-export const DEFAULT_CLOSE_LAYERS: CloseLayerSettings = { factor: 4, rounds: 2, minEdgeOfMedian: 1, minFacing: 0.5 };
+export const DEFAULT_CLOSE_LAYERS: CloseLayerSettings = { factor: 4, rounds: 1, minEdgeOfMedian: 1, minFacing: 0.5 };
 
 export type CutAlong = 'chord' | 'segment';
 

@@ -24,5 +24,5 @@ for (const [name, load] of cases) {
   const r = last!.report;
   console.log(`${name}: ${r.trianglesIn} -> ${r.trianglesOut} triangles (x${(r.trianglesOut / r.trianglesIn).toFixed(3)}), ` +
     `median ${med.toFixed(0)} ms of ${runs} (${t.map((x) => x.toFixed(0)).join(', ')}), ${(r.trianglesIn / (med / 1000) / 1e6).toFixed(2)} M triangles/s; ` +
-    `last run: long ${r.longMs.toFixed(0)} ms, intersections ${r.intersectMs.toFixed(0)} ms, ${r.candidatePairs} box pairs, ${r.intersectingPairs} intersecting pairs, ${r.longSplit} long-split`);
+    `last run: long ${r.longMs.toFixed(0)} ms, intersections ${r.intersectMs.toFixed(0)} ms, close layers ${r.closeMs.toFixed(0)} ms (${r.closeSplit} split, ${r.closeRounds} rounds), ${r.candidatePairs} box pairs, ${r.intersectingPairs} intersecting pairs, ${r.longSplit} long-split`);
 }
