@@ -54,7 +54,7 @@ function longestEdgeLengths(p: Float32Array, ix: Uint32Array): Float64Array {
     let m = 0;
     for (let k = 0; k < 3; k++) {
       const a = ix[t * 3 + k] * 3, b = ix[t * 3 + (k + 1) % 3] * 3;
-      m = Math.max(m, Math.hypot(p[a] - p[b], p[a + 1] - p[b + 1], p[a + 2] - p[b + 2]));
+      m = Math.max(m, len3(p[a] - p[b], p[a + 1] - p[b + 1], p[a + 2] - p[b + 2]));
     }
     out[t] = m;
   }
@@ -75,7 +75,7 @@ export function flagCloseLayers(p: Float32Array, ix: Uint32Array, factor: number
   for (let t = 0; t < n; t++) if (L[t] > 0) ids.push(t);
   let flagged = 0, pairsMeasured = 0;
   let anyLarge = false;
-  for (let t = 0; t < n && !anyLarge; t++) anyLarge = L[t] > minEdge;
+  for (let t = 0; t < n && !anyLarge; t++) anyLarge = L[t] > minEdge * (1 + 1e-5);
   if (!anyLarge) return { flags, flagged, pairsMeasured };
   const normal = faceNormals(p, ix);
   const boxes = triangleBoxes(p, ix);
@@ -93,15 +93,22 @@ export function flagCloseLayers(p: Float32Array, ix: Uint32Array, factor: number
     let r = 0;
     for (let c = 0; c < 3; c++) {
       const v = ix[t * 3 + c] * 3;
-      r = Math.max(r, Math.hypot(p[v] - cen[t * 3], p[v + 1] - cen[t * 3 + 1], p[v + 2] - cen[t * 3 + 2]));
+      r = Math.max(r, len3(p[v] - cen[t * 3], p[v + 1] - cen[t * 3 + 1], p[v + 2] - cen[t * 3 + 2]));
     }
     rad[t] = r;
   }
-  // A zero-area triangle draws no fragment: no order can be wrong against it.
-  const flat = (t: number) => normal[t * 3] === 0 && normal[t * 3 + 1] === 0 && normal[t * 3 + 2] === 0;
-  const large = (t: number) => L[t] > minEdge && !flat(t);
+  // A zero-area triangle draws no fragment: no order can be wrong against it. role[t]: 0 flat
+  // (skipped), 1 a partner only, 2 large enough to be flagged.
+  const role = new Uint8Array(n);
+  // "Larger than minEdge" beyond float32 rounding: in a mesh of equal triangles (the sponges)
+  // every longest edge equals the median up to the last bits, and none is coarser than it.
+  const coarse = minEdge * (1 + 1e-5);
   for (let t = 0; t < n; t++) {
-    if (!large(t)) continue;
+    const flat = normal[t * 3] === 0 && normal[t * 3 + 1] === 0 && normal[t * 3 + 2] === 0;
+    role[t] = flat ? 0 : L[t] > coarse ? 2 : 1;
+  }
+  for (let t = 0; t < n; t++) {
+    if (role[t] !== 2) continue;
     const margin = L[t] / factor;
     for (let k = 0; k < 3; k++) {
       query[k] = boxes[t * 6 + k] - margin;
@@ -115,11 +122,15 @@ export function flagCloseLayers(p: Float32Array, ix: Uint32Array, factor: number
     for (let i = 0; i < count; i++) {
       const u = found[i];
       // A pair of two large triangles is decided once, from the smaller id, for both.
-      if (u === t || (large(u) && u < t) || flat(u)) continue;
-      const marginU = large(u) ? L[u] / factor : 0;
-      const reach = Math.max(margin, marginU);
-      if (Math.hypot(cen[t * 3] - cen[u * 3], cen[t * 3 + 1] - cen[u * 3 + 1], cen[t * 3 + 2] - cen[u * 3 + 2]) - rad[t] - rad[u] >= reach) continue;
-      if (boxGap(boxes, t, u) >= reach) continue;
+      const ru = role[u];
+      if (u === t || ru === 0 || (ru === 2 && u < t)) continue;
+      const marginU = ru === 2 ? L[u] / factor : 0;
+      const reach = margin > marginU ? margin : marginU;
+      // (Math.hypot is several times slower than the plain square root in V8.)
+      const dx = cen[t * 3] - cen[u * 3], dy = cen[t * 3 + 1] - cen[u * 3 + 1], dz = cen[t * 3 + 2] - cen[u * 3 + 2];
+      const far = reach + rad[t] + rad[u];
+      if (dx * dx + dy * dy + dz * dz >= far * far) continue;
+      if (boxGapSq(boxes, t, u) >= reach * reach) continue;
       if (touches(canon, ix, t, u)) continue;
       // How far u lies off t's plane and t off u's (a bound when wholly on one side).
       const offT = planeOffset(p, ix, normal, t, u), offTMax = offset.max;
@@ -166,14 +177,15 @@ function planeOffset(p: Float32Array, ix: Uint32Array, normal: Float64Array, t: 
   return offset.min;
 }
 
-/** Distance between the boxes of triangles t and u (0 when they overlap). */
-function boxGap(b: Float32Array, t: number, u: number): number {
+/** Squared distance between the boxes of triangles t and u (0 when they overlap). */
+function boxGapSq(b: Float32Array, t: number, u: number): number {
   let s = 0;
   for (let k = 0; k < 3; k++) {
-    const g = Math.max(b[t * 6 + k] - b[u * 6 + 3 + k], b[u * 6 + k] - b[t * 6 + 3 + k], 0);
-    s += g * g;
+    const g1 = b[t * 6 + k] - b[u * 6 + 3 + k], g2 = b[u * 6 + k] - b[t * 6 + 3 + k];
+    const g = g1 > g2 ? g1 : g2;
+    if (g > 0) s += g * g;
   }
-  return Math.sqrt(s);
+  return s;
 }
 
 /** Unit face normals (zero for a degenerate triangle, which then faces nothing). */
@@ -185,7 +197,7 @@ function faceNormals(p: Float32Array, ix: Uint32Array): Float64Array {
     const ux = p[b] - p[a], uy = p[b + 1] - p[a + 1], uz = p[b + 2] - p[a + 2];
     const vx = p[c] - p[a], vy = p[c + 1] - p[a + 1], vz = p[c + 2] - p[a + 2];
     const nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
-    const l = Math.hypot(nx, ny, nz);
+    const l = len3(nx, ny, nz);
     if (l > 0) { out[t * 3] = nx / l; out[t * 3 + 1] = ny / l; out[t * 3 + 2] = nz / l; }
   }
   return out;
@@ -228,4 +240,9 @@ export function defaultCloseMinEdge(positions: Float32Array, indices: Uint32Arra
   const L = longestEdgeLengths(positions, indices);
   const nonzero = L.filter((x) => x > 0);
   return nonzero.length ? select(nonzero, nonzero.length >> 1) : 0;
+}
+
+/** |(x, y, z)| without Math.hypot, which V8 runs several times slower (it guards overflow we cannot have here). */
+function len3(x: number, y: number, z: number): number {
+  return Math.sqrt(x * x + y * y + z * z);
 }
