@@ -132,12 +132,21 @@ export function flagCloseLayers(p: Float32Array, ix: Uint32Array, factor: number
       if (dx * dx + dy * dy + dz * dz >= far * far) continue;
       if (boxGapSq(boxes, t, u) >= reach * reach) continue;
       if (touches(canon, ix, t, u)) continue;
+      // Separation along the line of centroids (projection on any axis bounds the distance
+      // from below): rejects the ring just beyond the adjacent triangles, side by side on one
+      // surface, which the boxes and the centroid radii cannot.
+      const along = axisGap(p, ix, t, u, dx, dy, dz);
+      if (along >= reach) continue;
       // How far u lies off t's plane and t off u's (a bound when wholly on one side).
       const offT = planeOffset(p, ix, normal, t, u), offTMax = offset.max;
       const offU = planeOffset(p, ix, normal, u, t), offUMax = offset.max;
       // Both in one plane: the gap runs along it, facing neither normal (see minFacing).
       if (offTMax <= COPLANAR * L[t] && offUMax <= COPLANAR * L[u]) continue;
       if (Math.max(offT, offU) >= reach) continue;
+      // Facing needs the gap to lean toward a normal: |w·nT| <= offTMax / d (u's corners lie
+      // within offTMax of t's plane) and likewise for u, with d >= `along`. Side-by-side
+      // neighbours on one smooth surface (nearly coplanar, apart sideways) end here.
+      if (Math.max(offTMax, offUMax) < minFacing * along) continue;
       pairsMeasured++;
       const d = triangleDistance(p, ix, t, u);
       if (!(d > 0) || d >= reach) continue;
@@ -175,6 +184,28 @@ function planeOffset(p: Float32Array, ix: Uint32Array, normal: Float64Array, t: 
   offset.max = Math.max(Math.abs(lo), Math.abs(hi));
   offset.min = lo > 0 ? lo : hi < 0 ? -hi : 0;
   return offset.min;
+}
+
+/**
+ * Gap between the projections of t and u on the axis (dx, dy, dz) = cT - cU (not normalised
+ * here): max over u's corners minus min over t's... i.e. how far apart the two are along it,
+ * 0 when the projections overlap.
+ */
+function axisGap(p: Float32Array, ix: Uint32Array, t: number, u: number, dx: number, dy: number, dz: number): number {
+  const len = Math.sqrt(dx * dx + dy * dy + dz * dz);
+  if (!(len > 0)) return 0;
+  const ax = dx / len, ay = dy / len, az = dz / len;
+  let tMin = Infinity, uMax = -Infinity;
+  for (let k = 0; k < 3; k++) {
+    const a = ix[t * 3 + k] * 3, b = ix[u * 3 + k] * 3;
+    const pt = p[a] * ax + p[a + 1] * ay + p[a + 2] * az;
+    const pu = p[b] * ax + p[b + 1] * ay + p[b + 2] * az;
+    if (pt < tMin) tMin = pt;
+    if (pu > uMax) uMax = pu;
+  }
+  // The axis points from u to t, so t lies on its high side.
+  const gap = tMin - uMax;
+  return gap > 0 ? gap : 0;
 }
 
 /** Squared distance between the boxes of triangles t and u (0 when they overlap). */

@@ -222,9 +222,14 @@ export function bisectTriangles(pos: Float32Array, nrm: Float32Array, idx: Uint3
   const longest = longestEdges(table, nt);
   const { triEdge } = table;
   const mark = new Uint8Array(table.count);
-  // Triangles on each edge (at most a few: edges of a manifold have 2), for the spread.
-  const edgeTris: number[][] = Array.from({ length: table.count }, () => []);
-  for (let i = 0; i < idx.length; i++) edgeTris[triEdge[i]].push((i / 3) | 0);
+  // Triangles on each edge (2 on a manifold, more where cut pieces meet), for the spread:
+  // compressed rows, edgeTri[edgeStart[e] .. edgeStart[e + 1]).
+  const edgeStart = new Uint32Array(table.count + 1);
+  for (let i = 0; i < idx.length; i++) edgeStart[triEdge[i] + 1]++;
+  for (let e = 0; e < table.count; e++) edgeStart[e + 1] += edgeStart[e];
+  const fill = edgeStart.slice(0, table.count);
+  const edgeTri = new Uint32Array(idx.length);
+  for (let i = 0; i < idx.length; i++) edgeTri[fill[triEdge[i]]++] = (i / 3) | 0;
   const queue: number[] = [];
   for (let t = 0; t < nt; t++) if (flags[t]) queue.push(t);
   let marked = 0;
@@ -234,7 +239,10 @@ export function bisectTriangles(pos: Float32Array, nrm: Float32Array, idx: Uint3
     if (mark[e]) continue;
     mark[e] = 1;
     marked++;
-    for (const u of edgeTris[e]) if (u !== t && !mark[triEdge[u * 3 + longest[u]]]) queue.push(u);
+    for (let j = edgeStart[e]; j < edgeStart[e + 1]; j++) {
+      const u = edgeTri[j];
+      if (u !== t && !mark[triEdge[u * 3 + longest[u]]]) queue.push(u);
+    }
   }
   return { ...bisectMarkedEdges(pos, nrm, idx, origin, table, mark, splitFlag), marked };
 }
