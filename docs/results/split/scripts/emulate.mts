@@ -4,7 +4,10 @@
 //   npx tsx docs/results/split/scripts/emulate.mts SCENE VIEWS SIZE ALPHA CONFIG[,CONFIG...]
 //     SCENE   default | a built-in name | path to a model file
 //     VIEWS   test*N | inside*N | VIEW[;VIEW...] (view specs as the CLI takes them)
-//     CONFIG  none | all:K | long:K | intersections   (K: long-edge factor)
+//     CONFIG  none | all:K | long:K | intersections   (K: long-edge factor; these leave the
+//             close-layer split out, as when k was chosen)
+//             | close:F:M:R:C   mode all with the close-layer split: factor F, minimum M x the
+//             median longest edge, R rounds, minimum facing cosine C (default 4:1:1:0.5)
 //   env BYOBJ=1: octosort's > 2 pixels per object (of the nearest fragment); PERVIEW=1.
 //   env OUTSIDE=1: octosort with outside orders (a camera outside an object's box in a face or
 //   edge region draws the whole object in the order of key s·centroid, s with zeros; core/orders.ts).
@@ -59,7 +62,13 @@ function prepare(cfg: string): Prepared {
   const [mode, k] = cfg.split(':');
   let tin = 0, tout = 0;
   const meshes = scene.objects.map((o) => {
-    const m = mode === 'none' ? o.model.mesh : prepareMesh(o.model.mesh, { mode: mode as SplitMode, longEdgeFactor: k ? Number(k) : undefined }).mesh;
+    let m = o.model.mesh;
+    if (mode === 'close') {
+      const [, F, M, R, C] = cfg.split(':');
+      m = prepareMesh(m, { mode: 'all', closeLayers: { factor: Number(F), minEdgeOfMedian: Number(M), rounds: Number(R ?? 1), minFacing: Number(C ?? 0.5) } }).mesh;
+    } else if (mode !== 'none') {
+      m = prepareMesh(m, { mode: mode as SplitMode, longEdgeFactor: k ? Number(k) : undefined, closeLayers: null }).mesh;
+    }
     tin += o.model.mesh.indices.length / 3; tout += m.indices.length / 3;
     return m;
   });
