@@ -107,20 +107,48 @@ export function flagCloseLayers(p: Float32Array, ix: Uint32Array, factor: number
     const flat = normal[t * 3] === 0 && normal[t * 3 + 1] === 0 && normal[t * 3 + 2] === 0;
     role[t] = flat ? 0 : L[t] > coarse ? 2 : 1;
   }
-  for (let t = 0; t < n; t++) {
-    if (role[t] !== 2) continue;
-    const margin = L[t] / factor;
-    for (let k = 0; k < 3; k++) {
-      query[k] = boxes[t * 6 + k] - margin;
-      query[3 + k] = boxes[t * 6 + 3 + k] + margin;
+  // One query per BVH leaf (up to 8 neighbouring triangles): the union of its coarse
+  // triangles' grown boxes; each triangle then tests the candidates against its own box. A
+  // query per triangle spent most of its time walking the same tree path 8 times.
+  const { nodeLeft, nodeStart, nodeSize, order } = bvh;
+  const grown = new Float32Array(6);
+  for (let node = 0; node < bvh.nodeCount; node++) {
+    if (nodeLeft[node] >= 0) continue;
+    const s0 = nodeStart[node], s1 = s0 + nodeSize[node];
+    let any = false;
+    for (let k = 0; k < 3; k++) { query[k] = Infinity; query[3 + k] = -Infinity; }
+    for (let i = s0; i < s1; i++) {
+      const t = order[i];
+      if (role[t] !== 2) continue;
+      any = true;
+      const margin = L[t] / factor;
+      for (let k = 0; k < 3; k++) {
+        query[k] = Math.min(query[k], boxes[t * 6 + k] - margin);
+        query[3 + k] = Math.max(query[3 + k], boxes[t * 6 + 3 + k] + margin);
+      }
     }
+    if (!any) continue;
     let count = queryBox(bvh, query, 0, found, scratch);
     while (count === found.length) {
       found = new Uint32Array(found.length * 2);
       count = queryBox(bvh, query, 0, found, scratch);
     }
+    for (let li = s0; li < s1; li++) {
+      const t = order[li];
+      if (role[t] !== 2) continue;
+      const margin = L[t] / factor;
+      for (let k = 0; k < 3; k++) {
+        grown[k] = boxes[t * 6 + k] - margin;
+        grown[3 + k] = boxes[t * 6 + 3 + k] + margin;
+      }
+      flagAgainst(t, margin, grown, count);
+    }
+  }
+  function flagAgainst(t: number, margin: number, grown: Float32Array, count: number): void {
     for (let i = 0; i < count; i++) {
       const u = found[i];
+      if (boxes[u * 6] > grown[3] || boxes[u * 6 + 3] < grown[0] || boxes[u * 6 + 1] > grown[4] ||
+        boxes[u * 6 + 4] < grown[1] || boxes[u * 6 + 2] > grown[5] || boxes[u * 6 + 5] < grown[2]) continue;
       // A pair of two large triangles is decided once, from the smaller id, for both.
       const ru = role[u];
       if (u === t || ru === 0 || (ru === 2 && u < t)) continue;
