@@ -65,6 +65,11 @@ export interface RenderInfo {
   objects: ObjectInfo[];
   counters: FrameCounters;
   renderer: string;
+  /**
+   * GPU bytes the method holds once this request is done. The page keeps methods across
+   * requests; an inline scene's meshes are released from every method at its end.
+   */
+  methodBytes: number;
 }
 
 export interface RenderResult {

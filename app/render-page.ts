@@ -105,10 +105,13 @@ async function render(req: RenderRequest): Promise<RenderResult> {
       })),
       counters,
       renderer: ctx.caps.renderer,
+      methodBytes: 0,
     },
   };
-  // Inline scenes are one-offs: free them now rather than caching them.
-  if (req.inline) gs.dispose();
+  // Inline scenes are one-offs: free them now rather than caching them, and what every
+  // cached method made for their meshes (else each inline request would leak its buffers).
+  if (req.inline) disposeInline(gs);
+  result.info.methodBytes = m.byteLength;
   return result;
 }
 
@@ -140,6 +143,11 @@ function loseAndRestoreContext(): Promise<void> {
   });
 }
 
+function disposeInline(gs: GpuScene): void {
+  for (const m of methods.values()) gs.release(m);
+  gs.dispose();
+}
+
 async function describeScene(req: SceneRequest): Promise<SceneDescription> {
   const gs = await gpuScene(req);
   const d = {
@@ -148,7 +156,7 @@ async function describeScene(req: SceneRequest): Promise<SceneDescription> {
     triangles: gs.triangleCount,
     objects: gs.objects.map((o) => ({ name: o.name, modelMatrix: Array.from(o.modelMatrix), triangles: o.mesh.triangleCount })),
   };
-  if (req.inline) gs.dispose();
+  if (req.inline) disposeInline(gs);
   return d;
 }
 

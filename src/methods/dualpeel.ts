@@ -94,6 +94,8 @@ export class DualPeelMethod implements TransparencyMethod {
 
   prepare(_mesh: GpuMesh): void {}
 
+  release(_mesh: GpuMesh): void {}
+
   resize(width: number, height: number): void {
     for (const p of this.pass) p.resize(width, height);
     this.back.resize(width, height);

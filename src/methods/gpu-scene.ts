@@ -36,6 +36,11 @@ export class GpuScene {
     for (const m of this.meshes) method.prepare(m);
   }
 
+  /** Lets a method free what it prepared for these meshes (before dispose, when it outlives the scene). */
+  release(method: TransparencyMethod): void {
+    for (const m of this.meshes) method.release(m);
+  }
+
   dispose(): void {
     for (const m of this.meshes) m.dispose();
   }

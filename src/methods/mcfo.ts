@@ -40,6 +40,10 @@ export class McfoMethod implements TransparencyMethod {
     this.meshes.add(mesh, mesh.narrow(fixedOrdersFor(mesh.model).indices), null);
   }
 
+  release(mesh: GpuMesh): void {
+    this.meshes.release(mesh);
+  }
+
   resize(): void {}
 
   render(frame: Frame, objects: readonly RenderObject[], target: RenderTarget): FrameCounters {

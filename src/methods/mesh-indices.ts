@@ -32,6 +32,16 @@ export class MeshIndexBuffers<T> {
     return entry;
   }
 
+  /** Frees one mesh's buffers; returns its method data (to release too), or undefined. */
+  release(mesh: GpuMesh): T | undefined {
+    const e = this.entries.get(mesh);
+    if (!e) return undefined;
+    e.vertexArray.dispose();
+    e.indices.dispose();
+    this.entries.delete(mesh);
+    return e.data;
+  }
+
   get(mesh: GpuMesh): MeshIndices<T> {
     const e = this.entries.get(mesh);
     if (!e) throw new Error(`${this.owner}: mesh '${mesh.model.name}' was not prepared`);

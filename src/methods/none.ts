@@ -29,6 +29,8 @@ export class UnsortedMethod implements TransparencyMethod {
 
   prepare(_mesh: GpuMesh): void {}
 
+  release(_mesh: GpuMesh): void {}
+
   resize(_width: number, _height: number): void {}
 
   render(frame: Frame, objects: readonly RenderObject[], target: RenderTarget): FrameCounters {

@@ -206,6 +206,13 @@ export class OctosortMethod implements TransparencyMethod {
     }
   }
 
+  release(mesh: GpuMesh): void {
+    const data = this.meshes.release(mesh);
+    if (!data) return;
+    data.cache?.dispose();
+    this.outsideSource?.forget(mesh.id);
+  }
+
   resize(): void {}
 
   render(frame: Frame, objects: readonly RenderObject[], target: RenderTarget): FrameCounters {

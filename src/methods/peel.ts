@@ -137,6 +137,10 @@ export class DepthPeelMethod implements TransparencyMethod {
     if (this.options.ties === 'keep') this.soups.add(mesh);
   }
 
+  release(mesh: GpuMesh): void {
+    this.soups.release(mesh);
+  }
+
   resize(width: number, height: number): void {
     for (const l of this.layers) l.resize(width, height);
     this.accum.resize(width, height);

@@ -37,6 +37,10 @@ export class TriangleSortMethod implements TransparencyMethod {
     this.meshes.add(mesh, sorter.indices, sorter, 'dynamic');
   }
 
+  release(mesh: GpuMesh): void {
+    this.meshes.release(mesh);
+  }
+
   resize(): void {}
 
   render(frame: Frame, objects: readonly RenderObject[], target: RenderTarget): FrameCounters {

@@ -44,6 +44,14 @@ export class TriangleSoups {
     return entry;
   }
 
+  release(mesh: GpuMesh): void {
+    const e = this.entries.get(mesh);
+    if (!e) return;
+    e.vertexArray.dispose();
+    e.vertices.dispose();
+    this.entries.delete(mesh);
+  }
+
   get(mesh: GpuMesh): TriangleSoup {
     const e = this.entries.get(mesh);
     if (!e) throw new Error(`${this.owner}: mesh '${mesh.model.name}' was not prepared`);

@@ -44,6 +44,8 @@ export interface TransparencyMethod {
   readonly id: string;
   /** One-time per mesh: precomputed orders, buffers. Idempotent. */
   prepare(mesh: GpuMesh): void;
+  /** Frees what prepare made for this mesh, which is going away. Idempotent; a no-op for an unknown mesh. */
+  release(mesh: GpuMesh): void;
   /** Size-dependent targets. Called before the first render and on every size change. */
   resize(width: number, height: number): void;
   render(frame: Frame, objects: readonly RenderObject[], target: RenderTarget): FrameCounters;

@@ -107,6 +107,8 @@ export class WboitMethod implements TransparencyMethod {
 
   prepare(_mesh: GpuMesh): void {}
 
+  release(_mesh: GpuMesh): void {}
+
   resize(width: number, height: number): void {
     this.targets.resize(Math.max(1, width), Math.max(1, height));
   }

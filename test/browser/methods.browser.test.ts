@@ -72,3 +72,27 @@ describe('every method on the default scene', () => {
     expect(e.maxError).toBeLessThanOrEqual(1);
   });
 });
+
+describe('per-mesh resources', () => {
+  // The page keeps methods across requests; an inline scene is uploaded for one request and
+  // released from every method at its end. Without release each request leaked the method's
+  // index buffers (sort, mcfo, octosort) or triangle soups (peel) for its meshes.
+  it('an inline scene leaves nothing behind in any method', async () => {
+    const inline = (z: number) => ({
+      radius: 2,
+      models: [{ name: `quad${z}`, positions: [-1, -1, z, 1, -1, z, 1, 1, z, -1, 1, z], indices: [0, 1, 2, 0, 2, 3] }],
+    });
+    const methods = await session().evaluate((api) => api.methods());
+    for (const { id } of methods) {
+      const req = (z: number): RenderRequest => ({ ...base, scene: 'inline', inline: inline(z), view: { kind: 'orbit', yaw: 0, pitch: 0, distance: 4 }, method: id });
+      // The default scene stays cached in the page, and so do the method's buffers for it.
+      const before = (await session().render({ ...base, method: id })).info.methodBytes;
+      const first = await session().render(req(0));
+      const second = await session().render(req(0.5));
+      expect(first.info.methodBytes, id).toBe(before);
+      expect(second.info.methodBytes, id).toBe(before);
+      if (['sort', 'mcfo', 'octosort'].includes(id)) expect(before, id).toBeGreaterThan(0);
+    }
+    expect(session().errors).toEqual([]);
+  });
+});
