@@ -130,24 +130,48 @@ const frustum = new Frustum();
 const subMin = new Float64Array(3);
 const subMax = new Float64Array(3);
 
-/** True if octant o around c intersects the box (closed sets: touching counts). */
-export function octantTouchesBounds(o: number, c: ArrayLike<number>, bounds: Bounds): boolean {
+/**
+ * True if octant o around c comes within `slack` of the box (closed sets: touching counts).
+ * Why a slack: the fragment stage picks a pixel's octant from the sign of its float32 ray
+ * direction, which for a camera within rounding of a box face plane can point, for the
+ * fragments on that face, into the octant the float64 plan would cull: those pixels would be
+ * discarded by every pass drawn (holes). Keeping such an octant costs one more,
+ * range-limited, pass, and only while the camera sits on the plane. A precaution: SwiftShader
+ * shows no hole without it either (the browser test of a camera on the sponge's top plane
+ * passes both ways); other GPUs round their own way.
+ */
+export function octantTouchesBounds(o: number, c: ArrayLike<number>, bounds: Bounds, slack = 0): boolean {
   for (let i = 0; i < 3; i++) {
     const positive = (o >> i) & 1;
-    if (positive ? bounds.max[i] < c[i] : bounds.min[i] > c[i]) return false;
+    if (positive ? bounds.max[i] < c[i] - slack : bounds.min[i] > c[i] + slack) return false;
   }
   return true;
 }
 
-/** The box clamped to octant o around c, written to min/max (assumes they intersect). */
+/**
+ * The slack of octantTouchesBounds for a camera and box: 1e-6 of the largest coordinate
+ * magnitude involved, well above a float32 ray's sign error there (a few ulp of the largest
+ * component, ~1e-7 relative) and far below any distance a camera is really placed at.
+ */
+export function boundsSlack(bounds: Bounds, c: ArrayLike<number>): number {
+  let m = 0;
+  for (let i = 0; i < 3; i++) m = Math.max(m, Math.abs(bounds.min[i]), Math.abs(bounds.max[i]), Math.abs(c[i]));
+  return 1e-6 * m;
+}
+
+/**
+ * The box clamped to octant o around c, written to min/max. An octant kept by the slack of
+ * octantTouchesBounds but just missing the box gives the box's face on that axis (a flat
+ * slab), never an inverted box.
+ */
 export function octantSubBox(o: number, c: ArrayLike<number>, bounds: Bounds, min: Float64Array, max: Float64Array): void {
   for (let i = 0; i < 3; i++) {
     if ((o >> i) & 1) {
-      min[i] = Math.max(bounds.min[i], c[i]);
+      min[i] = Math.min(Math.max(bounds.min[i], c[i]), bounds.max[i]);
       max[i] = bounds.max[i];
     } else {
       min[i] = bounds.min[i];
-      max[i] = Math.min(bounds.max[i], c[i]);
+      max[i] = Math.max(Math.min(bounds.max[i], c[i]), bounds.min[i]);
     }
   }
 }
@@ -159,16 +183,17 @@ export function planPasses(input: PlanInput, out: PassPlan = new PassPlan()): Pa
   if (options.cullByFrustum) frustum.set(mvp, options.depth ?? 'negOneToOne');
   const exact = options.frustumTest !== 'planes';
   const slack = options.rangeLimit ? (options.rangeSlack ?? reachSlack(bounds, c)) : 0;
+  const touchSlack = boundsSlack(bounds, c);
 
   for (let o = 0; o < OCTANTS; o++) {
-    if (options.cullByBounds && !octantTouchesBounds(o, c, bounds)) {
+    if (options.cullByBounds && !octantTouchesBounds(o, c, bounds, touchSlack)) {
       out.culledByBounds++;
       continue;
     }
     if (options.cullByFrustum) {
       // Without bounds culling the octant may miss the box; the clamped box is then empty
       // (min > max on some axis) and nothing of the mesh can be in this pass either.
-      if (!octantTouchesBounds(o, c, bounds)) {
+      if (!octantTouchesBounds(o, c, bounds, touchSlack)) {
         out.culledByFrustum++;
         continue;
       }

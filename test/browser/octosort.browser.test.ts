@@ -311,6 +311,26 @@ describe('method octosort: exactly one pass per pixel', () => {
     expectNoErrors();
   });
 
+  // A camera on (or within rounding of) a face plane of the box, looking across that face:
+  // the rays to the face's fragments have a y component near zero, whose float32 sign the
+  // fragment stage may get either way, so the plan keeps the octants on both sides of the
+  // plane (plan.ts, boundsSlack). Octant passes only (outside off), ray test always on.
+  // (SwiftShader passes this with the slack at zero too; it guards the seam logic there.)
+  it('keeps every pixel when the camera sits on a face plane of the box', async () => {
+    const b = scenes.sponge.objects[0].model.mesh.bounds;
+    let nonzero = 0;
+    for (const dy of [0, 1e-7, -1e-7, 1e-6, 3e-6]) {
+      const top = b.max[1];
+      const view: ViewSpec = { kind: 'look', eye: [0.31, top + dy, 2.4], target: [-0.2, top - 0.35, 0.1] };
+      const [w, h] = ODD_SIZES[0];
+      const r = await seamCheck('sponge', view, w, h, { outside: 'off', plainSinglePass: false });
+      expect(r, `sponge ${describeView(view)} ${w}x${h}`).toEqual({ double: 0, hole: 0, nonzero: r.nonzero });
+      nonzero += r.nonzero;
+    }
+    expect(nonzero).toBeGreaterThan(1000);
+    expectNoErrors();
+  });
+
   it('is exact in every clip and draw mode, and the check catches a clip plane without margin', async () => {
     const view = AXIS_VIEWS[0];
     // The sphere view is a face view: outside orders would draw it plainly, so they are off

@@ -78,6 +78,23 @@ describe('planPasses', () => {
     expect(centre.trianglesSubmitted).toBe(8 * T);
   });
 
+  it('keeps the octants across a face plane the camera sits on within rounding, not beyond', () => {
+    const plan = (c: Vec3): PassPlan => planPasses({ bounds: UNIT, cameraModel: c, mvp: someMvp, orders, options: only({ cullByBounds: true }) });
+    // UNIT's top face is y = 1: a camera 1e-9 above it keeps the y > camera octants too (a
+    // float32 ray from there to the face can have either sign), one 1e-3 above does not.
+    expect(octants(plan([0.2, 1 + 1e-9, 3]))).toEqual([0, 1, 2, 3]);
+    expect(octants(plan([0.2, 1 + 1e-3, 3]))).toEqual([0, 1]);
+    expect(octants(plan([3, -1 - 1e-9, 0.5]))).toEqual([0b000, 0b010, 0b100, 0b110]);
+    // The kept octant's part of the box is the face itself (flat), not an inverted box.
+    const sub = { min: new Float64Array(3), max: new Float64Array(3) };
+    octantSubBox(0b010, [0.2, 1 + 1e-9, 3], UNIT, sub.min, sub.max);
+    expect(sub.min[1]).toBe(1);
+    expect(sub.max[1]).toBe(1);
+    // With frustum culling on as well, the flat slab is tested like any sub-box.
+    const both = planPasses({ bounds: UNIT, cameraModel: [0.2, 1 + 1e-9, 3], mvp: mvpFor([0.2, 1 + 1e-9, 3], [0, 0, -1]), orders, options: only({ cullByBounds: true, cullByFrustum: true }) });
+    expect(octants(both).length).toBeGreaterThan(0);
+  });
+
   it('culls by frustum the octants behind a camera inside the mesh looking down -Z', () => {
     const mvp = mvpFor([0, 0, 0], [0, 0, -1], 60);
     const plan = planPasses({ bounds: UNIT, cameraModel: [0, 0, 0], mvp, orders, options: only({ cullByFrustum: true }) });
