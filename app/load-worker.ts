@@ -1,7 +1,7 @@
 // Reads, parses and preprocesses models off the main thread: a 1M-triangle file takes
 // seconds to tokenise, weld and normalise, and splitting (src/core/split) takes as long
 // again, while the page must keep rendering. The result's buffers are transferred back.
-import { indexTypeFor, type Model } from '../src/core/mesh';
+import { indexBytesFor, type Model } from '../src/core/mesh';
 import { allOutsideOrdersFit, fixedOrdersFor, outsideOrdersFor } from '../src/core/orders';
 import { prepareForOrdering } from '../src/core/prepared-model';
 import { singleModelScene } from '../src/core/scenes/default-scene';
@@ -67,7 +67,7 @@ function withFixedOrders(scene: Scene): Scene {
     let model = done.get(o.model);
     if (!model) {
       const triangles = o.model.mesh.indices.length / 3;
-      const indexBytes = indexTypeFor(o.model.mesh.positions.length / 3) === 'uint16' ? 2 : 4;
+      const indexBytes = indexBytesFor(o.model.mesh.positions.length / 3);
       const outsideOrders = allOutsideOrdersFit(triangles, indexBytes) ? outsideOrdersFor(o.model) : undefined;
       model = { ...o.model, fixedOrders: fixedOrdersFor(o.model), ...(outsideOrders ? { outsideOrders } : {}) };
       done.set(o.model, model);

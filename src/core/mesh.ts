@@ -232,6 +232,11 @@ export function indexTypeFor(vertexCount: number): IndexType {
   return vertexCount <= 65536 ? 'uint16' : 'uint32';
 }
 
+/** Bytes per index on the GPU for a mesh of `vertexCount` vertices (see indexTypeFor). */
+export function indexBytesFor(vertexCount: number): 2 | 4 {
+  return indexTypeFor(vertexCount) === 'uint16' ? 2 : 4;
+}
+
 /** The narrowest typed array that holds these indices for a mesh of `vertexCount` vertices. */
 export function narrowIndices(indices: Uint32Array, vertexCount: number): Uint16Array | Uint32Array {
   return indexTypeFor(vertexCount) === 'uint16' ? Uint16Array.from(indices) : indices;

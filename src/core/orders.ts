@@ -196,11 +196,16 @@ export function reachCount(
  * keeps essentially no extra triangles.
  */
 export function reachSlack(bounds: { min: ArrayLike<number>; max: ArrayLike<number> }, camera: ArrayLike<number>): number {
+  return 3e-5 * largestCoordinate(bounds, camera);
+}
+
+/** The largest coordinate magnitude of a box and a camera: the scale of their float32 rounding. */
+export function largestCoordinate(bounds: { min: ArrayLike<number>; max: ArrayLike<number> }, camera: ArrayLike<number>): number {
   let m = 0;
   for (let i = 0; i < 3; i++) {
     m = Math.max(m, Math.abs(bounds.min[i]), Math.abs(bounds.max[i]), Math.abs(camera[i]));
   }
-  return 3e-5 * m;
+  return m;
 }
 
 const builtOrders = new WeakMap<Mesh, FixedOrders>();
@@ -218,12 +223,17 @@ export function fixedOrdersFor(model: { readonly mesh: Mesh; readonly fixedOrder
     }
     return given;
   }
-  let orders = builtOrders.get(model.mesh);
-  if (!orders) {
-    orders = buildFixedOrders(model.mesh);
-    builtOrders.set(model.mesh, orders);
+  return builtOnce(builtOrders, model.mesh, buildFixedOrders);
+}
+
+/** What `build` makes of a mesh, made once per mesh object and kept as long as the mesh lives. */
+function builtOnce<T>(cache: WeakMap<Mesh, T>, mesh: Mesh, build: (mesh: Mesh) => T): T {
+  let value = cache.get(mesh);
+  if (value === undefined) {
+    value = build(mesh);
+    cache.set(mesh, value);
   }
-  return orders;
+  return value;
 }
 
 /**
@@ -377,10 +387,5 @@ export function outsideOrdersFor(model: { readonly mesh: Mesh; readonly outsideO
     }
     return given;
   }
-  let orders = builtOutsideOrders.get(model.mesh);
-  if (!orders) {
-    orders = buildOutsideOrders(model.mesh);
-    builtOutsideOrders.set(model.mesh, orders);
-  }
-  return orders;
+  return builtOnce(builtOutsideOrders, model.mesh, buildOutsideOrders);
 }

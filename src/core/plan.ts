@@ -1,6 +1,6 @@
 import { Frustum, type DepthRange } from './frustum';
 import type { Bounds } from './mesh';
-import { OCTANTS, reachCount, reachSlack, type FixedOrders } from './orders';
+import { largestCoordinate, OCTANTS, reachCount, reachSlack, type FixedOrders } from './orders';
 import type { Mat4 } from './vec';
 
 /**
@@ -154,9 +154,7 @@ export function octantTouchesBounds(o: number, c: ArrayLike<number>, bounds: Bou
  * component, ~1e-7 relative) and far below any distance a camera is really placed at.
  */
 export function boundsSlack(bounds: Bounds, c: ArrayLike<number>): number {
-  let m = 0;
-  for (let i = 0; i < 3; i++) m = Math.max(m, Math.abs(bounds.min[i]), Math.abs(bounds.max[i]), Math.abs(c[i]));
-  return 1e-6 * m;
+  return 1e-6 * largestCoordinate(bounds, c);
 }
 
 /**

@@ -77,11 +77,6 @@ export function outsideResidency(mode: OctosortOptions['outside'], triangleCount
   return allOutsideOrdersFit(triangleCount, indexBytes) ? 'all' : 'slots';
 }
 
-/** Whether octosort keeps all 18 outside orders of a mesh of T triangles resident from the start. */
-export function outsideOrdersEnabled(mode: OctosortOptions['outside'], triangleCount: number, indexBytes: number): boolean {
-  return outsideResidency(mode, triangleCount, indexBytes) === 'all';
-}
-
 export function octosortOptions(o: MethodOptions = {}): OctosortOptions {
   const pick = <T extends string>(k: string, allowed: readonly T[], d: T): T => {
     const v = o[k];

@@ -4,7 +4,7 @@
 // renders, and every option renders the same image.
 import { beforeAll, describe, expect, it } from 'vitest';
 import type { RenderRequest, RenderResult } from '../../app/render-api';
-import { indexTypeFor, type Model } from '../../src/core/mesh';
+import { indexBytesFor, type Model } from '../../src/core/mesh';
 import { buildFixedOrders, type FixedOrders } from '../../src/core/orders';
 import { ALL_CULLING, PassPlan } from '../../src/core/plan';
 import type { Scene } from '../../src/core/scene';
@@ -13,7 +13,7 @@ import { defaultScene, singleModelScene } from '../../src/core/scenes/default-sc
 import { cameraForView, formatViewSpec, insideViews, testPathViews, type ViewSpec } from '../../src/core/view';
 import { loadSuzanne } from '../../src/io/suzanne';
 import { ObjectUniforms } from '../../src/methods/object-uniforms';
-import { octosortOptions, outsideOrdersEnabled, planObject } from '../../src/methods/octosort';
+import { octosortOptions, outsideResidency, planObject } from '../../src/methods/octosort';
 import type { Frame, MethodOptions, RenderObject, ShadingMode } from '../../src/methods/types';
 import { coveredPixels, decodePixels, useRenderPage } from '../support/browser';
 
@@ -27,8 +27,8 @@ const orders = new Map<Model, FixedOrders>();
 
 /** Whether the method (default options: outside 'auto') keeps outside orders for a model. */
 function outsideFor(model: Model): boolean {
-  const bytes = indexTypeFor(model.mesh.positions.length / 3) === 'uint16' ? 2 : 4;
-  return outsideOrdersEnabled(octosortOptions().outside, model.mesh.indices.length / 3, bytes);
+  const bytes = indexBytesFor(model.mesh.positions.length / 3);
+  return outsideResidency(octosortOptions().outside, model.mesh.indices.length / 3, bytes) === 'all';
 }
 
 beforeAll(async () => {
@@ -497,12 +497,12 @@ describe('method octosort: index buffers', () => {
   }
 
   /** 8 octant orders, plus 18 outside orders where 'auto' keeps them (3.25x the index memory). */
-  const expectedBytes = (triangles: number, bytes: number) => (outsideOrdersEnabled('auto', triangles, bytes) ? 8 + 18 : 8) * 3 * triangles * bytes;
+  const expectedBytes = (triangles: number, bytes: number) => ((outsideResidency('auto', triangles, bytes) === 'all') ? 8 + 18 : 8) * 3 * triangles * bytes;
 
   it('uses 16-bit indices for a small mesh: (8 + 18) x 3T x 2 bytes', async () => {
     const b = await indexBytes('teapot');
     expect(b.vertices).toBeLessThanOrEqual(65536);
-    expect(outsideOrdersEnabled('auto', b.triangles, 2)).toBe(true);
+    expect((outsideResidency('auto', b.triangles, 2) === 'all')).toBe(true);
     expect(b.byteLength).toBe(expectedBytes(b.triangles, 2));
     expect(b.byteLength).toBe(26 * 3 * b.triangles * 2);
     expectNoErrors();

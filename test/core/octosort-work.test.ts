@@ -4,7 +4,7 @@
 // (test/browser/octosort.browser.test.ts) checks that the GPU path submits these numbers.
 import { mat4, vec3, vec4 } from 'gl-matrix';
 import { beforeAll, describe, expect, it } from 'vitest';
-import { indexTypeFor, type Model } from '../../src/core/mesh';
+import { indexBytesFor, type Model } from '../../src/core/mesh';
 import { buildFixedOrders, type FixedOrders } from '../../src/core/orders';
 import { ALL_CULLING, NO_CULLING, PassPlan, type PlanOptions } from '../../src/core/plan';
 import type { Scene } from '../../src/core/scene';
@@ -14,7 +14,7 @@ import type { Mat4 } from '../../src/core/vec';
 import { cameraForView, insideViews, seededRandom, testPathViews, type ViewSpec } from '../../src/core/view';
 import { loadSuzanne } from '../../src/io/suzanne';
 import { ObjectUniforms } from '../../src/methods/object-uniforms';
-import { octosortOptions, outsideOrdersEnabled, outsideResidency, planObject, windowToRayMatrix } from '../../src/methods/octosort';
+import { octosortOptions, outsideResidency, planObject, windowToRayMatrix } from '../../src/methods/octosort';
 import type { Frame, RenderObject } from '../../src/methods/types';
 
 type ModelName = 'sphere' | 'sponge' | 'teapot' | 'suzanne' | 'bunny';
@@ -25,8 +25,8 @@ const orders = new Map<Model, FixedOrders>();
 
 /** Whether the method (default options: outside 'auto') keeps outside orders for a model. */
 function outsideFor(model: Model): boolean {
-  const bytes = indexTypeFor(model.mesh.positions.length / 3) === 'uint16' ? 2 : 4;
-  return outsideOrdersEnabled(octosortOptions().outside, model.mesh.indices.length / 3, bytes);
+  const bytes = indexBytesFor(model.mesh.positions.length / 3);
+  return outsideResidency(octosortOptions().outside, model.mesh.indices.length / 3, bytes) === 'all';
 }
 
 beforeAll(async () => {
@@ -269,11 +269,11 @@ describe('octosortOptions', () => {
     expect(outsideResidency('auto', 621379, 2)).toBe('slots');
     expect(outsideResidency('slots', 10, 2)).toBe('slots');
     expect(outsideResidency('off', 1e7, 4)).toBe('none');
-    expect(outsideOrdersEnabled('auto', 621378, 2)).toBe(true);
-    expect(outsideOrdersEnabled('auto', 621379, 2)).toBe(false);
-    expect(outsideOrdersEnabled('auto', 310689, 4)).toBe(true);
-    expect(outsideOrdersEnabled('auto', 310690, 4)).toBe(false);
-    expect(outsideOrdersEnabled('on', 1e7, 4)).toBe(true);
-    expect(outsideOrdersEnabled('off', 10, 2)).toBe(false);
+    expect((outsideResidency('auto', 621378, 2) === 'all')).toBe(true);
+    expect((outsideResidency('auto', 621379, 2) === 'all')).toBe(false);
+    expect((outsideResidency('auto', 310689, 4) === 'all')).toBe(true);
+    expect((outsideResidency('auto', 310690, 4) === 'all')).toBe(false);
+    expect((outsideResidency('on', 1e7, 4) === 'all')).toBe(true);
+    expect((outsideResidency('off', 10, 2) === 'all')).toBe(false);
   });
 });

@@ -17,6 +17,7 @@
 
 import { buildBvh, queryBox, triangleBoxes, weldByPosition } from './bvh';
 import { bisectTriangles, select } from './long-edges';
+import { triangleCentroids } from '../sort/triangle-keys';
 import { closest, triangleDistance } from './triangle-distance';
 
 export interface CloseLayerOptions {
@@ -87,9 +88,9 @@ export function flagCloseLayers(p: Float32Array, ix: Uint32Array, factor: number
   // Centroids and radii (largest centroid-corner distance): |cT - cU| - rT - rU is the
   // cheapest lower bound of the distance, and it rejects the ring of triangles just beyond
   // the adjacent ones on a smooth surface, the bulk of the candidates.
-  const cen = new Float64Array(n * 3), rad = new Float64Array(n);
+  // (The bound holds for any centre whose radius is measured from it, so float32 centroids do.)
+  const cen = triangleCentroids({ positions: p, indices: ix }), rad = new Float64Array(n);
   for (let t = 0; t < n; t++) {
-    for (let k = 0; k < 3; k++) cen[t * 3 + k] = (p[ix[t * 3] * 3 + k] + p[ix[t * 3 + 1] * 3 + k] + p[ix[t * 3 + 2] * 3 + k]) / 3;
     let r = 0;
     for (let c = 0; c < 3; c++) {
       const v = ix[t * 3 + c] * 3;
