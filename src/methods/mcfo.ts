@@ -54,7 +54,7 @@ export class McfoMethod implements TransparencyMethod {
     this.program.use();
     for (const o of objects) {
       const ordered = this.meshes.get(o.mesh);
-      const u = this.uniforms.update(frame, o);
+      const u = this.uniforms.updateFor(frame, o);
       setShadingUniforms(this.program, frame, u);
       this.program.vec3('uCameraModel', u.cameraModel[0], u.cameraModel[1], u.cameraModel[2]);
       ordered.vertexArray.bind();

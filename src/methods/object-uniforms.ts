@@ -1,29 +1,16 @@
-import { mat4 } from 'gl-matrix';
-import type { Vec3 } from '../core/vec';
+import { ObjectView } from '../core/object-view';
 import type { Program } from '../gl/program';
 import type { FrameCounters } from '../core/counters';
 import type { Frame, RenderObject } from './types';
 
 /**
- * Per-object matrices every method needs. One instance per method, reused every object, so
- * the render loop allocates nothing.
+ * Per-object matrices every method needs (core/object-view.ts, the same ones the raw WebGL2
+ * API plans with), from a frame and an object. One instance per method, reused every object,
+ * so the render loop allocates nothing.
  */
-export class ObjectUniforms {
-  readonly modelView = mat4.create() as Float32Array;
-  readonly mvp = mat4.create() as Float32Array;
-  private readonly inverse = mat4.create();
-  /** The camera in this object's model space (translation of inverse(view * model)). */
-  readonly cameraModel: Vec3 = [0, 0, 0];
-
-  update(frame: Frame, object: RenderObject): this {
-    mat4.multiply(this.modelView, frame.view, object.modelMatrix);
-    mat4.multiply(this.mvp, frame.projection, this.modelView);
-    if (mat4.invert(this.inverse, this.modelView)) {
-      this.cameraModel[0] = this.inverse[12];
-      this.cameraModel[1] = this.inverse[13];
-      this.cameraModel[2] = this.inverse[14];
-    }
-    return this;
+export class ObjectUniforms extends ObjectView {
+  updateFor(frame: Frame, object: RenderObject): this {
+    return this.update(object.modelMatrix, frame.view, frame.projection);
   }
 }
 
@@ -44,7 +31,7 @@ export function setShadingUniforms(program: Program, frame: Frame, u: ObjectUnif
  */
 export function drawObjects(gl: WebGL2RenderingContext, program: Program, uniforms: ObjectUniforms, frame: Frame, objects: readonly RenderObject[], counters: FrameCounters): void {
   for (const o of objects) {
-    setShadingUniforms(program, frame, uniforms.update(frame, o));
+    setShadingUniforms(program, frame, uniforms.updateFor(frame, o));
     o.mesh.vertexArray.bind();
     gl.drawElements(gl.TRIANGLES, o.mesh.triangleCount * 3, o.mesh.indexType, 0);
     counters.drawCalls++;

@@ -1,27 +1,22 @@
 import { emptyCounters, type FrameCounters } from '../core/counters';
-import {
-  allOutsideOrdersFit,
-  fixedOrdersFor,
-  OCTANTS,
-  OUTSIDE_MIN_RAY_COSINE,
-  OUTSIDE_ORDER_COUNT,
-  outsideDirection,
-  outsideOrdersFor,
-  outsideRayCosine,
-  type FixedOrders,
-} from '../core/orders';
-import { OutsideOrderCache } from '../core/outside-order-cache';
-import { ALL_CULLING, PassPlan, planPasses, type PlanOptions } from '../core/plan';
+import type { MeshOrders } from '../core/mesh-orders';
+import { ALL_OUTSIDE_RESIDENT, planOctosort, type OutsideLookup } from '../core/octosort-plan';
+import { allOutsideOrdersFit, fixedOrdersFor, OUTSIDE_ORDER_COUNT, outsideOrdersFor, type FixedOrders } from '../core/orders';
+import { PassPlan, type PlanOptions } from '../core/plan';
+import { windowToRayMatrix } from '../core/ray-matrix';
 import type { Bounds } from '../core/mesh';
-import type { Capabilities, GlContext } from '../gl/context';
+import type { Capabilities, GlContext, Restorable } from '../gl/context';
 import type { GpuMesh } from '../gl/gpu-mesh';
 import { Program } from '../gl/program';
 import { applyPassState, premultipliedOver } from '../gl/state';
 import shadeGlsl from '../gl/shaders/shade.glsl?raw';
 import octosortVert from '../gl/shaders/octosort.vert?raw';
 import octosortFrag from '../gl/shaders/octosort.frag?raw';
+import { OCTOSORT_FRAGMENT_CHUNK, OCTOSORT_VERTEX_CHUNK } from '../webgl/chunks';
+import { OctosortDrawer, type OutsideSlotsOption } from '../webgl/drawer';
+import { octosortFeatures } from '../webgl/features';
 import { UNSORTED_PROGRAM } from './none';
-import { bindTarget, MeshIndexBuffers } from './mesh-indices';
+import { bindTarget } from './mesh-indices';
 import { ObjectUniforms, setShadingUniforms } from './object-uniforms';
 import { createOutsideOrderSource, type OutsideOrderSource } from './outside-order-source';
 import type { Frame, MethodDescriptor, MethodOptions, RenderObject, RenderTarget, TransparencyMethod } from './types';
@@ -111,61 +106,49 @@ export function octosortOptions(o: MethodOptions = {}): OctosortOptions {
 }
 
 /**
- * Method `octosort`: the fixed-order method made fast.
+ * Method `octosort`: the fixed-order method made fast, as a user of the raw WebGL2 API
+ * (src/webgl, `octosort/webgl`): one OctosortDrawer per mesh plans and draws each object,
+ * this method only chooses the program and uploads the project's shading uniforms.
  * - Pass culling (bounds and frustum) and range limiting come from the per-frame plan
  *   (core/plan.ts): most frames draw 1-4 octant passes, each only the leading part of its
  *   order that can reach the octant.
  * - Geometric clipping with gl_ClipDistance keeps the rasterised fragments at about one
  *   plain draw; without the extension, fragments outside the pass are discarded instead.
- * - The fragment stage keeps each pixel in exactly one pass (octosort.frag), by the sign of
- *   the pixel's ray direction: one mat3 multiply per fragment.
- * - An object whose plan is a single pass (the usual case for a camera outside it beyond a
- *   corner of its box) is one plain draw of that order: no clip planes, no ray test.
+ * - The fragment stage keeps each pixel in exactly one pass (the fragment chunk), by the sign
+ *   of the pixel's ray direction: one mat3 multiply per fragment.
+ * - A plan that is drawn plainly (one pass, or an outside order) uses method none's program:
+ *   measured on SwiftShader, clip distances cost time even where they clip nothing.
  * - With WEBGL_multi_draw, all passes of an object are one call; gl_DrawID picks the octant.
  * - A camera outside the box in a face or edge region (option `outside`) draws one outside
  *   order in full, plainly: exactly one plain draw's triangles and fragments.
- * The eight orders share one index buffer, order o at index offset o * 3T, 16-bit when the
- * mesh's vertices allow (8 x 3T x 2 bytes, else x 4); with outside orders the same buffer
- * holds the 18 outside orders after them, order k at (8 + k) * 3T (26 x 3T x 2 or 4 bytes);
- * with resident slots it holds S slots after them instead, slot j at (8 + j) * 3T.
  */
 export class OctosortMethod implements TransparencyMethod {
   readonly id = 'octosort';
   readonly useClipDistance: boolean;
   readonly useMultiDraw: boolean;
   private readonly program: Program;
-  /** Method none's program: an object with a single pass is one plain draw of that order. */
+  /** Method none's program: a plan drawn plainly needs no clip planes and no ray test. */
   private readonly plainProgram: Program;
   private readonly uniforms = new ObjectUniforms();
-  private readonly meshes: MeshIndexBuffers<OctosortMesh>;
-  private readonly plan = new PassPlan();
-  private readonly planOptions: PlanOptions;
-  private readonly windowToRay = new Float32Array(9);
-  // Multi-draw arguments, reused every object: at most 8 passes.
-  private readonly counts = new Int32Array(8);
-  private readonly offsets = new Int32Array(8);
-  private readonly drawOctants = new Int32Array(8);
+  private readonly meshes = new Map<GpuMesh, OctosortMeshEntry>();
+  private readonly viewport = new Int32Array(4);
   /** Builds outside orders for meshes in 'slots' residency; made on first need. */
   private outsideSource: OutsideOrderSource | null = null;
 
   constructor(private readonly ctx: GlContext, private readonly options: OctosortOptions) {
-    const caps = ctx.caps;
-    this.useClipDistance = options.clip === 'distance' || (options.clip === 'auto' && caps.clipCullDistance && caps.maxClipDistances >= 3);
-    this.useMultiDraw = options.multiDraw === 'on' || (options.multiDraw === 'auto' && caps.multiDraw);
-    if (this.useClipDistance && !caps.clipCullDistance) throw new Error('octosort: clip=distance needs WEBGL_clip_cull_distance');
-    if (this.useMultiDraw && !caps.multiDraw) throw new Error('octosort: multiDraw=on needs WEBGL_multi_draw');
-    this.planOptions = { ...ALL_CULLING, cullByBounds: options.cullByBounds, cullByFrustum: options.cullByFrustum, rangeLimit: options.rangeLimit };
-    const defines: string[] = [];
-    // #extension lines must precede every declaration, so they go right after #version.
-    if (this.useMultiDraw) defines.push('#extension GL_ANGLE_multi_draw : require', '#define MULTI_DRAW 1');
-    if (this.useClipDistance) defines.push('#extension GL_ANGLE_clip_cull_distance : require', '#define CLIP_DISTANCE 1');
-    this.program = new Program(ctx, 'octosort', { vertex: `${shadeGlsl}\n${octosortVert}`, fragment: octosortFrag, defines });
+    const features = octosortFeatures(ctx.gl, { clip: options.clip, multiDraw: options.multiDraw });
+    this.useClipDistance = features.clipDistance;
+    this.useMultiDraw = features.multiDraw;
+    const vertex = `${features.vertexPrelude}\n${shadeGlsl}\n${OCTOSORT_VERTEX_CHUNK}\n${octosortVert}`;
+    const fragment = `precision highp float;\nprecision highp int;\n${OCTOSORT_FRAGMENT_CHUNK}\n${octosortFrag}`;
+    this.program = new Program(ctx, 'octosort', { vertex, fragment });
     this.plainProgram = new Program(ctx, 'octosort:plain', UNSORTED_PROGRAM);
-    this.meshes = new MeshIndexBuffers(ctx, 'octosort');
   }
 
   get byteLength(): number {
-    return this.meshes.byteLength;
+    let n = 0;
+    for (const e of this.meshes.values()) n += e.drawer.byteLength;
+    return n;
   }
 
   prepare(mesh: GpuMesh): void {
@@ -173,38 +156,44 @@ export class OctosortMethod implements TransparencyMethod {
     const orders = fixedOrdersFor(mesh.model);
     const T = orders.triangleCount;
     const residency = outsideResidency(this.options.outside, T, mesh.indexBytes);
-    let indices = orders.indices;
-    if (residency !== 'none') {
-      const extra = residency === 'all' ? OUTSIDE_ORDER_COUNT : this.options.outsideSlots;
-      indices = new Uint32Array((OCTANTS + extra) * 3 * T);
-      indices.set(orders.indices);
-      // Free slots hold zeros (degenerate triangles); they are never drawn before filled.
-      if (residency === 'all') indices.set(outsideOrdersFor(mesh.model).indices, orders.indices.length);
-    }
-    const data: { orders: FixedOrders; outside: OutsideLookup | null; cache: OutsideOrderCache | null } = { orders, outside: null, cache: null };
-    const entry = this.meshes.add(mesh, mesh.narrow(indices), data);
-    if (residency === 'all') data.outside = ALL_RESIDENT;
+    const m = mesh.model.mesh;
+    const meshOrders: MeshOrders = {
+      vertexCount: mesh.vertexCount,
+      triangleCount: T,
+      bounds: m.bounds,
+      orders,
+      ...(residency === 'all' ? { outside: outsideOrdersFor(mesh.model) } : {}),
+    };
+    const label = `octosort:${mesh.model.name}#${mesh.id}`;
+    let outsideSlots: OutsideSlotsOption | undefined;
     if (residency === 'slots') {
-      const slotBytes = 3 * T * mesh.indexBytes;
       const source = (this.outsideSource ??= createOutsideOrderSource());
-      const cache = new OutsideOrderCache(
-        this.options.outsideSlots,
-        (k) => source.build(mesh.id, mesh.model.mesh, k),
-        (slot, order) => entry.indices.updateRange((OCTANTS + slot) * slotBytes, mesh.narrow(order)),
-        (message) => console.warn(`octosort: ${mesh.model.name}: ${message}`),
-      );
-      data.cache = cache;
-      data.outside = (k) => {
-        const slot = cache.lookup(k);
-        return slot < 0 ? -1 : OCTANTS + slot;
+      outsideSlots = {
+        count: this.options.outsideSlots,
+        build: (k) => source.build(mesh.id, m, k),
+        onError: (message) => console.warn(`octosort: ${mesh.model.name}: ${message}`),
       };
     }
+    const drawer = new OctosortDrawer(this.ctx.gl, meshOrders, {
+      clip: this.options.clip,
+      multiDraw: this.options.multiDraw,
+      culling: { cullByBounds: this.options.cullByBounds, cullByFrustum: this.options.cullByFrustum, rangeLimit: this.options.rangeLimit },
+      clipMarginPx: this.options.clipMarginPx,
+      plainSinglePass: this.options.plainSinglePass,
+      ...(outsideSlots ? { outsideSlots } : {}),
+      label,
+    });
+    // The context's registry restores resources in creation order after context loss.
+    const restorable = this.ctx.track({ label: `${label}:indices`, get byteLength() { return drawer.byteLength; }, restore: () => drawer.restore() });
+    this.meshes.set(mesh, { drawer, restorable });
   }
 
   release(mesh: GpuMesh): void {
-    const data = this.meshes.release(mesh);
-    if (!data) return;
-    data.cache?.dispose();
+    const e = this.meshes.get(mesh);
+    if (!e) return;
+    this.meshes.delete(mesh);
+    e.drawer.dispose();
+    this.ctx.untrack(e.restorable);
     this.outsideSource?.forget(mesh.id);
   }
 
@@ -216,77 +205,36 @@ export class OctosortMethod implements TransparencyMethod {
     let octantPasses = 0, culledByBounds = 0, culledByFrustum = 0, culledByRange = 0, singlePassObjects = 0, outsideObjects = 0, outsideMissing = 0;
     bindTarget(gl, target);
     applyPassState(gl, premultipliedOver(gl));
-    // Clip distances are global enables, on only while the clipping program draws (a
-    // distance left enabled that the shader does not write is undefined).
-    const clipEnum = this.useClipDistance ? (this.ctx.ext.clipCullDistance?.CLIP_DISTANCE0_WEBGL as number | undefined) : undefined;
-    const setClip = (on: boolean) => {
-      if (clipEnum !== undefined) for (let i = 0; i < 3; i++) on ? gl.enable(clipEnum + i) : gl.disable(clipEnum + i);
-    };
-    const rayTestWanted = frame.shading !== 'count' || this.options.countKeepsRayTest;
+    const rayTest = frame.shading !== 'count' || this.options.countKeepsRayTest;
+    this.viewport[2] = target.width;
+    this.viewport[3] = target.height;
     let current: Program | null = null;
     for (const o of objects) {
-      const ordered = this.meshes.get(o.mesh);
-      const u = this.uniforms.update(frame, o);
-      const c = u.cameraModel;
-      const plan = planObject(u, o.mesh.model.mesh.bounds, ordered.data.orders, this.planOptions, this.plan, ordered.data.outside);
-      culledByBounds += plan.culledByBounds;
-      culledByFrustum += plan.culledByFrustum;
-      culledByRange += plan.culledByRange;
-      if (plan.outsideWanted >= 0 && plan.outsideOrder < 0) outsideMissing++;
-      const n = plan.passes.length;
+      const entry = this.meshes.get(o.mesh);
+      if (!entry) throw new Error(`octosort: mesh '${o.mesh.model.name}' was not prepared`);
+      const u = this.uniforms.updateFor(frame, o);
+      const plan = entry.drawer.plan({ modelMatrix: o.modelMatrix, viewMatrix: frame.view, projectionMatrix: frame.projection, viewport: this.viewport });
+      const passes = plan.passes;
+      culledByBounds += passes.culledByBounds;
+      culledByFrustum += passes.culledByFrustum;
+      culledByRange += passes.culledByRange;
+      if (passes.outsideWanted >= 0 && passes.outsideOrder < 0) outsideMissing++;
+      const n = passes.passes.length;
       if (n === 0) continue;
-      // One pass: every fragment of the object that can be seen lies in its octant (the
-      // plan culled the other seven because nothing visible is there), so clipping and the
-      // ray test would change nothing: draw the order plainly, with method none's program.
-      // Measured on SwiftShader, clip distances cost time even where they clip nothing.
-      // An outside order is always drawn plainly: it is no octant, nothing to clip to.
-      const outside = plan.outsideOrder >= 0;
-      if (outside) outsideObjects++;
-      const plain = outside || (n === 1 && this.options.plainSinglePass);
-      if (plain) singlePassObjects++;
-      const p = plain ? this.plainProgram : this.program;
+      if (passes.outsideOrder >= 0) outsideObjects++;
+      if (!plan.clipped) singlePassObjects++;
+      const p = plan.clipped ? this.program : this.plainProgram;
       if (p !== current) {
         p.use();
-        setClip(!plain);
         current = p;
       }
       setShadingUniforms(p, frame, u);
-      if (!plain) {
-        p.vec3('uCameraModel', c[0], c[1], c[2]);
-        p.int('uRayTest', rayTestWanted ? 1 : 0);
-        const marginPerW = windowToRayMatrix(u.modelView, frame.projection, target.width, target.height, this.options.clipMarginPx, this.windowToRay);
-        p.float('uClipMarginPerW', marginPerW);
-        gl.uniformMatrix3fv(p.loc('uWindowToRay'), false, this.windowToRay);
-      }
-      ordered.vertexArray.bind();
-      const T = o.mesh.triangleCount;
-      const bytes = o.mesh.indexBytes;
-      for (let i = 0; i < n; i++) {
-        const pass = plan.passes[i];
-        this.counts[i] = pass.count * 3;
-        this.offsets[i] = (pass.octant * T + pass.first) * 3 * bytes;
-        this.drawOctants[i] = pass.octant;
-        counters.triangles += pass.count;
-      }
+      o.mesh.vertexArray.bind();
+      counters.drawCalls += entry.drawer.draw(plan, { rayTest });
+      counters.triangles += plan.triangles;
       octantPasses += n;
-      if (plain) {
-        gl.drawElements(gl.TRIANGLES, this.counts[0], o.mesh.indexType, this.offsets[0]);
-        counters.drawCalls++;
-      } else if (this.useMultiDraw) {
-        gl.uniform1iv(p.loc('uDrawOctant'), this.drawOctants);
-        this.ctx.ext.multiDraw.multiDrawElementsWEBGL(gl.TRIANGLES, this.counts, 0, o.mesh.indexType, this.offsets, 0, n);
-        counters.drawCalls++;
-      } else {
-        for (let i = 0; i < n; i++) {
-          p.int('uOctant', this.drawOctants[i]);
-          gl.drawElements(gl.TRIANGLES, this.counts[i], o.mesh.indexType, this.offsets[i]);
-          counters.drawCalls++;
-        }
-      }
     }
     gl.bindVertexArray(null);
-    // Switch them off so no later pass inherits them.
-    if (current === this.program) setClip(false);
     counters.passes = objects.length ? Math.ceil(octantPasses / objects.length) : 0;
     counters.extra = {
       octantPasses,
@@ -302,44 +250,33 @@ export class OctosortMethod implements TransparencyMethod {
     return counters;
   }
 
+  /** The drawer of a prepared mesh (tests look at its slots). */
+  drawerOf(mesh: GpuMesh): OctosortDrawer | undefined {
+    return this.meshes.get(mesh)?.drawer;
+  }
+
   dispose(): void {
-    this.meshes.forEach((data) => data.cache?.dispose());
+    for (const mesh of [...this.meshes.keys()]) this.release(mesh);
     this.outsideSource?.dispose();
     this.outsideSource = null;
-    this.meshes.dispose();
     this.program.dispose();
     this.plainProgram.dispose();
   }
 }
 
-/**
- * Where outside order k is in a mesh's index buffer (its order index, >= OCTANTS), or -1
- * when it is not there now.
- */
-export type OutsideLookup = (k: number) => number;
-
-/** All 18 follow the 8 octant orders. */
-export const ALL_RESIDENT: OutsideLookup = (k) => OCTANTS + k;
-
-/** Per mesh: the 8 fixed orders and where its outside orders are (null: none). */
-export interface OctosortMesh {
-  readonly orders: FixedOrders;
-  readonly outside: OutsideLookup | null;
-  /** The resident slots in 'slots' residency. */
-  readonly cache: OutsideOrderCache | null;
+interface OctosortMeshEntry {
+  readonly drawer: OctosortDrawer;
+  readonly restorable: Restorable;
 }
 
+/** The outside lookup of core/octosort-plan.ts (re-exported for the tests). */
+export type { OutsideLookup };
+export { ALL_OUTSIDE_RESIDENT as ALL_RESIDENT, windowToRayMatrix };
+
 /**
- * The pass plan octosort draws for one object, from the object's uniforms (`update` already
- * called for this frame): the model-space camera and model -> clip matrix exactly as the
- * method uploads them. Exported so tests can predict the method's counters in Node.
- *
- * With `outside` (true: all 18 outside orders follow the octant orders; or a lookup of
- * where each is) and the camera in a face or edge region of the box (`outsideDirection` >= 0)
- * that no ray into the box grazes (`outsideRayCosine` >= OUTSIDE_MIN_RAY_COSINE), an octant
- * plan of 2 or more passes asks for that outside order (`plan.outsideWanted`) and, where the
- * lookup finds it, is replaced by one full pass of it (`plan.outsideOrder`). A plan of 0
- * passes (culled) or 1 pass (already one plain, possibly range-limited draw) is kept.
+ * The pass plan octosort draws for one object, from the object's uniforms (`updateFor`
+ * already called for this frame): core/octosort-plan.ts with the model-space camera and
+ * model -> clip matrix exactly as the drawer computes them. Tests predict the counters so.
  */
 export function planObject(
   u: ObjectUniforms,
@@ -349,57 +286,7 @@ export function planObject(
   out: PassPlan = new PassPlan(),
   outside: boolean | OutsideLookup | null = false,
 ): PassPlan {
-  planPasses({ bounds, cameraModel: u.cameraModel, mvp: u.mvp, orders, options }, out);
-  if (outside && out.passes.length > 1) {
-    const k = outsideDirection(bounds, u.cameraModel);
-    if (k >= 0 && outsideRayCosine(bounds, u.cameraModel, k) >= OUTSIDE_MIN_RAY_COSINE) {
-      out.outsideWanted = k;
-      const at = outside === true ? OCTANTS + k : outside(k);
-      if (at >= 0) out.useOutsideOrder(k, orders.triangleCount, at);
-    }
-  }
-  return out;
-}
-
-/**
- * The model-space ray direction of a window position as a 3x3 matrix (column-major, to
- * `out`): ray = M (x, y, 1) for gl_FragCoord (x, y) in a width x height viewport at (0, 0).
- * In view space the ray through NDC (nx, ny) at depth z = -1 is
- *   ((nx + P[2][0]) / P[0][0], (ny + P[2][1]) / P[1][1], -1)
- * for a perspective projection P of the usual form (no skew; gl-matrix `perspective` or
- * `frustum`), and nx = 2 x / width - 1, so the view ray is affine in (x, y); the linear part
- * of inverse(model-view) turns it into model space. Built in float64, rounded once.
- *
- * Returns the clip margin per unit of clip w, in model units, for `marginPx` pixels (see
- * octosort.vert): the view-space size of one pixel at depth 1 (the larger of its two sides),
- * divided by the smallest scale of the model-view (model units per view unit).
- */
-export function windowToRayMatrix(modelView: ArrayLike<number>, projection: ArrayLike<number>, width: number, height: number, marginPx: number, out: Float32Array): number {
-  const p00 = projection[0], p11 = projection[5], p20 = projection[8], p21 = projection[9];
-  // A: window (x, y, 1) -> view ray; columns.
-  const a00 = 2 / (width * p00), a11 = 2 / (height * p11);
-  const a20 = (p20 - 1) / p00, a21 = (p21 - 1) / p11, a22 = -1;
-  // L^-1 for the linear part L of the model-view (L[c][r] = modelView[c * 4 + r]).
-  const m = modelView;
-  const l00 = m[0], l01 = m[1], l02 = m[2], l10 = m[4], l11 = m[5], l12 = m[6], l20 = m[8], l21 = m[9], l22 = m[10];
-  // Cofactors, so inv[c][r] = cof[r][c] / det (column c, row r of the inverse).
-  const c00 = l11 * l22 - l21 * l12, c01 = l21 * l02 - l01 * l22, c02 = l01 * l12 - l11 * l02;
-  const c10 = l20 * l12 - l10 * l22, c11 = l00 * l22 - l20 * l02, c12 = l10 * l02 - l00 * l12;
-  const c20 = l10 * l21 - l20 * l11, c21 = l20 * l01 - l00 * l21, c22 = l00 * l11 - l10 * l01;
-  const det = l00 * c00 + l10 * c01 + l20 * c02;
-  // inverse columns (column j = image of the view axis j): inv[j] = (cj0, cj1, cj2) / det
-  // with the adjugate transposed: column 0 = (c00, c01, c02) / det, and so on.
-  const i00 = c00 / det, i01 = c01 / det, i02 = c02 / det;
-  const i10 = c10 / det, i11 = c11 / det, i12 = c12 / det;
-  const i20 = c20 / det, i21 = c21 / det, i22 = c22 / det;
-  // M = L^-1 A: column 0 = a00 * inv[0], column 1 = a11 * inv[1], column 2 = inv * (a20, a21, a22).
-  out[0] = a00 * i00; out[1] = a00 * i01; out[2] = a00 * i02;
-  out[3] = a11 * i10; out[4] = a11 * i11; out[5] = a11 * i12;
-  out[6] = a20 * i00 + a21 * i10 + a22 * i20;
-  out[7] = a20 * i01 + a21 * i11 + a22 * i21;
-  out[8] = a20 * i02 + a21 * i12 + a22 * i22;
-  const scale = Math.min(Math.hypot(l00, l01, l02), Math.hypot(l10, l11, l12), Math.hypot(l20, l21, l22));
-  return (marginPx * Math.max(Math.abs(a00), Math.abs(a11))) / scale;
+  return planOctosort({ bounds, cameraModel: u.cameraModel, mvp: u.mvp, orders, options, outside }, out);
 }
 
 export const octosortMethod: MethodDescriptor = {

@@ -207,7 +207,7 @@ export class DepthPeelMethod implements TransparencyMethod {
     let base = 0;
     for (const o of objects) {
       const soup = this.soups.get(o.mesh);
-      setShadingUniforms(this.geometry, frame, this.uniforms.update(frame, o));
+      setShadingUniforms(this.geometry, frame, this.uniforms.updateFor(frame, o));
       this.geometry.uint('uTriangleBase', base);
       soup.vertexArray.bind();
       gl.drawArrays(gl.TRIANGLES, 0, soup.triangleCount * 3);

@@ -51,7 +51,7 @@ export class TriangleSortMethod implements TransparencyMethod {
     this.program.use();
     for (const o of objects) {
       const sorted = this.meshes.get(o.mesh);
-      const u = this.uniforms.update(frame, o);
+      const u = this.uniforms.updateFor(frame, o);
       sorted.indices.update(sorted.data.sort(u.cameraModel));
       setShadingUniforms(this.program, frame, u);
       sorted.vertexArray.bind();

@@ -61,7 +61,7 @@ function predict(scene: Scene, view: ViewSpec, width: number, height: number): P
   const plan = new PassPlan();
   const p: Predicted = { triangles: 0, octantPasses: 0, culledByBounds: 0, culledByFrustum: 0, culledByRange: 0, drawnObjects: 0, singlePassObjects: 0, outsideObjects: 0 };
   for (const o of scene.objects) {
-    u.update(frame, { name: o.name, modelMatrix: o.modelMatrix } as RenderObject);
+    u.updateFor(frame, { name: o.name, modelMatrix: o.modelMatrix } as RenderObject);
     planObject(u, o.model.mesh.bounds, orders.get(o.model)!, ALL_CULLING, plan, outsideFor(o.model));
     p.triangles += plan.trianglesSubmitted;
     p.octantPasses += plan.passes.length;

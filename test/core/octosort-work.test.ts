@@ -61,7 +61,7 @@ function work(scene: Scene, views: ViewSpec[], aspect: number, options: PlanOpti
   for (const v of views) {
     const frame = frameFor(v, scene, aspect);
     for (const o of scene.objects) {
-      u.update(frame, { name: o.name, modelMatrix: o.modelMatrix } as RenderObject);
+      u.updateFor(frame, { name: o.name, modelMatrix: o.modelMatrix } as RenderObject);
       planObject(u, o.model.mesh.bounds, orders.get(o.model)!, options, plan, outside && outsideFor(o.model));
       submitted += plan.trianglesSubmitted;
       passes += plan.passes.length;
@@ -117,7 +117,7 @@ describe('octosort work (issue 6 targets)', () => {
       const u = new ObjectUniforms();
       const plan = new PassPlan();
       const o = scene.objects[0];
-      u.update(frameFor(view, scene, aspect), { name: o.name, modelMatrix: o.modelMatrix } as RenderObject);
+      u.updateFor(frameFor(view, scene, aspect), { name: o.name, modelMatrix: o.modelMatrix } as RenderObject);
       planObject(u, o.model.mesh.bounds, orders.get(o.model)!, ALL_CULLING, plan, true);
       expect(plan.outsideOrder).toBeGreaterThanOrEqual(0);
       expect(plan.passes.length).toBe(1);
