@@ -6,6 +6,8 @@ import { defaultScene, singleModelScene } from '../core/scenes/default-scene';
 import { subdivideModel } from '../core/subdivide';
 import { loadModelFile } from './load';
 import { loadSuzanne } from './suzanne';
+// The repo's pages and workers load Suzanne and dropped files through here: give them the decoder.
+import './draco-vite';
 
 /**
  * Scene names as every front end takes them: 'default' (the original evaluation's four

@@ -1,0 +1,13 @@
+/**
+ * octosort/webgl: octosort for a raw WebGL2 app that draws its own meshes with its own
+ * shaders. Build the orders (core `buildMeshOrders`, or `OctosortWorker` off the main thread),
+ * make an {@link OctosortDrawer} for the mesh, include the two GLSL chunks in your shaders
+ * (with `vertexPrelude` after `#version`), and each frame, with your program and vertex array
+ * bound, call `drawer.planAndDraw(view)`.
+ * @packageDocumentation
+ */
+export { OCTOSORT_FRAGMENT_CHUNK, OCTOSORT_UNIFORMS, OCTOSORT_VERTEX_CHUNK } from './chunks';
+export type { DrawOptions, DrawView, OctosortDrawerOptions, OutsideSlotsOption } from './drawer';
+export { DrawPlan, OctosortDrawer } from './drawer';
+export type { MultiDrawExtension, OctosortFeatureOptions, OctosortFeatures } from './features';
+export { OctosortFeatureError, octosortFeatures } from './features';

@@ -1,0 +1,106 @@
+import type { PreparedOrders, MeshInput } from '../core/prepare-orders';
+import type { SplitMode } from '../core/split/index';
+import type { BuildRequest, WorkerReply } from './protocol';
+
+/** The part of a Worker the client uses (a browser Worker fits; so does a test double). */
+export interface WorkerLike {
+  postMessage(message: unknown, transfer: Transferable[]): void;
+  addEventListener(type: 'message', listener: (e: MessageEvent) => void): void;
+  addEventListener(type: 'error', listener: (e: ErrorEvent) => void): void;
+  terminate(): void;
+}
+
+export interface WorkerBuildOptions {
+  /** Preprocessing: 'none' (default), 'long', 'intersections' or 'all' (see prepareOrders). */
+  readonly prepare?: SplitMode;
+  /** Outside orders: 'auto' (default), 'all' or 'off' (see buildMeshOrders). */
+  readonly outside?: 'auto' | 'all' | 'off';
+  readonly onProgress?: (stage: 'prepare' | 'orders', fraction: number) => void;
+  /**
+   * Transfer the input arrays to the worker instead of copying them (they are detached here
+   * afterwards; the result holds the mesh again). Default false.
+   */
+  readonly transferInput?: boolean;
+}
+
+export class OctosortWorkerError extends Error {
+  constructor(message: string) {
+    super(message);
+    this.name = 'OctosortWorkerError';
+  }
+}
+
+interface Waiting {
+  resolve(r: PreparedOrders): void;
+  reject(e: Error): void;
+  onProgress?: (stage: 'prepare' | 'orders', fraction: number) => void;
+}
+
+/**
+ * The page's side of octosort/worker: `build` posts a mesh and resolves with the prepared
+ * mesh and its orders (transferred back). Several builds may be in flight; each has its id.
+ * A worker that fails to load (a content security policy, a bad URL) rejects every pending
+ * and later build with the reason, so the app can fall back to `prepareOrders` on its thread.
+ */
+export class OctosortWorker {
+  private readonly waiting = new Map<number, Waiting>();
+  private nextId = 1;
+  private failure: string | null = null;
+
+  constructor(private readonly worker: WorkerLike) {
+    worker.addEventListener('message', (e: MessageEvent) => this.receive(e.data as WorkerReply));
+    worker.addEventListener('error', (e: ErrorEvent) => {
+      e.preventDefault?.();
+      this.fail(`octosort worker failed: ${e.message || 'the worker script could not be loaded'}`);
+    });
+  }
+
+  build(mesh: MeshInput, options: WorkerBuildOptions = {}): Promise<PreparedOrders> {
+    if (this.failure) return Promise.reject(new OctosortWorkerError(this.failure));
+    const id = this.nextId++;
+    const give = options.transferInput === true;
+    const positions = give ? mesh.positions : mesh.positions.slice();
+    const indices = give ? mesh.indices : mesh.indices.slice();
+    const normals = mesh.normals ? (give ? mesh.normals : mesh.normals.slice()) : undefined;
+    const request: BuildRequest = {
+      type: 'octosort:build',
+      id,
+      positions,
+      indices,
+      ...(normals ? { normals } : {}),
+      prepare: options.prepare ?? 'none',
+      outside: options.outside ?? 'auto',
+    };
+    const transfer = new Set<ArrayBufferLike>([positions.buffer, indices.buffer]);
+    if (normals) transfer.add(normals.buffer);
+    return new Promise((resolve, reject) => {
+      this.waiting.set(id, { resolve, reject, ...(options.onProgress ? { onProgress: options.onProgress } : {}) });
+      this.worker.postMessage(request, [...transfer] as ArrayBuffer[]);
+    });
+  }
+
+  /** Stops the worker; pending builds reject. */
+  terminate(): void {
+    this.worker.terminate();
+    this.fail('octosort worker terminated');
+  }
+
+  private receive(reply: WorkerReply): void {
+    if (!reply || typeof reply.type !== 'string' || !reply.type.startsWith('octosort:')) return;
+    const w = this.waiting.get(reply.id);
+    if (!w) return;
+    if (reply.type === 'octosort:progress') {
+      w.onProgress?.(reply.stage, reply.fraction);
+      return;
+    }
+    this.waiting.delete(reply.id);
+    if (reply.type === 'octosort:done') w.resolve(reply.result);
+    else w.reject(new OctosortWorkerError(reply.message));
+  }
+
+  private fail(message: string): void {
+    this.failure ??= message;
+    for (const w of this.waiting.values()) w.reject(new OctosortWorkerError(message));
+    this.waiting.clear();
+  }
+}

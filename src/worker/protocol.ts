@@ -1,0 +1,37 @@
+// Messages between a page and octosort/worker. Only plain data and typed arrays cross; the
+// large arrays are transferred (moved, not copied) both ways, so the sender's arrays are
+// detached afterwards (the client copies first unless told it may give them away).
+import type { MeshOrders } from '../core/mesh-orders';
+import type { PreparedOrders } from '../core/prepare-orders';
+import type { SplitMode } from '../core/split/index';
+
+export interface BuildRequest {
+  readonly type: 'octosort:build';
+  readonly id: number;
+  readonly positions: Float32Array;
+  readonly indices: Uint32Array;
+  readonly normals?: Float32Array;
+  readonly prepare: SplitMode;
+  readonly outside: 'auto' | 'all' | 'off';
+}
+
+export type WorkerReply =
+  | { readonly type: 'octosort:progress'; readonly id: number; readonly stage: 'prepare' | 'orders'; readonly fraction: number }
+  | { readonly type: 'octosort:done'; readonly id: number; readonly result: PreparedOrders }
+  | { readonly type: 'octosort:error'; readonly id: number; readonly message: string };
+
+/** Every buffer of a result, once (a buffer listed twice is a DataCloneError). */
+export function resultTransferables(r: PreparedOrders): ArrayBuffer[] {
+  const set = new Set<ArrayBufferLike>([r.positions.buffer, r.indices.buffer]);
+  if (r.normals) set.add(r.normals.buffer);
+  if (r.sourceTriangles) set.add(r.sourceTriangles.buffer);
+  addOrders(set, r.orders);
+  return [...set] as ArrayBuffer[];
+}
+
+function addOrders(set: Set<ArrayBufferLike>, m: MeshOrders): void {
+  set.add(m.orders.indices.buffer).add(m.orders.reach.buffer);
+  for (const t of m.orders.triangleOrder) set.add(t.buffer);
+  if (m.orders.keys) set.add(m.orders.keys.buffer);
+  if (m.outside) set.add(m.outside.indices.buffer);
+}

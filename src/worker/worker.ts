@@ -1,0 +1,9 @@
+// octosort/worker: a ready Web Worker entry. Create it as a module worker the way your
+// bundler likes, e.g. with a one-line file of your own
+//   // orders-worker.ts
+//   import 'octosort/worker';
+// and `new OctosortWorker(new Worker(new URL('./orders-worker.ts', import.meta.url), { type: 'module' }))`
+// on the page (OctosortWorker is in the core entry, `octosort`).
+import { serveOrderRequests, type WorkerScopeLike } from './serve';
+
+serveOrderRequests(self as unknown as WorkerScopeLike);
