@@ -1,10 +1,22 @@
 import { defineConfig } from 'vite';
 import { resolve } from 'node:path';
 
-// Pages: the demo (index.html), the benchmark (bench.html) and the headless render
-// endpoint (render.html) that the CLI and the browser tests drive.
+// The package's entry points, served from source in this repo (the examples import them by
+// their published names; the consumer test bundles the same examples from the packed package).
+export const PACKAGE_ENTRIES: Record<string, string> = {
+  octosort: 'src/index.ts',
+  'octosort/webgl': 'src/webgl/index.ts',
+  'octosort/worker': 'src/worker/worker.ts',
+  'octosort/io': 'src/io/index.ts',
+};
+
+// Pages: the demo (index.html), the benchmark (bench.html), the headless render endpoint
+// (render.html) that the CLI and the browser tests drive, and the examples.
 export default defineConfig({
   root: __dirname,
+  resolve: {
+    alias: Object.entries(PACKAGE_ENTRIES).map(([name, file]) => ({ find: new RegExp(`^${name}$`), replacement: resolve(__dirname, file) })),
+  },
   server: { host: '127.0.0.1', strictPort: false },
   worker: { format: 'es' },
   build: {
@@ -14,6 +26,7 @@ export default defineConfig({
         main: resolve(__dirname, 'index.html'),
         render: resolve(__dirname, 'render.html'),
         bench: resolve(__dirname, 'bench.html'),
+        'example-webgl': resolve(__dirname, 'examples/webgl/index.html'),
       },
     },
   },
@@ -22,7 +35,7 @@ export default defineConfig({
   // one at a time and Vite re-optimises mid-session ("504 outdated optimize dep", a reload),
   // which would make a cold CI run flaky.
   optimizeDeps: {
-    entries: ['index.html', 'render.html', 'bench.html'],
+    entries: ['index.html', 'render.html', 'bench.html', 'examples/*/index.html'],
     include: [
       'gl-matrix',
       'lil-gui',
