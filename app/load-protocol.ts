@@ -8,12 +8,12 @@ import type { Scene } from '../src/core/scene';
 /** A user's file, or a built-in scene that needs preprocessing (splitting takes seconds). */
 export type LoadJob = { kind: 'file'; file: File; prepare: SplitMode } | { kind: 'scene'; name: string; prepare: SplitMode };
 
-/** read: bytes of the file so far; parse: the format reader; split: preprocessing for orders; orders: the 8 fixed orders (and the outside orders). */
+/** read: bytes of the file so far; parse: the format reader; split: preprocessing for orders; orders: the 8 fixed orders (and the outside orders); the last two run as octosort/worker requests. */
 export type LoadStage = 'read' | 'parse' | 'split' | 'orders';
 
 export type LoadReply =
   | { type: 'progress'; stage: LoadStage; loaded: number; total: number }
-  | { type: 'done'; scene: Scene }
+  | { type: 'parsed'; scene: Scene }
   | { type: 'error'; message: string };
 
 /**

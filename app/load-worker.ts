@@ -1,11 +1,12 @@
-// Reads, parses and preprocesses models off the main thread: a 1M-triangle file takes
-// seconds to tokenise, weld and normalise, and splitting (src/core/split) takes as long
-// again, while the page must keep rendering. The result's buffers are transferred back.
-import { indexBytesFor, type Model } from '../src/core/mesh';
-import { allOutsideOrdersFit, fixedOrdersFor, outsideOrdersFor } from '../src/core/orders';
-import { prepareForOrdering } from '../src/core/prepared-model';
-import { singleModelScene } from '../src/core/scenes/default-scene';
+// The demo's loading worker: it reads and parses the user's files (and the built-in scenes
+// that get preprocessed) off the main thread, and it IS octosort/worker: importing the
+// library's worker entry installs its build handler on this same worker, so the page's
+// OctosortWorker client (model-loader.ts) asks it for the splitting and the orders exactly as
+// a user's app does. A 1M-triangle file takes seconds to tokenise, weld and normalise, and
+// splitting takes as long again, while the page must keep rendering.
+import '../src/worker/worker';
 import type { Scene } from '../src/core/scene';
+import { singleModelScene } from '../src/core/scenes/default-scene';
 import { loadModelFile } from '../src/io/load';
 import { loadScene } from '../src/io/scenes';
 import { transferList, type LoadJob, type LoadReply } from './load-protocol';
@@ -38,54 +39,24 @@ async function readWithProgress(file: File): Promise<Uint8Array> {
   return loaded === bytes.byteLength ? bytes : bytes.subarray(0, loaded);
 }
 
-async function run(job: LoadJob): Promise<Scene> {
-  if (job.kind === 'scene') {
-    post({ type: 'progress', stage: 'split', loaded: 0, total: 1 });
-    return loadScene(job.name, undefined, { prepare: job.prepare });
-  }
+/** The scene as parsed, unsplit and without orders: those are octosort/worker's requests. */
+async function parse(job: LoadJob): Promise<Scene> {
+  if (job.kind === 'scene') return loadScene(job.name);
   const bytes = await readWithProgress(job.file);
   post({ type: 'progress', stage: 'parse', loaded: 0, total: 1 });
-  let model = await loadModelFile(job.file.name, bytes);
-  if (job.prepare !== 'none') {
-    post({ type: 'progress', stage: 'split', loaded: 0, total: 1 });
-    model = prepareForOrdering(model, job.prepare);
-  }
-  return singleModelScene(model);
+  return singleModelScene(await loadModelFile(job.file.name, bytes));
 }
 
-/**
- * Builds the 8 fixed orders here too (about a second per million triangles), so the
- * fixed-order methods find them ready instead of building them on the page's thread; and
- * octosort's 18 outside orders where it keeps them all (its default 'auto' residency, when
- * they fit the memory budget; larger meshes get theirs one at a time from octosort's own
- * worker, src/methods/outside-order-worker.ts).
- */
-function withFixedOrders(scene: Scene): Scene {
-  post({ type: 'progress', stage: 'orders', loaded: 0, total: 1 });
-  const done = new Map<Model, Model>();
-  const objects = scene.objects.map((o) => {
-    let model = done.get(o.model);
-    if (!model) {
-      const triangles = o.model.mesh.indices.length / 3;
-      const indexBytes = indexBytesFor(o.model.mesh.positions.length / 3);
-      const outsideOrders = allOutsideOrdersFit(triangles, indexBytes) ? outsideOrdersFor(o.model) : undefined;
-      model = { ...o.model, fixedOrders: fixedOrdersFor(o.model), ...(outsideOrders ? { outsideOrders } : {}) };
-      done.set(o.model, model);
-    }
-    return { ...o, model };
-  });
-  return { ...scene, objects };
-}
-
-self.onmessage = async (e: MessageEvent<LoadJob>) => {
-  const job = e.data;
+self.addEventListener('message', async (e: MessageEvent) => {
+  const job = e.data as LoadJob | { type?: string };
+  if (!job || !('kind' in job)) return; // octosort/worker's own requests
   const what = job.kind === 'file' ? job.file.name : job.name;
   try {
-    const scene = withFixedOrders(await run(job));
-    post({ type: 'done', scene }, transferList(scene));
+    const scene = await parse(job);
+    post({ type: 'parsed', scene }, transferList(scene));
   } catch (error) {
     // ModelLoadError messages already start with the file name.
     const text = error instanceof Error ? error.message : String(error);
     post({ type: 'error', message: text.startsWith(what) ? text : `${what}: ${text}` });
   }
-};
+});

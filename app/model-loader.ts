@@ -1,6 +1,11 @@
 // The page's side of the loading worker: one worker per job (a failure or a runaway parse
-// is confined to it, and it is gone afterwards), progress reported as it comes.
+// is confined to it, and it is gone afterwards), progress reported as it comes. The worker
+// parses; then, as octosort/worker, it splits and builds the orders of each model through
+// the library's own client (OctosortWorker), as any app would.
+import type { Model } from '../src/core/mesh';
+import type { SplitMode } from '../src/core/prepared-model';
 import type { Scene } from '../src/core/scene';
+import { OctosortWorker } from '../src/worker/client';
 import { receivedScene, type LoadJob, type LoadReply, type LoadStage } from './load-protocol';
 
 export interface LoadProgress {
@@ -9,26 +14,64 @@ export interface LoadProgress {
   fraction: number | null;
 }
 
-export function loadInWorker(job: LoadJob, onProgress: (p: LoadProgress) => void): Promise<Scene> {
+export async function loadInWorker(job: LoadJob, onProgress: (p: LoadProgress) => void): Promise<Scene> {
   const what = job.kind === 'file' ? job.file.name : job.name;
+  const worker = new Worker(new URL('./load-worker.ts', import.meta.url), { type: 'module' });
+  try {
+    const orders = new OctosortWorker(worker);
+    const scene = await parseInWorker(worker, job, what, onProgress);
+    return await withOrders(scene, orders, job.prepare, what, onProgress);
+  } finally {
+    worker.terminate();
+  }
+}
+
+function parseInWorker(worker: Worker, job: LoadJob, what: string, onProgress: (p: LoadProgress) => void): Promise<Scene> {
   return new Promise<Scene>((resolve, reject) => {
-    const worker = new Worker(new URL('./load-worker.ts', import.meta.url), { type: 'module' });
-    worker.onmessage = (e: MessageEvent<LoadReply>) => {
+    const onMessage = (e: MessageEvent<LoadReply>) => {
       const r = e.data;
       if (r.type === 'progress') {
         onProgress({ stage: r.stage, fraction: r.stage === 'read' && r.total > 0 ? r.loaded / r.total : null });
         return;
       }
-      worker.terminate();
-      if (r.type === 'done') resolve(receivedScene(r.scene));
+      if (r.type !== 'parsed' && r.type !== 'error') return; // octosort/worker's replies
+      worker.removeEventListener('message', onMessage);
+      if (r.type === 'parsed') resolve(receivedScene(r.scene));
       else reject(new Error(r.message));
     };
+    worker.addEventListener('message', onMessage);
     // A worker that fails to start or throws outside its handler (a bundling error, out of
     // memory) reports here, outside our message protocol.
-    worker.onerror = (e) => {
-      worker.terminate();
-      reject(new Error(`${what}: the loader stopped (${e.message || 'worker error'})`));
-    };
+    worker.addEventListener('error', (e) => reject(new Error(`${what}: the loader stopped (${e.message || 'worker error'})`)));
     worker.postMessage(job);
   });
+}
+
+/**
+ * Each distinct model split (when `prepare` asks) and given its orders by octosort/worker.
+ * The parsed arrays are transferred to the worker and come back as the prepared mesh.
+ */
+async function withOrders(scene: Scene, orders: OctosortWorker, prepare: SplitMode, what: string, onProgress: (p: LoadProgress) => void): Promise<Scene> {
+  const done = new Map<Model, Model>();
+  const objects = [];
+  for (const o of scene.objects) {
+    let model = done.get(o.model);
+    if (!model) {
+      const r = await orders
+        .build(o.model.mesh, { prepare, outside: 'auto', transferInput: true, onProgress: (stage) => onProgress({ stage: stage === 'prepare' ? 'split' : 'orders', fraction: null }) })
+        .catch((e: unknown) => {
+          throw new Error(`${what}: ${e instanceof Error ? e.message : String(e)}`);
+        });
+      model = {
+        ...o.model,
+        mesh: { positions: r.positions, normals: r.normals ?? o.model.mesh.normals, indices: r.indices, bounds: r.orders.bounds },
+        fixedOrders: r.orders.orders,
+        ...(r.orders.outside ? { outsideOrders: r.orders.outside } : {}),
+        ...(r.split ? { split: r.split } : {}),
+      };
+      done.set(o.model, model);
+    }
+    objects.push({ ...o, model });
+  }
+  return { ...scene, objects };
 }
