@@ -6,6 +6,7 @@
  * The WebGL2 drawing is in `octosort/webgl`, the worker entry in `octosort/worker`, the file
  * loaders in `octosort/io`.
  * @packageDocumentation
+ * @module octosort
  */
 
 export { VERSION } from './version';

@@ -4,6 +4,7 @@
  * (glTF), and draco3d for Draco-compressed files. Every failure is a {@link ModelLoadError}
  * whose message starts with the file name.
  * @packageDocumentation
+ * @module octosort/io
  */
 export type { LoadOptions } from './load';
 export { MAX_MODEL_FILE_BYTES, MODEL_FILE_EXTENSIONS, isModelFileName, loadModelFile, parseModelFile } from './load';

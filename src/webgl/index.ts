@@ -5,6 +5,7 @@
  * (with `vertexPrelude` after `#version`), and each frame, with your program and vertex array
  * bound, call `drawer.planAndDraw(view)`.
  * @packageDocumentation
+ * @module octosort/webgl
  */
 export { OCTOSORT_FRAGMENT_CHUNK, OCTOSORT_UNIFORMS, OCTOSORT_VERTEX_CHUNK } from './chunks';
 export type { DrawOptions, DrawView, OctosortDrawerOptions, OutsideSlotsOption } from './drawer';
