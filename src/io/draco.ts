@@ -26,7 +26,7 @@ type CreateDecoderModule = (options?: DecoderModuleOptions) => Promise<DracoDeco
 let cached: Promise<DracoDecoderModule> | undefined;
 
 /** Where a page finds the Draco decoder: the URL of draco3d's draco_decoder.wasm, or a ready decoder module. */
-export type DracoSource = { readonly wasmUrl: string } | { readonly decoder: DracoDecoderModule | Promise<DracoDecoderModule> };
+export type DracoSource = { readonly wasmUrl: string | Promise<string> } | { readonly decoder: DracoDecoderModule | Promise<DracoDecoderModule> };
 
 let source: DracoSource | undefined;
 
@@ -64,7 +64,7 @@ async function createDecoder(): Promise<DracoDecoderModule> {
   if (!source) {
     throw new Error("this file is Draco-compressed; call configureDraco({ wasmUrl }) from 'octosort/io' first, with the URL of draco3d/draco_decoder.wasm (Vite: import wasmUrl from 'draco3d/draco_decoder.wasm?url')");
   }
-  const wasmUrl = source.wasmUrl;
+  const wasmUrl = await source.wasmUrl;
   const response = await fetch(wasmUrl);
   if (!response.ok) throw new Error(`could not fetch the Draco decoder ${wasmUrl}: HTTP ${response.status}`);
   const wasmBinary = await response.arrayBuffer();

@@ -65,6 +65,23 @@ describe('the packed tarball', () => {
     }
   });
 
+  it('keeps the core entry free of loaders, Draco and demo code (only what it imports, transitively)', () => {
+    const dist = join(project, 'node_modules/octosort/dist');
+    const closure = (file: string, seen = new Set<string>()): Set<string> => {
+      if (seen.has(file)) return seen;
+      seen.add(file);
+      const code = readFileSync(file, 'utf8');
+      for (const m of code.matchAll(/^\s*(?:import|export)\b[^;"']*?(?:\bfrom\s*)?["'](\.[^"']+)["']/gm)) closure(resolve(file, '..', m[1]), seen);
+      return seen;
+    };
+    const core = [...closure(join(dist, 'index.js'))].map((f) => readFileSync(f, 'utf8')).join('\n');
+    for (const marker of ['@gltf-transform', 'draco3d', 'ModelLoadError', 'lil-gui', 'BUILTIN_MODELS', 'getContext(', 'WebGL2RenderingContext']) {
+      expect(core.includes(marker), marker).toBe(false);
+    }
+    const webgl = [...closure(join(dist, 'webgl.js'))].map((f) => readFileSync(f, 'utf8')).join('\n');
+    expect(webgl.includes('@gltf-transform')).toBe(false);
+  });
+
   it('keeps the dependencies of a user\'s app to what the library needs at run time', () => {
     expect(Object.keys(libraryManifest.dependencies).sort()).toEqual(['gl-matrix', 'robust-predicates']);
     for (const tool of ['vite', 'playwright-core', 'pngjs', 'tsx', 'lil-gui', 'vitest', 'typescript']) {

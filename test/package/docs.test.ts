@@ -1,0 +1,32 @@
+// The API reference (docs/api, TypeDoc) covers every run-time export of every entry point: an
+// export added without `npm run docs` fails here. (Type-only exports are checked by the
+// consumer test's type check.)
+import { readFileSync } from 'node:fs';
+import { resolve } from 'node:path';
+import { describe, expect, it } from 'vitest';
+import * as core from '../../src/index';
+import * as webgl from '../../src/webgl/index';
+import * as io from '../../src/io/index';
+
+const root = resolve(__dirname, '../..');
+const pages: Array<[string, Record<string, unknown>]> = [
+  ['octosort', core],
+  ['octosort_webgl', webgl],
+  ['octosort_io', io],
+];
+
+describe('docs/api', () => {
+  for (const [page, module] of pages) {
+    it(`documents every export of ${page.replace('_', '/')}`, () => {
+      const html = readFileSync(resolve(root, `docs/api/modules/${page}.html`), 'utf8');
+      const names = Object.keys(module);
+      expect(names.length).toBeGreaterThan(3);
+      const missing = names.filter((n) => !html.includes(`>${n}<`) && !html.includes(`#${n.toLowerCase()}`));
+      expect(missing).toEqual([]);
+    });
+  }
+
+  it('is linked from the README', () => {
+    expect(readFileSync(resolve(root, 'README.md'), 'utf8')).toContain('(docs/api/index.html)');
+  });
+});
