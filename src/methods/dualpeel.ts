@@ -6,6 +6,7 @@ import { Program } from '../gl/program';
 import { TexelProbe, type ProbeResult } from '../gl/query';
 import { applyPassState, premultipliedOver } from '../gl/state';
 import dualFrag from '../gl/shaders/dualpeel.frag?raw';
+import shadeFragmentGlsl from '../gl/shaders/shade-fragment.glsl?raw';
 import compositeFrag from '../gl/shaders/dualpeel-composite.frag?raw';
 import copyFrag from '../gl/shaders/peel-copy.frag?raw';
 import { bindSampler, FullscreenTriangle, fullscreenProgram, TextureBlit, unbindSamplers } from './fullscreen';
@@ -79,7 +80,7 @@ export class DualPeelMethod implements TransparencyMethod {
   constructor(private readonly ctx: GlContext, options: MethodOptions = {}) {
     this.options = parseDualPeelOptions(options);
     const f = formats(ctx.gl);
-    this.geometry = new Program(ctx, 'dualpeel:peel', { vertex: PEEL_VERTEX, fragment: dualFrag });
+    this.geometry = new Program(ctx, 'dualpeel:peel', { vertex: PEEL_VERTEX, fragment: `${shadeFragmentGlsl}\n${dualFrag}` });
     this.copy = new TextureBlit(ctx, 'dualpeel:back-blend', copyFrag);
     this.composite = fullscreenProgram(ctx, 'dualpeel:composite', compositeFrag);
     this.fullscreen = new FullscreenTriangle(ctx, 'dualpeel:fullscreen');

@@ -7,6 +7,7 @@ import { applyPassState, premultipliedOver } from '../gl/state';
 import shadeGlsl from '../gl/shaders/shade.glsl?raw';
 import octantVert from '../gl/shaders/octant.vert?raw';
 import octantDiscardFrag from '../gl/shaders/octant-discard.frag?raw';
+import shadeFragmentGlsl from '../gl/shaders/shade-fragment.glsl?raw';
 import { bindTarget, MeshIndexBuffers } from './mesh-indices';
 import { ObjectUniforms, setShadingUniforms } from './object-uniforms';
 import type { Frame, MethodDescriptor, RenderObject, RenderTarget, TransparencyMethod } from './types';
@@ -27,7 +28,7 @@ export class McfoMethod implements TransparencyMethod {
   private readonly meshes: MeshIndexBuffers<null>;
 
   constructor(private readonly ctx: GlContext) {
-    this.program = new Program(ctx, 'mcfo', { vertex: `${shadeGlsl}\n${octantVert}`, fragment: octantDiscardFrag });
+    this.program = new Program(ctx, 'mcfo', { vertex: `${shadeGlsl}\n${octantVert}`, fragment: `${shadeFragmentGlsl}\n${octantDiscardFrag}` });
     this.meshes = new MeshIndexBuffers(ctx, 'mcfo');
   }
 

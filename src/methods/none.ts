@@ -6,12 +6,13 @@ import { applyPassState, premultipliedOver } from '../gl/state';
 import shadeGlsl from '../gl/shaders/shade.glsl?raw';
 import unsortedVert from '../gl/shaders/unsorted.vert?raw';
 import colorFrag from '../gl/shaders/color.frag?raw';
+import shadeFragmentGlsl from '../gl/shaders/shade-fragment.glsl?raw';
 import { bindTarget } from './mesh-indices';
 import { drawObjects, ObjectUniforms } from './object-uniforms';
 import type { Frame, MethodDescriptor, RenderObject, RenderTarget, TransparencyMethod } from './types';
 
 /** Vertex source of the plain shaded draw, shared with `sort`. */
-export const UNSORTED_PROGRAM = { vertex: `${shadeGlsl}\n${unsortedVert}`, fragment: colorFrag };
+export const UNSORTED_PROGRAM = { vertex: `${shadeGlsl}\n${unsortedVert}`, fragment: `${shadeFragmentGlsl}\n${colorFrag}` };
 
 /**
  * Method `none` (report 5.1): every object drawn once in its stored triangle order, blending

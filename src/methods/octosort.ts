@@ -12,6 +12,7 @@ import { applyPassState, premultipliedOver } from '../gl/state';
 import shadeGlsl from '../gl/shaders/shade.glsl?raw';
 import octosortVert from '../gl/shaders/octosort.vert?raw';
 import octosortFrag from '../gl/shaders/octosort.frag?raw';
+import shadeFragmentGlsl from '../gl/shaders/shade-fragment.glsl?raw';
 import { OCTOSORT_FRAGMENT_CHUNK, OCTOSORT_VERTEX_CHUNK } from '../webgl/chunks';
 import { OctosortDrawer, type OutsideSlotsOption } from '../webgl/drawer';
 import { octosortFeatures } from '../webgl/features';
@@ -140,7 +141,7 @@ export class OctosortMethod implements TransparencyMethod {
     this.useClipDistance = features.clipDistance;
     this.useMultiDraw = features.multiDraw;
     const vertex = `${features.vertexPrelude}\n${shadeGlsl}\n${OCTOSORT_VERTEX_CHUNK}\n${octosortVert}`;
-    const fragment = `precision highp float;\nprecision highp int;\n${OCTOSORT_FRAGMENT_CHUNK}\n${octosortFrag}`;
+    const fragment = `${shadeFragmentGlsl}\nprecision highp int;\n${OCTOSORT_FRAGMENT_CHUNK}\n${octosortFrag}`;
     this.program = new Program(ctx, 'octosort', { vertex, fragment });
     this.plainProgram = new Program(ctx, 'octosort:plain', UNSORTED_PROGRAM);
   }

@@ -8,6 +8,7 @@ import { applyPassState, premultipliedOver } from '../gl/state';
 import shadeGlsl from '../gl/shaders/shade.glsl?raw';
 import peelVert from '../gl/shaders/peel.vert?raw';
 import peelFrag from '../gl/shaders/peel.frag?raw';
+import shadeFragmentGlsl from '../gl/shaders/shade-fragment.glsl?raw';
 import copyFrag from '../gl/shaders/peel-copy.frag?raw';
 import { bindSampler, FullscreenTriangle, TextureBlit, unbindSamplers } from './fullscreen';
 import { drawObjects, ObjectUniforms, setShadingUniforms } from './object-uniforms';
@@ -118,7 +119,7 @@ export class DepthPeelMethod implements TransparencyMethod {
     this.options = parsePeelOptions(options, ctx.caps);
     const f = formats(ctx.gl);
     const accumSpec: AttachmentSpec = this.options.accumulation === 'rgba32f' ? f.rgba32f : f.rgba16f;
-    this.geometry = new Program(ctx, 'peel:layer', { vertex: PEEL_VERTEX, fragment: peelFrag, defines: this.options.ties === 'keep' ? ['#define KEEP_TIES 1'] : [] });
+    this.geometry = new Program(ctx, 'peel:layer', { vertex: PEEL_VERTEX, fragment: `${shadeFragmentGlsl}\n${peelFrag}`, defines: this.options.ties === 'keep' ? ['#define KEEP_TIES 1'] : [] });
     this.copy = new TextureBlit(ctx, 'peel:copy', copyFrag);
     this.fullscreen = new FullscreenTriangle(ctx, 'peel:fullscreen');
     this.probe = new TexelProbe(ctx, 'peel:probe', 'depth', this.fullscreen);

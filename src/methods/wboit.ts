@@ -7,6 +7,7 @@ import { applyPassState, type PassState } from '../gl/state';
 import shadeGlsl from '../gl/shaders/shade.glsl?raw';
 import unsortedVert from '../gl/shaders/unsorted.vert?raw';
 import accumulateFrag from '../gl/shaders/wboit-accumulate.frag?raw';
+import shadeFragmentGlsl from '../gl/shaders/shade-fragment.glsl?raw';
 import { drawObjects, ObjectUniforms } from './object-uniforms';
 import { layoutDefines, WboitComposite, type WboitLayout } from './wboit-composite';
 import type { Frame, MethodDescriptor, MethodOptions, RenderObject, RenderTarget, TransparencyMethod } from './types';
@@ -94,7 +95,7 @@ export class WboitMethod implements TransparencyMethod {
     this.targets = new Framebuffer(ctx, `wboit:targets:${this.blendPath}`, { colors: [f.rgba16f, f.r16f], depth: null });
     this.program = new Program(ctx, `wboit:accumulate:${this.blendPath}`, {
       vertex: `${shadeGlsl}\n${unsortedVert}`,
-      fragment: accumulateFrag,
+      fragment: `${shadeFragmentGlsl}\n${accumulateFrag}`,
       defines: layoutDefines(this.blendPath),
     });
     this.composite = new WboitComposite(ctx, this.blendPath);

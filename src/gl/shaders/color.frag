@@ -4,5 +4,5 @@ in vec4 vColor;
 layout(location = 0) out vec4 outColor;
 
 void main(void) {
-    outColor = vColor;
+    outColor = shadedFragment(vColor);
 }

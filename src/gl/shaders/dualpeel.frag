@@ -50,8 +50,8 @@ void main(void) {
         return;
     }
     if (z == near) {
-        outFront = front + (1.0 - front.a) * vColor;
+        outFront = front + (1.0 - front.a) * shadedFragment(vColor);
     } else {
-        outBack = vColor;
+        outBack = shadedFragment(vColor);
     }
 }

@@ -14,5 +14,5 @@ layout(location = 0) out vec4 outColor;
 void main(void) {
     bvec3 positiveSide = greaterThan(vModelCoord, uCameraModel);
     if (any(notEqual(bvec3(uOctant), positiveSide))) discard;
-    outColor = vColor;
+    outColor = shadedFragment(vColor);
 }

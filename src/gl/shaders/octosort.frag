@@ -6,5 +6,5 @@ layout(location = 0) out vec4 outColor;
 
 void main(void) {
     if (!octosortKeepFragment()) discard;
-    outColor = vColor;
+    outColor = shadedFragment(vColor);
 }

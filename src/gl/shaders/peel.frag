@@ -48,7 +48,7 @@ void main(void) {
 #endif
     }
     gl_FragDepth = gl_FragCoord.z;
-    outColor = vColor;
+    outColor = shadedFragment(vColor);
 #ifdef KEEP_TIES
     outTriangle = vTriangle;
 #endif

@@ -34,7 +34,7 @@ float wboitWeight(float alpha) {
 }
 
 void main(void) {
-    vec4 c = vColor;
+    vec4 c = shadedFragment(vColor);
     float w = wboitWeight(c.a);
 #if WBOIT_SEPARATE
     // One blend function for both attachments: (ONE, ONE) on rgb, (ZERO, ONE_MINUS_SRC_ALPHA)
