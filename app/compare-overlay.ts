@@ -16,9 +16,8 @@ export class CompareOverlay {
   constructor() {
     this.root = div('compare');
     this.root.hidden = true;
-    // The heat map is not inside the overlay: the overlay is a stacking context, and
-    // mix-blend-mode blends only with what is inside its own stacking context, which would
-    // show the heat map's black (no error) instead of the image under it.
+    // The heat map marks only the pixels over the error threshold, opaque, and is transparent
+    // everywhere else (errorOverlay), so the two halves under it stay exactly as rendered.
     this.heat = document.createElement('canvas');
     this.heat.className = 'compare-heat';
     this.heat.hidden = true;

@@ -2,7 +2,7 @@
 // into two offscreen targets; the canvas shows the left half of one beside the right half of
 // the other, and every MEASURE_INTERVAL_MS both are read back for the error figures. Nothing
 // here exists while the view is off, so the normal frame pays nothing for it.
-import { compareImages, coverageMask, errorHeatmap, type ImageError } from '../src/core/metrics';
+import { compareImages, coverageMask, errorOverlay, type ImageError } from '../src/core/metrics';
 import { flipRows, type RgbaImage } from '../src/core/image';
 import type { GlContext } from '../src/gl/context';
 import { Framebuffer, formats } from '../src/gl/framebuffer';
@@ -10,9 +10,12 @@ import type { RenderTarget } from '../src/methods/types';
 
 export const MEASURE_INTERVAL_MS = 500;
 
+/** The error figure's threshold (pctOver2): the overlay marks exactly the pixels it counts. */
+export const COMPARE_THRESHOLD = 2;
+
 export interface CompareMeasurement {
   error: ImageError;
-  /** Top-down heat map (see heatColour), or null when not asked for. */
+  /** Top-down overlay of the pixels off by more than 2/255 (see errorOverlay), or null when not asked for. */
   heatmap: RgbaImage | null;
 }
 
@@ -106,7 +109,7 @@ export class CompareView {
     const error = compareImages(reference, test, coverageMask(images, background));
     let heatmap: RgbaImage | null = null;
     if (withHeatmap) {
-      heatmap = errorHeatmap(reference, test);
+      heatmap = errorOverlay(reference, test, COMPARE_THRESHOLD);
       flipRows(heatmap.data, heatmap.width, heatmap.height);
     }
     return { error, heatmap };

@@ -116,6 +116,42 @@ export function errorHeatmap(reference: RgbaImage, test: RgbaImage): RgbaImage {
   return out;
 }
 
+/**
+ * Marker colours of `errorOverlay`, by error: magenta (just over the threshold) through violet
+ * to white. Magenta-violet with equal red and blue is a colour the position shading of a model
+ * in its normalised box can only reach at one corner, and lit shading never (its colour is the
+ * position colour scaled by one shade, plus a grey highlight), so a marker reads as a marker.
+ */
+export function overlayColour(e: number): [number, number, number] {
+  if (e <= 16) return [255, 0, 255];
+  if (e <= 64) return [255, Math.round(((e - 16) * 160) / 48), 255];
+  return [255, 255, 255];
+}
+
+/**
+ * The compare view's overlay: transparent (alpha 0) where the largest channel error is at most
+ * `threshold`, an opaque marker (overlayColour) where it is larger, so the image under it stays
+ * clean wherever the method agrees with the truth within the figure's threshold (2/255).
+ */
+export function errorOverlay(reference: RgbaImage, test: RgbaImage, threshold = 2): RgbaImage {
+  checkSameSize(reference, test);
+  const out = createImage(reference.width, reference.height);
+  const a = reference.data, b = test.data, d = out.data;
+  for (let o = 0; o < d.length; o += 4) {
+    const e = Math.max(Math.abs(a[o] - b[o]), Math.abs(a[o + 1] - b[o + 1]), Math.abs(a[o + 2] - b[o + 2]));
+    if (e <= threshold) {
+      d[o] = d[o + 1] = d[o + 2] = d[o + 3] = 0;
+      continue;
+    }
+    const c = overlayColour(e);
+    d[o] = c[0];
+    d[o + 1] = c[1];
+    d[o + 2] = c[2];
+    d[o + 3] = 255;
+  }
+  return out;
+}
+
 export interface StackOptions {
   /** Pixels between images; default 2. */
   gap?: number;

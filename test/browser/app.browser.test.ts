@@ -320,6 +320,24 @@ describe('demo page', () => {
     // The unsorted draw is far from the truth; a per-frame sort is close.
     expect(none.pctOver2).toBeGreaterThan(5);
     expect(sorted.mae).toBeLessThan(none.mae / 3);
+    // The heat map marks exactly the pixels the figure counts (over 2/255), opaque, and is
+    // transparent everywhere else, so the image under it stays clean.
+    const heat = () => s.page.evaluate(() => {
+      const c = document.querySelector('.compare-heat') as HTMLCanvasElement;
+      const d = c.getContext('2d')!.getImageData(0, 0, c.width, c.height).data;
+      let opaque = 0, partial = 0;
+      for (let i = 3; i < d.length; i += 4) if (d[i] === 255) opaque++; else if (d[i] !== 0) partial++;
+      return { opaque, partial };
+    });
+    await expect.poll(async () => {
+      const e = (await state()).compareError!.error;
+      const h = await heat();
+      return h.partial === 0 && h.opaque === Math.round((e.pctOver2 / 100) * e.pixels);
+    }, { timeout: 10_000 }).toBe(true);
+    await menuSelect('Method').selectOption('none');
+    await measured('none');
+    const marked = await heat();
+    expect(marked.opaque).toBeGreaterThan(1000);
     await menuCheckbox('Split view').uncheck();
     await settle();
     expect((await state()).compareFigure).toBeNull();

@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { createImage, type RgbaImage } from '../../src/core/image';
-import { compareImages, coverageMask, errorHeatmap, heatColour, hstackImages } from '../../src/core/metrics';
+import { compareImages, coverageMask, errorHeatmap, errorOverlay, heatColour, hstackImages } from '../../src/core/metrics';
 
 function solid(w: number, h: number, rgb: [number, number, number]): RgbaImage {
   const img = createImage(w, h);
@@ -127,5 +127,17 @@ describe('hstackImages', () => {
     const g = hstackImages([a, b], { gap: 0, fill: [0, 0, 0] });
     expect(g.width).toBe(5);
     expect(px(g, 2, 0)).toEqual([4, 5, 6, 255]);
+  });
+});
+
+describe('errorOverlay (the compare view\'s heat map)', () => {
+  it('is transparent up to the threshold and an opaque marker above it', () => {
+    const ref = createImage(4, 1), test = createImage(4, 1);
+    ref.data.set([10, 10, 10, 255, 10, 10, 10, 255, 10, 10, 10, 255, 10, 10, 10, 255]);
+    test.data.set([10, 10, 10, 255, 12, 9, 10, 255, 13, 10, 10, 255, 200, 10, 10, 255]);
+    const o = errorOverlay(ref, test, 2);
+    expect(Array.from(o.data.subarray(0, 8))).toEqual([0, 0, 0, 0, 0, 0, 0, 0]);
+    expect(Array.from(o.data.subarray(8, 12))).toEqual([255, 0, 255, 255]);
+    expect(Array.from(o.data.subarray(12, 16))).toEqual([255, 255, 255, 255]);
   });
 });
