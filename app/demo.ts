@@ -34,7 +34,7 @@ export class Demo {
   private shownScene: string | null = null;
   private loads = 0;
 
-  constructor(ctx: GlContext, canvas: HTMLCanvasElement, private readonly notices: Notices, menuContainer: HTMLElement) {
+  constructor(private readonly ctx: GlContext, canvas: HTMLCanvasElement, private readonly notices: Notices, menuContainer: HTMLElement) {
     this.methods = availability(ctx.caps).map((a) => ({ ...a, description: getMethod(a.id).description }));
     const runnable = this.methods.filter((m) => !m.reason).map((m) => m.id);
     this.settings = settingsFromQuery(location.search, { methods: runnable, scenes: this.library.names() });
@@ -92,6 +92,11 @@ export class Demo {
   /** Which orders each shown model arrived with, built in the loading worker (for tests). */
   prebuiltOrders(): Array<{ name: string; fixed: boolean; outside: boolean }> {
     return (this.pipeline.scene?.scene.objects ?? []).map((o) => ({ name: o.name, fixed: !!o.model.fixedOrders, outside: !!o.model.outsideOrders }));
+  }
+
+  /** GPU bytes held by every live resource of the context (scene, methods, compare targets, timers). */
+  get gpuBytes(): number {
+    return this.ctx.bytesHeld();
   }
 
   get loading(): boolean {

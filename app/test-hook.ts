@@ -1,4 +1,4 @@
-// window.octosortDemo: what the browser tests read (and the one thing they set) without
+// window.octosortDemo: what the browser tests read (and the settings they change) without
 // scraping the menu. Plain JSON values only, so they cross page.evaluate unchanged.
 import type { Demo } from './demo';
 import type { Notices } from './notices';
@@ -17,6 +17,10 @@ export interface DemoTestHook {
   frameCount(): number;
   stats(): ReturnType<Demo['stats']['snapshot']>;
   setCameraMode(mode: CameraMode): boolean;
+  /** A setting change exactly as the menu makes it (false: refused). */
+  change(key: string, value: unknown): boolean;
+  /** GPU bytes held by every live resource of the context (the leak check). */
+  gpuBytes(): number;
   prebuiltOrders(): ReturnType<Demo['prebuiltOrders']>;
 }
 
@@ -35,6 +39,8 @@ export function installTestHook(demo: Demo, notices: Notices): void {
     stats: () => demo.stats.snapshot(performance.now()),
     prebuiltOrders: () => demo.prebuiltOrders(),
     setCameraMode: (mode) => (CAMERA_MODES as readonly string[]).includes(mode) && demo.change('camera', mode),
+    change: (key, value) => demo.change(key as never, value as never),
+    gpuBytes: () => demo.gpuBytes,
   };
   (window as unknown as { octosortDemo: DemoTestHook }).octosortDemo = hook;
 }
