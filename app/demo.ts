@@ -1,6 +1,7 @@
 // The demo's decisions: what each settings change does (switch the method, load a scene,
 // restart the averages, update the URL) and how a user's file becomes a scene. The parts it
 // drives each do one thing; this is where they meet.
+import { DEFAULT_GPU_BUDGET_BYTES } from '../src/methods/gpu-budget';
 import type { GlContext } from '../src/gl/context';
 import { GpuTimer } from '../src/gl/timer';
 import { availability, getMethod } from '../src/methods/registry';
@@ -39,7 +40,7 @@ export class Demo {
     const runnable = this.methods.filter((m) => !m.reason).map((m) => m.id);
     this.settings = settingsFromQuery(location.search, { methods: runnable, scenes: this.library.names() });
     if (!runnable.includes(this.settings.method)) this.settings.method = runnable[0] ?? defaultSettings().method;
-    this.pipeline = new Pipeline(ctx, this.settings.method);
+    this.pipeline = new Pipeline(ctx, this.settings.method, gpuBudgetFromUrl(notices));
     this.rig.setMode(this.settings.camera);
     const files = attachFileInput((list) => void this.loadFiles(list));
     this.menu = new Menu(menuContainer, this.settings, this.methods, this.library.names(), {
@@ -92,6 +93,12 @@ export class Demo {
   /** Which orders each shown model arrived with, built in the loading worker (for tests). */
   prebuiltOrders(): Array<{ name: string; fixed: boolean; outside: boolean }> {
     return (this.pipeline.scene?.scene.objects ?? []).map((o) => ({ name: o.name, fixed: !!o.model.fixedOrders, outside: !!o.model.outsideOrders }));
+  }
+
+  /** The budget's estimate for the scene and methods shown, beside the bytes they hold (tests). */
+  gpuEstimate(): { estimate: number; held: number } | null {
+    const e = this.pipeline.estimate();
+    return e ? { estimate: e.total, held: this.pipeline.meshAndMethodBytes } : null;
   }
 
   /** GPU bytes held by every live resource of the context (scene, methods, compare targets, timers). */
@@ -223,4 +230,17 @@ function progressLabel(what: string, p: LoadProgress): string {
 /** Resolves after the browser has painted once (so a progress label is on screen). */
 function nextPaint(): Promise<void> {
   return new Promise((r) => requestAnimationFrame(() => setTimeout(r, 0)));
+}
+
+/**
+ * The GPU memory budget (?gpuBudget=MB, decimal megabytes; default 2 GB): a scene or method
+ * that would need more is refused with what it needs instead of exhausting the device.
+ */
+function gpuBudgetFromUrl(notices: Notices): number {
+  const text = new URLSearchParams(location.search).get('gpuBudget');
+  if (text === null) return DEFAULT_GPU_BUDGET_BYTES;
+  const mb = Number(text);
+  if (Number.isFinite(mb) && mb > 0) return mb * 1e6;
+  notices.showError(`gpuBudget=${text} is not a positive number of MB; using ${DEFAULT_GPU_BUDGET_BYTES / 1e6} MB`);
+  return DEFAULT_GPU_BUDGET_BYTES;
 }

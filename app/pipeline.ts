@@ -5,6 +5,7 @@
 import type { Scene } from '../src/core/scene';
 import type { GlContext } from '../src/gl/context';
 import { GpuScene } from '../src/methods/gpu-scene';
+import { checkGpuBudget, DEFAULT_GPU_BUDGET_BYTES, estimateGpuBytes, type GpuEstimate } from '../src/methods/gpu-budget';
 import { createMethod } from '../src/methods/registry';
 import type { TransparencyMethod } from '../src/methods/types';
 
@@ -18,7 +19,17 @@ export class Pipeline {
   private width = 1;
   private height = 1;
 
-  constructor(private readonly ctx: GlContext, private methodId: string) {}
+  /** `budgetBytes`: scenes and methods that would need more GPU memory are refused before any upload. */
+  constructor(private readonly ctx: GlContext, private methodId: string, readonly budgetBytes = DEFAULT_GPU_BUDGET_BYTES) {}
+
+  /** The estimate the budget checks for the current scene and methods (tests compare it with what they hold). */
+  estimate(): GpuEstimate | null {
+    return this.gpuScene ? estimateGpuBytes(this.gpuScene.scene, this.methodsFor(this.methodId, !!this.reference)) : null;
+  }
+
+  private methodsFor(id: string, withTruth: boolean): Array<{ id: string }> {
+    return withTruth ? [{ id }, { id: GROUND_TRUTH }] : [{ id }];
+  }
 
   get scene(): GpuScene | null {
     return this.gpuScene;
@@ -26,6 +37,15 @@ export class Pipeline {
 
   get method(): TransparencyMethod | null {
     return this.current;
+  }
+
+  /**
+   * Per-mesh GPU bytes of the scene, the method and the ground truth, without the
+   * size-dependent targets: what the budget's estimate counts.
+   */
+  get meshAndMethodBytes(): number {
+    const prefix = (m: TransparencyMethod | null) => (m ? this.ctx.bytesHeld(`${m.id}:`) : 0);
+    return (this.gpuScene?.byteLength ?? 0) + prefix(this.current) + prefix(this.reference);
   }
 
   /** GPU bytes of the method and the scene's meshes (the ground truth is not counted). */
@@ -38,6 +58,7 @@ export class Pipeline {
    * stay as they were and the error is thrown.
    */
   setScene(scene: Scene): void {
+    checkGpuBudget(scene, this.methodsFor(this.methodId, !!this.reference), this.budgetBytes);
     const gpu = new GpuScene(this.ctx, scene);
     let method: TransparencyMethod | null = null;
     let reference: TransparencyMethod | null = null;
@@ -63,6 +84,7 @@ export class Pipeline {
       this.methodId = id;
       return;
     }
+    checkGpuBudget(this.gpuScene.scene, this.methodsFor(id, !!this.reference), this.budgetBytes);
     const method = this.build(id, this.gpuScene);
     this.current?.dispose();
     this.current = method;
@@ -71,7 +93,10 @@ export class Pipeline {
 
   /** The ground-truth method, created on first use (the compare view turning on). */
   groundTruth(): TransparencyMethod | null {
-    if (!this.reference && this.gpuScene) this.reference = this.build(GROUND_TRUTH, this.gpuScene);
+    if (!this.reference && this.gpuScene) {
+      checkGpuBudget(this.gpuScene.scene, this.methodsFor(this.methodId, true), this.budgetBytes);
+      this.reference = this.build(GROUND_TRUTH, this.gpuScene);
+    }
     return this.reference;
   }
 

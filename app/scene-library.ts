@@ -4,12 +4,18 @@
 import type { SplitMode } from '../src/core/prepared-model';
 import type { Scene } from '../src/core/scene';
 import { loadScene, sceneNames } from '../src/io/scenes';
+import { builtinNames } from '../src/core/scenes/builtins';
 import { loadInWorker, type LoadProgress } from './model-loader';
 
 export type ProgressListener = (p: LoadProgress) => void;
 
 export class SceneLibrary {
-  private readonly builtins = sceneNames();
+  /**
+   * The default scene, each built-in model, then every larger variant ('sphere@100k' ..
+   * 'sphere@5m'): the huge ones are how the demo shows the worker, the memory budget and the
+   * methods at millions of triangles.
+   */
+  private readonly builtins = [...new Set([...sceneNames(), ...builtinNames()])];
   /** The user's files, kept to build them again with another preprocessing. */
   private readonly files = new Map<string, File>();
   private readonly cache = new Map<string, Promise<Scene>>();
@@ -37,9 +43,10 @@ export class SceneLibrary {
   }
 
   /**
-   * A scene with its models preprocessed by `prepare`. Built-in scenes without preprocessing
-   * are generated here (about 10k triangles each, cached by src/io); everything else runs in
-   * the worker, because splitting and parsing take long enough to freeze the page.
+   * A scene with its models preprocessed by `prepare`. Small built-in scenes without
+   * preprocessing are generated here (about 10k-100k triangles each, cached by src/io);
+   * everything else runs in the worker, because splitting, parsing and generating a million
+   * triangles or more (`@1m`, `@5m`) take long enough to freeze the page.
    */
   load(name: string, prepare: SplitMode, onProgress: ProgressListener): Promise<Scene> {
     const k = key(name, prepare);
@@ -48,7 +55,7 @@ export class SceneLibrary {
     const file = this.files.get(name);
     if (file) p = loadInWorker({ kind: 'file', file, prepare }, onProgress).then((s) => ({ ...s, name }));
     else if (!this.builtins.includes(name)) p = Promise.reject(new Error(`unknown scene '${name}'`));
-    else if (prepare === 'none') p = loadScene(name);
+    else if (prepare === 'none' && !/@\d+m$/i.test(name)) p = loadScene(name);
     else p = loadInWorker({ kind: 'scene', name, prepare }, onProgress);
     this.cache.set(k, p);
     p.catch(() => this.cache.delete(k));

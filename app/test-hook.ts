@@ -21,6 +21,8 @@ export interface DemoTestHook {
   change(key: string, value: unknown): boolean;
   /** GPU bytes held by every live resource of the context (the leak check). */
   gpuBytes(): number;
+  /** The budget's estimate for what is shown, and what the scene and methods hold. */
+  gpuEstimate(): { estimate: number; held: number } | null;
   prebuiltOrders(): ReturnType<Demo['prebuiltOrders']>;
 }
 
@@ -41,6 +43,7 @@ export function installTestHook(demo: Demo, notices: Notices): void {
     setCameraMode: (mode) => (CAMERA_MODES as readonly string[]).includes(mode) && demo.change('camera', mode),
     change: (key, value) => demo.change(key as never, value as never),
     gpuBytes: () => demo.gpuBytes,
+    gpuEstimate: () => demo.gpuEstimate(),
   };
   (window as unknown as { octosortDemo: DemoTestHook }).octosortDemo = hook;
 }

@@ -9,6 +9,7 @@ import octantVert from '../gl/shaders/octant.vert?raw';
 import octantDiscardFrag from '../gl/shaders/octant-discard.frag?raw';
 import shadeFragmentGlsl from '../gl/shaders/shade-fragment.glsl?raw';
 import { bindTarget, MeshIndexBuffers } from './mesh-indices';
+import { indexBytesFor } from '../core/mesh';
 import { ObjectUniforms, setShadingUniforms } from './object-uniforms';
 import type { Frame, MethodDescriptor, RenderObject, RenderTarget, TransparencyMethod } from './types';
 
@@ -84,4 +85,6 @@ export const mcfoMethod: MethodDescriptor = {
   description: 'Eight precomputed triangle orders; eight passes per object, each discarding fragments outside its octant.',
   unavailableReason: () => null,
   create: (ctx) => new McfoMethod(ctx),
+  // The 8 fixed orders in one index buffer.
+  meshBytes: ({ triangles, vertices }) => OCTANTS * 3 * triangles * indexBytesFor(vertices),
 };

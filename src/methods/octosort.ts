@@ -1,10 +1,10 @@
 import { emptyCounters, type FrameCounters } from '../core/counters';
 import type { MeshOrders } from '../core/mesh-orders';
 import { ALL_OUTSIDE_RESIDENT, planOctosort, type OutsideLookup } from '../core/octosort-plan';
-import { allOutsideOrdersFit, fixedOrdersFor, OUTSIDE_ORDER_COUNT, outsideOrdersFor, type FixedOrders } from '../core/orders';
+import { allOutsideOrdersFit, fixedOrdersFor, OCTANTS, OUTSIDE_ORDER_COUNT, outsideOrdersFor, type FixedOrders } from '../core/orders';
 import { PassPlan, type PlanOptions } from '../core/plan';
 import { windowToRayMatrix } from '../core/ray-matrix';
-import type { Bounds } from '../core/mesh';
+import { indexBytesFor, type Bounds } from '../core/mesh';
 import type { Capabilities, GlContext, Restorable } from '../gl/context';
 import type { GpuMesh } from '../gl/gpu-mesh';
 import { Program } from '../gl/program';
@@ -297,4 +297,12 @@ export const octosortMethod: MethodDescriptor = {
     'Eight precomputed orders; per frame only the octant passes and order ranges that can show geometry, clipped geometrically, in one multi-draw per object.',
   unavailableReason: (_caps: Capabilities) => null,
   create: (ctx, options) => new OctosortMethod(ctx, octosortOptions(options)),
+  // The drawer's one index buffer: 8 octant orders, then all 18 outside orders or the slots.
+  meshBytes: ({ triangles, vertices }, options) => {
+    const o = octosortOptions(options);
+    const bytes = indexBytesFor(vertices);
+    const residency = outsideResidency(o.outside, triangles, bytes);
+    const extra = residency === 'all' ? OUTSIDE_ORDER_COUNT : residency === 'slots' ? o.outsideSlots : 0;
+    return (OCTANTS + extra) * 3 * triangles * bytes;
+  },
 };

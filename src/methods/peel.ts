@@ -13,6 +13,7 @@ import copyFrag from '../gl/shaders/peel-copy.frag?raw';
 import { bindSampler, FullscreenTriangle, TextureBlit, unbindSamplers } from './fullscreen';
 import { drawObjects, ObjectUniforms, setShadingUniforms } from './object-uniforms';
 import { TriangleSoups } from './triangle-soup';
+import { VERTEX_STRIDE } from '../gl/vertex-array';
 import type { Frame, MethodDescriptor, MethodOptions, RenderObject, RenderTarget, TransparencyMethod } from './types';
 
 /** Vertex source of both peeling methods' geometry passes (shared shading + invariant position). */
@@ -252,4 +253,6 @@ export const peelMethod: MethodDescriptor = {
   description: 'Front-to-back depth peeling, one layer per pass until none is left (at most 128): exact per fragment, the reference every other method is measured against.',
   unavailableReason: peelUnavailableReason,
   create: (ctx, options) => new DepthPeelMethod(ctx, options),
+  // Ties kept: a triangle soup per mesh (3 vertices of 24 bytes per triangle).
+  meshBytes: ({ triangles }, options = {}) => (String(options.ties ?? 'keep') === 'keep' ? 3 * VERTEX_STRIDE * triangles : 0),
 };

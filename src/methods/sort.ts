@@ -5,6 +5,7 @@ import type { GpuMesh } from '../gl/gpu-mesh';
 import { Program } from '../gl/program';
 import { applyPassState, premultipliedOver } from '../gl/state';
 import { bindTarget, MeshIndexBuffers } from './mesh-indices';
+import { indexBytesFor } from '../core/mesh';
 import { UNSORTED_PROGRAM } from './none';
 import { ObjectUniforms, setShadingUniforms } from './object-uniforms';
 import type { Frame, MethodDescriptor, RenderObject, RenderTarget, TransparencyMethod } from './types';
@@ -76,4 +77,6 @@ export const sortMethod: MethodDescriptor = {
   description: 'Radix-sorts every triangle by centroid distance each frame, farthest first, and re-uploads the index buffer.',
   unavailableReason: () => null,
   create: (ctx) => new TriangleSortMethod(ctx),
+  // One dynamic index buffer, re-sorted every frame.
+  meshBytes: ({ triangles, vertices }) => 3 * triangles * indexBytesFor(vertices),
 };

@@ -3,6 +3,12 @@ import type { Mat4, Vec3 } from '../core/vec';
 import type { Capabilities, GlContext } from '../gl/context';
 import type { GpuMesh } from '../gl/gpu-mesh';
 
+/** What a GPU memory estimate needs to know of a mesh. */
+export interface MeshSize {
+  readonly triangles: number;
+  readonly vertices: number;
+}
+
 /**
  * 'lit' and 'position' are the user-facing shadings; 'count' is a measuring mode (see
  * shade.glsl): each fragment adds 1 to the red channel, so tests can count fragments.
@@ -64,4 +70,10 @@ export interface MethodDescriptor {
   /** Why this method cannot run with these capabilities, or null when it can. */
   unavailableReason(caps: Capabilities): string | null;
   create(ctx: GlContext, options?: MethodOptions): TransparencyMethod;
+  /**
+   * GPU bytes `prepare` will allocate for a mesh of this size beyond the shared mesh (its own
+   * index buffers, soups), computed before allocating so a budget can refuse a mesh first
+   * (src/methods/gpu-budget.ts). Absent: nothing per mesh.
+   */
+  meshBytes?(size: MeshSize, options?: MethodOptions): number;
 }

@@ -98,7 +98,9 @@ export class OctosortDrawer {
   readonly indexBytes: 2 | 4;
   features: OctosortFeatures;
   private buffer: WebGLBuffer | null = null;
-  private readonly data: Uint16Array | Uint32Array;
+  /** Index data by position in the buffer (in indices), what restore() uploads again. */
+  private readonly parts: Array<{ at: number; data: Uint16Array | Uint32Array }>;
+  private readonly bytes: number;
   private readonly planOptions: PlanOptions;
   private readonly plainSinglePass: boolean;
   private readonly clipMarginPx: number;
@@ -136,11 +138,15 @@ export class OctosortDrawer {
 
     const slots = mesh.outside ? 0 : options.outsideSlots ? options.outsideSlots.count : 0;
     const orderCount = OCTANTS + (mesh.outside ? OUTSIDE_ORDER_COUNT : slots);
-    const data = wide ? new Uint32Array(orderCount * 3 * T) : new Uint16Array(orderCount * 3 * T);
-    data.set(mesh.orders.indices);
-    if (mesh.outside) data.set(mesh.outside.indices, OCTANTS * 3 * T);
-    // Free slots hold zeros (degenerate triangles); a slot is never drawn before it is filled.
-    this.data = data;
+    // The buffer's parts, kept (not copied into one array) for restore(): at 32 bits the
+    // orders are uploaded from the caller's own arrays, so a 5M-triangle mesh does not hold its
+    // 480 MB of octant orders twice. 16-bit indices are a narrowed copy (half the size).
+    const narrow = (a: Uint32Array) => (wide ? a : Uint16Array.from(a));
+    this.parts = [{ at: 0, data: narrow(mesh.orders.indices) }];
+    if (mesh.outside) this.parts.push({ at: OCTANTS * 3 * T, data: narrow(mesh.outside.indices) });
+    // Free slots are not uploaded (the buffer starts zeroed: degenerate triangles); a slot is
+    // never drawn before it is filled.
+    this.bytes = orderCount * 3 * T * this.indexBytes;
     this.restore();
 
     if (mesh.outside) {
@@ -172,7 +178,7 @@ export class OctosortDrawer {
 
   /** GPU bytes of the index buffer. */
   get byteLength(): number {
-    return this.data.byteLength;
+    return this.bytes;
   }
 
   /** The vertex shader prelude for this drawer's features (see octosortFeatures). */
@@ -283,7 +289,10 @@ export class OctosortDrawer {
       throw new Error(`${this.label}: createBuffer failed`);
     }
     this.buffer = b;
-    this.withElementBuffer(() => gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, this.data, gl.STATIC_DRAW));
+    this.withElementBuffer(() => {
+      gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, this.bytes, gl.STATIC_DRAW);
+      for (const part of this.parts) gl.bufferSubData(gl.ELEMENT_ARRAY_BUFFER, part.at * this.indexBytes, part.data);
+    });
   }
 
   /** Frees the index buffer and the slot bookkeeping. Idempotent. */
@@ -295,13 +304,15 @@ export class OctosortDrawer {
     this.buffer = null;
   }
 
-  /** Writes indices at `indexOffset` into the retained data and the GL buffer (a filled slot). */
+  /** Writes indices at `indexOffset` into the GL buffer and keeps them for restore() (a filled slot). */
   private upload(indexOffset: number, indices: Uint32Array): void {
     if (this.disposed) return;
-    this.data.set(indices, indexOffset);
-    if (!this.buffer || this.gl.isContextLost()) return; // restore() re-uploads the retained data
-    const part = this.data.subarray(indexOffset, indexOffset + indices.length);
-    this.withElementBuffer(() => this.gl.bufferSubData(this.gl.ELEMENT_ARRAY_BUFFER, indexOffset * this.indexBytes, part));
+    const data = this.indexBytes === 4 ? indices : Uint16Array.from(indices);
+    const i = this.parts.findIndex((p) => p.at === indexOffset);
+    if (i >= 0) this.parts[i] = { at: indexOffset, data };
+    else this.parts.push({ at: indexOffset, data });
+    if (!this.buffer || this.gl.isContextLost()) return; // restore() uploads the parts
+    this.withElementBuffer(() => this.gl.bufferSubData(this.gl.ELEMENT_ARRAY_BUFFER, indexOffset * this.indexBytes, data));
   }
 
   /**

@@ -204,7 +204,7 @@ describe('built-in registry', () => {
 });
 
 describe('every core built-in (default and @100k)', () => {
-  const names = builtinNames().filter((n) => !n.startsWith('suzanne') && !n.endsWith('@1m'));
+  const names = builtinNames().filter((n) => !n.startsWith('suzanne') && !n.endsWith('@1m') && !n.endsWith('@5m'));
   it.each(names)('%s is well formed and has the promised triangle count', (name) => {
     const m = model(name);
     expectWellFormed(m);

@@ -19,7 +19,7 @@ import { sphereModel, sphereTriangles } from './sphere';
 import { teapotModel, teapotTriangles } from './teapot';
 import { nominalTriangles } from '../subdivide';
 
-export type Resolution = 'default' | '100k' | '1m';
+export type Resolution = 'default' | '100k' | '1m' | '5m';
 
 export type BuiltinBase = 'sphere' | 'sponge' | 'sponge-flat' | 'teapot' | 'bunny' | 'suzanne';
 
@@ -28,6 +28,8 @@ export const NOMINAL_TRIANGLES: Readonly<Record<Resolution, number>> = {
   default: 10_000,
   '100k': nominalTriangles('100k'),
   '1m': nominalTriangles('1m'),
+  // For the huge-mesh path (memory budgets, the worker): the sphere and the teapot only.
+  '5m': nominalTriangles('5m'),
 };
 
 export interface BuiltinVariant {
@@ -54,19 +56,26 @@ interface Entry extends BuiltinModelInfo {
   readonly make?: (resolution: Resolution, name: string) => Model;
 }
 
-const SPHERE: Record<Resolution, [number, number]> = { default: [100, 50], '100k': [320, 160], '1m': [1000, 500] };
-const SPONGE: Record<Resolution, SmoothSpongeOptions> = {
+const SPHERE: Record<Resolution, [number, number]> = { default: [100, 50], '100k': [320, 160], '1m': [1000, 500], '5m': [2236, 1118] };
+const SPONGE: Record<CommonResolution, SmoothSpongeOptions> = {
   default: { level: 2, smoothing: 2 },
   '100k': { level: 2, smoothing: 3 },
   // A fifth Catmull-Clark level would give 2.2M; the centre split of level 4 gives 1.08M.
   '1m': { level: 2, smoothing: 4, split: 'centre' },
 };
-const TEAPOT: Record<Resolution, number> = { default: 13, '100k': 40, '1m': 125 };
-const BUNNY_LEVELS: Record<Resolution, number> = { default: 0, '100k': 2, '1m': 4 };
+const TEAPOT: Record<Resolution, number> = { default: 13, '100k': 40, '1m': 125, '5m': 280 };
+const BUNNY_LEVELS: Record<CommonResolution, number> = { default: 0, '100k': 2, '1m': 4 };
 const SPONGE_FLAT_TRIANGLES = flatSpongeGeometry(2, true).indices!.length / 3;
 
-function allResolutions<T>(f: (r: Resolution) => T): Record<Resolution, T> {
+/** The resolutions every generated built-in has; '5m' only where listed. */
+type CommonResolution = Exclude<Resolution, '5m'>;
+
+function allResolutions<T>(f: (r: CommonResolution) => T): Record<CommonResolution, T> {
   return { default: f('default'), '100k': f('100k'), '1m': f('1m') };
+}
+
+function withHuge<T>(f: (r: Resolution) => T): Record<Resolution, T> {
+  return { ...allResolutions(f), '5m': f('5m') };
 }
 
 const ENTRIES: readonly Entry[] = [
@@ -76,7 +85,7 @@ const ENTRIES: readonly Entry[] = [
     origin: 'procedural',
     loader: 'core',
     source: 'builtin:sphere',
-    variants: allResolutions((r) => ({
+    variants: withHuge((r) => ({
       parameters: `segments ${SPHERE[r][0]}, rings ${SPHERE[r][1]}`,
       triangles: sphereTriangles(SPHERE[r][0], SPHERE[r][1]),
     })),
@@ -92,7 +101,7 @@ const ENTRIES: readonly Entry[] = [
       parameters: `level ${SPONGE[r].level}, Catmull-Clark ${SPONGE[r].smoothing}, split ${SPONGE[r].split ?? 'diagonal'}`,
       triangles: smoothSpongeTriangles(SPONGE[r]),
     })),
-    make: (r, name) => smoothSpongeModel(SPONGE[r], name),
+    make: (r, name) => smoothSpongeModel(SPONGE[r as CommonResolution], name),
   },
   {
     name: 'sponge-flat',
@@ -109,7 +118,7 @@ const ENTRIES: readonly Entry[] = [
     origin: 'procedural',
     loader: 'core',
     source: 'builtin:teapot',
-    variants: allResolutions((r) => ({ parameters: `segments ${TEAPOT[r]} per patch`, triangles: teapotTriangles(TEAPOT[r]) })),
+    variants: withHuge((r) => ({ parameters: `segments ${TEAPOT[r]} per patch`, triangles: teapotTriangles(TEAPOT[r]) })),
     make: (r, name) => teapotModel(TEAPOT[r], name),
   },
   {
@@ -122,7 +131,7 @@ const ENTRIES: readonly Entry[] = [
       parameters: `Loop subdivision x${BUNNY_LEVELS[r]}`,
       triangles: BUNNY_TRIANGLES * 4 ** BUNNY_LEVELS[r],
     })),
-    make: (r, name) => bunnyModel(BUNNY_LEVELS[r], name),
+    make: (r, name) => bunnyModel(BUNNY_LEVELS[r as CommonResolution], name),
   },
   {
     name: 'suzanne',
