@@ -1,12 +1,11 @@
 import type { MeshOrders } from '../core/mesh-orders';
 import { indexTypeFor } from '../core/mesh';
-import { ObjectView } from '../core/object-view';
-import { ALL_OUTSIDE_RESIDENT, isPlainPlan, planOctosort, type OutsideLookup } from '../core/octosort-plan';
+import { ALL_OUTSIDE_RESIDENT, type OutsideLookup } from '../core/octosort-plan';
 import { OCTANTS, OUTSIDE_ORDER_COUNT } from '../core/orders';
 import { OutsideOrderCache } from '../core/outside-order-cache';
-import { ALL_CULLING, PassPlan, type PlanOptions } from '../core/plan';
-import { windowToRayMatrix } from '../core/ray-matrix';
-import { OCTOSORT_UNIFORMS } from './chunks';
+import { ALL_CULLING, type PlanOptions } from '../core/plan';
+import { DrawPlan, planDraws, type DrawPlannerSettings, type DrawView } from './draw-plan';
+import { LocationCache, PassDraws } from './pass-draws';
 import { octosortFeatures, type OctosortFeatureOptions, type OctosortFeatures } from './features';
 
 /**
@@ -34,41 +33,11 @@ export interface OctosortDrawerOptions extends OctosortFeatureOptions {
   readonly label?: string;
 }
 
-/** What the drawer needs of a frame, per object: column-major 4x4 matrices and the viewport. */
-export interface DrawView {
-  readonly modelMatrix: ArrayLike<number>;
-  readonly viewMatrix: ArrayLike<number>;
-  /** A perspective projection (the ray test assumes the usual form, without skew). */
-  readonly projectionMatrix: ArrayLike<number>;
-  /** [x, y, width, height] as given to gl.viewport. */
-  readonly viewport: ArrayLike<number>;
-}
-
-/** A frame's plan for one object (reused by the drawer: read it before the next `plan`). */
-export class DrawPlan {
-  readonly passes = new PassPlan();
-  readonly view = new ObjectView();
-  /** Octant passes with clipping and the ray test; false: one plain draw. */
-  clipped = false;
-  readonly windowToRay = new Float32Array(9);
-  clipMarginPerW = 0;
-  /** Triangles the draws submit. */
-  get triangles(): number {
-    return this.passes.trianglesSubmitted;
-  }
-}
+export { DrawPlan, type DrawView };
 
 export interface DrawOptions {
   /** Apply the fragment ray test in clipped passes (default true; tests switch it off to count rasterised fragments). */
   readonly rayTest?: boolean;
-}
-
-interface Locations {
-  readonly cameraModel: WebGLUniformLocation | null;
-  readonly clipMarginPerW: WebGLUniformLocation | null;
-  readonly octants: WebGLUniformLocation | null;
-  readonly windowToRay: WebGLUniformLocation | null;
-  readonly rayTest: WebGLUniformLocation | null;
 }
 
 /**
@@ -104,11 +73,10 @@ export class OctosortDrawer {
   private readonly clipMarginPx: number;
   private readonly outside: OutsideLookup | null;
   private readonly cache: OutsideOrderCache | null;
+  private readonly planner: DrawPlannerSettings;
   private readonly current = new DrawPlan();
-  private readonly locations = new WeakMap<WebGLProgram, Locations>();
-  private readonly counts = new Int32Array(OCTANTS);
-  private readonly offsets = new Int32Array(OCTANTS);
-  private readonly octants = new Int32Array(OCTANTS);
+  private readonly locations = new LocationCache();
+  private readonly draws = new PassDraws();
   private disposed = false;
 
   constructor(
@@ -164,6 +132,7 @@ export class OctosortDrawer {
       this.outside = null;
       this.cache = null;
     }
+    this.planner = { bounds: mesh.bounds, orders: mesh.orders, planOptions: this.planOptions, outside: this.outside, plainSinglePass: this.plainSinglePass, clipMarginPx: this.clipMarginPx };
   }
 
   get label(): string {
@@ -190,15 +159,7 @@ export class OctosortDrawer {
    * plain pass of an outside order. Allocates nothing; the returned plan is reused.
    */
   plan(view: DrawView): DrawPlan {
-    const p = this.current;
-    const v = p.view.update(view.modelMatrix, view.viewMatrix, view.projectionMatrix);
-    planOctosort({ bounds: this.mesh.bounds, cameraModel: v.cameraModel, mvp: v.mvp, orders: this.mesh.orders, options: this.planOptions, outside: this.outside }, p.passes);
-    p.clipped = p.passes.passes.length > 0 && !isPlainPlan(p.passes, this.plainSinglePass);
-    if (p.clipped) {
-      const vp = view.viewport;
-      p.clipMarginPerW = windowToRayMatrix(v.modelView, view.projectionMatrix, vp[2], vp[3], this.clipMarginPx, p.windowToRay, vp[0], vp[1]);
-    }
-    return p;
+    return planDraws(this.planner, view, this.current);
   }
 
   /**
@@ -213,56 +174,23 @@ export class OctosortDrawer {
     if (n === 0 || !this.buffer) return 0;
     const program = gl.getParameter(gl.CURRENT_PROGRAM) as WebGLProgram | null;
     if (!program) throw new Error(`${this.label}: draw needs the app's program in use (gl.useProgram)`);
-    const loc = this.locationsOf(program);
-    const T = this.triangleCount, bytes = this.indexBytes;
-    for (let i = 0; i < n; i++) {
-      const pass = passes[i];
-      this.counts[i] = pass.count * 3;
-      this.offsets[i] = (pass.octant * T + pass.first) * 3 * bytes;
-      this.octants[i] = pass.octant;
-    }
+    const loc = this.locations.of(gl, program);
+    const d = this.draws;
+    d.layOut(plan, { triangleCount: this.triangleCount, indexBytes: this.indexBytes, indexType: this.indexType, baseBytes: 0 });
     const previousElements = gl.getParameter(gl.ELEMENT_ARRAY_BUFFER_BINDING) as WebGLBuffer | null;
     gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, this.buffer);
-    let calls = 0;
-    if (!plan.clipped) {
-      if (loc.rayTest) gl.uniform1i(loc.rayTest, 0);
-      gl.drawElements(gl.TRIANGLES, this.counts[0], this.indexType, this.offsets[0]);
-      calls = 1;
-    } else {
-      if (!loc.windowToRay || !loc.octants) {
-        gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, previousElements);
-        throw new Error(`${this.label}: the program in use lacks ${OCTOSORT_UNIFORMS.windowToRay} or ${OCTOSORT_UNIFORMS.octants}: include OCTOSORT_VERTEX_CHUNK and OCTOSORT_FRAGMENT_CHUNK and call octosortVertex() and octosortKeepFragment()`);
-      }
-      const c = plan.view.cameraModel;
-      if (loc.cameraModel) gl.uniform3f(loc.cameraModel, c[0], c[1], c[2]);
-      if (loc.clipMarginPerW) gl.uniform1f(loc.clipMarginPerW, plan.clipMarginPerW);
-      if (loc.rayTest) gl.uniform1i(loc.rayTest, options.rayTest === false ? 0 : 1);
-      gl.uniformMatrix3fv(loc.windowToRay, false, plan.windowToRay);
-      const clip0 = this.features.clipDistance0;
-      // Clip distances are global enables: on only around these passes (a plane left enabled
-      // that a later shader does not write is undefined), then back as they were.
-      let wasEnabled = 0;
-      if (clip0 !== null) {
-        for (let i = 0; i < 3; i++) {
-          if (gl.isEnabled(clip0 + i)) wasEnabled |= 1 << i;
-          else gl.enable(clip0 + i);
-        }
-      }
-      const multi = this.features.multiDrawExtension;
-      if (multi) {
-        gl.uniform1iv(loc.octants, this.octants);
-        multi.multiDrawElementsWEBGL(gl.TRIANGLES, this.counts, 0, this.indexType, this.offsets, 0, n);
+    let calls: number;
+    try {
+      if (!plan.clipped) {
+        if (loc.rayTest) gl.uniform1i(loc.rayTest, 0);
+        gl.drawElements(gl.TRIANGLES, d.counts[0], this.indexType, d.offsets[0]);
         calls = 1;
       } else {
-        for (let i = 0; i < n; i++) {
-          gl.uniform1i(loc.octants, this.octants[i]);
-          gl.drawElements(gl.TRIANGLES, this.counts[i], this.indexType, this.offsets[i]);
-        }
-        calls = n;
+        calls = d.drawClipped(gl, this.features, loc, plan, n, this.indexType, this.label, options.rayTest !== false);
       }
-      if (clip0 !== null) for (let i = 0; i < 3; i++) if (!(wasEnabled & (1 << i))) gl.disable(clip0 + i);
+    } finally {
+      gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, previousElements);
     }
-    gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, previousElements);
     return calls;
   }
 
@@ -318,22 +246,5 @@ export class OctosortDrawer {
     f();
     gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, previous);
     gl.bindVertexArray(vao);
-  }
-
-  private locationsOf(program: WebGLProgram): Locations {
-    let loc = this.locations.get(program);
-    if (!loc) {
-      const gl = this.gl;
-      const at = (name: string) => gl.getUniformLocation(program, name);
-      loc = {
-        cameraModel: at(OCTOSORT_UNIFORMS.cameraModel),
-        clipMarginPerW: at(OCTOSORT_UNIFORMS.clipMarginPerW),
-        octants: at(OCTOSORT_UNIFORMS.octants),
-        windowToRay: at(OCTOSORT_UNIFORMS.windowToRay),
-        rayTest: at(OCTOSORT_UNIFORMS.rayTest),
-      };
-      this.locations.set(program, loc);
-    }
-    return loc;
   }
 }
