@@ -372,7 +372,8 @@ describe('demo page without features', () => {
       await page.addInitScript(() => {
         const get = WebGL2RenderingContext.prototype.getExtension;
         WebGL2RenderingContext.prototype.getExtension = function (this: WebGL2RenderingContext, name: string) {
-          return name === 'EXT_float_blend' || name === 'EXT_disjoint_timer_query_webgl2' ? null : get.call(this, name);
+          // (the cast: @types/webxr, which @types/three brings, adds an overload that .call would pick)
+          return name === 'EXT_float_blend' || name === 'EXT_disjoint_timer_query_webgl2' ? null : (get as (this: WebGL2RenderingContext, n: string) => unknown).call(this, name);
         } as typeof get;
       });
       await page.goto(`${s.url}/index.html?method=dualpeel`);

@@ -1,0 +1,86 @@
+import { DoubleSide, type Material, type WebGLProgramParametersWithUniforms, type WebGLRenderer } from 'three';
+import type { OctosortFeatureOptions, OctosortFeatures } from '../webgl/features';
+import { injectOctosort } from './shader-inject';
+
+type Extensions = { clipCullDistance?: boolean; multiDraw?: boolean };
+type Patchable = Material & { extensions?: Extensions; isRawShaderMaterial?: boolean };
+
+interface Patch {
+  users: number;
+  readonly ownOnBeforeCompile: boolean;
+  readonly onBeforeCompile: Material['onBeforeCompile'];
+  readonly ownCacheKey: boolean;
+  readonly customProgramCacheKey: Material['customProgramCacheKey'];
+  /** undefined: the material had no `extensions` (built-in materials), else its two flags. */
+  readonly extensions: Extensions | undefined;
+  readonly forceSinglePass: boolean;
+}
+
+const patches = new WeakMap<Material, Patch>();
+
+/**
+ * Puts octosort's chunks into a user's material (shared by every octosort mesh that uses it,
+ * counted), without touching its own shading:
+ * - `onBeforeCompile` runs the material's own hook first, then injects the chunks (see
+ *   injectOctosort) with the features of the renderer's context;
+ * - `customProgramCacheKey` extends the material's own key, so three keeps one program per
+ *   material state and never rebuilds it per frame;
+ * - `extensions.clipCullDistance` / `multiDraw` make three write the `#extension` lines;
+ * - a DoubleSide material gets `forceSinglePass`: three would otherwise draw it twice (back
+ *   faces, then front faces), and octosort's orders already order both.
+ * A mesh drawn with the patched material but not by octosort is unaffected: the ray test is
+ * off (octosort_rayTest is 0 except around octosort's own draws) and clip distances that are
+ * not enabled are ignored.
+ */
+export function patchMaterial(material: Material, features: (renderer: WebGLRenderer) => OctosortFeatures, options: OctosortFeatureOptions, label: string): void {
+  const m = material as Patchable;
+  const existing = patches.get(m);
+  if (existing) {
+    existing.users++;
+    return;
+  }
+  const patch: Patch = {
+    users: 1,
+    ownOnBeforeCompile: Object.prototype.hasOwnProperty.call(m, 'onBeforeCompile'),
+    onBeforeCompile: m.onBeforeCompile,
+    ownCacheKey: Object.prototype.hasOwnProperty.call(m, 'customProgramCacheKey'),
+    customProgramCacheKey: m.customProgramCacheKey,
+    extensions: m.extensions ? { clipCullDistance: m.extensions.clipCullDistance, multiDraw: m.extensions.multiDraw } : undefined,
+    forceSinglePass: m.forceSinglePass,
+  };
+  patches.set(m, patch);
+  const raw = m.isRawShaderMaterial === true;
+  const key = `octosort:${options.clip ?? 'auto'}:${options.multiDraw ?? 'auto'}`;
+  m.onBeforeCompile = function (this: Material, shader: WebGLProgramParametersWithUniforms, renderer: WebGLRenderer) {
+    patch.onBeforeCompile.call(this, shader, renderer);
+    injectOctosort(shader, features(renderer), raw, label);
+  };
+  m.customProgramCacheKey = function (this: Material) {
+    return `${patch.customProgramCacheKey.call(this)}|${key}`;
+  };
+  const ext: Extensions = m.extensions ?? {};
+  if (options.clip !== 'discard') ext.clipCullDistance = true;
+  if (options.multiDraw !== 'off') ext.multiDraw = true;
+  m.extensions = ext;
+  if (m.side === DoubleSide) m.forceSinglePass = true;
+  m.needsUpdate = true;
+}
+
+/** Undoes patchMaterial once the last octosort mesh using the material lets go. */
+export function unpatchMaterial(material: Material): void {
+  const m = material as Patchable;
+  const patch = patches.get(m);
+  if (!patch || --patch.users > 0) return;
+  patches.delete(m);
+  restore(m, 'onBeforeCompile', patch.ownOnBeforeCompile, patch.onBeforeCompile);
+  restore(m, 'customProgramCacheKey', patch.ownCacheKey, patch.customProgramCacheKey);
+  if (patch.extensions) Object.assign(m.extensions as Extensions, patch.extensions);
+  else delete m.extensions;
+  m.forceSinglePass = patch.forceSinglePass;
+  m.needsUpdate = true;
+}
+
+function restore<K extends 'onBeforeCompile' | 'customProgramCacheKey'>(m: Material, k: K, own: boolean, value: Material[K]): void {
+  if (own) m[k] = value;
+  else delete (m as Partial<Material>)[k];
+}

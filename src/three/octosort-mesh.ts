@@ -1,0 +1,315 @@
+import { BufferAttribute, BufferGeometry, Vector3, Vector4, type Camera, type Material, type Mesh, type Object3D, type WebGLRenderer } from 'three';
+import type { MeshOrders } from '../core/mesh-orders';
+import { ALL_OUTSIDE_RESIDENT } from '../core/octosort-plan';
+import { ALL_CULLING } from '../core/plan';
+import type { MeshInput, PreparedOrders } from '../core/prepare-orders';
+import { interpolateSplitAttributes } from '../core/split-attributes';
+import type { SplitMode } from '../core/split/index';
+import { DrawPlan, planDraws, type DrawPlannerSettings } from '../webgl/draw-plan';
+import { octosortFeatures, type OctosortFeatureOptions, type OctosortFeatures } from '../webgl/features';
+import { LocationCache, PassDraws } from '../webgl/pass-draws';
+import type { OctosortWorker } from '../worker/client';
+import { defaultBuilder, mainThreadBuilder, workerBuilder, type OrderBuilder } from './builder';
+import { OctosortThreeError } from './errors';
+import { gather, orderIndex, readGeometry, toFloat32 } from './geometry';
+import { patchMaterial, unpatchMaterial } from './material-patch';
+import { validateMesh } from './validate';
+
+export interface OctosortThreeOptions extends OctosortFeatureOptions {
+  /** Preprocessing (splitting, see prepareOrders): 'none' (default), 'long', 'intersections' or 'all'. */
+  readonly prepare?: SplitMode;
+  /** The 18 outside orders (one plain draw for a camera outside the box): 'auto' (default: when they fit 64 MiB), 'all', 'off'. */
+  readonly outside?: 'auto' | 'all' | 'off';
+  /**
+   * Where preprocessing and orders are built: an OctosortWorker of yours, false for this
+   * thread, or by default one shared module worker (this thread where Worker is unavailable).
+   */
+  readonly worker?: OctosortWorker | false;
+  /** Widening of the octant clip planes, in pixels (see the vertex chunk). Default 0.25. */
+  readonly clipMarginPx?: number;
+  readonly onProgress?: (stage: 'prepare' | 'orders', fraction: number) => void;
+}
+
+/** What octosort submitted for the mesh in its last rendered frame. */
+export interface OctosortFrameInfo {
+  /** 'outside': one draw of an outside order; 'single': one octant pass, unclipped; 'clipped': octant passes; 'orthographic': one full octant order; 'culled'; 'bypass': three drew the whole mesh itself (a scene.overrideMaterial). */
+  mode: 'outside' | 'single' | 'clipped' | 'orthographic' | 'culled' | 'bypass' | 'none';
+  passes: number;
+  triangles: number;
+  /** GL draw calls: three's own draw plus octosort's (clipped frames: three's draw has 0 indices, octosort's follow). */
+  calls: number;
+}
+
+const attached = new WeakSet<Object3D>();
+
+/**
+ * octosort for one THREE.Mesh, in place: exact back-to-front order of its triangles from
+ * every camera, through three's public API.
+ *
+ * How it draws (WebGLRenderer r187):
+ * - The mesh gets an octosort geometry: the user's attributes (shared, not copied; new ones
+ *   after a split), and one index attribute with every order back to back (orderIndex).
+ * - `onBeforeRender` plans in the mesh's local space (matrixWorld, the camera's view and
+ *   projection, the current viewport). A plain plan (camera outside the box: one outside
+ *   order; or a single octant pass) becomes `geometry.setDrawRange`, and three's own draw is
+ *   the one draw, exactly three's single-sided cost. A clipped plan sets an empty draw range:
+ *   three still binds the program, uniforms, vertex array and blend state and issues an empty
+ *   draw, and `onAfterRender`, with all of that still bound, issues the octant passes (one
+ *   multi-draw, or a draw per pass) with the clip distances enabled around them only.
+ * - Afterwards the draw range is put back to one whole order, so shadow maps, raycasting and
+ *   other passes see every triangle exactly once.
+ * - The material gets octosort's GLSL chunks through onBeforeCompile (material-patch.ts).
+ * Until the orders arrive (from the worker), the mesh is untouched and three draws it as before.
+ */
+export class OctosortMesh {
+  /** Resolves once octosort draws the mesh; rejects with the build's error (the mesh stays as it was). */
+  readonly ready: Promise<this>;
+  readonly label: string;
+  /** What the last frame submitted (for tests and statistics). */
+  readonly frame: OctosortFrameInfo = { mode: 'none', passes: 0, triangles: 0, calls: 0 };
+  private readonly original: BufferGeometry;
+  private readonly material: Material;
+  private geometry: BufferGeometry | null = null;
+  /** Attributes made for the octosort geometry (a split's), disposed with it; the rest are the user's. */
+  private readonly ownAttributes = new Set<string>();
+  private settings: DrawPlannerSettings | null = null;
+  private triangleCount = 0;
+  private indexBytes: 2 | 4 = 2;
+  private readonly plan = new DrawPlan();
+  private readonly draws = new PassDraws();
+  private readonly locations = new LocationCache();
+  private readonly viewport = new Vector4();
+  private readonly viewportArray = [0, 0, 0, 0];
+  private readonly eye = new Vector3();
+  private readonly ahead = new Vector3();
+  private pending = false;
+  private disposed = false;
+  private hooked = false;
+  private readonly ownHooks: { before: boolean; after: boolean };
+  private readonly previousBefore: Object3D['onBeforeRender'];
+  private readonly previousAfter: Object3D['onAfterRender'];
+  private readonly featureOptions: OctosortFeatureOptions;
+
+  constructor(readonly mesh: Mesh, private readonly options: OctosortThreeOptions = {}) {
+    this.label = `octosort/three(${mesh.name || mesh.uuid.slice(0, 8)})`;
+    validateMesh(mesh, this.label);
+    if (attached.has(mesh)) throw new OctosortThreeError(`${this.label}: the mesh is already drawn by octosort (dispose the first OctosortMesh)`);
+    const margin = options.clipMarginPx ?? 0.25;
+    if (!(margin >= 0) || !Number.isFinite(margin)) throw new OctosortThreeError(`${this.label}: clipMarginPx=${margin} is not a number >= 0`);
+    attached.add(mesh);
+    this.original = mesh.geometry;
+    this.material = mesh.material as Material;
+    this.featureOptions = { ...(options.clip ? { clip: options.clip } : {}), ...(options.multiDraw ? { multiDraw: options.multiDraw } : {}) };
+    this.ownHooks = { before: Object.prototype.hasOwnProperty.call(mesh, 'onBeforeRender'), after: Object.prototype.hasOwnProperty.call(mesh, 'onAfterRender') };
+    this.previousBefore = mesh.onBeforeRender;
+    this.previousAfter = mesh.onAfterRender;
+    const builder: OrderBuilder = options.worker === false ? mainThreadBuilder : options.worker ? workerBuilder(options.worker) : defaultBuilder;
+    this.ready = this.build(builder).then(
+      () => this,
+      (e: unknown) => {
+        if (!this.disposed) attached.delete(mesh);
+        throw e;
+      },
+    );
+  }
+
+  /** Frees octosort's index and hooks and gives the mesh its own geometry and material state back. Idempotent. */
+  dispose(): void {
+    if (this.disposed) return;
+    this.disposed = true;
+    attached.delete(this.mesh);
+    if (!this.geometry) return;
+    const mesh = this.mesh;
+    if (mesh.geometry === this.geometry) mesh.geometry = this.original;
+    if (this.ownHooks.before) mesh.onBeforeRender = this.previousBefore;
+    else delete (mesh as Partial<Object3D>).onBeforeRender;
+    if (this.ownHooks.after) mesh.onAfterRender = this.previousAfter;
+    else delete (mesh as Partial<Object3D>).onAfterRender;
+    if (this.hooked) unpatchMaterial(this.material);
+    // three's geometry dispose deletes the GPU buffers of every attribute the geometry holds:
+    // take the user's (shared) attributes out first, so only octosort's index (and a split's
+    // own attributes) go; the user's geometry keeps its buffers and vertex arrays.
+    const g = this.geometry;
+    for (const name of Object.keys(g.attributes)) if (!this.ownAttributes.has(name)) g.deleteAttribute(name);
+    g.dispose();
+    this.geometry = null;
+  }
+
+  private async build(builder: OrderBuilder): Promise<void> {
+    const source = this.original;
+    const input = readGeometry(source);
+    const prepare = this.options.prepare ?? 'none';
+    const outside = this.options.outside ?? 'auto';
+    const progress = this.options.onProgress ? { onProgress: this.options.onProgress } : {};
+    const extras = Object.keys(source.attributes).filter((n) => n !== 'position' && n !== 'normal');
+    // With a split and attributes to interpolate, the orders are built again for the final
+    // vertices (seam vertices may be duplicated), so the first build skips the outside orders.
+    let prepared = await builder(input, { prepare, outside: prepare !== 'none' && extras.length > 0 ? 'off' : outside, ...progress });
+    if (this.disposed) return;
+    const g = new BufferGeometry();
+    g.name = source.name ? `${source.name} (octosort)` : 'octosort';
+    if (!prepared.sourceTriangles) {
+      for (const name of Object.keys(source.attributes)) g.setAttribute(name, source.attributes[name]);
+    } else {
+      prepared = await this.splitGeometry(g, input, prepared, extras, builder, outside);
+      if (this.disposed) return;
+    }
+    g.setIndex(orderIndex(prepared.orders));
+    this.attach(g, prepared.orders);
+  }
+
+  /** A split's vertices: positions and normals from the split, every other attribute interpolated. */
+  private async splitGeometry(g: BufferGeometry, input: MeshInput, prepared: PreparedOrders, extras: string[], builder: OrderBuilder, outside: 'auto' | 'all' | 'off'): Promise<PreparedOrders> {
+    const own = (name: string, values: Float32Array, itemSize: number) => {
+      g.setAttribute(name, new BufferAttribute(values, itemSize));
+      this.ownAttributes.add(name);
+    };
+    if (extras.length === 0) {
+      own('position', prepared.positions, 3);
+      if (prepared.normals && this.original.getAttribute('normal')) own('normal', prepared.normals, 3);
+      return prepared;
+    }
+    const attrs = extras.map((name) => {
+      const a = this.original.getAttribute(name);
+      return { name, values: toFloat32(a), itemSize: a.itemSize };
+    });
+    const r = interpolateSplitAttributes(input, { positions: prepared.positions, indices: prepared.indices, sourceTriangles: prepared.sourceTriangles! }, attrs);
+    const positions = gather(prepared.positions, 3, r.vertexOf);
+    own('position', positions, 3);
+    if (prepared.normals && this.original.getAttribute('normal')) own('normal', gather(prepared.normals, 3, r.vertexOf), 3);
+    attrs.forEach((a, i) => own(a.name, r.values[i], a.itemSize));
+    return builder({ positions, indices: r.indices }, { prepare: 'none', outside });
+  }
+
+  private attach(g: BufferGeometry, orders: MeshOrders): void {
+    const T = (this.triangleCount = orders.triangleCount);
+    this.indexBytes = g.index!.array instanceof Uint32Array ? 4 : 2;
+    this.settings = {
+      bounds: orders.bounds,
+      orders: orders.orders,
+      planOptions: ALL_CULLING,
+      outside: orders.outside ? ALL_OUTSIDE_RESIDENT : null,
+      plainSinglePass: true,
+      clipMarginPx: this.options.clipMarginPx ?? 0.25,
+    };
+    g.setDrawRange(0, 3 * T);
+    const src = this.original;
+    if (!src.boundingBox) src.computeBoundingBox();
+    if (!src.boundingSphere) src.computeBoundingSphere();
+    g.boundingBox = src.boundingBox!.clone();
+    g.boundingSphere = src.boundingSphere!.clone();
+    if (g.attributes.position !== src.attributes.position) {
+      g.computeBoundingBox();
+      g.computeBoundingSphere();
+    }
+    this.geometry = g;
+    patchMaterial(this.material, (r) => this.features(r), this.featureOptions, this.label);
+    this.hooked = true;
+    const mesh = this.mesh, self = this, before = this.previousBefore, after = this.previousAfter;
+    mesh.onBeforeRender = function (renderer, scene, camera, geometry, material, group) {
+      before.call(this, renderer, scene, camera, geometry, material, group);
+      self.beforeRender(renderer, camera, geometry, material);
+    };
+    mesh.onAfterRender = function (renderer, scene, camera, geometry, material, group) {
+      self.afterRender(renderer, geometry);
+      after.call(this, renderer, scene, camera, geometry, material, group);
+    };
+    mesh.geometry = g;
+  }
+
+  private beforeRender(renderer: WebGLRenderer, camera: Camera, geometry: BufferGeometry, material: Material): void {
+    const g = this.geometry, s = this.settings;
+    this.pending = false;
+    if (!g || !s || geometry !== g) return;
+    const T = this.triangleCount, f = this.frame;
+    f.calls = 1;
+    if (material !== this.material) {
+      // scene.overrideMaterial (a depth or normal pass): no chunks in it, three draws every triangle once.
+      g.setDrawRange(0, 3 * T);
+      f.mode = 'bypass'; f.passes = 1; f.triangles = T;
+      return;
+    }
+    if ((camera as { isOrthographicCamera?: boolean }).isOrthographicCamera) {
+      // Parallel rays along d: s·p grows along every ray for s = sign(d), so the octant order
+      // of the view direction, whole and unclipped, is the exact order for every pixel.
+      this.eye.setFromMatrixPosition(camera.matrixWorld);
+      camera.getWorldDirection(this.ahead).add(this.eye);
+      this.mesh.worldToLocal(this.eye);
+      this.mesh.worldToLocal(this.ahead).sub(this.eye);
+      const o = (this.ahead.x > 0 ? 1 : 0) | (this.ahead.y > 0 ? 2 : 0) | (this.ahead.z > 0 ? 4 : 0);
+      g.setDrawRange(o * 3 * T, 3 * T);
+      f.mode = 'orthographic'; f.passes = 1; f.triangles = T;
+      return;
+    }
+    renderer.getCurrentViewport(this.viewport);
+    this.viewport.toArray(this.viewportArray);
+    const plan = planDraws(s, { modelMatrix: this.mesh.matrixWorld.elements, viewMatrix: camera.matrixWorldInverse.elements, projectionMatrix: camera.projectionMatrix.elements, viewport: this.viewportArray }, this.plan);
+    const passes = plan.passes.passes;
+    f.passes = passes.length;
+    f.triangles = plan.triangles;
+    if (passes.length === 0) {
+      g.setDrawRange(0, 0);
+      f.mode = 'culled';
+    } else if (!plan.clipped) {
+      const p = passes[0];
+      g.setDrawRange((p.octant * T + p.first) * 3, p.count * 3);
+      f.mode = plan.passes.outsideOrder >= 0 ? 'outside' : 'single';
+    } else {
+      // three binds everything and draws 0 indices; afterRender draws the passes.
+      g.setDrawRange(0, 0);
+      f.mode = 'clipped';
+      this.pending = true;
+    }
+  }
+
+  private afterRender(renderer: WebGLRenderer, geometry: BufferGeometry): void {
+    const g = this.geometry;
+    if (!g || geometry !== g) return;
+    if (this.pending) {
+      this.pending = false;
+      const gl = renderer.getContext() as WebGL2RenderingContext;
+      const program = gl.getParameter(gl.CURRENT_PROGRAM) as WebGLProgram | null;
+      if (program) {
+        const features = this.features(renderer);
+        const layout = { triangleCount: this.triangleCount, indexBytes: this.indexBytes, indexType: this.indexBytes === 4 ? gl.UNSIGNED_INT : gl.UNSIGNED_SHORT, baseBytes: 0 };
+        const n = this.draws.layOut(this.plan, layout);
+        const calls = this.draws.drawClipped(gl, features, this.locations.of(gl, program), this.plan, n, layout.indexType, this.label);
+        this.frame.calls += calls;
+        renderer.info.render.calls += calls;
+        renderer.info.render.triangles += this.plan.triangles;
+      }
+    }
+    g.setDrawRange(0, 3 * this.triangleCount);
+  }
+
+  /** The context's features for these options; looked up again after a context restore (new extension objects). */
+  private features(renderer: WebGLRenderer): OctosortFeatures {
+    return featuresOf(renderer, this.featureOptions);
+  }
+}
+
+const featureCache = new WeakMap<WebGLRenderer, Map<string, OctosortFeatures>>();
+
+function featuresOf(renderer: WebGLRenderer, options: OctosortFeatureOptions): OctosortFeatures {
+  let perOptions = featureCache.get(renderer);
+  if (!perOptions) {
+    const map = (perOptions = new Map());
+    featureCache.set(renderer, map);
+    // three's own restore listener was added first, so the context is ready when this runs.
+    renderer.domElement.addEventListener('webglcontextrestored', () => map.clear());
+  }
+  const key = `${options.clip ?? 'auto'}:${options.multiDraw ?? 'auto'}`;
+  let f = perOptions.get(key);
+  if (!f) {
+    f = octosortFeatures(renderer.getContext() as WebGL2RenderingContext, options);
+    perOptions.set(key, f);
+  }
+  return f;
+}
+
+
+/** `await octosort(mesh)`: draws the mesh with exact triangle order from here on (see OctosortMesh). */
+export async function octosort(mesh: Mesh, options?: OctosortThreeOptions): Promise<OctosortMesh> {
+  return new OctosortMesh(mesh, options).ready;
+}
+

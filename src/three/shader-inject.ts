@@ -1,0 +1,46 @@
+import { OCTOSORT_FRAGMENT_CHUNK, OCTOSORT_VERTEX_CHUNK } from '../webgl/chunks';
+import type { OctosortFeatures } from '../webgl/features';
+import { OctosortThreeError } from './errors';
+
+/** The shader sources three hands to `material.onBeforeCompile` (its `parameters` object). */
+export interface ShaderSources {
+  vertexShader: string;
+  fragmentShader: string;
+}
+
+const MAIN = /\bvoid\s+main\s*\(\s*(?:void\s*)?\)/g;
+const USER_MAIN = 'octosort_userMain';
+
+/**
+ * Adds octosort's GLSL chunks to a three.js material's shaders, in place, without touching
+ * the material's own code: its `main` is renamed and called from a new `main` that runs
+ * octosort around it (the vertex stage then calls octosortVertex(position, gl_Position) with
+ * three's model-space `position` attribute, the space the orders live in; the fragment stage
+ * discards first what another pass keeps). Renaming works for any shader whatever its exits
+ * (an early `return` in main still reaches octosort's code), which a text patch at three's
+ * `#include` points would not for ShaderMaterial and RawShaderMaterial.
+ *
+ * Extensions: for built-in materials and ShaderMaterial, three writes the `#extension` lines
+ * itself (material.extensions.clipCullDistance / multiDraw; they must precede every
+ * declaration, and three's own prefix has declarations), so only the `#define`s go in here.
+ * A RawShaderMaterial has only `#define`s before its text, and `#extension` may follow
+ * preprocessor lines, so there the whole prelude goes at the top.
+ */
+export function injectOctosort(shader: ShaderSources, features: OctosortFeatures, raw: boolean, label: string): void {
+  const defines = features.vertexPrelude.split('\n').filter((l) => l.startsWith('#define')).join('\n');
+  const vertex = renameMain(shader.vertexShader, 'vertex', label);
+  const fragment = renameMain(shader.fragmentShader, 'fragment', label);
+  if (raw && !/\b(?:in|attribute)\s+(?:(?:highp|mediump|lowp)\s+)?vec3\s+position\s*;/.test(vertex)) {
+    throw new OctosortThreeError(`${label}: the RawShaderMaterial's vertex shader declares no 'in vec3 position', the model-space position octosort clips with`);
+  }
+  const prelude = raw ? `${features.vertexPrelude}\n` : '';
+  shader.vertexShader = `${prelude}${vertex}\n${raw ? '' : defines}\n${OCTOSORT_VERTEX_CHUNK}\nvoid main() {\n  ${USER_MAIN}();\n  octosortVertex(position, gl_Position);\n}\n`;
+  shader.fragmentShader = `${fragment}\n${OCTOSORT_FRAGMENT_CHUNK}\nvoid main() {\n  if (!octosortKeepFragment()) discard;\n  ${USER_MAIN}();\n}\n`;
+}
+
+function renameMain(source: string, stage: string, label: string): string {
+  if (source.includes(USER_MAIN)) throw new OctosortThreeError(`${label}: the ${stage} shader already holds octosort's code (onBeforeCompile chained twice?)`);
+  const found = source.match(MAIN)?.length ?? 0;
+  if (found !== 1) throw new OctosortThreeError(`${label}: expected one 'void main()' in the material's ${stage} shader, found ${found}`);
+  return source.replace(MAIN, `void ${USER_MAIN}()`);
+}
