@@ -2,7 +2,8 @@ import { defineConfig } from 'vite';
 import { resolve } from 'node:path';
 
 // Pages: the demo (index.html), the benchmark (bench.html) and the headless render
-// endpoint (render.html) that the CLI and the browser tests drive.
+// endpoint (render.html) that the CLI and the browser tests drive; the three.js test page
+// (three.html) and the three.js example (examples/three/).
 export default defineConfig({
   root: __dirname,
   server: { host: '127.0.0.1', strictPort: false },
@@ -14,6 +15,8 @@ export default defineConfig({
         main: resolve(__dirname, 'index.html'),
         render: resolve(__dirname, 'render.html'),
         bench: resolve(__dirname, 'bench.html'),
+        three: resolve(__dirname, 'three.html'),
+        'examples-three': resolve(__dirname, 'examples/three/index.html'),
       },
     },
   },
@@ -22,9 +25,12 @@ export default defineConfig({
   // one at a time and Vite re-optimises mid-session ("504 outdated optimize dep", a reload),
   // which would make a cold CI run flaky.
   optimizeDeps: {
-    entries: ['index.html', 'render.html', 'bench.html'],
+    entries: ['index.html', 'render.html', 'bench.html', 'three.html', 'examples/three/index.html'],
     include: [
       'gl-matrix',
+      'three',
+      'three/examples/jsm/controls/OrbitControls.js',
+      'three/examples/jsm/loaders/GLTFLoader.js',
       'lil-gui',
       'bunny',
       '@gsimone/suzanne',

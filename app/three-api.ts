@@ -1,0 +1,49 @@
+// The contract between the three.js test page (three.html) and the browser tests: plain JSON.
+import type { ViewSpec } from '../src/core/view';
+
+/** 'octosort': through octosort/three; 'double': three's DoubleSide (back faces, then front faces); 'plain': three's one draw in file order (DoubleSide, forceSinglePass). */
+export type ThreeDrawMode = 'octosort' | 'double' | 'plain';
+
+export interface ThreeRenderRequest {
+  /** A built-in scene name, as render.html takes it (one model, or 'default'). */
+  scene: string;
+  mode: ThreeDrawMode;
+  /** 'position': vertex colours = the project's position shading, premultiplied, no depth test; 'standard': MeshStandardMaterial with a light. */
+  material: 'position' | 'standard';
+  view: ViewSpec;
+  width: number;
+  height: number;
+  alpha: number;
+  /** Splitting of the models before the page builds three meshes of them (render.html's path). */
+  prepare?: 'none' | 'long' | 'intersections' | 'all';
+  /** Splitting by octosort/three itself (its `prepare` option, in its worker; colours interpolated). */
+  adapterPrepare?: 'none' | 'long' | 'intersections' | 'all';
+  /** octosort options for clip / multi-draw. */
+  clip?: 'auto' | 'distance' | 'discard';
+  multiDraw?: 'auto' | 'on' | 'off';
+}
+
+export interface ThreeRenderResult {
+  /** RGBA8, rows top to bottom, base64. */
+  pixels: string;
+  calls: number;
+  triangles: number;
+  programs: number;
+  /** OctosortMesh.frame.mode per object (mode 'octosort'). */
+  frameModes: string[];
+  /** Triangles of the three meshes drawn (after the adapter's split, if any). */
+  meshTriangles: number;
+  /** gl.getError() after the frame. */
+  glError: number;
+  /** gl.isEnabled(CLIP_DISTANCE0..2) after the frame (null without the extension). */
+  clipEnabled: boolean[] | null;
+}
+
+export interface ThreePageApi {
+  render(req: ThreeRenderRequest): Promise<ThreeRenderResult>;
+  /** Renders `views` one after the other with the same objects; programs after each frame. */
+  programsOver(req: ThreeRenderRequest, views: ViewSpec[]): Promise<{ programs: number[]; glError: number; modes: string[] }>;
+  /** The error message octosort() gives for a bad input, by name; null when it accepts it. */
+  badInput(kind: string): Promise<string | null>;
+  loseAndRestoreContext(): Promise<void>;
+}

@@ -1,0 +1,196 @@
+// Test page for octosort/three (three.html): real three.js (WebGLRenderer r187) drawing the
+// project's scenes, with octosort or with three's own transparency, driven by the browser
+// tests through `window.octosortThree` (app/three-api.ts).
+import * as THREE from 'three';
+import { mat4 } from 'gl-matrix';
+import { flipRows } from '../src/core/image';
+import type { Scene } from '../src/core/scene';
+import { cameraForView, type ViewSpec } from '../src/core/view';
+import { loadScene } from '../src/io/scenes';
+import { octosort, type OctosortMesh } from '../src/three/index';
+import { bytesToBase64 } from './base64';
+import type { ThreePageApi, ThreeRenderRequest, ThreeRenderResult } from './three-api';
+
+const canvas = document.createElement('canvas');
+canvas.width = canvas.height = 1;
+document.body.appendChild(canvas);
+const renderer = new THREE.WebGLRenderer({ canvas, antialias: false, preserveDrawingBuffer: true, alpha: false });
+// The project's frames are linear (no sRGB encoding, no tone mapping).
+renderer.outputColorSpace = THREE.LinearSRGBColorSpace;
+renderer.setClearColor(0x000000, 1);
+const gl = renderer.getContext() as WebGL2RenderingContext;
+
+interface Built {
+  scene: THREE.Scene;
+  meshes: THREE.Mesh[];
+  octosort: OctosortMesh[];
+}
+const built = new Map<string, Promise<Built>>();
+const scenes = new Map<string, Promise<Scene>>();
+
+function projectScene(name: string, prepare: ThreeRenderRequest['prepare']): Promise<Scene> {
+  const key = `${name}|${prepare ?? 'none'}`;
+  let s = scenes.get(key);
+  if (!s) scenes.set(key, (s = loadScene(name, undefined, { prepare: prepare ?? 'none' })));
+  return s;
+}
+
+/**
+ * The material of the project's `position` shading: colour clamp(p * 0.5 + 0.5) per vertex
+ * (a vertex colour here), premultiplied by alpha, blended ONE, ONE_MINUS_SRC_ALPHA (three's
+ * NormalBlending with premultipliedAlpha), no depth test, both faces.
+ */
+function positionMaterial(alpha: number, mode: ThreeRenderRequest['mode']): THREE.Material {
+  return new THREE.MeshBasicMaterial({
+    vertexColors: true, transparent: true, opacity: alpha, premultipliedAlpha: true, blending: THREE.NormalBlending,
+    depthTest: false, depthWrite: false, side: THREE.DoubleSide, forceSinglePass: mode === 'plain',
+  });
+}
+
+function standardMaterial(alpha: number, mode: ThreeRenderRequest['mode']): THREE.Material {
+  return new THREE.MeshStandardMaterial({ color: 0x66aaff, roughness: 0.4, metalness: 0.1, transparent: true, opacity: alpha, depthWrite: false, side: THREE.DoubleSide, forceSinglePass: mode === 'plain' });
+}
+
+async function build(req: ThreeRenderRequest): Promise<Built> {
+  // The models exactly as render.html draws them (the scene's files and normalisation), the
+  // same model matrices: their pixels are comparable with the project's own methods.
+  const ps = await projectScene(req.scene, req.prepare);
+  const scene = new THREE.Scene();
+  if (req.material === 'standard') {
+    scene.add(new THREE.AmbientLight(0xffffff, 0.4));
+    const sun = new THREE.DirectionalLight(0xffffff, 2);
+    sun.position.set(-1, 3, 1);
+    scene.add(sun);
+  }
+  const meshes: THREE.Mesh[] = [];
+  for (const o of ps.objects) {
+    const m = o.model.mesh;
+    const g = new THREE.BufferGeometry();
+    g.setAttribute('position', new THREE.BufferAttribute(m.positions, 3));
+    g.setAttribute('normal', new THREE.BufferAttribute(m.normals, 3));
+    const colours = new Float32Array(m.positions.length);
+    for (let i = 0; i < colours.length; i++) colours[i] = Math.min(1, Math.max(0, m.positions[i] * 0.5 + 0.5));
+    g.setAttribute('color', new THREE.BufferAttribute(colours, 3));
+    g.setIndex(new THREE.BufferAttribute(m.indices, 1));
+    const material = req.material === 'standard' ? standardMaterial(req.alpha, req.mode) : positionMaterial(req.alpha, req.mode);
+    const mesh = new THREE.Mesh(g, material);
+    mesh.name = o.name;
+    mesh.matrixAutoUpdate = false;
+    mesh.matrix.fromArray(o.modelMatrix);
+    scene.add(mesh);
+    meshes.push(mesh);
+  }
+  // The prepare option of the page's scene already split the models (render.html's path):
+  // octosort itself gets prepare 'none' here, the split has its own tests.
+  const options = { clip: req.clip, multiDraw: req.multiDraw, prepare: req.adapterPrepare ?? 'none' } as const;
+  const os = req.mode === 'octosort' ? await Promise.all(meshes.map((m) => octosort(m, options))) : [];
+  return { scene, meshes, octosort: os };
+}
+
+function builtFor(req: ThreeRenderRequest): Promise<Built> {
+  const key = [req.scene, req.mode, req.material, req.alpha, req.prepare ?? 'none', req.adapterPrepare ?? 'none', req.clip ?? 'auto', req.multiDraw ?? 'auto'].join('|');
+  let b = built.get(key);
+  if (!b) {
+    built.set(key, (b = build(req)));
+    b.catch(() => built.delete(key));
+  }
+  return b;
+}
+
+const camera = new THREE.PerspectiveCamera();
+camera.matrixAutoUpdate = false;
+camera.matrixWorldAutoUpdate = false;
+
+/** The project's camera for a view (core/view.ts), set on three's camera as matrices. */
+function setCamera(view: ViewSpec, radius: number, width: number, height: number): void {
+  const cam = cameraForView(view, radius, width / height);
+  camera.matrixWorldInverse.fromArray(cam.view);
+  camera.matrixWorld.fromArray(mat4.invert(mat4.create(), cam.view)!);
+  camera.projectionMatrix.fromArray(cam.projection);
+  camera.projectionMatrixInverse.copy(camera.projectionMatrix).invert();
+}
+
+async function renderFrame(req: ThreeRenderRequest, view: ViewSpec): Promise<Built> {
+  const b = await builtFor(req);
+  const ps = await projectScene(req.scene, req.prepare);
+  if (canvas.width !== req.width || canvas.height !== req.height) renderer.setSize(req.width, req.height, false);
+  setCamera(view, ps.radius, req.width, req.height);
+  renderer.render(b.scene, camera);
+  return b;
+}
+
+function clipState(): boolean[] | null {
+  const ext = gl.getExtension('WEBGL_clip_cull_distance');
+  if (!ext) return null;
+  return [0, 1, 2].map((i) => gl.isEnabled(ext.CLIP_DISTANCE0_WEBGL + i));
+}
+
+async function render(req: ThreeRenderRequest): Promise<ThreeRenderResult> {
+  const b = await renderFrame(req, req.view);
+  const pixels = new Uint8Array(req.width * req.height * 4);
+  gl.readPixels(0, 0, req.width, req.height, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
+  flipRows(pixels, req.width, req.height);
+  return {
+    pixels: bytesToBase64(pixels),
+    calls: renderer.info.render.calls,
+    triangles: renderer.info.render.triangles,
+    programs: renderer.info.programs?.length ?? 0,
+    frameModes: b.octosort.map((o) => o.frame.mode),
+    meshTriangles: b.meshes.reduce((n, m) => n + (m.geometry.index ? m.geometry.drawRange.count : 0) / 3, 0),
+    glError: gl.getError(),
+    clipEnabled: clipState(),
+  };
+}
+
+async function programsOver(req: ThreeRenderRequest, views: ViewSpec[]): Promise<{ programs: number[]; glError: number; modes: string[] }> {
+  const programs: number[] = [], modes = new Set<string>();
+  let glError = 0;
+  for (const v of views) {
+    const b = await renderFrame(req, v);
+    programs.push(renderer.info.programs?.length ?? 0);
+    for (const o of b.octosort) modes.add(o.frame.mode);
+    glError ||= gl.getError();
+  }
+  return { programs, glError, modes: [...modes] };
+}
+
+/** Meshes octosort must refuse (or, for 'nonindexed', accept): the message it gives. */
+async function badInput(kind: string): Promise<string | null> {
+  const g = new THREE.BoxGeometry();
+  const m = new THREE.MeshBasicMaterial({ transparent: true, opacity: 0.5 });
+  let mesh: THREE.Object3D;
+  switch (kind) {
+    case 'nonindexed': mesh = new THREE.Mesh(g.toNonIndexed(), m); break;
+    case 'noposition': { const e = new THREE.BufferGeometry(); e.setAttribute('normal', new THREE.BufferAttribute(new Float32Array(9), 3)); mesh = new THREE.Mesh(e, m); break; }
+    case 'points': mesh = new THREE.Points(g, new THREE.PointsMaterial()); break;
+    case 'skinned': mesh = new THREE.SkinnedMesh(g, m); break;
+    case 'instanced': mesh = new THREE.InstancedMesh(g, m, 4); break;
+    case 'morph': g.morphAttributes.position = [g.getAttribute('position').clone()]; mesh = new THREE.Mesh(g, m); break;
+    case 'transmission': mesh = new THREE.Mesh(g, new THREE.MeshPhysicalMaterial({ transmission: 1, transparent: true })); break;
+    case 'multimaterial': mesh = new THREE.Mesh(g, [m, m]); break;
+    case 'wireframe': mesh = new THREE.Mesh(g, new THREE.MeshBasicMaterial({ wireframe: true })); break;
+    case 'raw-glsl1': mesh = new THREE.Mesh(g, new THREE.RawShaderMaterial({ vertexShader: 'void main(){}', fragmentShader: 'void main(){}' })); break;
+    default: throw new Error(`unknown bad input ${kind}`);
+  }
+  try {
+    const o = await octosort(mesh as THREE.Mesh, { worker: false });
+    o.dispose();
+    return null;
+  } catch (e) {
+    return e instanceof Error ? e.message : String(e);
+  }
+}
+
+function loseAndRestoreContext(): Promise<void> {
+  const ext = gl.getExtension('WEBGL_lose_context');
+  if (!ext) return Promise.reject(new Error('WEBGL_lose_context is not available'));
+  return new Promise((resolve) => {
+    canvas.addEventListener('webglcontextlost', () => setTimeout(() => ext.restoreContext(), 10), { once: true });
+    canvas.addEventListener('webglcontextrestored', () => setTimeout(resolve, 0), { once: true });
+    ext.loseContext();
+  });
+}
+
+const api: ThreePageApi = { render, programsOver, badInput, loseAndRestoreContext };
+(window as unknown as { octosortThree: ThreePageApi }).octosortThree = api;
+document.title = 'octosort three: ready';

@@ -1,0 +1,189 @@
+// octosort/three in headless Chromium (SwiftShader) with real three.js r187: the adapter's
+// image equals the project's own octosort and peel, three's DoubleSide is measurably worse,
+// and the adapter's promises about three's draws and state hold (one call outside the box,
+// one program over 100 frames, clip distances off after a frame, no GL error, context loss).
+import type { Page } from 'playwright-core';
+import { beforeAll, describe, expect, it } from 'vitest';
+import type { ThreePageApi, ThreeRenderRequest, ThreeRenderResult } from '../../app/three-api';
+import type { RenderResult } from '../../app/render-api';
+import { coverageMask } from '../../src/core/metrics';
+import type { RgbaImage } from '../../src/core/image';
+import { insideViews, type ViewSpec } from '../../src/core/view';
+import { decodePixels, useRenderPage } from '../support/browser';
+
+const { session } = useRenderPage();
+let three: Page;
+const SIZE = 256;
+const ALPHA = 0.5;
+
+beforeAll(async () => {
+  const s = session();
+  const browser = s.page.context().browser();
+  if (!browser) throw new Error("no browser behind the session page");
+  three = await (await browser.newContext({ viewport: { width: 300, height: 300 } })).newPage();
+  three.on('console', (m) => { if (m.type() === 'error') s.errors.push(`three.html: ${m.text()}`); });
+  three.on('pageerror', (e) => s.errors.push(`three.html: ${String(e)}`));
+  await three.goto(`${s.url}/three.html`);
+  await three.waitForFunction(() => /ready/.test(document.title), undefined, { timeout: 120_000 });
+});
+
+function call<T>(fn: (api: ThreePageApi, arg: never) => Promise<T>, arg?: unknown): Promise<T> {
+  return three.evaluate(`(${fn.toString()})(window.octosortThree, ${JSON.stringify(arg ?? null)})`) as Promise<T>;
+}
+const renderThree = (r: ThreeRenderRequest) => call<ThreeRenderResult>((api, req: ThreeRenderRequest) => api.render(req), r);
+
+function image(b64: string): RgbaImage {
+  return { width: SIZE, height: SIZE, data: decodePixels(b64) } as RgbaImage;
+}
+
+/** Share (0..1) of the covered pixels whose largest channel difference exceeds `limit`. */
+function shareOver(a: RgbaImage, b: RgbaImage, mask: Uint8Array, limit: number): number {
+  let n = 0, over = 0;
+  for (let p = 0; p < mask.length; p++) {
+    if (!mask[p]) continue;
+    n++;
+    let worst = 0;
+    for (let c = 0; c < 3; c++) worst = Math.max(worst, Math.abs(a.data[p * 4 + c] - b.data[p * 4 + c]));
+    if (worst > limit) over++;
+  }
+  expect(n).toBeGreaterThan(1000); // a comparison that compared something
+  return over / n;
+}
+
+async function project(method: string, scene: string, view: ViewSpec): Promise<RgbaImage> {
+  const r: RenderResult = await session().render({ method, scene, view, width: SIZE, height: SIZE, alpha: ALPHA, background: 'dark', shading: 'position' });
+  return image(r.pixels);
+}
+
+function request(scene: string, view: ViewSpec, mode: ThreeRenderRequest['mode'], material: ThreeRenderRequest['material'] = 'position'): ThreeRenderRequest {
+  return { scene, view, mode, material, width: SIZE, height: SIZE, alpha: ALPHA };
+}
+
+describe('octosort/three', () => {
+  const cases: Array<{ scene: string; where: 'outside' | 'inside' }> = [
+    { scene: 'teapot', where: 'outside' },
+    { scene: 'teapot', where: 'inside' },
+    { scene: 'sponge', where: 'outside' },
+    { scene: 'sponge', where: 'inside' },
+  ];
+  for (const c of cases) {
+    it(`${c.scene} from ${c.where}: equals the project's octosort, within 1/255 of peel on >= 99.9%, three's DoubleSide worse`, async () => {
+      const s = session();
+      let view: ViewSpec = { kind: 'test', frame: 90 };
+      if (c.where === 'inside') {
+        // Inside the object's box near its centre, looking along +X through its walls (the
+        // teapot's body towards the spout): all eight octants around the camera hold geometry.
+        const d = await s.describeScene({ scene: c.scene });
+        const m = d.objects[0].modelMatrix;
+        const at = (p: [number, number, number]): [number, number, number] => [0, 1, 2].map((r) => m[r] * p[0] + m[4 + r] * p[1] + m[8 + r] * p[2] + m[12 + r]) as [number, number, number];
+        view = { kind: 'look', eye: at([0.1, 0.05, 0.1]), target: at([1, 0.2, 0.3]) };
+      }
+      const ours = await renderThree(request(c.scene, view, 'octosort'));
+      const double = await renderThree(request(c.scene, view, 'double'));
+      const octo = await project('octosort', c.scene, view);
+      const peel = await project('peel', c.scene, view);
+      const a = image(ours.pixels), d = image(double.pixels);
+      const mask = coverageMask([a, octo, peel], [0, 0, 0]);
+      const differing = shareOver(a, octo, mask, 0);
+      const vsOctosort = shareOver(a, octo, mask, 1);
+      const vsPeel = shareOver(a, peel, mask, 1);
+      const doubleVsPeel = shareOver(d, peel, mask, 1);
+      console.log(`three ${c.scene} ${c.where}: modes ${ours.frameModes} calls ${ours.calls}; >1/255: vs octosort ${(100 * vsOctosort).toFixed(3)}% (any difference: ${(100 * differing).toFixed(3)}%), vs peel ${(100 * vsPeel).toFixed(3)}%, three DoubleSide vs peel ${(100 * doubleVsPeel).toFixed(3)}%`);
+      expect(ours.glError).toBe(0);
+      expect(ours.frameModes).toEqual([c.where === 'inside' ? 'clipped' : 'outside']);
+      // Outside the box: three's own single draw, all triangles once; inside: three's empty draw plus one multi-draw.
+      if (c.where === 'outside') expect([ours.calls, ours.triangles]).toEqual([1, ours.meshTriangles]);
+      else expect(ours.calls).toBe(2);
+      expect(vsOctosort).toBeLessThanOrEqual(0.0001);
+      expect(vsPeel).toBeLessThanOrEqual(0.001);
+      expect(doubleVsPeel).toBeGreaterThan(vsPeel + 0.005);
+      expect(ours.clipEnabled).toEqual([false, false, false]);
+      expect(s.errors).toEqual([]);
+    });
+  }
+
+  it('multiDraw off (a draw per pass) and clip discard (no clip distances) draw the same image', async () => {
+    const d = await session().describeScene({ scene: 'sponge' });
+    const m = d.objects[0].modelMatrix;
+    const view: ViewSpec = { kind: 'look', eye: [m[12] + 0.1 * m[0], m[13] + 0.05 * m[5], m[14] + 0.1 * m[10]], target: [m[12] + m[0], m[13] + 0.2 * m[5], m[14] + 0.3 * m[10]] };
+    const base = await renderThree(request('sponge', view, 'octosort'));
+    const loop = await renderThree({ ...request('sponge', view, 'octosort'), multiDraw: 'off' });
+    const discard = await renderThree({ ...request('sponge', view, 'octosort'), clip: 'discard' });
+    expect([base.frameModes, loop.frameModes, discard.frameModes]).toEqual([['clipped'], ['clipped'], ['clipped']]);
+    expect(loop.calls).toBeGreaterThan(2);
+    for (const r of [loop, discard]) {
+      expect(r.glError).toBe(0);
+      const a = image(base.pixels), b = image(r.pixels);
+      expect(shareOver(a, b, coverageMask([a, b], [0, 0, 0]), 1)).toBe(0);
+    }
+  });
+
+  it('keeps one program over 100 frames with a moving camera, inside and outside the box', async () => {
+    const d = await session().describeScene({ scene: 'teapot' });
+    const inside = insideViews({ objects: d.objects.map((o) => ({ modelMatrix: new Float32Array(o.modelMatrix) })) }, 50, 3);
+    const views: ViewSpec[] = [];
+    for (let i = 0; i < 50; i++) views.push({ kind: 'test', frame: i * 7 }, inside[i]);
+    const r = await call<{ programs: number[]; glError: number; modes: string[] }>((api, arg: { req: ThreeRenderRequest; views: ViewSpec[] }) => api.programsOver(arg.req, arg.views), { req: request('teapot', views[0], 'octosort', 'standard'), views });
+    expect(r.glError).toBe(0);
+    expect(r.modes).toEqual(expect.arrayContaining(['outside', 'clipped']));
+    expect(r.programs.length).toBe(100);
+    expect(new Set(r.programs)).toEqual(new Set([r.programs[0]]));
+  });
+
+  it('MeshStandardMaterial with a light: no GL error, differs from three\'s unsorted draw where layers overlap', async () => {
+    const view: ViewSpec = { kind: 'test', frame: 30 };
+    const ours = await renderThree(request('sponge', view, 'octosort', 'standard'));
+    const plain = await renderThree(request('sponge', view, 'plain', 'standard'));
+    const a = image(ours.pixels), b = image(plain.pixels);
+    const mask = coverageMask([a, b], [0, 0, 0]);
+    const differs = shareOver(a, b, mask, 2);
+    console.log(`three standard sponge: ${(100 * differs).toFixed(2)}% of pixels differ by more than 2/255 from three's unsorted draw`);
+    expect(ours.glError).toBe(0);
+    expect(differs).toBeGreaterThan(0.05);
+    expect(session().errors).toEqual([]);
+  });
+
+  it("prepare in the adapter's worker: split teapot, vertex colours interpolated, equals the project's split octosort", async () => {
+    const view: ViewSpec = { kind: 'test', frame: 200 };
+    const ours = await renderThree({ ...request('teapot', view, 'octosort'), adapterPrepare: 'intersections' });
+    const r: RenderResult = await session().render({ method: 'octosort', scene: 'teapot', prepare: 'intersections', view, width: SIZE, height: SIZE, alpha: ALPHA, background: 'dark', shading: 'position' });
+    const plain = await renderThree(request('teapot', view, 'octosort'));
+    expect(ours.meshTriangles).toBe(r.info.objects[0].triangles);
+    expect(ours.meshTriangles).toBeGreaterThan(plain.meshTriangles);
+    const a = image(ours.pixels), b = image(r.pixels);
+    const mask = coverageMask([a, b], [0, 0, 0]);
+    const over = shareOver(a, b, mask, 1);
+    console.log(`three split teapot: ${ours.meshTriangles} triangles (unsplit ${plain.meshTriangles}); ${(100 * over).toFixed(3)}% of pixels over 1/255 from the project's split octosort`);
+    expect(over).toBeLessThanOrEqual(0.001);
+    expect(session().warnings.filter((w) => w.includes('worker'))).toEqual([]);
+  });
+
+  it('refuses bad input with a clear message (a non-indexed geometry is indexed and accepted)', async () => {
+    const kinds = ['nonindexed', 'noposition', 'points', 'skinned', 'instanced', 'morph', 'transmission', 'multimaterial', 'wireframe', 'raw-glsl1'];
+    const messages: Record<string, string | null> = {};
+    for (const k of kinds) messages[k] = await call<string | null>((api, kind: string) => api.badInput(kind), k);
+    expect(messages.nonindexed).toBeNull();
+    expect(messages.noposition).toMatch(/no 'position' attribute/);
+    expect(messages.points).toMatch(/not a THREE\.Mesh/);
+    expect(messages.skinned).toMatch(/SkinnedMesh/);
+    expect(messages.instanced).toMatch(/InstancedMesh is not supported/);
+    expect(messages.morph).toMatch(/morph targets/);
+    expect(messages.transmission).toMatch(/transmission/);
+    expect(messages.multimaterial).toMatch(/several materials/);
+    expect(messages.wireframe).toMatch(/wireframe/);
+    expect(messages['raw-glsl1']).toMatch(/GLSL3/);
+  });
+
+  it('keeps working after context loss and restore', async () => {
+    const d = await session().describeScene({ scene: 'sponge' });
+    const view = insideViews({ objects: d.objects.map((o) => ({ modelMatrix: new Float32Array(o.modelMatrix) })) }, 1, 7)[0];
+    const before = await renderThree(request('sponge', view, 'octosort'));
+    await call<void>((api) => api.loseAndRestoreContext());
+    const after = await renderThree(request('sponge', view, 'octosort'));
+    expect(after.glError).toBe(0);
+    expect(after.frameModes).toEqual(['clipped']);
+    expect(after.clipEnabled).toEqual([false, false, false]);
+    expect(after.pixels).toBe(before.pixels);
+    expect(session().errors).toEqual([]);
+  });
+});
