@@ -92,8 +92,8 @@ export class OctosortMesh {
 
   constructor(readonly mesh: Mesh, private readonly options: OctosortThreeOptions = {}) {
     this.label = `octosort/three(${mesh.name || mesh.uuid.slice(0, 8)})`;
-    validateMesh(mesh, this.label);
     if (attached.has(mesh)) throw new OctosortThreeError(`${this.label}: the mesh is already drawn by octosort (dispose the first OctosortMesh)`);
+    validateMesh(mesh, this.label);
     const margin = options.clipMarginPx ?? 0.25;
     if (!(margin >= 0) || !Number.isFinite(margin)) throw new OctosortThreeError(`${this.label}: clipMarginPx=${margin} is not a number >= 0`);
     attached.add(mesh);
