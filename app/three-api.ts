@@ -46,4 +46,9 @@ export interface ThreePageApi {
   /** The error message octosort() gives for a bad input, by name; null when it accepts it. */
   badInput(kind: string): Promise<string | null>;
   loseAndRestoreContext(): Promise<void>;
+  /**
+   * Median ms per frame over `frames` frames of one view, each waited for with a 1-pixel
+   * read (the work, not the display rate), after `warmup` frames. A measurement, not a test.
+   */
+  timeFrames(req: ThreeRenderRequest, frames: number, warmup: number): Promise<{ medianMs: number; calls: number; triangles: number; modes: string[] }>;
 }

@@ -191,6 +191,20 @@ function loseAndRestoreContext(): Promise<void> {
   });
 }
 
-const api: ThreePageApi = { render, programsOver, badInput, loseAndRestoreContext };
+async function timeFrames(req: ThreeRenderRequest, frames: number, warmup: number): Promise<{ medianMs: number; calls: number; triangles: number; modes: string[] }> {
+  const one = new Uint8Array(4);
+  const times: number[] = [];
+  let b: Built | null = null;
+  for (let i = 0; i < warmup + frames; i++) {
+    const t0 = performance.now();
+    b = await renderFrame(req, req.view);
+    gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, one);
+    if (i >= warmup) times.push(performance.now() - t0);
+  }
+  times.sort((x, y) => x - y);
+  return { medianMs: times[times.length >> 1], calls: renderer.info.render.calls, triangles: renderer.info.render.triangles, modes: b ? b.octosort.map((o) => o.frame.mode) : [] };
+}
+
+const api: ThreePageApi = { render, programsOver, badInput, loseAndRestoreContext, timeFrames };
 (window as unknown as { octosortThree: ThreePageApi }).octosortThree = api;
 document.title = 'octosort three: ready';
