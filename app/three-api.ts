@@ -8,8 +8,9 @@ export interface ThreeRenderRequest {
   /** A built-in scene name, as render.html takes it (one model, or 'default'). */
   scene: string;
   mode: ThreeDrawMode;
+  /** 'count': a ShaderMaterial adding 1/255 to red per fragment (ONE, ONE): red counts the fragments on each pixel. */
   /** 'position': vertex colours = the project's position shading, premultiplied, no depth test; 'standard': MeshStandardMaterial with a light. */
-  material: 'position' | 'standard';
+  material: 'position' | 'standard' | 'count';
   view: ViewSpec;
   width: number;
   height: number;
@@ -21,6 +22,8 @@ export interface ThreeRenderRequest {
   /** octosort options for clip / multi-draw. */
   clip?: 'auto' | 'distance' | 'discard';
   multiDraw?: 'auto' | 'on' | 'off';
+  /** octosort's fragment ray test (off: count what the clip planes let through). */
+  rayTest?: boolean;
 }
 
 export interface ThreeRenderResult {

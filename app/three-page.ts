@@ -51,6 +51,16 @@ function standardMaterial(alpha: number, mode: ThreeRenderRequest['mode']): THRE
   return new THREE.MeshStandardMaterial({ color: 0x66aaff, roughness: 0.4, metalness: 0.1, transparent: true, opacity: alpha, depthWrite: false, side: THREE.DoubleSide, forceSinglePass: mode === 'plain' });
 }
 
+/** Adds 1/255 to red per fragment: an RGBA8 frame's red channel counts the fragments drawn on each pixel. */
+function countMaterial(): THREE.Material {
+  return new THREE.ShaderMaterial({
+    vertexShader: 'void main() { gl_Position = projectionMatrix * modelViewMatrix * vec4(position, 1.0); }',
+    fragmentShader: 'void main() { gl_FragColor = vec4(1.0 / 255.0, 0.0, 0.0, 0.0); }',
+    transparent: true, depthTest: false, depthWrite: false, side: THREE.DoubleSide, forceSinglePass: true,
+    blending: THREE.CustomBlending, blendSrc: THREE.OneFactor, blendDst: THREE.OneFactor, blendEquation: THREE.AddEquation,
+  });
+}
+
 async function build(req: ThreeRenderRequest): Promise<Built> {
   // The models exactly as render.html draws them (the scene's files and normalisation), the
   // same model matrices: their pixels are comparable with the project's own methods.
@@ -72,7 +82,7 @@ async function build(req: ThreeRenderRequest): Promise<Built> {
     for (let i = 0; i < colours.length; i++) colours[i] = Math.min(1, Math.max(0, m.positions[i] * 0.5 + 0.5));
     g.setAttribute('color', new THREE.BufferAttribute(colours, 3));
     g.setIndex(new THREE.BufferAttribute(m.indices, 1));
-    const material = req.material === 'standard' ? standardMaterial(req.alpha, req.mode) : positionMaterial(req.alpha, req.mode);
+    const material = req.material === 'standard' ? standardMaterial(req.alpha, req.mode) : req.material === 'count' ? countMaterial() : positionMaterial(req.alpha, req.mode);
     const mesh = new THREE.Mesh(g, material);
     mesh.name = o.name;
     mesh.matrixAutoUpdate = false;
@@ -82,13 +92,13 @@ async function build(req: ThreeRenderRequest): Promise<Built> {
   }
   // The prepare option of the page's scene already split the models (render.html's path):
   // octosort itself gets prepare 'none' here, the split has its own tests.
-  const options = { clip: req.clip, multiDraw: req.multiDraw, prepare: req.adapterPrepare ?? 'none' } as const;
+  const options = { clip: req.clip, multiDraw: req.multiDraw, prepare: req.adapterPrepare ?? 'none', rayTest: req.rayTest } as const;
   const os = req.mode === 'octosort' ? await Promise.all(meshes.map((m) => octosort(m, options))) : [];
   return { scene, meshes, octosort: os };
 }
 
 function builtFor(req: ThreeRenderRequest): Promise<Built> {
-  const key = [req.scene, req.mode, req.material, req.alpha, req.prepare ?? 'none', req.adapterPrepare ?? 'none', req.clip ?? 'auto', req.multiDraw ?? 'auto'].join('|');
+  const key = [req.scene, req.mode, req.material, req.alpha, req.prepare ?? 'none', req.adapterPrepare ?? 'none', req.clip ?? 'auto', req.multiDraw ?? 'auto', req.rayTest ?? true].join('|');
   let b = built.get(key);
   if (!b) {
     built.set(key, (b = build(req)));

@@ -28,6 +28,8 @@ export interface OctosortThreeOptions extends OctosortFeatureOptions {
   /** Widening of the octant clip planes, in pixels (see the vertex chunk). Default 0.25. */
   readonly clipMarginPx?: number;
   readonly onProgress?: (stage: 'prepare' | 'orders', fraction: number) => void;
+  /** The fragment ray test in clipped passes (default true; tests switch it off to count the fragments the clip planes let through). */
+  readonly rayTest?: boolean;
 }
 
 /** What octosort submitted for the mesh in its last rendered frame. */
@@ -273,7 +275,7 @@ export class OctosortMesh {
         const features = this.features(renderer);
         const layout = { triangleCount: this.triangleCount, indexBytes: this.indexBytes, indexType: this.indexBytes === 4 ? gl.UNSIGNED_INT : gl.UNSIGNED_SHORT, baseBytes: 0 };
         const n = this.draws.layOut(this.plan, layout);
-        const calls = this.draws.drawClipped(gl, features, this.locations.of(gl, program), this.plan, n, layout.indexType, this.label);
+        const calls = this.draws.drawClipped(gl, features, this.locations.of(gl, program), this.plan, n, layout.indexType, this.label, this.options.rayTest !== false);
         this.frame.calls += calls;
         renderer.info.render.calls += calls;
         renderer.info.render.triangles += this.plan.triangles;

@@ -118,6 +118,29 @@ describe('octosort/three', () => {
     }
   });
 
+  it('clip distances cut each octant pass: about one plain draw of fragments (discard: the passes x)', async () => {
+    const d = await session().describeScene({ scene: 'teapot' });
+    const m = d.objects[0].modelMatrix;
+    const view: ViewSpec = { kind: 'look', eye: [m[12] + 0.1 * m[0], m[13] + 0.05 * m[5], m[14] + 0.1 * m[10]], target: [m[12] + m[0], m[13] + 0.2 * m[5], m[14] + 0.3 * m[10]] };
+    const fragments = (r: ThreeRenderResult) => {
+      const p = decodePixels(r.pixels);
+      let n = 0;
+      for (let i = 0; i < p.length; i += 4) n += p[i];
+      return n;
+    };
+    const plain = await renderThree(request('teapot', view, 'plain', 'count'));
+    const clipped = await renderThree({ ...request('teapot', view, 'octosort', 'count'), rayTest: false });
+    const discard = await renderThree({ ...request('teapot', view, 'octosort', 'count'), rayTest: false, clip: 'discard' });
+    const kept = await renderThree(request('teapot', view, 'octosort', 'count'));
+    const base = fragments(plain);
+    console.log(`three teapot inside, fragments over a plain draw's ${base}: clip distances ${(fragments(clipped) / base).toFixed(4)}x, discard ${(fragments(discard) / base).toFixed(3)}x, with the ray test ${(fragments(kept) / base).toFixed(4)}x`);
+    expect(clipped.frameModes).toEqual(['clipped']);
+    expect(base).toBeGreaterThan(10000);
+    expect(fragments(kept)).toBe(base);
+    expect(fragments(clipped) / base).toBeLessThan(1.05);
+    expect(fragments(discard) / base).toBeGreaterThan(1.5);
+  });
+
   it('keeps one program over 100 frames with a moving camera, inside and outside the box', async () => {
     const d = await session().describeScene({ scene: 'teapot' });
     const inside = insideViews({ objects: d.objects.map((o) => ({ modelMatrix: new Float32Array(o.modelMatrix) })) }, 50, 3);
