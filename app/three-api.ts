@@ -50,6 +50,11 @@ export interface ThreePageApi {
   badInput(kind: string): Promise<string | null>;
   loseAndRestoreContext(): Promise<void>;
   /**
+   * Each kind of material (and an orthographic camera) on the teapot through octosort, from
+   * inside and outside: the frame modes, covered pixels and gl.getError() per kind.
+   */
+  materialsCheck(size: number): Promise<Array<{ kind: string; modes: string[]; covered: number[]; glError: number; programs: number }>>;
+  /**
    * Median ms per frame over `frames` frames of one view, each waited for with a 1-pixel
    * read (the work, not the display rate), after `warmup` frames. A measurement, not a test.
    */

@@ -215,6 +215,96 @@ async function timeFrames(req: ThreeRenderRequest, frames: number, warmup: numbe
   return { medianMs: times[times.length >> 1], calls: renderer.info.render.calls, triangles: renderer.info.render.triangles, modes: b ? b.octosort.map((o) => o.frame.mode) : [] };
 }
 
-const api: ThreePageApi = { render, programsOver, badInput, loseAndRestoreContext, timeFrames };
+const RAW_VERTEX = `
+in vec3 position;
+uniform mat4 modelViewMatrix;
+uniform mat4 projectionMatrix;
+out vec3 vPos;
+void main() {
+  vPos = position;
+  gl_Position = projectionMatrix * modelViewMatrix * vec4(position, 1.0);
+}`;
+const RAW_FRAGMENT = `
+precision highp float;
+in vec3 vPos;
+out vec4 colour;
+void main() {
+  colour = vec4(clamp(vPos * 0.5 + 0.5, 0.0, 1.0) * 0.5, 0.5);
+}`;
+
+function checkMaterial(kind: string): THREE.Material {
+  const common = { transparent: true, opacity: 0.5, depthWrite: false, side: THREE.DoubleSide };
+  const texture = new THREE.DataTexture(new Uint8Array([255, 64, 64, 255, 64, 255, 64, 255, 64, 64, 255, 255, 255, 255, 64, 255]), 2, 2);
+  texture.needsUpdate = true;
+  switch (kind) {
+    case 'lambert': return new THREE.MeshLambertMaterial({ ...common, color: 0xff8844 });
+    case 'phong+map+fog': return new THREE.MeshPhongMaterial({ ...common, map: texture, shininess: 60 });
+    case 'physical': return new THREE.MeshPhysicalMaterial({ ...common, color: 0x88ccff, clearcoat: 1, roughness: 0.3 });
+    case 'shader': return new THREE.ShaderMaterial({ ...common, vertexShader: 'varying vec3 vN; void main() { vN = normal; gl_Position = projectionMatrix * modelViewMatrix * vec4(position, 1.0); }', fragmentShader: 'varying vec3 vN; void main() { gl_FragColor = vec4(abs(vN) * 0.5, 0.5); }' });
+    case 'raw':
+    case 'orthographic': return new THREE.RawShaderMaterial({ ...common, glslVersion: THREE.GLSL3, vertexShader: RAW_VERTEX, fragmentShader: RAW_FRAGMENT });
+    default: throw new Error(`unknown material kind ${kind}`);
+  }
+}
+
+async function materialsCheck(size: number): Promise<Array<{ kind: string; modes: string[]; covered: number[]; glError: number; programs: number }>> {
+  const ps = await projectScene('teapot', 'none');
+  const o = ps.objects[0];
+  const m = o.model.mesh;
+  const out = [];
+  renderer.setSize(size, size, false);
+  for (const kind of ['lambert', 'phong+map+fog', 'physical', 'shader', 'raw', 'orthographic']) {
+    const scene = new THREE.Scene();
+    scene.add(new THREE.AmbientLight(0xffffff, 0.3));
+    const light = new THREE.PointLight(0xffffff, 30);
+    light.position.set(2, 3, 2);
+    scene.add(light);
+    if (kind.includes('fog')) scene.fog = new THREE.Fog(0x000000, 0.5, 6);
+    const g = new THREE.BufferGeometry();
+    g.setAttribute('position', new THREE.BufferAttribute(m.positions, 3));
+    g.setAttribute('normal', new THREE.BufferAttribute(m.normals, 3));
+    const uv = new Float32Array((m.positions.length / 3) * 2);
+    for (let v = 0; v < uv.length / 2; v++) { uv[2 * v] = m.positions[3 * v] * 2; uv[2 * v + 1] = m.positions[3 * v + 1] * 2; }
+    g.setAttribute('uv', new THREE.BufferAttribute(uv, 2));
+    g.setIndex(new THREE.BufferAttribute(m.indices, 1));
+    const mesh = new THREE.Mesh(g, checkMaterial(kind));
+    mesh.matrixAutoUpdate = false;
+    mesh.matrix.fromArray(o.modelMatrix);
+    scene.add(mesh);
+    const handle = await octosort(mesh);
+    const mm = o.modelMatrix;
+    const views: ViewSpec[] = [
+      { kind: 'look', eye: [mm[12] + 0.1 * mm[0], mm[13] + 0.05 * mm[5], mm[14] + 0.1 * mm[10]], target: [mm[12] + mm[0], mm[13] + 0.2 * mm[5], mm[14] + 0.3 * mm[10]] },
+      { kind: 'test', frame: 90 },
+    ];
+    const modes: string[] = [], covered: number[] = [];
+    let glError = 0;
+    const pixels = new Uint8Array(size * size * 4);
+    for (const v of views) {
+      let cam: THREE.Camera = camera;
+      setCamera(v, ps.radius, size, size);
+      if (kind === 'orthographic') {
+        const ortho = new THREE.OrthographicCamera(-1.5, 1.5, 1.5, -1.5, 0.01, 20);
+        ortho.matrixAutoUpdate = false;
+        ortho.matrixWorldAutoUpdate = false;
+        ortho.matrixWorld.copy(camera.matrixWorld);
+        ortho.matrixWorldInverse.copy(camera.matrixWorldInverse);
+        cam = ortho;
+      }
+      renderer.render(scene, cam);
+      gl.readPixels(0, 0, size, size, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
+      let n = 0;
+      for (let i = 0; i < pixels.length; i += 4) if (pixels[i] || pixels[i + 1] || pixels[i + 2]) n++;
+      covered.push(n);
+      modes.push(handle.frame.mode);
+      glError ||= gl.getError();
+    }
+    out.push({ kind, modes, covered, glError, programs: renderer.info.programs?.length ?? 0 });
+    handle.dispose();
+  }
+  return out;
+}
+
+const api: ThreePageApi = { render, programsOver, badInput, loseAndRestoreContext, timeFrames, materialsCheck };
 (window as unknown as { octosortThree: ThreePageApi }).octosortThree = api;
 document.title = 'octosort three: ready';

@@ -141,6 +141,18 @@ describe('octosort/three', () => {
     expect(fragments(discard) / base).toBeGreaterThan(1.5);
   });
 
+  it('Lambert, Phong with a texture and fog, Physical, ShaderMaterial, RawShaderMaterial (GLSL3) and an orthographic camera: compile and draw, no GL error', async () => {
+    const r = await call<Array<{ kind: string; modes: string[]; covered: number[]; glError: number }>>((api, size: number) => api.materialsCheck(size), 128);
+    console.log(`three materials: ${r.map((x) => `${x.kind} ${x.modes.join('/')} covered ${x.covered.join('/')}`).join('; ')}`);
+    expect(r.map((x) => x.kind)).toEqual(['lambert', 'phong+map+fog', 'physical', 'shader', 'raw', 'orthographic']);
+    for (const x of r) {
+      expect(x.glError).toBe(0);
+      expect(x.modes).toEqual(x.kind === 'orthographic' ? ['orthographic', 'orthographic'] : ['clipped', 'outside']);
+      for (const c of x.covered) expect(c).toBeGreaterThan(500);
+    }
+    expect(session().errors).toEqual([]);
+  });
+
   it('keeps one program over 100 frames with a moving camera, inside and outside the box', async () => {
     const d = await session().describeScene({ scene: 'teapot' });
     const inside = insideViews({ objects: d.objects.map((o) => ({ modelMatrix: new Float32Array(o.modelMatrix) })) }, 50, 3);
