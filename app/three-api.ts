@@ -58,5 +58,5 @@ export interface ThreePageApi {
    * Median ms per frame over `frames` frames of one view, each waited for with a 1-pixel
    * read (the work, not the display rate), after `warmup` frames. A measurement, not a test.
    */
-  timeFrames(req: ThreeRenderRequest, frames: number, warmup: number): Promise<{ medianMs: number; calls: number; triangles: number; modes: string[] }>;
+  timeFrames(req: ThreeRenderRequest, frames: number, warmup: number): Promise<{ medianMs: number; /** Median JS time of renderer.render alone. */ cpuMs: number; calls: number; triangles: number; modes: string[] }>;
 }

@@ -201,18 +201,23 @@ function loseAndRestoreContext(): Promise<void> {
   });
 }
 
-async function timeFrames(req: ThreeRenderRequest, frames: number, warmup: number): Promise<{ medianMs: number; calls: number; triangles: number; modes: string[] }> {
+async function timeFrames(req: ThreeRenderRequest, frames: number, warmup: number): Promise<{ medianMs: number; cpuMs: number; calls: number; triangles: number; modes: string[] }> {
   const one = new Uint8Array(4);
-  const times: number[] = [];
+  const times: number[] = [], cpu: number[] = [];
   let b: Built | null = null;
   for (let i = 0; i < warmup + frames; i++) {
     const t0 = performance.now();
     b = await renderFrame(req, req.view);
+    const t1 = performance.now();
     gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, one);
-    if (i >= warmup) times.push(performance.now() - t0);
+    if (i >= warmup) {
+      times.push(performance.now() - t0);
+      cpu.push(t1 - t0);
+    }
   }
   times.sort((x, y) => x - y);
-  return { medianMs: times[times.length >> 1], calls: renderer.info.render.calls, triangles: renderer.info.render.triangles, modes: b ? b.octosort.map((o) => o.frame.mode) : [] };
+  cpu.sort((x, y) => x - y);
+  return { medianMs: times[times.length >> 1], cpuMs: cpu[cpu.length >> 1], calls: renderer.info.render.calls, triangles: renderer.info.render.triangles, modes: b ? b.octosort.map((o) => o.frame.mode) : [] };
 }
 
 const RAW_VERTEX = `
