@@ -1,5 +1,5 @@
-import { computeBounds, indexBytesFor, type Bounds } from './mesh';
-import { allOutsideOrdersFit, buildFixedOrders, buildOutsideOrders, type FixedOrders, type OutsideOrders } from './orders';
+import { computeBounds, indexBytesFor, indexTypeFor, type Bounds } from './mesh';
+import { allOutsideOrdersFit, buildFixedOrders, buildOutsideOrders, OCTANTS, type FixedOrders, type OutsideOrders } from './orders';
 
 /**
  * Everything octosort needs per mesh at run time: the 8 octant orders with their range data,
@@ -55,4 +55,20 @@ export function meshOrdersTransferables(m: MeshOrders): ArrayBuffer[] {
   if (m.orders.keys) buffers.add(m.orders.keys.buffer);
   if (m.outside) buffers.add(m.outside.indices.buffer);
   return [...buffers] as ArrayBuffer[];
+}
+
+/**
+ * The index data a GPU draws the orders from: the 8 octant orders back to back (order o at
+ * index o * 3T), then the 18 outside orders when built (order 8 + k), or else `freeSlots`
+ * orders of zeros (degenerate triangles, filled later by resident outside orders). 16-bit
+ * when every vertex index fits (indexTypeFor). One layout for octosort/webgl's index buffer
+ * and octosort/three's index attribute.
+ */
+export function orderIndexData(m: MeshOrders, freeSlots = 0): Uint16Array | Uint32Array {
+  const T = m.triangleCount;
+  const orderCount = OCTANTS + (m.outside ? m.outside.indices.length / (3 * T) : freeSlots);
+  const data = indexTypeFor(m.vertexCount) === 'uint32' ? new Uint32Array(orderCount * 3 * T) : new Uint16Array(orderCount * 3 * T);
+  data.set(m.orders.indices);
+  if (m.outside) data.set(m.outside.indices, OCTANTS * 3 * T);
+  return data;
 }

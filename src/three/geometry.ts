@@ -1,6 +1,5 @@
 import { BufferAttribute, BufferGeometry, type InterleavedBufferAttribute } from 'three';
-import { indexTypeFor } from '../core/mesh';
-import type { MeshOrders } from '../core/mesh-orders';
+import { orderIndexData, type MeshOrders } from '../core/mesh-orders';
 import type { MeshInput } from '../core/prepare-orders';
 
 type AnyAttribute = BufferAttribute | InterleavedBufferAttribute;
@@ -29,18 +28,9 @@ export function toFloat32(a: AnyAttribute): Float32Array {
   return out;
 }
 
-/**
- * The index attribute octosort draws from: the 8 octant orders back to back (order o at
- * index o * 3T), then the 18 outside orders when built (order 8 + k); 16-bit indices when the
- * vertices allow. three uploads and restores it like any index.
- */
+/** The index attribute octosort draws from: every order back to back (orderIndexData's layout). */
 export function orderIndex(m: MeshOrders): BufferAttribute {
-  const wide = indexTypeFor(m.vertexCount) === 'uint32';
-  const total = m.orders.indices.length + (m.outside ? m.outside.indices.length : 0);
-  const data = wide ? new Uint32Array(total) : new Uint16Array(total);
-  data.set(m.orders.indices);
-  if (m.outside) data.set(m.outside.indices, m.orders.indices.length);
-  return new BufferAttribute(data, 1);
+  return new BufferAttribute(orderIndexData(m), 1);
 }
 
 /** Gathers itemSize values per vertex through a vertex map (duplicated vertices). */

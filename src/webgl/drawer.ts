@@ -1,4 +1,4 @@
-import type { MeshOrders } from '../core/mesh-orders';
+import { orderIndexData, type MeshOrders } from '../core/mesh-orders';
 import { indexTypeFor } from '../core/mesh';
 import { ALL_OUTSIDE_RESIDENT, type OutsideLookup } from '../core/octosort-plan';
 import { OCTANTS, OUTSIDE_ORDER_COUNT } from '../core/orders';
@@ -103,12 +103,8 @@ export class OctosortDrawer {
     this.indexType = wide ? gl.UNSIGNED_INT : gl.UNSIGNED_SHORT;
 
     const slots = mesh.outside ? 0 : options.outsideSlots ? options.outsideSlots.count : 0;
-    const orderCount = OCTANTS + (mesh.outside ? OUTSIDE_ORDER_COUNT : slots);
-    const data = wide ? new Uint32Array(orderCount * 3 * T) : new Uint16Array(orderCount * 3 * T);
-    data.set(mesh.orders.indices);
-    if (mesh.outside) data.set(mesh.outside.indices, OCTANTS * 3 * T);
     // Free slots hold zeros (degenerate triangles); a slot is never drawn before it is filled.
-    this.data = data;
+    this.data = orderIndexData(mesh, slots);
     this.restore();
 
     if (mesh.outside) {
