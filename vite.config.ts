@@ -8,10 +8,12 @@ export const PACKAGE_ENTRIES: Record<string, string> = {
   'octosort/webgl': 'src/webgl/index.ts',
   'octosort/worker': 'src/worker/worker.ts',
   'octosort/io': 'src/io/index.ts',
+  'octosort/three': 'src/three/index.ts',
 };
 
 // Pages: the demo (index.html), the benchmark (bench.html), the headless render endpoint
-// (render.html) that the CLI and the browser tests drive, and the examples.
+// (render.html) that the CLI and the browser tests drive, the three.js test page
+// (three.html) and the examples.
 export default defineConfig({
   root: __dirname,
   resolve: {
@@ -27,6 +29,8 @@ export default defineConfig({
         render: resolve(__dirname, 'render.html'),
         bench: resolve(__dirname, 'bench.html'),
         'example-webgl': resolve(__dirname, 'examples/webgl/index.html'),
+        three: resolve(__dirname, 'three.html'),
+        'examples-three': resolve(__dirname, 'examples/three/index.html'),
       },
     },
   },
@@ -35,9 +39,12 @@ export default defineConfig({
   // one at a time and Vite re-optimises mid-session ("504 outdated optimize dep", a reload),
   // which would make a cold CI run flaky.
   optimizeDeps: {
-    entries: ['index.html', 'render.html', 'bench.html', 'examples/*/index.html'],
+    entries: ['index.html', 'render.html', 'bench.html', 'three.html', 'examples/*/index.html'],
     include: [
       'gl-matrix',
+      'three',
+      'three/examples/jsm/controls/OrbitControls.js',
+      'three/examples/jsm/loaders/GLTFLoader.js',
       'lil-gui',
       'bunny',
       '@gsimone/suzanne',

@@ -19,6 +19,7 @@ export const ENTRIES: Record<string, string> = {
   webgl: 'src/webgl/index.ts',
   worker: 'src/worker/worker.ts',
   io: 'src/io/index.ts',
+  three: 'src/three/index.ts',
 };
 
 const manifest = JSON.parse(readFileSync(resolve(pkgDir, 'package.json'), 'utf8')) as {
@@ -33,6 +34,12 @@ const rawText: Plugin = {
   setup(b) {
     b.onResolve({ filter: /\?raw$/ }, (args) => ({ path: resolve(args.resolveDir, args.path.slice(0, -'?raw'.length)), namespace: 'raw-text' }));
     b.onLoad({ filter: /.*/, namespace: 'raw-text' }, (args) => ({ contents: readFileSync(args.path, 'utf8'), loader: 'text' }));
+    // octosort/three's worker: the built worker entry beside dist/three.js (the module is only
+    // reachable from the three entry, so esbuild places it in three.js itself).
+    b.onLoad({ filter: /src[\\/]three[\\/]default-worker\.ts$/ }, () => ({
+      contents: "export function createDefaultWorker() { return new Worker(new URL('./worker.js', import.meta.url), { type: 'module', name: 'octosort' }); }",
+      loader: 'js',
+    }));
     // Anything else with a query is a bundler-specific import that must not reach the package.
     b.onResolve({ filter: /\?/ }, (args) => ({ errors: [{ text: `bundler-only import '${args.path}' in ${args.importer}: not allowed in the library` }] }));
   },

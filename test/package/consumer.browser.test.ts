@@ -30,7 +30,7 @@ let project: string;
 beforeAll(async () => {
   packed = await packLibrary(mkdtempSync(join(tmpdir(), 'octosort-pack-')));
   // The example's own dependencies, at the versions this repo tests with.
-  project = consumerProject(packed, ['gl-matrix', '@gltf-transform/core', '@gltf-transform/extensions']);
+  project = consumerProject(packed, ['gl-matrix', '@gltf-transform/core', '@gltf-transform/extensions', 'three', '@types/three']);
 }, 240_000);
 
 describe('the packed tarball', () => {
@@ -40,7 +40,7 @@ describe('the packed tarball', () => {
     expect(paths.some((p) => /(^|\/)(test|tests|docs|app|bench|cli|examples|src)\//.test(p) && !p.startsWith('dist/'))).toBe(false);
     expect(paths.filter((p) => /results|\.png$|\.obj$|\.glb$/.test(p))).toEqual([]);
     for (const f of packed.files) expect(f.size, f.path).toBeLessThanOrEqual(1 << 20);
-    for (const entry of ['dist/index.js', 'dist/webgl.js', 'dist/worker.js', 'dist/io.js', 'dist/types/index.d.ts', 'dist/types/webgl/index.d.ts', 'dist/types/io/index.d.ts', 'dist/types/worker/worker.d.ts', 'README.md', 'LICENSE', 'CHANGELOG.md']) {
+    for (const entry of ['dist/index.js', 'dist/webgl.js', 'dist/worker.js', 'dist/io.js', 'dist/three.js', 'dist/types/three/index.d.ts', 'dist/types/index.d.ts', 'dist/types/webgl/index.d.ts', 'dist/types/io/index.d.ts', 'dist/types/worker/worker.d.ts', 'README.md', 'LICENSE', 'CHANGELOG.md']) {
       expect(paths, entry).toContain(entry);
     }
   });
@@ -75,7 +75,7 @@ describe('the packed tarball', () => {
       return seen;
     };
     const core = [...closure(join(dist, 'index.js'))].map((f) => readFileSync(f, 'utf8')).join('\n');
-    for (const marker of ['@gltf-transform', 'draco3d', 'ModelLoadError', 'lil-gui', 'BUILTIN_MODELS', 'getContext(', 'WebGL2RenderingContext']) {
+    for (const marker of ['@gltf-transform', 'draco3d', 'ModelLoadError', 'lil-gui', 'BUILTIN_MODELS', 'getContext(', 'WebGL2RenderingContext', 'from "three"']) {
       expect(core.includes(marker), marker).toBe(false);
     }
     const webgl = [...closure(join(dist, 'webgl.js'))].map((f) => readFileSync(f, 'utf8')).join('\n');
@@ -84,6 +84,7 @@ describe('the packed tarball', () => {
 
   it('keeps the dependencies of a user\'s app to what the library needs at run time', () => {
     expect(Object.keys(libraryManifest.dependencies).sort()).toEqual(['gl-matrix', 'robust-predicates']);
+    expect(Object.keys(libraryManifest.peerDependencies).sort()).toEqual(['@gltf-transform/core', '@gltf-transform/extensions', 'draco3d', 'three']);
     for (const tool of ['vite', 'playwright-core', 'pngjs', 'tsx', 'lil-gui', 'vitest', 'typescript']) {
       expect(statSafe(join(project, 'node_modules', tool)), `${tool} installed into the consumer`).toBe(false);
     }
@@ -99,20 +100,19 @@ describe('the packed tarball', () => {
 describe('the installed package', () => {
   it('type-checks a program that uses every entry point against the shipped declarations', () => {
     writeFileSync(join(project, 'tsconfig.json'), JSON.stringify({
-      compilerOptions: { target: 'ES2022', module: 'ESNext', moduleResolution: 'Bundler', strict: true, noEmit: true, lib: ['ES2022', 'DOM', 'DOM.Iterable'], types: [], skipLibCheck: false },
+      // skipLibCheck: three's own declarations take a minute to check on two cores. Ours are still
+      // what every use below resolves against, and the @ts-expect-error lines prove they are
+      // real types (an entry point whose types decayed to `any` leaves a directive unused: an error).
+      compilerOptions: { target: 'ES2022', module: 'ESNext', moduleResolution: 'Bundler', strict: true, noEmit: true, lib: ['ES2022', 'DOM', 'DOM.Iterable'], types: [], skipLibCheck: true },
       include: ['uses-everything.ts'],
     }));
     writeFileSync(join(project, 'uses-everything.ts'), USES_EVERYTHING);
     expect(() => typeCheck(project)).not.toThrow();
-    // The declarations are real types, not `any`: a misuse must not compile.
-    writeFileSync(join(project, 'uses-everything.ts'), `${USES_EVERYTHING}\nbuildMeshOrders({ positions: [0, 1, 2], indices: 'no' });\n`);
-    expect(() => typeCheck(project)).toThrow();
-    writeFileSync(join(project, 'uses-everything.ts'), USES_EVERYTHING);
   });
 
   it('runs in plain Node: builds the orders of a small mesh and loads an OBJ', () => {
     const out = execFileSync(process.execPath, ['--input-type=module', '-e', NODE_SCRIPT], { cwd: project, encoding: 'utf8' });
-    const r = JSON.parse(out) as { version: string; triangles: number; indices: number; firstOfOrder7: number; firstOfOrder0: number; outside: number; objTriangles: number; webgl: string[] };
+    const r = JSON.parse(out) as { version: string; triangles: number; indices: number; firstOfOrder7: number; firstOfOrder0: number; outside: number; objTriangles: number; webgl: string[]; three: string[] };
     expect(r.version).toBe(libraryManifest.version);
     expect(r.triangles).toBe(2);
     expect(r.indices).toBe(8 * 3 * 2);
@@ -122,6 +122,7 @@ describe('the installed package', () => {
     expect(r.outside).toBe(18 * 3 * 2);
     expect(r.objTriangles).toBe(2);
     expect(r.webgl).toEqual(expect.arrayContaining(['OctosortDrawer', 'octosortFeatures', 'OCTOSORT_VERTEX_CHUNK', 'OCTOSORT_FRAGMENT_CHUNK']));
+    expect(r.three).toEqual(expect.arrayContaining(['octosort', 'OctosortMesh', 'OctosortThreeError']));
   });
 });
 
@@ -212,6 +213,8 @@ import { buildMeshOrders, prepareOrders, planOctosort, ObjectView, OctosortWorke
 import { OctosortDrawer, octosortFeatures, OCTOSORT_VERTEX_CHUNK, OCTOSORT_FRAGMENT_CHUNK, OCTOSORT_UNIFORMS, type DrawView } from 'octosort/webgl';
 import { loadModelFile, ModelLoadError, configureDraco, type Model } from 'octosort/io';
 import 'octosort/worker';
+import { octosort, OctosortMesh, OctosortThreeError } from 'octosort/three';
+import { BufferAttribute, BufferGeometry, Mesh, MeshStandardMaterial } from 'three';
 
 const positions = new Float32Array([0, 0, 0, 1, 0, 0, 0, 1, 0]);
 const indices = new Uint32Array([0, 1, 2]);
@@ -233,6 +236,27 @@ export async function app(gl: WebGL2RenderingContext, worker: Worker): Promise<n
   const image = renderReference({ objects: [], view: new Float32Array(16), projection: new Float32Array(16), width: 1, height: 1, alpha: 1, background: [0, 0, 0] });
   return calls + source.length + count + (model ? 1 : 0) + compareImages(image, image).mae;
 }
+export function misuses(gl: WebGL2RenderingContext): void {
+  // @ts-expect-error: positions must be a Float32Array
+  buildMeshOrders({ positions: [0, 1, 2], indices });
+  // @ts-expect-error: a drawer needs MeshOrders
+  new OctosortDrawer(gl, 42);
+  // @ts-expect-error: a file's bytes, not a number
+  void loadModelFile('a.obj', 7);
+  // @ts-expect-error: a three.js Mesh
+  void octosort('mesh');
+}
+export async function withThree(): Promise<boolean> {
+  const geometry = new BufferGeometry().setAttribute('position', new BufferAttribute(positions, 3)).setIndex(new BufferAttribute(indices, 1));
+  const mesh = new Mesh(geometry, new MeshStandardMaterial({ transparent: true, opacity: 0.5 }));
+  try {
+    const sorted: OctosortMesh = await octosort(mesh, { prepare: 'none', worker: false });
+    sorted.dispose();
+    return true;
+  } catch (e) {
+    return e instanceof OctosortThreeError;
+  }
+}
 `;
 
 /** Plain Node, ES modules, no bundler: the core, the loaders and the WebGL2 module's exports. */
@@ -240,6 +264,7 @@ const NODE_SCRIPT = `
 import { buildMeshOrders, VERSION } from 'octosort';
 import { loadModelFile } from 'octosort/io';
 import * as webgl from 'octosort/webgl';
+import * as three from 'octosort/three';
 // Two triangles facing +z, one at z = 0 and one at z = 1.
 const positions = new Float32Array([0,0,0, 1,0,0, 0,1,0, 0,0,1, 1,0,1, 0,1,1]);
 const indices = new Uint32Array([0,1,2, 3,4,5]);
@@ -247,5 +272,5 @@ const m = buildMeshOrders({ positions, indices }, { outside: 'all' });
 const obj = await loadModelFile('two.obj', new TextEncoder().encode('v 0 0 0\\nv 1 0 0\\nv 0 1 0\\nv 0 0 1\\nf 1 2 3\\nf 1 3 4\\n'));
 console.log(JSON.stringify({ version: VERSION, triangles: m.triangleCount, indices: m.orders.indices.length,
   firstOfOrder7: m.orders.triangleOrder[7][0], firstOfOrder0: m.orders.triangleOrder[0][0], outside: m.outside.indices.length,
-  objTriangles: obj.mesh.indices.length / 3, webgl: Object.keys(webgl) }));
+  objTriangles: obj.mesh.indices.length / 3, webgl: Object.keys(webgl), three: Object.keys(three) }));
 `;

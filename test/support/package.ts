@@ -62,7 +62,11 @@ export function consumerProject(packed: Packed, dependencies: readonly string[])
       if (entry) {
         if (packages[key]) return;
         const { dev: _dev, devOptional: _devOptional, peer: _peer, ...kept } = entry as LockEntry & { dev?: unknown; devOptional?: unknown; peer?: unknown };
-        packages[key] = kept;
+        // This repo's lockfile records no download addresses; give npm the registry's tarball
+        // address, so with the integrity it takes the tarball from the cache and never asks the
+        // registry for the package's metadata.
+        const bare = name.split('/').pop()!;
+        packages[key] = { resolved: `${registry}${name}/-/${bare}-${entry.version}.tgz`, ...kept };
         for (const d of Object.keys(entry.dependencies ?? {})) visit(d, key);
         return;
       }
@@ -71,6 +75,7 @@ export function consumerProject(packed: Packed, dependencies: readonly string[])
       base = cut < 0 ? '' : base.slice(0, cut);
     }
   };
+  const registry = npm(['config', 'get', 'registry'], dir).trim().replace(/\/?$/, '/');
   const versions: Record<string, string> = {};
   for (const d of dependencies) {
     visit(d, '');
