@@ -85,11 +85,14 @@ export class Menu {
     const stats = gui.addFolder('Statistics');
     this.statsContainer = stats.$children;
 
-    const link = document.createElement('a');
-    link.className = 'menu-link';
-    link.href = 'bench.html';
-    link.textContent = 'Benchmark \u2192';
-    gui.$children.appendChild(link);
+    // The benchmark, and the examples that use only the published package (npm start serves them).
+    for (const [href, text] of [['bench.html', 'Benchmark'], ['examples/three/', 'three.js example'], ['examples/webgl/', 'Raw WebGL2 example']]) {
+      const link = document.createElement('a');
+      link.className = 'menu-link';
+      link.href = href;
+      link.textContent = `${text} \u2192`;
+      gui.$children.appendChild(link);
+    }
   }
 
   /** Shows `value` without treating it as a user change (the app changed it). */
