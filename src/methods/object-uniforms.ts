@@ -1,31 +1,10 @@
-import { mat4 } from 'gl-matrix';
-import type { Vec3 } from '../core/vec';
+import type { ObjectMatrices as ObjectUniforms } from '../core/object-matrices';
 import type { Program } from '../gl/program';
 import type { FrameCounters } from '../core/counters';
 import type { Frame, RenderObject } from './types';
 
-/**
- * Per-object matrices every method needs. One instance per method, reused every object, so
- * the render loop allocates nothing.
- */
-export class ObjectUniforms {
-  readonly modelView = mat4.create() as Float32Array;
-  readonly mvp = mat4.create() as Float32Array;
-  private readonly inverse = mat4.create();
-  /** The camera in this object's model space (translation of inverse(view * model)). */
-  readonly cameraModel: Vec3 = [0, 0, 0];
-
-  update(frame: Frame, object: RenderObject): this {
-    mat4.multiply(this.modelView, frame.view, object.modelMatrix);
-    mat4.multiply(this.mvp, frame.projection, this.modelView);
-    if (mat4.invert(this.inverse, this.modelView)) {
-      this.cameraModel[0] = this.inverse[12];
-      this.cameraModel[1] = this.inverse[13];
-      this.cameraModel[2] = this.inverse[14];
-    }
-    return this;
-  }
-}
+/** The per-object matrices, shared with every backend (they moved to core). */
+export { ObjectMatrices as ObjectUniforms } from '../core/object-matrices';
 
 const SHADING_CODE = { lit: 0, position: 1, count: 2 } as const;
 
