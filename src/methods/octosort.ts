@@ -1,12 +1,12 @@
 import { emptyCounters, type FrameCounters } from '../core/counters';
 import {
-  allOutsideOrdersFit,
   fixedOrdersFor,
   OCTANTS,
   OUTSIDE_ORDER_COUNT,
   outsideOrdersFor,
   type FixedOrders,
 } from '../core/orders';
+import { octosortOptions, outsideResidency, type OctosortOptions, type OutsideResidency } from '../core/octosort-options';
 import { ALL_RESIDENT, planObject, windowToRayMatrix, type OutsideLookup } from '../core/object-plan';
 import { OutsideOrderCache } from '../core/outside-order-cache';
 import { ALL_CULLING, PassPlan, type PlanOptions } from '../core/plan';
@@ -21,91 +21,7 @@ import { UNSORTED_PROGRAM } from './none';
 import { bindTarget, MeshIndexBuffers } from './mesh-indices';
 import { ObjectUniforms, setShadingUniforms } from './object-uniforms';
 import { createOutsideOrderSource, type OutsideOrderSource } from './outside-order-source';
-import type { Frame, MethodDescriptor, MethodOptions, RenderObject, RenderTarget, TransparencyMethod } from './types';
-
-export interface OctosortOptions {
-  /** 'auto' uses gl_ClipDistance where WEBGL_clip_cull_distance exists, else fragment discard. */
-  clip: 'auto' | 'distance' | 'discard';
-  /** 'auto' issues one multi-draw per object where WEBGL_multi_draw exists. */
-  multiDraw: 'auto' | 'on' | 'off';
-  cullByBounds: boolean;
-  cullByFrustum: boolean;
-  rangeLimit: boolean;
-  /**
-   * Widening of each clip plane, in pixels on screen (octosort.vert). It must exceed the
-   * rasteriser's vertex snapping; a larger one rasterises more fragments twice.
-   */
-  clipMarginPx: number;
-  /**
-   * An object whose plan has a single pass is drawn without clip planes and without the
-   * ray test: every visible fragment of it is in that octant, so the result is the same.
-   */
-  plainSinglePass: boolean;
-  /**
-   * Count shading normally keeps every rasterised fragment (it measures the clipping); with
-   * this set it applies the ray test too, so each pixel's count equals method none's exactly
-   * when every fragment is drawn in exactly one pass (the seam test).
-   */
-  countKeepsRayTest: boolean;
-  /**
-   * Outside orders (core/orders.ts): for a camera outside an object's box in a face or edge
-   * region (not a corner), one plain draw of the matching outside order, in full, instead of
-   * 2-4 clipped octant passes. They cost GPU memory: all 18 take 18 x 3T x indexBytes, so
-   * the mesh holds 3.25x the index memory of the 8 octant orders alone.
-   *   'on'    all 18, built up front (with the mesh's preparation).
-   *   'slots' `outsideSlots` of them resident, each built (in a worker) when the camera first
-   *           enters its region, the least recently used one replaced (core/outside-order-cache.ts);
-   *           until it is there the frame draws the octant passes (same image, more work).
-   *   'auto'  'on' when all 18 fit OUTSIDE_ALL_MAX_BYTES (64 MiB) for the mesh, else 'slots'.
-   *   'off'   octant passes only.
-   */
-  outside: 'auto' | 'on' | 'slots' | 'off';
-  /** Resident outside orders per mesh in 'slots' mode (1..18; default 2). */
-  outsideSlots: number;
-}
-
-/** How a mesh keeps its outside orders (see OctosortOptions.outside). */
-export type OutsideResidency = 'all' | 'slots' | 'none';
-
-export function outsideResidency(mode: OctosortOptions['outside'], triangleCount: number, indexBytes: number): OutsideResidency {
-  if (mode === 'off') return 'none';
-  if (mode === 'on') return 'all';
-  if (mode === 'slots') return 'slots';
-  return allOutsideOrdersFit(triangleCount, indexBytes) ? 'all' : 'slots';
-}
-
-export function octosortOptions(o: MethodOptions = {}): OctosortOptions {
-  const pick = <T extends string>(k: string, allowed: readonly T[], d: T): T => {
-    const v = o[k];
-    if (v === undefined) return d;
-    const s = typeof v === 'boolean' ? (v ? 'on' : 'off') : String(v);
-    if (!allowed.includes(s as T)) throw new Error(`octosort: option ${k}=${v} is not one of ${allowed.join(', ')}`);
-    return s as T;
-  };
-  const flag = (k: string, d = true) => {
-    const v = o[k];
-    if (v === undefined) return d;
-    if (v === true || v === 'true' || v === 'on') return true;
-    if (v === false || v === 'false' || v === 'off') return false;
-    throw new Error(`octosort: option ${k}=${v} is not true or false`);
-  };
-  const slots = o.outsideSlots === undefined ? 2 : Number(o.outsideSlots);
-  if (!Number.isInteger(slots) || slots < 1 || slots > OUTSIDE_ORDER_COUNT) throw new Error(`octosort: option outsideSlots=${o.outsideSlots} is not an integer in 1..${OUTSIDE_ORDER_COUNT}`);
-  const margin = o.clipMarginPx === undefined ? 0.25 : Number(o.clipMarginPx);
-  if (!Number.isFinite(margin) || margin < 0) throw new Error(`octosort: option clipMarginPx=${o.clipMarginPx} is not a number >= 0`);
-  return {
-    clip: pick('clip', ['auto', 'distance', 'discard'] as const, 'auto'),
-    multiDraw: pick('multiDraw', ['auto', 'on', 'off'] as const, 'auto'),
-    cullByBounds: flag('cullByBounds'),
-    cullByFrustum: flag('cullByFrustum'),
-    rangeLimit: flag('rangeLimit'),
-    clipMarginPx: margin,
-    plainSinglePass: flag('plainSinglePass'),
-    countKeepsRayTest: flag('countKeepsRayTest', false),
-    outside: pick('outside', ['auto', 'on', 'slots', 'off'] as const, 'auto'),
-    outsideSlots: slots,
-  };
-}
+import type { Frame, MethodDescriptor, RenderObject, RenderTarget, TransparencyMethod } from './types';
 
 /**
  * Method `octosort`: the fixed-order method made fast.
@@ -318,6 +234,7 @@ export interface OctosortMesh {
 }
 
 /** Moved to core (shared with the WebGPU backend); re-exported for existing importers. */
+export { octosortOptions, outsideResidency, type OctosortOptions, type OutsideResidency };
 export { ALL_RESIDENT, planObject, windowToRayMatrix, type OutsideLookup };
 
 export const octosortMethod: MethodDescriptor = {

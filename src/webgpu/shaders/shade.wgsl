@@ -1,0 +1,61 @@
+// Shared vertex shading of the WebGPU methods, the same arithmetic as src/gl/shaders/shade.glsl
+// (read it for the meaning of each mode), so images compare exactly with WebGL2:
+//   shading 0 = lit, 1 = position (premultiplied base colour), 2 = count (1/255 red, alpha 0).
+//
+// Draw is one record per draw in a uniform buffer bound with a dynamic offset (stride 256,
+// the minimum uniform offset alignment). Byte layout (draw-uniforms.ts writes it):
+//     0 modelView      mat4x4f
+//    64 projection     mat4x4f (WebGL depth convention; transformVertex remaps z)
+//   128 windowToRay    mat3x3f, 3 columns of vec3 padded to 16 bytes (octosort's ray test)
+//   176 cameraModel    vec3f
+//   188 clipMarginPerW f32
+//   192 alpha          f32
+//   196 shading        u32
+//   200 rayTest        u32
+//   204 viewportHeight f32 (WebGPU's y runs down; the ray matrix takes WebGL's y, up)
+//   208 triangleBase   u32 (abuffer: the object's first triangle in the frame)
+struct Draw {
+  modelView: mat4x4f,
+  projection: mat4x4f,
+  windowToRay: mat3x3f,
+  cameraModel: vec3f,
+  clipMarginPerW: f32,
+  alpha: f32,
+  shading: u32,
+  rayTest: u32,
+  viewportHeight: f32,
+  triangleBase: u32,
+}
+
+@group(0) @binding(0) var<uniform> draw: Draw;
+
+fn shadeVertexPremult(p: vec3f, n: vec3f) -> vec4f {
+  let baseColor = clamp(p * 0.5 + 0.5, vec3f(0.0), vec3f(1.0));
+  if (draw.shading == 2u) {
+    return vec4f(1.0 / 255.0, 0.0, 0.0, 0.0);
+  }
+  if (draw.shading == 1u) {
+    return vec4f(baseColor * draw.alpha, draw.alpha);
+  }
+  let lightVector = normalize(vec4f(-1.0, 3.0, 1.0, 0.0));
+  let normVector = vec4f(n, 0.0);
+  let normView = normalize(draw.modelView * normVector);
+  let edgeShade = 1.0 - pow(1.0 - abs(normView.z), 2.0) * 0.7 + 0.3;
+  let reflectionVector = reflect(lightVector, normVector);
+  let reflectionView = normalize(draw.modelView * reflectionVector);
+  let specularLight = pow(max(0.0, -reflectionView.z), 30.0) * 0.5;
+  return vec4f(min(baseColor * edgeShade, vec3f(1.0)) * draw.alpha + specularLight, draw.alpha);
+}
+
+// The projection is WebGL's (clip z in [-w, w]); WebGPU clips z to [0, w]. x, y and w are
+// kept as they are, so the rasterised coverage is WebGL's; only z is mapped, (z + w) / 2,
+// which gives window depth z_ndc / 2 + 1/2 as WebGL's default depth range does.
+fn transformVertex(p: vec3f) -> vec4f {
+  let c = draw.projection * (draw.modelView * vec4f(p, 1.0));
+  return vec4f(c.xy, 0.5 * (c.z + c.w), c.w);
+}
+
+struct VertexIn {
+  @location(0) position: vec3f,
+  @location(1) normal: vec3f,
+}
