@@ -2,7 +2,8 @@ import { defineConfig } from 'vite';
 import { resolve } from 'node:path';
 
 // Pages: the demo (index.html), the benchmark (bench.html) and the headless render
-// endpoint (render.html) that the CLI and the browser tests drive.
+// endpoint (render.html) that the CLI and the browser tests drive, and its WebGPU twin
+// (webgpu.html).
 export default defineConfig({
   root: __dirname,
   server: { host: '127.0.0.1', strictPort: false },
@@ -14,6 +15,7 @@ export default defineConfig({
         main: resolve(__dirname, 'index.html'),
         render: resolve(__dirname, 'render.html'),
         bench: resolve(__dirname, 'bench.html'),
+        webgpu: resolve(__dirname, 'webgpu.html'),
       },
     },
   },
@@ -22,7 +24,7 @@ export default defineConfig({
   // one at a time and Vite re-optimises mid-session ("504 outdated optimize dep", a reload),
   // which would make a cold CI run flaky.
   optimizeDeps: {
-    entries: ['index.html', 'render.html', 'bench.html'],
+    entries: ['index.html', 'render.html', 'bench.html', 'webgpu.html'],
     include: [
       'gl-matrix',
       'lil-gui',

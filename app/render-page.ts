@@ -1,11 +1,8 @@
 // Headless render endpoint: the CLI (`octosort render`, `quality`) and the browser tests
 // drive this page through `window.octosort`. One context, one canvas resized per request;
 // scenes and methods are built once and reused across requests.
-import { mat4 } from 'gl-matrix';
 import { flipRows } from '../src/core/image';
-import { prepareModel } from '../src/core/mesh';
 import type { PreparedModel } from '../src/core/prepared-model';
-import type { Scene } from '../src/core/scene';
 import { cameraForView } from '../src/core/view';
 import { GlContext } from '../src/gl/context';
 import { GpuScene } from '../src/methods/gpu-scene';
@@ -15,6 +12,7 @@ import { renderScene } from '../src/methods/render-scene';
 import type { TransparencyMethod } from '../src/methods/types';
 import { BACKGROUNDS, type ObjectInfo, type OctosortPageApi, type RenderRequest, type RenderResult, type SceneDescription, type SceneRequest } from './render-api';
 import { base64ToBytes, bytesToBase64 } from './base64';
+import { inlineScene } from './inline-scene';
 
 const canvas = document.createElement('canvas');
 canvas.width = 1;
@@ -24,15 +22,6 @@ const ctx = new GlContext(canvas, { preserveDrawingBuffer: true });
 
 const scenes = new Map<string, Promise<GpuScene>>();
 const methods = new Map<string, TransparencyMethod>();
-
-function inlineScene(inline: NonNullable<RenderRequest['inline']>): Scene {
-  const objects = inline.models.map((m) => ({
-    name: m.name,
-    model: prepareModel(m.name, 'inline', { positions: m.positions, indices: m.indices }, { keepUnits: true }),
-    modelMatrix: m.modelMatrix ? new Float32Array(m.modelMatrix) : (mat4.create() as Float32Array),
-  }));
-  return { name: 'inline', objects, radius: inline.radius };
-}
 
 function gpuScene(req: SceneRequest): Promise<GpuScene> {
   if (req.inline) return Promise.resolve(new GpuScene(ctx, inlineScene(req.inline)));

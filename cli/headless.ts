@@ -18,11 +18,27 @@ export class HeadlessSession {
     private readonly launched: LaunchedBrowser,
     readonly page: Page,
   ) {
+    this.listen(page);
+  }
+
+  private listen(page: Page): void {
     page.on('console', (m) => {
       if (m.type() === 'error') this.errors.push(m.text());
       if (m.type() === 'warning') this.warnings.push(m.text());
     });
     page.on('pageerror', (e) => this.errors.push(String(e)));
+  }
+
+  /**
+   * A second page in the same browser (e.g. webgpu.html beside render.html, so one test
+   * renders a request on both backends), its errors collected with the first page's.
+   */
+  async openExtraPage(path: string, readyTitle = /ready/): Promise<Page> {
+    const page = await this.launched.browser.newPage();
+    this.listen(page);
+    await page.goto(this.url + path);
+    await page.waitForFunction((re) => new RegExp(re).test(document.title), readyTitle.source, { timeout: 120_000 });
+    return page;
   }
 
   static async start(): Promise<HeadlessSession> {

@@ -18,6 +18,13 @@ struct OctantOut {
 //#clip   @builtin(clip_distances) clip: array<f32, 3>,
 }
 
+// The fragment stage sees the same locations without the clip distances (a vertex-only builtin).
+struct OctantIn {
+  @builtin(position) position: vec4f,
+  @location(0) color: vec4f,
+  @location(1) @interpolate(flat) octant: u32,
+}
+
 @vertex
 fn vs_main(v: VertexIn, @builtin(instance_index) octant: u32) -> OctantOut {
   var out: OctantOut;
@@ -33,7 +40,7 @@ fn vs_main(v: VertexIn, @builtin(instance_index) octant: u32) -> OctantOut {
 }
 
 @fragment
-fn fs_main(in: OctantOut) -> @location(0) vec4f {
+fn fs_main(in: OctantIn) -> @location(0) vec4f {
   if (draw.rayTest != 0u) {
     // WebGL's window y runs up from the bottom, WebGPU's down from the top; the matrix is
     // WebGL's (windowToRayMatrix), so flip: pixel centres map to pixel centres exactly.

@@ -1,0 +1,177 @@
+import { emptyCounters, type FrameCounters } from '../../core/counters';
+import { narrowIndices } from '../../core/mesh';
+import { ObjectMatrices } from '../../core/object-matrices';
+import { ALL_RESIDENT, planObject, windowToRayMatrix } from '../../core/object-plan';
+import { octosortOptions, outsideResidency, type OctosortOptions } from '../../core/octosort-options';
+import { fixedOrdersFor, outsideOrdersFor, type FixedOrders } from '../../core/orders';
+import { ALL_CULLING, PassPlan, type PlanOptions } from '../../core/plan';
+import { createBufferWith } from '../buffers';
+import type { WebGpuContext } from '../device';
+import { DrawUniforms } from '../draw-uniforms';
+import type { WebGpuMesh } from '../mesh';
+import { meshPipeline, overTarget, specialise } from '../pipelines';
+import shadeWgsl from '../shaders/shade.wgsl?raw';
+import octosortWgsl from '../shaders/octosort.wgsl?raw';
+import type { Frame, MethodOptions, WebGpuMethod, WebGpuMethodDescriptor, WebGpuObject, WebGpuTarget } from '../types';
+import { plainPipeline, targetFormat } from './none';
+
+interface OrderedMesh {
+  readonly orders: FixedOrders;
+  /** The 8 octant orders, then (outside orders resident) the 18 outside orders, each 3T indices. */
+  readonly indices: GPUBuffer;
+  readonly format: GPUIndexFormat;
+  readonly outside: boolean;
+}
+
+/**
+ * WebGPU method `octosort`, the same method as src/methods/octosort.ts on the same core
+ * plan (core/object-plan.ts `planObject`, core/plan.ts): per object, the planned octant
+ * passes of its fixed orders, each one drawIndexed of a range of one index buffer, clipped
+ * to its octant with clip distances where the device has `clip-distances` (else the ray
+ * test discards), one plain draw for a single-pass object or an outside order.
+ *
+ * Index buffer per mesh: order o at index o * 3T, 16-bit where the mesh's vertices allow,
+ * the 18 outside orders after the 8 octant orders when they fit (outside=auto|on), as WebGL2
+ * keeps them. Not here: outside=slots (the worker-built resident slots): with it, or with
+ * auto on a mesh whose 18 orders do not fit, WebGPU draws the octant passes (same image,
+ * more work; counted as outsideMissing).
+ *
+ * Counters are WebGL2's (passes, drawCalls, triangles, extra.octantPasses, ...): one draw
+ * per pass, as WebGL2 without multi-draw.
+ */
+export class WebGpuOctosortMethod implements WebGpuMethod {
+  readonly id = 'octosort';
+  readonly useClipDistance: boolean;
+  private readonly draws: DrawUniforms;
+  private readonly clipped: GPURenderPipeline;
+  private readonly plain: GPURenderPipeline;
+  private readonly matrices = new ObjectMatrices();
+  private readonly plan = new PassPlan();
+  private readonly planOptions: PlanOptions;
+  private readonly windowToRay = new Float32Array(9);
+  private readonly meshes = new Map<WebGpuMesh, OrderedMesh>();
+
+  constructor(private readonly ctx: WebGpuContext, private readonly options: OctosortOptions, format: GPUTextureFormat) {
+    if (options.clip === 'distance' && !ctx.caps.clipDistances) throw new Error('octosort (WebGPU): clip=distance needs the clip-distances feature');
+    if (options.outside === 'slots') throw new Error('octosort (WebGPU): outside=slots is not implemented on WebGPU (use auto, on or off)');
+    this.useClipDistance = options.clip !== 'discard' && ctx.caps.clipDistances;
+    this.planOptions = { ...ALL_CULLING, cullByBounds: options.cullByBounds, cullByFrustum: options.cullByFrustum, rangeLimit: options.rangeLimit };
+    const device = ctx.device;
+    this.draws = new DrawUniforms(device, 'octosort');
+    const code = specialise(`${shadeWgsl}\n${octosortWgsl}`, { clip: this.useClipDistance });
+    // enable directives must come first in a module: shade.wgsl has none, so move it up.
+    const ordered = code.includes('enable clip_distances;') ? `enable clip_distances;\n${code.replace('enable clip_distances;', '')}` : code;
+    const module = device.createShaderModule({ label: 'octosort', code: ordered });
+    this.clipped = meshPipeline(device, 'octosort', module, [this.draws.layout], format);
+    this.plain = plainPipeline(device, this.draws, 'octosort', format);
+  }
+
+  get byteLength(): number {
+    let n = this.draws.byteLength;
+    for (const m of this.meshes.values()) n += m.indices.size;
+    return n;
+  }
+
+  prepare(mesh: WebGpuMesh): void {
+    if (this.meshes.has(mesh)) return;
+    const orders = fixedOrdersFor(mesh.model);
+    const T = orders.triangleCount;
+    const narrow = (a: Uint32Array) => narrowIndices(a, mesh.vertexCount);
+    const bytes = narrow(new Uint32Array(0)).BYTES_PER_ELEMENT;
+    const outside = this.options.outside !== 'slots' && outsideResidency(this.options.outside, T, bytes) === 'all';
+    let all = orders.indices;
+    if (outside) {
+      all = new Uint32Array(orders.indices.length + outsideOrdersFor(mesh.model).indices.length);
+      all.set(orders.indices);
+      all.set(outsideOrdersFor(mesh.model).indices, orders.indices.length);
+    }
+    const data = narrow(all);
+    const indices = createBufferWith(this.ctx.device, `octosort:${mesh.model.name}#${mesh.id}:orders`, data, GPUBufferUsage.INDEX);
+    this.meshes.set(mesh, { orders, indices, format: data.BYTES_PER_ELEMENT === 2 ? 'uint16' : 'uint32', outside });
+  }
+
+  release(mesh: WebGpuMesh): void {
+    this.meshes.get(mesh)?.indices.destroy();
+    this.meshes.delete(mesh);
+  }
+
+  async render(frame: Frame, objects: readonly WebGpuObject[], target: WebGpuTarget): Promise<FrameCounters> {
+    const device = this.ctx.device;
+    const counters = emptyCounters();
+    let octantPasses = 0, culledByBounds = 0, culledByFrustum = 0, culledByRange = 0, singlePassObjects = 0, outsideObjects = 0, outsideMissing = 0;
+    const rayTest = frame.shading !== 'count' || this.options.countKeepsRayTest;
+    // Plan every object first (the uniforms are one upload), then encode.
+    const planned: Array<{ o: WebGpuObject; m: OrderedMesh; offset: number; plain: boolean; passes: Array<{ octant: number; first: number; count: number }> }> = [];
+    this.draws.begin();
+    for (const o of objects) {
+      const m = this.meshes.get(o.mesh);
+      if (!m) throw new Error(`octosort (WebGPU): mesh ${o.mesh.model.name} was not prepared`);
+      const u = this.matrices.update(frame, o);
+      const plan = planObject(u, o.mesh.model.mesh.bounds, m.orders, this.planOptions, this.plan, m.outside ? ALL_RESIDENT : null);
+      culledByBounds += plan.culledByBounds;
+      culledByFrustum += plan.culledByFrustum;
+      culledByRange += plan.culledByRange;
+      if (plan.outsideWanted >= 0 && plan.outsideOrder < 0) outsideMissing++;
+      const n = plan.passes.length;
+      if (n === 0) continue;
+      const outside = plan.outsideOrder >= 0;
+      if (outside) outsideObjects++;
+      const plain = outside || (n === 1 && this.options.plainSinglePass);
+      if (plain) singlePassObjects++;
+      let margin = 0;
+      if (!plain) margin = windowToRayMatrix(u.modelView, frame.projection, target.width, target.height, this.options.clipMarginPx, this.windowToRay);
+      const offset = this.draws.push(frame, u, target.height, plain ? {} : { windowToRay: this.windowToRay, clipMarginPerW: margin, rayTest });
+      planned.push({ o, m, offset, plain, passes: plan.passes.map((p) => ({ octant: p.octant, first: p.first, count: p.count })) });
+      octantPasses += n;
+    }
+    const group = this.draws.upload();
+    const encoder = device.createCommandEncoder({ label: 'octosort' });
+    const pass = overTarget(encoder, target.view, 'octosort');
+    let current: GPURenderPipeline | null = null;
+    for (const { o, m, offset, plain, passes } of planned) {
+      const pipeline = plain ? this.plain : this.clipped;
+      if (pipeline !== current) pass.setPipeline((current = pipeline));
+      pass.setBindGroup(0, group, [offset]);
+      o.mesh.setVertexBuffers(pass);
+      pass.setIndexBuffer(m.indices, m.format);
+      const T = o.mesh.triangleCount;
+      for (const p of passes) {
+        // firstInstance = the octant (octosort.wgsl); the plain pipeline ignores it.
+        pass.drawIndexed(p.count * 3, 1, (p.octant * T + p.first) * 3, 0, plain ? 0 : p.octant);
+        counters.drawCalls++;
+        counters.triangles += p.count;
+      }
+    }
+    pass.end();
+    device.queue.submit([encoder.finish()]);
+    counters.passes = objects.length ? Math.ceil(octantPasses / objects.length) : 0;
+    counters.extra = {
+      octantPasses,
+      culledByBounds,
+      culledByFrustum,
+      culledByRange,
+      singlePassObjects,
+      outsideObjects,
+      outsideMissing,
+      clip: this.useClipDistance ? 'distance' : 'discard',
+      multiDraw: false,
+    };
+    return counters;
+  }
+
+  destroy(): void {
+    for (const m of this.meshes.values()) m.indices.destroy();
+    this.meshes.clear();
+    this.draws.destroy();
+  }
+}
+
+export const webGpuOctosortMethod: WebGpuMethodDescriptor = {
+  id: 'octosort',
+  label: 'octosort (fixed orders, culled, clipped), WebGPU',
+  description: 'The eight precomputed orders and the outside orders; per frame the planned passes, clipped with clip distances where the device has them.',
+  create: (ctx, options: MethodOptions = {}) => {
+    const { format, ...rest } = options;
+    return new WebGpuOctosortMethod(ctx, octosortOptions(rest), targetFormat({ format }));
+  },
+};

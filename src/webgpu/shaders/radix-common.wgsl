@@ -1,0 +1,39 @@
+// LSD radix sort of u32 keys with u32 values, 4-bit digits, written for octosort
+// (radix-sort.ts explains the passes). Subgroup-free: only workgroup memory and barriers, so
+// SwiftShader and every WebGPU device run it.
+//
+// A block is 4096 consecutive elements, one workgroup of 256 threads, each thread owning 16
+// consecutive elements (thread t: block * 4096 + t * 16 + i, i in 0..16). Owning consecutive
+// elements is what makes the scatter stable without any cross-thread ranking: a thread
+// writes its elements of one digit in order, after those of every lower thread.
+//
+// hist holds 16 counts per block, digit-major: hist[d * numBlocks + b]. Scanned (exclusive)
+// in that order, hist[d * numBlocks + b] is where block b's first element of digit d goes.
+struct Params {
+  n: u32,
+  numBlocks: u32,
+  shift: u32,
+  pad: u32,
+}
+
+const WORKGROUP: u32 = 256u;
+const PER_THREAD: u32 = 16u;
+const BLOCK: u32 = 4096u;
+const RADIX: u32 = 16u;
+
+@group(0) @binding(0) var<uniform> params: Params;
+
+var<workgroup> sums: array<u32, 256>;
+
+// Inclusive Hillis-Steele scan of sums[0..256) by the whole workgroup; every thread calls it.
+fn scanSums(t: u32) {
+  for (var off = 1u; off < WORKGROUP; off = off << 1u) {
+    var v = 0u;
+    if (t >= off) {
+      v = sums[t - off];
+    }
+    workgroupBarrier();
+    sums[t] = sums[t] + v;
+    workgroupBarrier();
+  }
+}

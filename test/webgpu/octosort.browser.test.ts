@@ -1,0 +1,101 @@
+// WebGPU none and octosort against their WebGL2 twins, rendering the same requests in one
+// browser (render.html and webgpu.html side by side), SwiftShader on both.
+import { describe, expect, it } from 'vitest';
+import type { RenderRequest } from '../../app/render-api';
+import { insideViews } from '../../src/core/view';
+import { useWebGpuPages } from '../support/webgpu';
+import { agreement } from './compare';
+
+const { session, gpu } = useWebGpuPages();
+
+const base: Omit<RenderRequest, 'method' | 'view'> = { scene: 'default', width: 256, height: 256, alpha: 0.5, background: 'dark', shading: 'position' };
+
+async function views(): Promise<RenderRequest['view'][]> {
+  const d = await session().describeScene({ scene: 'default' });
+  const inside = insideViews({ objects: d.objects.map((o) => ({ modelMatrix: new Float32Array(o.modelMatrix) })) }, 1, 3);
+  return [{ kind: 'test', frame: 0 }, { kind: 'test', frame: 300 }, ...inside];
+}
+
+describe('WebGPU octosort equals WebGL2 octosort', () => {
+  it('reports the adapter and its features, with no error', async () => {
+    const st = await gpu().status();
+    expect(st.unavailable).toBeNull();
+    expect(st.caps?.adapter).toMatch(/swiftshader/i);
+    expect(st.caps?.clipDistances).toBe(true);
+    expect(st.errors).toEqual([]);
+  });
+
+  for (const method of ['none', 'octosort'] as const) {
+    it(`${method}: within 1/255 on >= 99.9% of pixels, same work`, async () => {
+      for (const view of await views()) {
+        const req: RenderRequest = { ...base, method, view };
+        const gl = await session().render(req);
+        const wg = await gpu().render(req);
+        const a = agreement(gl, wg);
+        expect(a.covered, JSON.stringify(view)).toBeGreaterThan(0.03 * a.pixels);
+        expect(a.within / a.pixels, `${JSON.stringify(view)} ${JSON.stringify(a)}`).toBeGreaterThanOrEqual(0.999);
+        expect(wg.info.counters.passes).toBe(gl.info.counters.passes);
+        expect(wg.info.counters.triangles).toBe(gl.info.counters.triangles);
+        if (method === 'octosort') {
+          for (const k of ['octantPasses', 'culledByBounds', 'culledByFrustum', 'culledByRange', 'singlePassObjects', 'outsideObjects']) {
+            expect(wg.info.counters.extra?.[k], k).toBe(gl.info.counters.extra?.[k]);
+          }
+          expect(wg.info.counters.extra?.clip).toBe('distance');
+        }
+      }
+      expect((await gpu().status()).errors).toEqual([]);
+    });
+  }
+
+  it('octosort rasterises about one plain draw of fragments with clip distances (count shading)', async () => {
+    const [, , inside] = await views();
+    const count = async (method: string, page: 'gl' | 'gpu', methodOptions?: RenderRequest['methodOptions']) => {
+      const req: RenderRequest = { ...base, method, methodOptions, view: inside, shading: 'count', alpha: 1 };
+      const r = page === 'gl' ? await session().render(req) : await gpu().render(req);
+      const p = Buffer.from(r.pixels, 'base64');
+      let n = 0;
+      for (let i = 0; i < p.length; i += 4) n += p[i];
+      return { n, r };
+    };
+    const none = await count('none', 'gpu');
+    const clipped = await count('octosort', 'gpu');
+    const glClipped = await count('octosort', 'gl');
+    expect(clipped.r.info.counters.extra?.octantPasses).toBeGreaterThan(1);
+    // Fragments outside the pass are clipped away, up to the quarter-pixel margin.
+    expect(clipped.n / none.n).toBeLessThan(1.05);
+    expect(clipped.n / glClipped.n).toBeGreaterThan(0.99);
+    expect(clipped.n / glClipped.n).toBeLessThan(1.01);
+  });
+});
+
+describe('WebGPU fallbacks and loss', () => {
+  it('without clip-distances octosort discards, says why, and draws the same image', async () => {
+    const st = await gpu().restart(['clip-distances']);
+    expect(st.caps?.clipDistances).toBe(false);
+    expect(st.fallbacks.find((f) => f.feature === 'clip-distances')?.reason).toMatch(/turned off/);
+    const view = (await views())[2];
+    const req: RenderRequest = { ...base, method: 'octosort', view };
+    const wg = await gpu().render(req);
+    expect(wg.info.counters.extra?.clip).toBe('discard');
+    const gl = await session().render({ ...req, methodOptions: { clip: 'discard' } });
+    const a = agreement(gl, wg);
+    expect(a.within / a.pixels, JSON.stringify(a)).toBeGreaterThanOrEqual(0.999);
+    await expect(gpu().render({ ...req, methodOptions: { clip: 'distance' } })).rejects.toThrow(/clip=distance needs the clip-distances feature/);
+    const st2 = await gpu().restart(['timestamp-query']);
+    expect(st2.caps?.timestampQuery).toBe(false);
+    expect(st2.fallbacks.map((f) => f.feature)).toEqual(['timestamp-query']);
+    expect(st2.errors).toEqual([]);
+  });
+
+  it('a destroyed device is reported and the next render recovers with the same image', async () => {
+    await gpu().restart([]);
+    const req: RenderRequest = { ...base, method: 'octosort', view: { kind: 'test', frame: 120 } };
+    const before = await gpu().render(req);
+    const st = await gpu().destroyDevice();
+    expect(st.losses).toHaveLength(1);
+    expect(st.losses[0].reason).toBe('destroyed');
+    const after = await gpu().render(req);
+    expect(after.pixels).toBe(before.pixels);
+    expect((await gpu().status()).errors).toEqual([]);
+  });
+});
