@@ -4,6 +4,8 @@ import type { WebGpuContext } from '../src/webgpu/device';
 import { RadixSorter } from '../src/webgpu/radix-sort';
 import type { RadixCheckRequest, RadixCheckResult } from './webgpu-api';
 
+const sorters = new WeakMap<GPUDevice, RadixSorter>();
+
 /** Keys of a radix check, made the same way for the GPU and the CPU sort. */
 export function checkKeys(req: RadixCheckRequest): Uint32Array {
   const rand = seededRandom(req.seed);
@@ -28,7 +30,9 @@ export async function radixCheck(ctx: WebGpuContext, req: RadixCheckRequest): Pr
   const keys = checkKeys(req);
   const values = Uint32Array.from({ length: req.n }, (_, i) => i);
   const usage = GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC | GPUBufferUsage.COPY_DST;
-  const sorter = new RadixSorter(device);
+  // One sorter per device: its pipelines compile once for all checks.
+  let sorter = sorters.get(device);
+  if (!sorter) sorters.set(device, (sorter = new RadixSorter(device)));
   const kb = createBufferWith(device, 'check:keys', keys, usage);
   const vb = createBufferWith(device, 'check:values', values, usage);
   try {
@@ -56,6 +60,6 @@ export async function radixCheck(ctx: WebGpuContext, req: RadixCheckRequest): Pr
   } finally {
     kb.destroy();
     vb.destroy();
-    sorter.destroy();
+    sorter.forget(kb);
   }
 }

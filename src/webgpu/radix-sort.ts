@@ -29,9 +29,9 @@ interface SortBinding {
  * histograms, grown to the largest n sorted and kept. Limits: n <= 65535 blocks of 4096
  * (268M) and each buffer within maxStorageBufferBindingSize.
  *
- * Why 4-bit digits rather than 8: the scatter ranks its elements through a 16 x 256
- * workgroup table (16 KiB); with 256 digits that table would not fit workgroup memory, and
- * ranking without it needs subgroup operations, which SwiftShader does not run reliably.
+ * Why 4-bit digits rather than 8: the scatter ranks its elements through a 16 x 128
+ * workgroup table (8 KiB); with 256 digits that table would not fit workgroup memory, and
+ * ranking without it needs subgroup operations, which this sort avoids so that every adapter runs it.
  */
 export class RadixSorter {
   private readonly count: GPUComputePipeline;

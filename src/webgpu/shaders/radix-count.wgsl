@@ -4,7 +4,7 @@
 
 var<workgroup> counts: array<atomic<u32>, 16>;
 
-@compute @workgroup_size(256)
+@compute @workgroup_size(WORKGROUP)
 fn main(@builtin(local_invocation_index) t: u32, @builtin(workgroup_id) wg: vec3u) {
   let block = wg.x;
   if (t < RADIX) {

@@ -1,10 +1,10 @@
 // Pass 2 of a digit: exclusive scan of hist (16 x numBlocks entries) in place, by one
-// workgroup: each thread sums a contiguous chunk, the workgroup scans the 256 chunk sums,
+// workgroup: each thread sums a contiguous chunk, the workgroup scans the 128 chunk sums,
 // each thread writes its chunk's running offsets. Any size works; the serial chunk is
-// ceil(16 * numBlocks / 256) entries (17 for 2^20 keys).
+// ceil(16 * numBlocks / 128) entries (33 for 2^20 keys).
 @group(0) @binding(1) var<storage, read_write> hist: array<u32>;
 
-@compute @workgroup_size(256)
+@compute @workgroup_size(WORKGROUP)
 fn main(@builtin(local_invocation_index) t: u32) {
   let total = RADIX * params.numBlocks;
   let per = (total + WORKGROUP - 1u) / WORKGROUP;
