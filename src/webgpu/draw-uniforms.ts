@@ -1,5 +1,6 @@
 import type { ObjectMatrices } from '../core/object-matrices';
 import type { Frame } from '../methods/types';
+import type { WebGpuTarget } from './types';
 
 /** Bytes between two Draw records: the minimum uniform-buffer dynamic offset alignment. */
 export const DRAW_STRIDE = 256;
@@ -38,7 +39,8 @@ export class DrawUniforms {
     this.count = 0;
   }
 
-  push(frame: Frame, m: ObjectMatrices, height: number, extras: DrawExtras = {}): number {
+  /** Writes one record for a draw into `target` (its height and row orientation). */
+  push(frame: Frame, m: ObjectMatrices, target: WebGpuTarget, extras: DrawExtras = {}): number {
     const offset = this.count * DRAW_STRIDE;
     if (offset + DRAW_STRIDE > this.staging.byteLength) {
       const grown = new ArrayBuffer(this.staging.byteLength * 2);
@@ -59,8 +61,10 @@ export class DrawUniforms {
     f[b + 48] = frame.alpha;
     u[b + 49] = SHADING_CODE[frame.shading];
     u[b + 50] = extras.rayTest ? 1 : 0;
-    f[b + 51] = height;
+    const bottomUp = target.rowsBottomUp ?? true;
+    f[b + 51] = bottomUp ? 0 : target.height;
     u[b + 52] = extras.triangleBase ?? 0;
+    f[b + 53] = bottomUp ? 1 : -1;
     this.count++;
     return offset;
   }

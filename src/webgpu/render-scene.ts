@@ -37,7 +37,7 @@ export function createTarget(device: GPUDevice, width: number, height: number, f
   return { texture, view: texture.createView(), width, height, destroy: () => texture.destroy() };
 }
 
-/** The target's RGBA8 pixels, rows top to bottom (WebGPU's texture order), tightly packed. */
+/** The target's RGBA8 pixels, rows top to bottom (whichever way the target holds them), tightly packed. */
 export async function readTarget(device: GPUDevice, target: WebGpuTarget): Promise<Uint8Array> {
   const { width, height } = target;
   // copyTextureToBuffer wants rows padded to 256 bytes.
@@ -49,7 +49,11 @@ export async function readTarget(device: GPUDevice, target: WebGpuTarget): Promi
   await staging.mapAsync(GPUMapMode.READ);
   const padded = new Uint8Array(staging.getMappedRange());
   const out = new Uint8Array(width * height * 4);
-  for (let y = 0; y < height; y++) out.set(padded.subarray(y * rowBytes, y * rowBytes + width * 4), y * width * 4);
+  const bottomUp = target.rowsBottomUp ?? true;
+  for (let y = 0; y < height; y++) {
+    const row = bottomUp ? height - 1 - y : y;
+    out.set(padded.subarray(row * rowBytes, row * rowBytes + width * 4), y * width * 4);
+  }
   staging.destroy();
   return out;
 }

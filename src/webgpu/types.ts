@@ -23,6 +23,12 @@ export interface WebGpuTarget {
   readonly view: GPUTextureView;
   readonly width: number;
   readonly height: number;
+  /**
+   * true (default): the image is stored bottom row first, as WebGL framebuffers hold it, and
+   * rasterised exactly as WebGL2 on the same device (shade.wgsl); readTarget returns it top
+   * down. false: WebGPU's own top-down orientation, for a canvas that is presented.
+   */
+  readonly rowsBottomUp?: boolean;
 }
 
 /**

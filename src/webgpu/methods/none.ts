@@ -44,7 +44,7 @@ export class WebGpuUnsortedMethod implements WebGpuMethod {
     const device = this.ctx.device;
     const counters = emptyCounters();
     this.draws.begin();
-    const offsets = objects.map((o) => this.draws.push(frame, this.matrices.update(frame, o), target.height));
+    const offsets = objects.map((o) => this.draws.push(frame, this.matrices.update(frame, o), target));
     const group = this.draws.upload();
     const encoder = device.createCommandEncoder({ label: 'none' });
     const pass = overTarget(encoder, target.view, 'none');

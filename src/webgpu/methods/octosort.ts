@@ -120,7 +120,7 @@ export class WebGpuOctosortMethod implements WebGpuMethod {
       if (plain) singlePassObjects++;
       let margin = 0;
       if (!plain) margin = windowToRayMatrix(u.modelView, frame.projection, target.width, target.height, this.options.clipMarginPx, this.windowToRay);
-      const offset = this.draws.push(frame, u, target.height, plain ? {} : { windowToRay: this.windowToRay, clipMarginPerW: margin, rayTest });
+      const offset = this.draws.push(frame, u, target, plain ? {} : { windowToRay: this.windowToRay, clipMarginPerW: margin, rayTest });
       planned.push({ o, m, offset, plain, passes: plan.passes.map((p) => ({ octant: p.octant, first: p.first, count: p.count })) });
       octantPasses += n;
     }

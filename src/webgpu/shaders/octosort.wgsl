@@ -42,9 +42,10 @@ fn vs_main(v: VertexIn, @builtin(instance_index) octant: u32) -> OctantOut {
 @fragment
 fn fs_main(in: OctantIn) -> @location(0) vec4f {
   if (draw.rayTest != 0u) {
-    // WebGL's window y runs up from the bottom, WebGPU's down from the top; the matrix is
-    // WebGL's (windowToRayMatrix), so flip: pixel centres map to pixel centres exactly.
-    let ray = draw.windowToRay * vec3f(in.position.x, draw.viewportHeight - in.position.y, 1.0);
+    // The matrix takes WebGL's window y (up from the bottom, windowToRayMatrix); WebGPU's
+    // runs down the texture, which holds rows bottom up or top down (shade.wgsl). Either map
+    // sends pixel centres to pixel centres exactly.
+    let ray = draw.windowToRay * vec3f(in.position.x, draw.windowYOffset + draw.windowYScale * in.position.y, 1.0);
     let pixelOctant = select(0u, 1u, ray.x > 0.0) | select(0u, 2u, ray.y > 0.0) | select(0u, 4u, ray.z > 0.0);
     if (pixelOctant != in.octant) {
       discard;

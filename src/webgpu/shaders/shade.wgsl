@@ -12,8 +12,10 @@
 //   192 alpha          f32
 //   196 shading        u32
 //   200 rayTest        u32
-//   204 viewportHeight f32 (WebGPU's y runs down; the ray matrix takes WebGL's y, up)
+//   204 windowYOffset  f32 WebGL window y = windowYOffset + windowYScale * position.y
 //   208 triangleBase   u32 (abuffer: the object's first triangle in the frame)
+//   212 windowYScale   f32 +1: the target holds rows bottom up (WebGL's orientation), -1: top
+//                      down (WebGPU's, for presenting); clip y is multiplied by -windowYScale
 struct Draw {
   modelView: mat4x4f,
   projection: mat4x4f,
@@ -23,8 +25,9 @@ struct Draw {
   alpha: f32,
   shading: u32,
   rayTest: u32,
-  viewportHeight: f32,
+  windowYOffset: f32,
   triangleBase: u32,
+  windowYScale: f32,
 }
 
 @group(0) @binding(0) var<uniform> draw: Draw;
@@ -47,12 +50,16 @@ fn shadeVertexPremult(p: vec3f, n: vec3f) -> vec4f {
   return vec4f(min(baseColor * edgeShade, vec3f(1.0)) * draw.alpha + specularLight, draw.alpha);
 }
 
-// The projection is WebGL's (clip z in [-w, w]); WebGPU clips z to [0, w]. x, y and w are
-// kept as they are, so the rasterised coverage is WebGL's; only z is mapped, (z + w) / 2,
-// which gives window depth z_ndc / 2 + 1/2 as WebGL's default depth range does.
+// The projection is WebGL's (clip z in [-w, w]); WebGPU clips z to [0, w], so z is mapped
+// to (z + w) / 2, which gives window depth z_ndc / 2 + 1/2 as WebGL's default depth range.
+// In WebGL's orientation (windowYScale = +1) clip y is negated: the image lands in the
+// texture bottom row first, as in a WebGL framebuffer, and then SwiftShader rasterises
+// exactly the pixels ANGLE does for WebGL2 (measured: 0 of 65536 pixels differ for method
+// none, against 5000-8000 edge pixels in WebGPU's own orientation, where a pixel centre
+// on an edge falls to the other side of the fill rule).
 fn transformVertex(p: vec3f) -> vec4f {
   let c = draw.projection * (draw.modelView * vec4f(p, 1.0));
-  return vec4f(c.xy, 0.5 * (c.z + c.w), c.w);
+  return vec4f(c.x, -draw.windowYScale * c.y, 0.5 * (c.z + c.w), c.w);
 }
 
 struct VertexIn {
