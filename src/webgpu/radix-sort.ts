@@ -41,6 +41,8 @@ export class RadixSorter {
   private scratchValues: GPUBuffer | null = null;
   private hist: GPUBuffer | null = null;
   private readonly bindings = new Map<string, SortBinding>();
+  /** Buffers replaced by growth while commands using them may still be unsubmitted; freed by `reserve`. */
+  private retired: GPUBuffer[] = [];
 
   constructor(private readonly device: GPUDevice) {
     const make = (label: string, code: string) =>
@@ -88,8 +90,20 @@ export class RadixSorter {
     encoder.copyBufferToBuffer(this.scratchValues!, 0, values, 0, n * 4);
   }
 
+  /**
+   * Grows the scratch for sorts of up to n pairs and frees what earlier growth replaced.
+   * Call it before encoding a batch of sorts (a frame): growth in the middle of a batch
+   * cannot free the old scratch, which commands encoded earlier still use.
+   */
+  reserve(n: number): void {
+    for (const b of this.retired) b.destroy();
+    this.retired = [];
+    this.ensureScratch(n);
+  }
+
   /** One compute pass sorting the pairs, plus the copy back for an odd digit count. */
   sort(encoder: GPUCommandEncoder, keys: GPUBuffer, values: GPUBuffer, n: number, keyBits = 32): void {
+    this.reserve(n);
     const pass = encoder.beginComputePass({ label: 'radix sort' });
     this.encode(pass, keys, values, n, keyBits);
     pass.end();
@@ -97,6 +111,8 @@ export class RadixSorter {
   }
 
   destroy(): void {
+    for (const b of this.retired) b.destroy();
+    this.retired = [];
     this.scratchKeys?.destroy();
     this.scratchValues?.destroy();
     this.hist?.destroy();
@@ -107,7 +123,7 @@ export class RadixSorter {
 
   /** Forgets the bind groups made for these buffers (the caller is about to destroy them). */
   forget(keys: GPUBuffer): void {
-    for (const [k, b] of this.bindings) if (b.keys === keys) (b.params.destroy(), this.bindings.delete(k));
+    for (const [k, b] of this.bindings) if (b.keys === keys) (this.retired.push(b.params), this.bindings.delete(k));
   }
 
   private binding(keys: GPUBuffer, values: GPUBuffer, n: number, passes: number): SortBinding {
@@ -115,7 +131,7 @@ export class RadixSorter {
     const key = `${keys.label}|${values.label}|${n}|${passes}`;
     const found = this.bindings.get(key);
     if (found && found.keys === keys && found.values === values) return found;
-    if (found) found.params.destroy();
+    if (found) this.retired.push(found.params);
     const device = this.device;
     const blocks = Math.ceil(n / RADIX_BLOCK);
     const params = device.createBuffer({ label: 'radix:params', size: PARAM_STRIDE * passes, usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST });
@@ -154,12 +170,11 @@ export class RadixSorter {
     const bytes = n * 4;
     const histBytes = Math.ceil(n / RADIX_BLOCK) * 16 * 4;
     if (this.scratchKeys && this.scratchKeys.size >= bytes && this.hist!.size >= histBytes) return;
-    // Growing invalidates every bind group over the old scratch.
-    for (const b of this.bindings.values()) b.params.destroy();
+    // Growing invalidates every bind group over the old scratch; the old buffers are retired,
+    // not destroyed, as sorts encoded earlier in this batch may still use them.
+    for (const b of this.bindings.values()) this.retired.push(b.params);
     this.bindings.clear();
-    this.scratchKeys?.destroy();
-    this.scratchValues?.destroy();
-    this.hist?.destroy();
+    for (const b of [this.scratchKeys, this.scratchValues, this.hist]) if (b) this.retired.push(b);
     let size = 1024;
     while (size < bytes) size *= 2;
     const usage = GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_SRC | GPUBufferUsage.COPY_DST;

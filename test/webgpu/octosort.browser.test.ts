@@ -1,4 +1,4 @@
-// WebGPU none and octosort against their WebGL2 twins, rendering the same requests in one
+// WebGPU none, octosort and gpusort against their WebGL2 twins, rendering the same requests in one
 // browser (render.html and webgpu.html side by side), SwiftShader on both.
 import { describe, expect, it } from 'vitest';
 import type { RenderRequest } from '../../app/render-api';
@@ -16,7 +16,7 @@ async function views(): Promise<RenderRequest['view'][]> {
   return [{ kind: 'test', frame: 0 }, { kind: 'test', frame: 300 }, ...inside];
 }
 
-describe('WebGPU octosort equals WebGL2 octosort', () => {
+describe('WebGPU none, octosort and gpusort equal their WebGL2 twins', () => {
   it('reports the adapter and its features, with no error', async () => {
     const st = await gpu().status();
     expect(st.unavailable).toBeNull();
@@ -25,11 +25,12 @@ describe('WebGPU octosort equals WebGL2 octosort', () => {
     expect(st.errors).toEqual([]);
   });
 
-  for (const method of ['none', 'octosort'] as const) {
-    it(`${method}: within 1/255 on >= 99.9% of pixels, same work`, async () => {
+  // Each WebGPU method against its WebGL2 twin: gpusort sorts by the key of WebGL2's `sort`.
+  for (const [method, twin] of [['none', 'none'], ['octosort', 'octosort'], ['gpusort', 'sort']] as const) {
+    it(`${method}: within 1/255 of WebGL2 ${twin} on >= 99.9% of pixels, same work`, async () => {
       for (const view of await views()) {
         const req: RenderRequest = { ...base, method, view };
-        const gl = await session().render(req);
+        const gl = await session().render({ ...req, method: twin });
         const wg = await gpu().render(req);
         const a = agreement(gl, wg);
         expect(a.covered, JSON.stringify(view)).toBeGreaterThan(0.03 * a.pixels);
@@ -46,6 +47,18 @@ describe('WebGPU octosort equals WebGL2 octosort', () => {
       expect((await gpu().status()).errors).toEqual([]);
     });
   }
+
+  it('gpusort really sorts: it differs from the unsorted draw, and times its sort with timestamp-query', async () => {
+    const req: RenderRequest = { ...base, method: 'gpusort', view: { kind: 'test', frame: 300 } };
+    const sorted = await gpu().render(req);
+    const unsorted = await gpu().render({ ...req, method: 'none' });
+    const a = agreement(sorted, unsorted, 2);
+    expect(a.within / a.pixels, JSON.stringify(a)).toBeLessThan(0.99);
+    const timed = await gpu().render({ ...req, methodOptions: { timing: true } });
+    expect(timed.pixels).toBe(sorted.pixels);
+    expect(timed.info.counters.extra?.sorts).toBe(4);
+    expect(Number.isFinite(timed.info.counters.extra?.sortMs)).toBe(true);
+  });
 
   it('octosort rasterises about one plain draw of fragments with clip distances (count shading)', async () => {
     const [, , inside] = await views();

@@ -1,0 +1,21 @@
+// gpusort, step 3: the sorted index buffer, rank r drawing triangle values[r].
+struct WriteParams {
+  triangles: u32,
+}
+
+@group(0) @binding(0) var<uniform> params: WriteParams;
+@group(0) @binding(1) var<storage, read> indices: array<u32>;
+@group(0) @binding(2) var<storage, read> values: array<u32>;
+@group(0) @binding(3) var<storage, read_write> sorted: array<u32>;
+
+@compute @workgroup_size(256)
+fn main(@builtin(global_invocation_id) id: vec3u) {
+  let r = id.x + id.y * 65535u * 256u;
+  if (r >= params.triangles) {
+    return;
+  }
+  let t = values[r] * 3u;
+  sorted[3u * r] = indices[t];
+  sorted[3u * r + 1u] = indices[t + 1u];
+  sorted[3u * r + 2u] = indices[t + 2u];
+}
