@@ -1,4 +1,5 @@
 import type { Page } from 'playwright-core';
+import type { OctosortWebGpuApi, WebGpuStatus } from '../app/webgpu-api';
 import type { OctosortPageApi, RenderRequest, RenderResult, SceneDescription, SceneRequest } from '../app/render-api';
 import { launchChromium, type LaunchedBrowser } from './chromium';
 import { startServer } from './server';
@@ -63,6 +64,19 @@ export class HeadlessSession {
 
   async openRenderPage(): Promise<void> {
     await this.open('/render.html');
+  }
+
+  /** Opens webgpu.html (the WebGPU twin of render.html) on this session's page. */
+  async openWebGpuPage(): Promise<void> {
+    await this.open('/webgpu.html');
+  }
+
+  webGpuStatus(): Promise<WebGpuStatus> {
+    return this.page.evaluate(() => (window as unknown as { octosortWebGpu: OctosortWebGpuApi }).octosortWebGpu.status());
+  }
+
+  renderWebGpu(req: RenderRequest): Promise<RenderResult> {
+    return this.page.evaluate((r) => (window as unknown as { octosortWebGpu: OctosortWebGpuApi }).octosortWebGpu.render(r), req);
   }
 
   render(req: RenderRequest): Promise<RenderResult> {

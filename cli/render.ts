@@ -11,8 +11,10 @@ import { sceneFields } from './scene-arg';
 
 export const RENDER_USAGE = `octosort render [--method ID] [--scene default|NAME|FILE] [--view test:FRAME|orbit:YAW,PITCH,DIST]
                 [--size WxH] [--alpha A] [--background dark|light] [--shading lit|position]
-                [--load N] [--prepare none|long|intersections|all] [--option KEY=VALUE ...] --out FILE.png
-  Renders one frame headlessly and writes FILE.png plus FILE.json (matrices, objects, counters).`;
+                [--load N] [--prepare none|long|intersections|all] [--option KEY=VALUE ...]
+                [--backend webgl|webgpu] --out FILE.png
+  Renders one frame headlessly and writes FILE.png plus FILE.json (matrices, objects, counters).
+  --backend webgpu renders with the WebGPU methods (none, octosort, gpusort, abuffer).`;
 
 export function methodOptions(values: string[]): Record<string, string | number | boolean> {
   const out: Record<string, string | number | boolean> = {};
@@ -59,18 +61,29 @@ export async function renderCommand(argv: string[]): Promise<number> {
     load: { type: 'string' },
     option: { type: 'string', multiple: true },
     prepare: { type: 'string' },
+    backend: { type: 'string' },
     out: { type: 'string' },
   });
+  const backend = oneOf('backend', String(f.backend ?? 'webgl'), ['webgl', 'webgpu'] as const);
   if (!f.out) throw new UsageError('render needs --out FILE.png');
   const out = String(f.out);
   if (extname(out).toLowerCase() !== '.png') throw new UsageError(`--out ${out}: must end in .png`);
   const req = renderRequestFromFlags(f);
   const session = await HeadlessSession.start();
   try {
-    await session.openRenderPage();
-    const ids = await session.evaluate((api) => api.methods().map((m) => m.id));
-    if (!ids.includes(req.method)) throw new UsageError(`unknown method '${req.method}' (known: ${ids.join(', ')})`);
-    const result = await session.render(req);
+    let result;
+    if (backend === 'webgpu') {
+      await session.openWebGpuPage();
+      const st = await session.webGpuStatus();
+      if (st.unavailable) throw new Error(st.unavailable);
+      if (!st.methods.includes(req.method)) throw new UsageError(`unknown WebGPU method '${req.method}' (known: ${st.methods.join(', ')})`);
+      result = await session.renderWebGpu(req);
+    } else {
+      await session.openRenderPage();
+      const ids = await session.evaluate((api) => api.methods().map((m) => m.id));
+      if (!ids.includes(req.method)) throw new UsageError(`unknown method '${req.method}' (known: ${ids.join(', ')})`);
+      result = await session.render(req);
+    }
     const pixels = new Uint8Array(Buffer.from(result.pixels, 'base64'));
     mkdirSync(dirname(out), { recursive: true });
     writePng(out, { width: req.width, height: req.height, data: pixels });
