@@ -14,7 +14,7 @@ import { radixCheck } from './webgpu-radix-check';
 import { base64ToBytes, bytesToBase64 } from './base64';
 import { inlineScene } from './inline-scene';
 import { BACKGROUNDS, type RenderRequest, type RenderResult, type SceneRequest } from './render-api';
-import type { OctosortWebGpuApi, WebGpuStatus } from './webgpu-api';
+import type { FrameTiming, OctosortWebGpuApi, WebGpuStatus } from './webgpu-api';
 
 let ctx: WebGpuContext | null = null;
 let unavailable: string | null = webGpuUnavailableReason();
@@ -62,7 +62,8 @@ function cpuScene(req: SceneRequest): Promise<Scene> {
   return s;
 }
 
-async function render(req: RenderRequest): Promise<RenderResult> {
+/** Everything a request renders with, made (and cached) on the current device. */
+async function setup(req: RenderRequest) {
   const c = await context();
   const device = c.device;
   const scene = await cpuScene(req);
@@ -88,10 +89,13 @@ async function render(req: RenderRequest): Promise<RenderResult> {
   const cam = cameraForView(req.view, scene.radius, req.width / req.height);
   const background = BACKGROUNDS[req.background];
   const frame = { view: cam.view, projection: cam.projection, eye: cam.eye, alpha: req.alpha, shading: req.shading, background };
-  const counters = await c.scoped(`render ${req.method}`, async () => {
-    scene3.prepare(method);
-    return renderWebGpuScene(device, method, frame, scene3.objects, t, { load: req.load });
-  });
+  scene3.prepare(method);
+  return { c, device, method, scene3, t, cam, frame, background };
+}
+
+async function render(req: RenderRequest): Promise<RenderResult> {
+  const { c, device, method, scene3, t, cam, frame, background } = await setup(req);
+  const counters = await c.scoped(`render ${req.method}`, () => renderWebGpuScene(device, method, frame, scene3.objects, t, { load: req.load }));
   const pixels = await readTarget(device, t);
   const result: RenderResult = {
     pixels: bytesToBase64(pixels),
@@ -155,12 +159,35 @@ async function destroyDevice(): Promise<WebGpuStatus> {
   return status();
 }
 
+async function timeFrames(req: RenderRequest, frames: number, warmup: number): Promise<FrameTiming> {
+  const { c, device, method, scene3, t, frame } = await setup(req);
+  const wall: number[] = [];
+  const cpu: number[] = [];
+  let counters = await renderWebGpuScene(device, method, frame, scene3.objects, t, { load: req.load });
+  await c.scoped(`time ${req.method}`, async () => {
+    for (let i = 0; i < warmup + frames; i++) {
+      const start = performance.now();
+      counters = await renderWebGpuScene(device, method, frame, scene3.objects, t, { load: req.load });
+      const submitted = performance.now();
+      await device.queue.onSubmittedWorkDone();
+      if (i >= warmup) {
+        wall.push(performance.now() - start);
+        cpu.push(submitted - start);
+      }
+    }
+  });
+  if (req.inline) scene3.destroy();
+  const median = (a: number[]) => [...a].sort((x, y) => x - y)[Math.floor(a.length / 2)];
+  return { frames, medianMs: median(wall), medianCpuMs: median(cpu), counters };
+}
+
 const api: OctosortWebGpuApi = {
   status,
   restart,
   render,
   destroyDevice,
   radixCheck: async (req) => radixCheck(await context(), req),
+  timeFrames,
 };
 (window as unknown as { octosortWebGpu: OctosortWebGpuApi }).octosortWebGpu = api;
 // Start the device now, so `status` reports the adapter; a failure is reported, not thrown.
