@@ -60,6 +60,35 @@ describe('WebGPU none, octosort and gpusort equal their WebGL2 twins', () => {
     expect(Number.isFinite(timed.info.counters.extra?.sortMs)).toBe(true);
   });
 
+  it('octosort with resident outside-order slots builds them on first need, then draws as with all 18', async () => {
+    const views = Array.from({ length: 12 }, (_, k) => ({ kind: 'test' as const, frame: k * 60 }));
+    let view: RenderRequest['view'] | null = null;
+    let all = null;
+    for (const v of views) {
+      const r = await gpu().render({ ...base, method: 'octosort', view: v });
+      if (Number(r.info.counters.extra?.outsideObjects) > 0) {
+        view = v;
+        all = r;
+        break;
+      }
+    }
+    expect(view, 'a Test-path view with an object in a face or edge region').not.toBeNull();
+    const req: RenderRequest = { ...base, method: 'octosort', view: view!, methodOptions: { outside: 'slots', outsideSlots: 1 } };
+    const first = await gpu().render(req);
+    expect(first.info.counters.extra?.outsideMissing).toBeGreaterThan(0);
+    let later = first;
+    for (let i = 0; i < 50 && Number(later.info.counters.extra?.outsideMissing) > 0; i++) {
+      await new Promise((r) => setTimeout(r, 100));
+      later = await gpu().render(req);
+    }
+    expect(later.info.counters.extra?.outsideMissing).toBe(0);
+    expect(later.info.counters.extra?.outsideObjects).toBe(all!.info.counters.extra?.outsideObjects);
+    expect(later.info.counters.triangles).toBe(all!.info.counters.triangles);
+    expect(later.pixels).toBe(all!.pixels);
+    const a = agreement(first, later);
+    expect(a.within / a.pixels, JSON.stringify(a)).toBeGreaterThanOrEqual(0.999);
+  });
+
   it('octosort rasterises about one plain draw of fragments with clip distances (count shading)', async () => {
     const [, , inside] = await views();
     const count = async (method: string, page: 'gl' | 'gpu', methodOptions?: RenderRequest['methodOptions']) => {

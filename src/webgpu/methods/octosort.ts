@@ -1,9 +1,11 @@
 import { emptyCounters, type FrameCounters } from '../../core/counters';
 import { narrowIndices } from '../../core/mesh';
 import { ObjectMatrices } from '../../core/object-matrices';
-import { ALL_RESIDENT, planObject, windowToRayMatrix } from '../../core/object-plan';
+import { ALL_RESIDENT, planObject, windowToRayMatrix, type OutsideLookup } from '../../core/object-plan';
+import { OutsideOrderCache } from '../../core/outside-order-cache';
+import { createOutsideOrderSource, type OutsideOrderSource } from '../../methods/outside-order-source';
 import { octosortOptions, outsideResidency, type OctosortOptions } from '../../core/octosort-options';
-import { fixedOrdersFor, outsideOrdersFor, type FixedOrders } from '../../core/orders';
+import { fixedOrdersFor, OCTANTS, OUTSIDE_ORDER_COUNT, outsideOrdersFor, type FixedOrders } from '../../core/orders';
 import { ALL_CULLING, PassPlan, type PlanOptions } from '../../core/plan';
 import { createBufferWith } from '../buffers';
 import type { WebGpuContext } from '../device';
@@ -17,10 +19,17 @@ import { plainPipeline, targetFormat } from './none';
 
 interface OrderedMesh {
   readonly orders: FixedOrders;
-  /** The 8 octant orders, then (outside orders resident) the 18 outside orders, each 3T indices. */
+  /**
+   * The 8 octant orders, then the 18 outside orders (all resident) or the resident slots,
+   * order o at index o * stride: stride = 3T, rounded up to even for 16-bit indices, so every
+   * order starts on a 4-byte boundary (writeBuffer's alignment, for slot uploads).
+   */
   readonly indices: GPUBuffer;
   readonly format: GPUIndexFormat;
-  readonly outside: boolean;
+  readonly stride: number;
+  /** Where outside order k is (its order index), -1 when not resident; null: none kept. */
+  readonly outside: OutsideLookup | null;
+  readonly cache: OutsideOrderCache | null;
 }
 
 /**
@@ -30,11 +39,11 @@ interface OrderedMesh {
  * to its octant with clip distances where the device has `clip-distances` (else the ray
  * test discards), one plain draw for a single-pass object or an outside order.
  *
- * Index buffer per mesh: order o at index o * 3T, 16-bit where the mesh's vertices allow,
- * the 18 outside orders after the 8 octant orders when they fit (outside=auto|on), as WebGL2
- * keeps them. Not here: outside=slots (the worker-built resident slots): with it, or with
- * auto on a mesh whose 18 orders do not fit, WebGPU draws the octant passes (same image,
- * more work; counted as outsideMissing).
+ * Index buffer per mesh: order o at index o * stride (OrderedMesh), 16-bit where the mesh's
+ * vertices allow, the 18 outside orders after the 8 octant orders when they fit, else
+ * `outsideSlots` resident slots filled by the WebGL2 method's worker (outside-order-source.ts)
+ * on first need through the same OutsideOrderCache (core/outside-order-cache.ts): the
+ * residency rules are WebGL2's (core/octosort-options.ts `outsideResidency`).
  *
  * Counters are WebGL2's (passes, drawCalls, triangles, extra.octantPasses, ...): one draw
  * per pass, as WebGL2 without multi-draw.
@@ -50,10 +59,10 @@ export class WebGpuOctosortMethod implements WebGpuMethod {
   private readonly planOptions: PlanOptions;
   private readonly windowToRay = new Float32Array(9);
   private readonly meshes = new Map<WebGpuMesh, OrderedMesh>();
+  private outsideSource: OutsideOrderSource | null = null;
 
   constructor(private readonly ctx: WebGpuContext, private readonly options: OctosortOptions, format: GPUTextureFormat) {
     if (options.clip === 'distance' && !ctx.caps.clipDistances) throw new Error('octosort (WebGPU): clip=distance needs the clip-distances feature');
-    if (options.outside === 'slots') throw new Error('octosort (WebGPU): outside=slots is not implemented on WebGPU (use auto, on or off)');
     this.useClipDistance = options.clip !== 'discard' && ctx.caps.clipDistances;
     this.planOptions = { ...ALL_CULLING, cullByBounds: options.cullByBounds, cullByFrustum: options.cullByFrustum, rangeLimit: options.rangeLimit };
     const device = ctx.device;
@@ -76,22 +85,51 @@ export class WebGpuOctosortMethod implements WebGpuMethod {
     if (this.meshes.has(mesh)) return;
     const orders = fixedOrdersFor(mesh.model);
     const T = orders.triangleCount;
-    const narrow = (a: Uint32Array) => narrowIndices(a, mesh.vertexCount);
-    const bytes = narrow(new Uint32Array(0)).BYTES_PER_ELEMENT;
-    const outside = this.options.outside !== 'slots' && outsideResidency(this.options.outside, T, bytes) === 'all';
-    let all = orders.indices;
-    if (outside) {
-      all = new Uint32Array(orders.indices.length + outsideOrdersFor(mesh.model).indices.length);
-      all.set(orders.indices);
-      all.set(outsideOrdersFor(mesh.model).indices, orders.indices.length);
+    const bytes = mesh.vertexCount <= 65536 ? 2 : 4;
+    const residency = outsideResidency(this.options.outside, T, bytes);
+    const stride = bytes === 2 && T % 2 === 1 ? 3 * T + 1 : 3 * T;
+    const count = OCTANTS + (residency === 'all' ? OUTSIDE_ORDER_COUNT : residency === 'slots' ? this.options.outsideSlots : 0);
+    const all = new Uint32Array(count * stride);
+    for (let o = 0; o < OCTANTS; o++) all.set(orders.indices.subarray(o * 3 * T, (o + 1) * 3 * T), o * stride);
+    if (residency === 'all') {
+      const outside = outsideOrdersFor(mesh.model).indices;
+      for (let k = 0; k < OUTSIDE_ORDER_COUNT; k++) all.set(outside.subarray(k * 3 * T, (k + 1) * 3 * T), (OCTANTS + k) * stride);
     }
-    const data = narrow(all);
-    const indices = createBufferWith(this.ctx.device, `octosort:${mesh.model.name}#${mesh.id}:orders`, data, GPUBufferUsage.INDEX);
-    this.meshes.set(mesh, { orders, indices, format: data.BYTES_PER_ELEMENT === 2 ? 'uint16' : 'uint32', outside });
+    // Free slots hold zeros (degenerate triangles); they are never drawn before filled.
+    const data = narrowIndices(all, mesh.vertexCount);
+    const device = this.ctx.device;
+    const label = `octosort:${mesh.model.name}#${mesh.id}:orders`;
+    const indices = createBufferWith(device, label, data, GPUBufferUsage.INDEX | GPUBufferUsage.COPY_DST);
+    let outside: OutsideLookup | null = residency === 'all' ? ALL_RESIDENT : null;
+    let cache: OutsideOrderCache | null = null;
+    if (residency === 'slots') {
+      const source = (this.outsideSource ??= createOutsideOrderSource());
+      const c = new OutsideOrderCache(
+        this.options.outsideSlots,
+        (k) => source.build(mesh.id, mesh.model.mesh, k),
+        (slot, order) => {
+          const narrow = narrowIndices(order, mesh.vertexCount);
+          // stride keeps the offset 4-byte aligned; an odd 16-bit length is padded with one index.
+          const padded = narrow.length % 2 === 1 && bytes === 2 ? Uint16Array.from({ length: narrow.length + 1 }, (_, i) => narrow[i] ?? 0) : narrow;
+          if (!this.ctx.lost) device.queue.writeBuffer(indices, (OCTANTS + slot) * stride * bytes, padded.buffer as ArrayBuffer, padded.byteOffset, padded.byteLength);
+        },
+        (message) => console.warn(`octosort (WebGPU): ${mesh.model.name}: ${message}`),
+      );
+      cache = c;
+      outside = (k) => {
+        const slot = c.lookup(k);
+        return slot < 0 ? -1 : OCTANTS + slot;
+      };
+    }
+    this.meshes.set(mesh, { orders, indices, format: bytes === 2 ? 'uint16' : 'uint32', stride, outside, cache });
   }
 
   release(mesh: WebGpuMesh): void {
-    this.meshes.get(mesh)?.indices.destroy();
+    const m = this.meshes.get(mesh);
+    if (!m) return;
+    m.indices.destroy();
+    m.cache?.dispose();
+    this.outsideSource?.forget(mesh.id);
     this.meshes.delete(mesh);
   }
 
@@ -107,7 +145,7 @@ export class WebGpuOctosortMethod implements WebGpuMethod {
       const m = this.meshes.get(o.mesh);
       if (!m) throw new Error(`octosort (WebGPU): mesh ${o.mesh.model.name} was not prepared`);
       const u = this.matrices.update(frame, o);
-      const plan = planObject(u, o.mesh.model.mesh.bounds, m.orders, this.planOptions, this.plan, m.outside ? ALL_RESIDENT : null);
+      const plan = planObject(u, o.mesh.model.mesh.bounds, m.orders, this.planOptions, this.plan, m.outside);
       culledByBounds += plan.culledByBounds;
       culledByFrustum += plan.culledByFrustum;
       culledByRange += plan.culledByRange;
@@ -134,10 +172,9 @@ export class WebGpuOctosortMethod implements WebGpuMethod {
       pass.setBindGroup(0, group, [offset]);
       o.mesh.setVertexBuffers(pass);
       pass.setIndexBuffer(m.indices, m.format);
-      const T = o.mesh.triangleCount;
       for (const p of passes) {
         // firstInstance = the octant (octosort.wgsl); the plain pipeline ignores it.
-        pass.drawIndexed(p.count * 3, 1, (p.octant * T + p.first) * 3, 0, plain ? 0 : p.octant);
+        pass.drawIndexed(p.count * 3, 1, p.octant * m.stride + p.first * 3, 0, plain ? 0 : p.octant);
         counters.drawCalls++;
         counters.triangles += p.count;
       }
@@ -160,8 +197,9 @@ export class WebGpuOctosortMethod implements WebGpuMethod {
   }
 
   destroy(): void {
-    for (const m of this.meshes.values()) m.indices.destroy();
-    this.meshes.clear();
+    for (const mesh of [...this.meshes.keys()]) this.release(mesh);
+    this.outsideSource?.dispose();
+    this.outsideSource = null;
     this.draws.destroy();
   }
 }
