@@ -68,11 +68,13 @@ async function setup(req: RenderRequest) {
   const device = c.device;
   const scene = await cpuScene(req);
   const key = req.inline ? '' : sceneKey(req);
-  let gs = req.inline ? null : gpuScenes.get(key);
-  if (!gs) {
-    gs = new WebGpuScene(device, scene);
-    if (!req.inline) gpuScenes.set(key, gs);
+  // An inline scene is a one-off, freed after its request (render); a named one is cached.
+  let cached = req.inline ? undefined : gpuScenes.get(key);
+  if (!cached) {
+    cached = new WebGpuScene(device, scene);
+    if (!req.inline) gpuScenes.set(key, cached);
   }
+  const gs = cached;
   const methodKey = `${req.method}:${JSON.stringify(req.methodOptions ?? {})}`;
   let m = methods.get(methodKey);
   if (!m) {
@@ -80,7 +82,6 @@ async function setup(req: RenderRequest) {
     methods.set(methodKey, m);
   }
   const method = m;
-  const scene3 = gs;
   if (!target || target.width !== req.width || target.height !== req.height) {
     target?.destroy();
     target = createTarget(device, req.width, req.height);
@@ -89,13 +90,13 @@ async function setup(req: RenderRequest) {
   const cam = cameraForView(req.view, scene.radius, req.width / req.height);
   const background = BACKGROUNDS[req.background];
   const frame = { view: cam.view, projection: cam.projection, eye: cam.eye, alpha: req.alpha, shading: req.shading, background };
-  scene3.prepare(method);
-  return { c, device, method, scene3, t, cam, frame, background };
+  gs.prepare(method);
+  return { c, device, method, gs, t, cam, frame, background };
 }
 
 async function render(req: RenderRequest): Promise<RenderResult> {
-  const { c, device, method, scene3, t, cam, frame, background } = await setup(req);
-  const counters = await c.scoped(`render ${req.method}`, () => renderWebGpuScene(device, method, frame, scene3.objects, t, { load: req.load }));
+  const { c, device, method, gs, t, cam, frame, background } = await setup(req);
+  const counters = await c.scoped(`render ${req.method}`, () => renderWebGpuScene(device, method, frame, gs.objects, t, { load: req.load }));
   const pixels = await readTarget(device, t);
   const result: RenderResult = {
     pixels: bytesToBase64(pixels),
@@ -110,7 +111,7 @@ async function render(req: RenderRequest): Promise<RenderResult> {
       eye: [...cam.eye] as [number, number, number],
       viewMatrix: Array.from(cam.view),
       projectionMatrix: Array.from(cam.projection),
-      objects: scene3.objects.map((o) => ({
+      objects: gs.objects.map((o) => ({
         name: o.name,
         source: o.mesh.model.source,
         normalisation: { offset: [...o.mesh.model.normalisation.offset] as [number, number, number], scale: o.mesh.model.normalisation.scale },
@@ -124,11 +125,14 @@ async function render(req: RenderRequest): Promise<RenderResult> {
       methodBytes: method.byteLength,
     },
   };
-  if (req.inline) {
-    for (const mm of methods.values()) scene3.release(mm);
-    scene3.destroy();
-  }
+  if (req.inline) disposeInline(gs);
   return result;
+}
+
+/** Frees a one-off inline scene and what every cached method made for its meshes. */
+function disposeInline(gs: WebGpuScene): void {
+  for (const m of methods.values()) gs.release(m);
+  gs.destroy();
 }
 
 function status(): WebGpuStatus {
@@ -160,14 +164,14 @@ async function destroyDevice(): Promise<WebGpuStatus> {
 }
 
 async function timeFrames(req: RenderRequest, frames: number, warmup: number): Promise<FrameTiming> {
-  const { c, device, method, scene3, t, frame } = await setup(req);
+  const { c, device, method, gs, t, frame } = await setup(req);
   const wall: number[] = [];
   const cpu: number[] = [];
-  let counters = await renderWebGpuScene(device, method, frame, scene3.objects, t, { load: req.load });
+  let counters = await renderWebGpuScene(device, method, frame, gs.objects, t, { load: req.load });
   await c.scoped(`time ${req.method}`, async () => {
     for (let i = 0; i < warmup + frames; i++) {
       const start = performance.now();
-      counters = await renderWebGpuScene(device, method, frame, scene3.objects, t, { load: req.load });
+      counters = await renderWebGpuScene(device, method, frame, gs.objects, t, { load: req.load });
       const submitted = performance.now();
       await device.queue.onSubmittedWorkDone();
       if (i >= warmup) {
@@ -176,7 +180,7 @@ async function timeFrames(req: RenderRequest, frames: number, warmup: number): P
       }
     }
   });
-  if (req.inline) scene3.destroy();
+  if (req.inline) disposeInline(gs);
   const median = (a: number[]) => [...a].sort((x, y) => x - y)[Math.floor(a.length / 2)];
   return { frames, medianMs: median(wall), medianCpuMs: median(cpu), counters };
 }

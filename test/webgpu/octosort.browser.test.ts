@@ -48,6 +48,15 @@ describe('WebGPU none, octosort and gpusort equal their WebGL2 twins', () => {
     });
   }
 
+  it('lit shading (shade.wgsl) matches WebGL2 shade.glsl', async () => {
+    for (const method of ['none', 'octosort']) {
+      const req: RenderRequest = { ...base, method, view: { kind: 'test', frame: 300 }, shading: 'lit' };
+      const a = agreement(await session().render(req), await gpu().render(req));
+      expect(a.covered).toBeGreaterThan(2000);
+      expect(a.within / a.pixels, `${method} ${JSON.stringify(a)}`).toBeGreaterThanOrEqual(0.999);
+    }
+  });
+
   it('gpusort really sorts: it differs from the unsorted draw, and times its sort with timestamp-query', async () => {
     const req: RenderRequest = { ...base, method: 'gpusort', view: { kind: 'test', frame: 300 } };
     const sorted = await gpu().render(req);
