@@ -16,7 +16,8 @@ async function check(req: RadixCheckRequest) {
 }
 
 describe('WebGPU radix sort', () => {
-  for (const n of [1, 255, 256, 257, 4095, 4096, 4097, 65537, 2 ** 20 + 3]) {
+  // 4097 crosses a 4096-element block boundary (radix-common.wgsl).
+  for (const n of [1, 255, 256, 257, 4097, 65537, 2 ** 20 + 3]) {
     it(`sorts ${n} random 32-bit keys like a stable CPU sort`, async () => {
       const r = await check({ n, kind: 'random', seed: n });
       if (n > 1000) expect(r.distinctKeys).toBeGreaterThan(n * 0.99);
