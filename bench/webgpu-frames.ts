@@ -10,7 +10,7 @@ const [size = '512x512', framesArg = '20', loadsArg = '1,10', scene = 'default']
 const [width, height] = size.split('x').map(Number);
 const frames = Number(framesArg);
 const loads = loadsArg.split(',').map(Number);
-const methods: Array<[string, RenderRequest['methodOptions']]> = [['none', {}], ['octosort', {}], ['gpusort', {}], ['abuffer', {}]];
+const methods: Array<[string, RenderRequest['methodOptions']]> = [['none', {}], ['octosort', {}], ['gpusort', {}], ['gpusort', { batch: true }], ['abuffer', {}]];
 
 const session = await HeadlessSession.start();
 try {
@@ -23,11 +23,11 @@ try {
     for (const [method, methodOptions] of methods) {
       const req: RenderRequest = { method, methodOptions, scene, view: { kind: 'test', frame: 120 }, width, height, alpha: 0.5, background: 'dark', shading: 'lit', load };
       const t = await session.page.evaluate(([r, n]) => (window as unknown as { octosortWebGpu: OctosortWebGpuApi }).octosortWebGpu.timeFrames(r, n, 3), [req, frames] as const);
-      rows.push([method, t]);
+      rows.push([methodOptions?.batch ? `${method}:batch` : method, t]);
     }
     const unit = rows[0][1].medianMs;
     for (const [m, t] of rows) {
-      console.log(`load ${load}  ${m.padEnd(9)} ${t.medianMs.toFixed(2).padStart(9)} ms  ${(t.medianMs / unit).toFixed(2).padStart(6)}x none   cpu ${t.medianCpuMs.toFixed(2)} ms  triangles ${t.counters.triangles}`);
+      console.log(`load ${load}  ${m.padEnd(14)} ${t.medianMs.toFixed(2).padStart(9)} ms  ${(t.medianMs / unit).toFixed(2).padStart(6)}x none   cpu ${t.medianCpuMs.toFixed(2)} ms  triangles ${t.counters.triangles}`);
     }
   }
   const sorted = await session.page.evaluate(

@@ -69,6 +69,20 @@ describe('WebGPU none, octosort and gpusort equal their WebGL2 twins', () => {
     expect(Number.isFinite(timed.info.counters.extra?.sortMs)).toBe(true);
   });
 
+  it('gpusort batched (one sort for all objects) draws exactly the per-object image', async () => {
+    for (const view of [{ kind: 'test' as const, frame: 300 }, (await views())[2]]) {
+      const req: RenderRequest = { ...base, method: 'gpusort', view };
+      const perObject = await gpu().render(req);
+      const batched = await gpu().render({ ...req, methodOptions: { batch: true } });
+      expect(batched.info.counters.extra?.sorts).toBe(1);
+      expect(batched.info.counters.triangles).toBe(perObject.info.counters.triangles);
+      expect(batched.pixels).toBe(perObject.pixels);
+    }
+    const timed = await gpu().render({ ...base, method: 'gpusort', view: { kind: 'test', frame: 300 }, methodOptions: { batch: true, timing: true } });
+    expect(Number.isFinite(timed.info.counters.extra?.sortMs)).toBe(true);
+    expect((await gpu().status()).errors).toEqual([]);
+  });
+
   it('octosort with resident outside-order slots builds them on first need, then draws as with all 18', async () => {
     const views = Array.from({ length: 12 }, (_, k) => ({ kind: 'test' as const, frame: k * 60 }));
     let view: RenderRequest['view'] | null = null;

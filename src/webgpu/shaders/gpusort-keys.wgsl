@@ -3,9 +3,13 @@
 // ascending over u32, and for non-negative floats the bit pattern orders as the value, so
 // the key is its complement: ascending complements = farthest first. Values are triangle
 // ids, so equal distances keep id order (the sort is stable).
+// base: where this object's triangles start in the key and value arrays (0 per object; the
+// object's first triangle in the frame when all objects are sorted in one batch); values are
+// base + t, the triangle's id in the batch.
 struct KeyParams {
   camera: vec3f,
   triangles: u32,
+  base: u32,
 }
 
 @group(0) @binding(0) var<uniform> params: KeyParams;
@@ -27,6 +31,6 @@ fn main(@builtin(global_invocation_id) id: vec3u) {
   }
   let c = (vertex(3u * t) + vertex(3u * t + 1u) + vertex(3u * t + 2u)) / 3.0;
   let d = c - params.camera;
-  keys[t] = ~bitcast<u32>(dot(d, d));
-  values[t] = t;
+  keys[params.base + t] = ~bitcast<u32>(dot(d, d));
+  values[params.base + t] = params.base + t;
 }

@@ -1,6 +1,9 @@
-// gpusort, step 3: the sorted index buffer, rank r drawing triangle values[r].
+// gpusort, step 3: the sorted index buffer, rank r drawing triangle values[r]. base: the
+// object's first rank and id in a batch (0 per object); its ranks [base, base + triangles)
+// hold its own ids, base + t, after the batch's stable sort by object (gpusort-object-keys.wgsl).
 struct WriteParams {
   triangles: u32,
+  base: u32,
 }
 
 @group(0) @binding(0) var<uniform> params: WriteParams;
@@ -14,8 +17,9 @@ fn main(@builtin(global_invocation_id) id: vec3u) {
   if (r >= params.triangles) {
     return;
   }
-  let t = values[r] * 3u;
-  sorted[3u * r] = indices[t];
-  sorted[3u * r + 1u] = indices[t + 1u];
-  sorted[3u * r + 2u] = indices[t + 2u];
+  let t = (values[params.base + r] - params.base) * 3u;
+  let o = 3u * (params.base + r);
+  sorted[o] = indices[t];
+  sorted[o + 1u] = indices[t + 1u];
+  sorted[o + 2u] = indices[t + 2u];
 }
