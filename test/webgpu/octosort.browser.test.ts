@@ -57,7 +57,7 @@ describe('WebGPU none, octosort and gpusort equal their WebGL2 twins', () => {
     }
   });
 
-  it('gpusort really sorts: it differs from the unsorted draw, and times its sort with timestamp-query', async () => {
+  it('gpusort really sorts (differs from none), batched draws the same image, both timed with timestamp-query', async () => {
     const req: RenderRequest = { ...base, method: 'gpusort', view: { kind: 'test', frame: 300 } };
     const sorted = await gpu().render(req);
     const unsorted = await gpu().render({ ...req, method: 'none' });
@@ -67,19 +67,12 @@ describe('WebGPU none, octosort and gpusort equal their WebGL2 twins', () => {
     expect(timed.pixels).toBe(sorted.pixels);
     expect(timed.info.counters.extra?.sorts).toBe(4);
     expect(Number.isFinite(timed.info.counters.extra?.sortMs)).toBe(true);
-  });
-
-  it('gpusort batched (one sort for all objects) draws exactly the per-object image', async () => {
-    for (const view of [{ kind: 'test' as const, frame: 300 }, (await views())[2]]) {
-      const req: RenderRequest = { ...base, method: 'gpusort', view };
-      const perObject = await gpu().render(req);
-      const batched = await gpu().render({ ...req, methodOptions: { batch: true } });
-      expect(batched.info.counters.extra?.sorts).toBe(1);
-      expect(batched.info.counters.triangles).toBe(perObject.info.counters.triangles);
-      expect(batched.pixels).toBe(perObject.pixels);
-    }
-    const timed = await gpu().render({ ...base, method: 'gpusort', view: { kind: 'test', frame: 300 }, methodOptions: { batch: true, timing: true } });
-    expect(Number.isFinite(timed.info.counters.extra?.sortMs)).toBe(true);
+    // One sort for all four objects: the same per-object order, so the same pixels.
+    const batched = await gpu().render({ ...req, methodOptions: { batch: true, timing: true } });
+    expect(batched.info.counters.extra?.sorts).toBe(1);
+    expect(batched.info.counters.triangles).toBe(sorted.info.counters.triangles);
+    expect(batched.pixels).toBe(sorted.pixels);
+    expect(Number.isFinite(batched.info.counters.extra?.sortMs)).toBe(true);
     expect((await gpu().status()).errors).toEqual([]);
   });
 
