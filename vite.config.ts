@@ -13,7 +13,7 @@ export const PACKAGE_ENTRIES: Record<string, string> = {
 
 // Pages: the demo (index.html), the benchmark (bench.html), the headless render endpoint
 // (render.html) that the CLI and the browser tests drive, the three.js test page
-// (three.html) and the examples.
+// (three.html), the WebGPU render page (webgpu.html) and the examples.
 export default defineConfig({
   root: __dirname,
   resolve: {
@@ -31,6 +31,7 @@ export default defineConfig({
         'example-webgl': resolve(__dirname, 'examples/webgl/index.html'),
         three: resolve(__dirname, 'three.html'),
         'examples-three': resolve(__dirname, 'examples/three/index.html'),
+        webgpu: resolve(__dirname, 'webgpu.html'),
       },
     },
   },
@@ -39,7 +40,7 @@ export default defineConfig({
   // one at a time and Vite re-optimises mid-session ("504 outdated optimize dep", a reload),
   // which would make a cold CI run flaky.
   optimizeDeps: {
-    entries: ['index.html', 'render.html', 'bench.html', 'three.html', 'examples/*/index.html'],
+    entries: ['index.html', 'render.html', 'bench.html', 'three.html', 'webgpu.html', 'examples/*/index.html'],
     include: [
       'gl-matrix',
       'three',

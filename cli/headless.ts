@@ -1,4 +1,5 @@
 import type { Page } from 'playwright-core';
+import type { OctosortWebGpuApi, WebGpuStatus } from '../app/webgpu-api';
 import type { OctosortPageApi, RenderRequest, RenderResult, SceneDescription, SceneRequest } from '../app/render-api';
 import { launchChromium, type LaunchedBrowser } from './chromium';
 import { startServer } from './server';
@@ -18,11 +19,27 @@ export class HeadlessSession {
     private readonly launched: LaunchedBrowser,
     readonly page: Page,
   ) {
+    this.listen(page);
+  }
+
+  private listen(page: Page): void {
     page.on('console', (m) => {
       if (m.type() === 'error') this.errors.push(m.text());
       if (m.type() === 'warning') this.warnings.push(m.text());
     });
     page.on('pageerror', (e) => this.errors.push(String(e)));
+  }
+
+  /**
+   * A second page in the same browser (e.g. webgpu.html beside render.html, so one test
+   * renders a request on both backends), its errors collected with the first page's.
+   */
+  async openExtraPage(path: string, readyTitle = /ready/): Promise<Page> {
+    const page = await this.launched.browser.newPage();
+    this.listen(page);
+    await page.goto(this.url + path);
+    await page.waitForFunction((re) => new RegExp(re).test(document.title), readyTitle.source, { timeout: 120_000 });
+    return page;
   }
 
   static async start(): Promise<HeadlessSession> {
@@ -47,6 +64,19 @@ export class HeadlessSession {
 
   async openRenderPage(): Promise<void> {
     await this.open('/render.html');
+  }
+
+  /** Opens webgpu.html (the WebGPU twin of render.html) on this session's page. */
+  async openWebGpuPage(): Promise<void> {
+    await this.open('/webgpu.html');
+  }
+
+  webGpuStatus(): Promise<WebGpuStatus> {
+    return this.page.evaluate(() => (window as unknown as { octosortWebGpu: OctosortWebGpuApi }).octosortWebGpu.status());
+  }
+
+  renderWebGpu(req: RenderRequest): Promise<RenderResult> {
+    return this.page.evaluate((r) => (window as unknown as { octosortWebGpu: OctosortWebGpuApi }).octosortWebGpu.render(r), req);
   }
 
   render(req: RenderRequest): Promise<RenderResult> {

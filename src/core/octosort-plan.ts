@@ -58,3 +58,19 @@ export function planOctosort(input: OctosortPlanInput, out: PassPlan = new PassP
 export function isPlainPlan(plan: PassPlan, plainSinglePass: boolean): boolean {
   return plan.outsideOrder >= 0 || (plan.passes.length === 1 && plainSinglePass);
 }
+
+/**
+ * planOctosort from an object's matrices (ObjectView / ObjectMatrices, updated for this
+ * frame): the model-space camera and model -> clip matrix exactly as the methods upload them.
+ * What the WebGL2 and WebGPU methods call, and what tests predict the counters with.
+ */
+export function planObject(
+  u: { readonly cameraModel: ArrayLike<number>; readonly mvp: ArrayLike<number> },
+  bounds: Bounds,
+  orders: FixedOrders,
+  options: PlanOptions,
+  out: PassPlan = new PassPlan(),
+  outside: boolean | OutsideLookup | null = false,
+): PassPlan {
+  return planOctosort({ bounds, cameraModel: u.cameraModel, mvp: u.mvp, orders, options, outside }, out);
+}

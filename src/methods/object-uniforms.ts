@@ -1,18 +1,11 @@
-import { ObjectView } from '../core/object-view';
+import { ObjectMatrices } from '../core/object-matrices';
 import type { Program } from '../gl/program';
 import type { FrameCounters } from '../core/counters';
 import type { Frame, RenderObject } from './types';
 
-/**
- * Per-object matrices every method needs (core/object-view.ts, the same ones the raw WebGL2
- * API plans with), from a frame and an object. One instance per method, reused every object,
- * so the render loop allocates nothing.
- */
-export class ObjectUniforms extends ObjectView {
-  updateFor(frame: Frame, object: RenderObject): this {
-    return this.update(object.modelMatrix, frame.view, frame.projection);
-  }
-}
+/** Per-object matrices every method needs: core's ObjectMatrices, shared with the WebGPU methods. */
+export { ObjectMatrices as ObjectUniforms };
+type ObjectUniforms = ObjectMatrices;
 
 const SHADING_CODE = { lit: 0, position: 1, count: 2 } as const;
 

@@ -1,0 +1,216 @@
+import { emptyCounters, type FrameCounters } from '../../core/counters';
+import { narrowIndices } from '../../core/mesh';
+import { ObjectMatrices } from '../../core/object-matrices';
+import { ALL_OUTSIDE_RESIDENT as ALL_RESIDENT, planObject, type OutsideLookup } from '../../core/octosort-plan';
+import { windowToRayMatrix } from '../../core/ray-matrix';
+import { OutsideOrderCache } from '../../core/outside-order-cache';
+import { createOutsideOrderSource, type OutsideOrderSource } from '../../methods/outside-order-source';
+import { octosortOptions, outsideResidency, type OctosortOptions } from '../../core/octosort-options';
+import { fixedOrdersFor, OCTANTS, OUTSIDE_ORDER_COUNT, outsideOrdersFor, type FixedOrders } from '../../core/orders';
+import { ALL_CULLING, PassPlan, type PlanOptions } from '../../core/plan';
+import { createBufferWith } from '../buffers';
+import type { WebGpuContext } from '../device';
+import { DrawUniforms } from '../draw-uniforms';
+import type { WebGpuMesh } from '../mesh';
+import { meshPipeline, overTarget, specialise } from '../pipelines';
+import shadeWgsl from '../shaders/shade.wgsl?raw';
+import octosortWgsl from '../shaders/octosort.wgsl?raw';
+import type { Frame, MethodOptions, WebGpuMethod, WebGpuMethodDescriptor, WebGpuObject, WebGpuTarget } from '../types';
+import { plainPipeline, targetFormat } from './none';
+
+interface OrderedMesh {
+  readonly orders: FixedOrders;
+  /**
+   * The 8 octant orders, then the 18 outside orders (all resident) or the resident slots,
+   * order o at index o * stride: stride = 3T, rounded up to even for 16-bit indices, so every
+   * order starts on a 4-byte boundary (writeBuffer's alignment, for slot uploads).
+   */
+  readonly indices: GPUBuffer;
+  readonly format: GPUIndexFormat;
+  readonly stride: number;
+  /** Where outside order k is (its order index), -1 when not resident; null: none kept. */
+  readonly outside: OutsideLookup | null;
+  readonly cache: OutsideOrderCache | null;
+}
+
+/**
+ * WebGPU method `octosort`, the same method as src/methods/octosort.ts on the same core
+ * plan (core/object-plan.ts `planObject`, core/plan.ts): per object, the planned octant
+ * passes of its fixed orders, each one drawIndexed of a range of one index buffer, clipped
+ * to its octant with clip distances where the device has `clip-distances` (else the ray
+ * test discards), one plain draw for a single-pass object or an outside order.
+ *
+ * Index buffer per mesh: order o at index o * stride (OrderedMesh), 16-bit where the mesh's
+ * vertices allow, the 18 outside orders after the 8 octant orders when they fit, else
+ * `outsideSlots` resident slots filled by the WebGL2 method's worker (outside-order-source.ts)
+ * on first need through the same OutsideOrderCache (core/outside-order-cache.ts): the
+ * residency rules are WebGL2's (core/octosort-options.ts `outsideResidency`).
+ *
+ * Counters are WebGL2's (passes, drawCalls, triangles, extra.octantPasses, ...): one draw
+ * per pass, as WebGL2 without multi-draw.
+ */
+export class WebGpuOctosortMethod implements WebGpuMethod {
+  readonly id = 'octosort';
+  readonly useClipDistance: boolean;
+  private readonly draws: DrawUniforms;
+  private readonly clipped: GPURenderPipeline;
+  private readonly plain: GPURenderPipeline;
+  private readonly matrices = new ObjectMatrices();
+  private readonly plan = new PassPlan();
+  private readonly planOptions: PlanOptions;
+  private readonly windowToRay = new Float32Array(9);
+  private readonly meshes = new Map<WebGpuMesh, OrderedMesh>();
+  private outsideSource: OutsideOrderSource | null = null;
+
+  constructor(private readonly ctx: WebGpuContext, private readonly options: OctosortOptions, format: GPUTextureFormat) {
+    if (options.clip === 'distance' && !ctx.caps.clipDistances) throw new Error('octosort (WebGPU): clip=distance needs the clip-distances feature');
+    this.useClipDistance = options.clip !== 'discard' && ctx.caps.clipDistances;
+    this.planOptions = { ...ALL_CULLING, cullByBounds: options.cullByBounds, cullByFrustum: options.cullByFrustum, rangeLimit: options.rangeLimit };
+    const device = ctx.device;
+    this.draws = new DrawUniforms(device, 'octosort');
+    const code = specialise(`${shadeWgsl}\n${octosortWgsl}`, { clip: this.useClipDistance });
+    // enable directives must come first in a module: shade.wgsl has none, so move it up.
+    const ordered = code.includes('enable clip_distances;') ? `enable clip_distances;\n${code.replace('enable clip_distances;', '')}` : code;
+    const module = device.createShaderModule({ label: 'octosort', code: ordered });
+    this.clipped = meshPipeline(device, 'octosort', module, [this.draws.layout], format);
+    this.plain = plainPipeline(device, this.draws, 'octosort', format);
+  }
+
+  get byteLength(): number {
+    let n = this.draws.byteLength;
+    for (const m of this.meshes.values()) n += m.indices.size;
+    return n;
+  }
+
+  prepare(mesh: WebGpuMesh): void {
+    if (this.meshes.has(mesh)) return;
+    const orders = fixedOrdersFor(mesh.model);
+    const T = orders.triangleCount;
+    const bytes = mesh.vertexCount <= 65536 ? 2 : 4;
+    const residency = outsideResidency(this.options.outside, T, bytes);
+    const stride = bytes === 2 && T % 2 === 1 ? 3 * T + 1 : 3 * T;
+    const count = OCTANTS + (residency === 'all' ? OUTSIDE_ORDER_COUNT : residency === 'slots' ? this.options.outsideSlots : 0);
+    const all = new Uint32Array(count * stride);
+    for (let o = 0; o < OCTANTS; o++) all.set(orders.indices.subarray(o * 3 * T, (o + 1) * 3 * T), o * stride);
+    if (residency === 'all') {
+      const outside = outsideOrdersFor(mesh.model).indices;
+      for (let k = 0; k < OUTSIDE_ORDER_COUNT; k++) all.set(outside.subarray(k * 3 * T, (k + 1) * 3 * T), (OCTANTS + k) * stride);
+    }
+    // Free slots hold zeros (degenerate triangles); they are never drawn before filled.
+    const data = narrowIndices(all, mesh.vertexCount);
+    const device = this.ctx.device;
+    const label = `octosort:${mesh.model.name}#${mesh.id}:orders`;
+    const indices = createBufferWith(device, label, data, GPUBufferUsage.INDEX | GPUBufferUsage.COPY_DST);
+    let outside: OutsideLookup | null = residency === 'all' ? ALL_RESIDENT : null;
+    let cache: OutsideOrderCache | null = null;
+    if (residency === 'slots') {
+      const source = (this.outsideSource ??= createOutsideOrderSource());
+      const c = new OutsideOrderCache(
+        this.options.outsideSlots,
+        (k) => source.build(mesh.id, mesh.model.mesh, k),
+        (slot, order) => {
+          const narrow = narrowIndices(order, mesh.vertexCount);
+          // stride keeps the offset 4-byte aligned; an odd 16-bit length is padded with one index.
+          const padded = narrow.length % 2 === 1 && bytes === 2 ? Uint16Array.from({ length: narrow.length + 1 }, (_, i) => narrow[i] ?? 0) : narrow;
+          if (!this.ctx.lost) device.queue.writeBuffer(indices, (OCTANTS + slot) * stride * bytes, padded.buffer as ArrayBuffer, padded.byteOffset, padded.byteLength);
+        },
+        (message) => console.warn(`octosort (WebGPU): ${mesh.model.name}: ${message}`),
+      );
+      cache = c;
+      outside = (k) => {
+        const slot = c.lookup(k);
+        return slot < 0 ? -1 : OCTANTS + slot;
+      };
+    }
+    this.meshes.set(mesh, { orders, indices, format: bytes === 2 ? 'uint16' : 'uint32', stride, outside, cache });
+  }
+
+  release(mesh: WebGpuMesh): void {
+    const m = this.meshes.get(mesh);
+    if (!m) return;
+    m.indices.destroy();
+    m.cache?.dispose();
+    this.outsideSource?.forget(mesh.id);
+    this.meshes.delete(mesh);
+  }
+
+  async render(frame: Frame, objects: readonly WebGpuObject[], target: WebGpuTarget): Promise<FrameCounters> {
+    const device = this.ctx.device;
+    const counters = emptyCounters();
+    let octantPasses = 0, culledByBounds = 0, culledByFrustum = 0, culledByRange = 0, singlePassObjects = 0, outsideObjects = 0, outsideMissing = 0;
+    const rayTest = frame.shading !== 'count' || this.options.countKeepsRayTest;
+    // Plan every object first (the uniforms are one upload), then encode.
+    const planned: Array<{ o: WebGpuObject; m: OrderedMesh; offset: number; plain: boolean; passes: Array<{ octant: number; first: number; count: number }> }> = [];
+    this.draws.begin();
+    for (const o of objects) {
+      const m = this.meshes.get(o.mesh);
+      if (!m) throw new Error(`octosort (WebGPU): mesh ${o.mesh.model.name} was not prepared`);
+      const u = this.matrices.updateFor(frame, o);
+      const plan = planObject(u, o.mesh.model.mesh.bounds, m.orders, this.planOptions, this.plan, m.outside);
+      culledByBounds += plan.culledByBounds;
+      culledByFrustum += plan.culledByFrustum;
+      culledByRange += plan.culledByRange;
+      if (plan.outsideWanted >= 0 && plan.outsideOrder < 0) outsideMissing++;
+      const n = plan.passes.length;
+      if (n === 0) continue;
+      const outside = plan.outsideOrder >= 0;
+      if (outside) outsideObjects++;
+      const plain = outside || (n === 1 && this.options.plainSinglePass);
+      if (plain) singlePassObjects++;
+      let margin = 0;
+      if (!plain) margin = windowToRayMatrix(u.modelView, frame.projection, target.width, target.height, this.options.clipMarginPx, this.windowToRay);
+      const offset = this.draws.push(frame, u, target, plain ? {} : { windowToRay: this.windowToRay, clipMarginPerW: margin, rayTest });
+      planned.push({ o, m, offset, plain, passes: plan.passes.map((p) => ({ octant: p.octant, first: p.first, count: p.count })) });
+      octantPasses += n;
+    }
+    const group = this.draws.upload();
+    const encoder = device.createCommandEncoder({ label: 'octosort' });
+    const pass = overTarget(encoder, target.view, 'octosort');
+    let current: GPURenderPipeline | null = null;
+    for (const { o, m, offset, plain, passes } of planned) {
+      const pipeline = plain ? this.plain : this.clipped;
+      if (pipeline !== current) pass.setPipeline((current = pipeline));
+      pass.setBindGroup(0, group, [offset]);
+      o.mesh.setVertexBuffers(pass);
+      pass.setIndexBuffer(m.indices, m.format);
+      for (const p of passes) {
+        // firstInstance = the octant (octosort.wgsl); the plain pipeline ignores it.
+        pass.drawIndexed(p.count * 3, 1, p.octant * m.stride + p.first * 3, 0, plain ? 0 : p.octant);
+        counters.drawCalls++;
+        counters.triangles += p.count;
+      }
+    }
+    pass.end();
+    device.queue.submit([encoder.finish()]);
+    counters.passes = objects.length ? Math.ceil(octantPasses / objects.length) : 0;
+    counters.extra = {
+      octantPasses,
+      culledByBounds,
+      culledByFrustum,
+      culledByRange,
+      singlePassObjects,
+      outsideObjects,
+      outsideMissing,
+      clip: this.useClipDistance ? 'distance' : 'discard',
+      multiDraw: false,
+    };
+    return counters;
+  }
+
+  destroy(): void {
+    for (const mesh of [...this.meshes.keys()]) this.release(mesh);
+    this.outsideSource?.dispose();
+    this.outsideSource = null;
+    this.draws.destroy();
+  }
+}
+
+export const webGpuOctosortMethod: WebGpuMethodDescriptor = {
+  id: 'octosort',
+  label: 'octosort (fixed orders, culled, clipped), WebGPU',
+  description: 'The eight precomputed orders and the outside orders; per frame the planned passes, clipped with clip distances where the device has them.',
+  create: (ctx, options: MethodOptions = {}) => {
+    const { format, ...rest } = options;
+    return new WebGpuOctosortMethod(ctx, octosortOptions(rest), targetFormat({ format }));
+  },
+};
