@@ -84,9 +84,13 @@ export interface SplitReport {
   readonly longLimit: number;
   /** Triangles re-triangulated by the intersection pass (cut, or given points by a cut neighbour). */
   readonly trianglesCut: number;
-  /** Pieces dropped after cutting because their area was below SLIVER_AREA of their source. */
+  /**
+   * Pieces dropped after cutting because two of their corners came out as one point (the
+   * exact cut points of different pairs can coincide). Thin pieces of positive extent are
+   * kept, however small: dropping one opens a crack (see `collapsed`).
+   */
   readonly sliversDropped: number;
-  /** Area of the dropped pieces over the total input area. */
+  /** Area of the dropped pieces (in their source's reference coordinates) over the total input area. */
   readonly droppedAreaFraction: number;
   /** Cut segments that could not be made edges (recursion bound); 0 unless input is pathological. */
   readonly constraintsFailed: number;
@@ -115,9 +119,6 @@ export interface SplitReport {
  * no edge over 4 x median.
  */
 export const DEFAULT_LONG_EDGE_FACTOR = 4;
-
-/** Pieces smaller than this fraction of their source triangle are dropped (counted). */
-export const SLIVER_AREA = 1e-10;
 
 const clock: { now(): number } = (globalThis as { performance?: { now(): number } }).performance ?? Date;
 
@@ -484,13 +485,33 @@ function emitPieces(ctx: TriangleContext, vi: number[], c0: number[], e1: number
     // Double area in reference coordinates is the piece's fraction of the source triangle.
     const frac = cdt.orient(a, b, c);
     const ia = map[a], ib = map[b], ic = map[c];
-    if (frac < SLIVER_AREA || ia === ib || ib === ic || ia === ic) {
+    if (collapsed(p, fresh, ia, ib, ic)) {
       stats.slivers++;
       stats.droppedArea += Math.max(frac, 0) * src;
       continue;
     }
     out.push(ia, ib, ic);
   }
+}
+
+/**
+ * Whether two corners of a piece are one point (same bits). Only such a piece is dropped: a
+ * thin piece of positive extent, however small its area, closes the gap between its long edge
+ * and its two short ones, and without it the pieces around it meet in a T-junction (a crack
+ * in a closed mesh). A collapsed piece adds nothing: its two remaining edges coincide.
+ */
+function collapsed(p: Float32Array, fresh: NewVertices, a: number, b: number, c: number): boolean {
+  return samePoint(p, fresh, a, b) || samePoint(p, fresh, b, c) || samePoint(p, fresh, a, c);
+}
+
+function samePoint(p: Float32Array, fresh: NewVertices, a: number, b: number): boolean {
+  if (a === b) return true;
+  for (let k = 0; k < 3; k++) if (coordinate(p, fresh, a, k) !== coordinate(p, fresh, b, k)) return false;
+  return true;
+}
+
+function coordinate(p: Float32Array, fresh: NewVertices, v: number, k: number): number {
+  return v < fresh.base ? p[v * 3 + k] : fresh.pos[(v - fresh.base) * 3 + k];
 }
 
 function dot(a: number[], b: number[]): number {
