@@ -19,6 +19,7 @@ import { buildBvh, queryBox, triangleBoxes, weldByPosition } from './bvh';
 import { bisectTriangles, select } from './long-edges';
 import { triangleCentroids } from '../sort/triangle-keys';
 import { closest, triangleDistance } from './triangle-distance';
+import { OrderRisk } from './order-risk';
 
 export interface CloseLayerOptions {
   /** Split a triangle while its longest edge exceeds this many times its gap to another layer. */
@@ -32,6 +33,11 @@ export interface CloseLayerOptions {
    * beyond the adjacent triangles) meet sideways, along the surface, and are no layers.
    */
   readonly minFacing: number;
+  /**
+   * Flag a close pair only when the fixed orders can draw it wrong for some camera
+   * (order-risk.ts). Default false here (the rule alone); prepareMesh turns it on.
+   */
+  readonly onlyAtRisk?: boolean;
 }
 
 export interface CloseLayerResult {
@@ -45,6 +51,8 @@ export interface CloseLayerResult {
   readonly rounds: number;
   /** Non-adjacent triangle pairs whose gap was measured (over all rounds). */
   readonly pairsMeasured: number;
+  /** Pairs close enough to be flagged that every octant's key orders right (left whole, onlyAtRisk). */
+  readonly safePairs: number;
 }
 
 /** Longest edge of every triangle. */
@@ -68,7 +76,8 @@ function longestEdgeLengths(p: Float32Array, ix: Uint32Array): Float64Array {
  * BVH over the triangles' boxes with t's box grown by L / factor; only the triangles that may
  * be flagged query, so a mesh that is fine everywhere costs one tree and a scan.
  */
-export function flagCloseLayers(p: Float32Array, ix: Uint32Array, factor: number, minEdge: number, minFacing: number): { flags: Uint8Array; flagged: number; pairsMeasured: number } {
+export function flagCloseLayers(p: Float32Array, ix: Uint32Array, factor: number, minEdge: number, minFacing: number,
+  onlyAtRisk = false): { flags: Uint8Array; flagged: number; pairsMeasured: number; safePairs: number } {
   const n = ix.length / 3;
   const L = longestEdgeLengths(p, ix);
   const flags = new Uint8Array(n);
@@ -77,7 +86,8 @@ export function flagCloseLayers(p: Float32Array, ix: Uint32Array, factor: number
   let flagged = 0, pairsMeasured = 0;
   let anyLarge = false;
   for (let t = 0; t < n && !anyLarge; t++) anyLarge = L[t] > minEdge * (1 + 1e-5);
-  if (!anyLarge) return { flags, flagged, pairsMeasured };
+  let safePairs = 0;
+  if (!anyLarge) return { flags, flagged, pairsMeasured, safePairs };
   const normal = faceNormals(p, ix);
   const boxes = triangleBoxes(p, ix);
   const bvh = buildBvh(boxes, Uint32Array.from(ids));
@@ -89,7 +99,8 @@ export function flagCloseLayers(p: Float32Array, ix: Uint32Array, factor: number
   // cheapest lower bound of the distance, and it rejects the ring of triangles just beyond
   // the adjacent ones on a smooth surface, the bulk of the candidates.
   // (The bound holds for any centre whose radius is measured from it, so float32 centroids do.)
-  const cen = triangleCentroids({ positions: p, indices: ix }), rad = new Float64Array(n);
+  const risk = onlyAtRisk ? new OrderRisk(p, ix) : null;
+  const cen = risk ? risk.centroids : triangleCentroids({ positions: p, indices: ix }), rad = new Float64Array(n);
   for (let t = 0; t < n; t++) {
     let r = 0;
     for (let c = 0; c < 3; c++) {
@@ -185,11 +196,13 @@ export function flagCloseLayers(p: Float32Array, ix: Uint32Array, factor: number
         Math.abs(wx * normal[u * 3] + wy * normal[u * 3 + 1] + wz * normal[u * 3 + 2]),
       );
       if (facing < minFacing) continue;
+      if (!(d < margin && !flags[t]) && !(d < marginU && !flags[u])) continue;
+      if (risk && !risk.pairAtRisk(t, u)) { safePairs++; continue; }
       if (d < margin && !flags[t]) { flags[t] = 1; flagged++; }
       if (d < marginU && !flags[u]) { flags[u] = 1; flagged++; }
     }
   }
-  return { flags, flagged, pairsMeasured };
+  return { flags, flagged, pairsMeasured, safePairs };
 }
 
 /** Below this plane offset (relative to the triangle's size) two triangles count as coplanar. */
@@ -277,10 +290,11 @@ export function splitCloseLayers(positions: Float32Array, normals: Float32Array,
   let origin: Uint32Array = new Uint32Array(indices.length / 3);
   for (let t = 0; t < origin.length; t++) origin[t] = t;
   const splitFlag = new Uint8Array(indices.length / 3);
-  let rounds = 0, pairsMeasured = 0;
+  let rounds = 0, pairsMeasured = 0, safePairs = 0;
   while (rounds < options.maxRounds) {
-    const f = flagCloseLayers(pos, idx, options.factor, options.minEdge, options.minFacing);
+    const f = flagCloseLayers(pos, idx, options.factor, options.minEdge, options.minFacing, options.onlyAtRisk ?? false);
     pairsMeasured += f.pairsMeasured;
+    safePairs += f.safePairs;
     if (f.flagged === 0) break;
     const r = bisectTriangles(pos, nrm, idx, origin, f.flags, splitFlag);
     pos = r.positions; nrm = r.normals; idx = r.indices; origin = r.origin;
@@ -288,7 +302,7 @@ export function splitCloseLayers(positions: Float32Array, normals: Float32Array,
   }
   let split = 0;
   for (let t = 0; t < splitFlag.length; t++) split += splitFlag[t];
-  return { positions: pos, normals: nrm, indices: idx, origin, split, rounds, pairsMeasured };
+  return { positions: pos, normals: nrm, indices: idx, origin, split, rounds, pairsMeasured, safePairs };
 }
 
 /**

@@ -7,7 +7,8 @@
 // arrays through, so a clean mesh comes back as the very same Mesh object.
 
 import { computeBounds, type Mesh } from '../mesh';
-import { PairTable, splitLongEdges } from './long-edges';
+import { medianEdgeLength, PairTable, splitLongEdges } from './long-edges';
+import { splitLongAtRisk } from './long-at-risk';
 import { CHAIN, findIntersections, isDegenerate, LOC_EDGE, LOC_INSIDE, SLOT_HI, SLOT_LO, type CutSet } from './intersections';
 import { ConstrainedTriangulation, edgePoint } from './retriangulate';
 import { defaultCloseMinEdge, splitCloseLayers } from './close-layers';
@@ -35,6 +36,13 @@ export interface PrepareMeshOptions {
    * edge / factor. Default DEFAULT_CLOSE_LAYERS; null turns it off.
    */
   readonly closeLayers?: CloseLayerSettings | null;
+  /**
+   * Split only where the fixed orders can be wrong (order-risk.ts): a long triangle only
+   * while some triangle near it is at risk of being drawn in the wrong order, a close layer
+   * only where the key misorders it for some camera. Default true; false restores the
+   * unconditional rules (every long edge, every close coarse pair), for comparison.
+   */
+  readonly splitOnlyAtRisk?: boolean;
 }
 
 export interface CloseLayerSettings {
@@ -102,6 +110,10 @@ export interface SplitReport {
   readonly closeSplit: number;
   readonly closeRounds: number;
   readonly closeMs: number;
+  /** Long input triangles left whole because nothing near them is at risk (splitOnlyAtRisk). */
+  readonly longKeptWhole: number;
+  /** Close coarse pairs left whole because every octant's key orders them right (splitOnlyAtRisk). */
+  readonly closeSafePairs: number;
 }
 
 /**
@@ -137,7 +149,16 @@ export function prepareMesh(mesh: Mesh, options: PrepareMeshOptions): PreparedMe
   let positions = mesh.positions, normals = mesh.normals, indices = mesh.indices;
   let source: Uint32Array | null = null;
   let longSplit = 0, longRounds = 0, longRemaining = 0, medianEdge = 0, longLimit = 0;
-  if (doLong) {
+  const atRisk = options.splitOnlyAtRisk ?? true;
+  let longKeptWhole = 0;
+  if (doLong && atRisk) {
+    medianEdge = medianEdgeLength(positions, indices);
+    longLimit = (options.longEdgeFactor ?? DEFAULT_LONG_EDGE_FACTOR) * medianEdge;
+    const r = splitLongAtRisk(positions, normals, indices, longLimit, options.maxLongRounds ?? 32);
+    if (r.indices !== indices) source = r.origin;
+    ({ positions, normals, indices } = r);
+    longSplit = r.split; longRounds = r.rounds; longRemaining = r.remaining; longKeptWhole = r.keptWhole;
+  } else if (doLong) {
     const r = splitLongEdges(positions, normals, indices, options.longEdgeFactor ?? DEFAULT_LONG_EDGE_FACTOR, options.maxLongRounds ?? 32);
     if (r.indices !== indices) source = r.origin;
     ({ positions, normals, indices } = r);
@@ -155,13 +176,14 @@ export function prepareMesh(mesh: Mesh, options: PrepareMeshOptions): PreparedMe
     cut = r.stats;
   }
   const t2 = clock.now();
-  let closeSplit = 0, closeRounds = 0;
+  let closeSplit = 0, closeRounds = 0, closeSafePairs = 0;
   const close = options.closeLayers === undefined ? DEFAULT_CLOSE_LAYERS : options.closeLayers;
   if (options.mode === 'all' && close) {
     const r = splitCloseLayers(positions, normals, indices, {
       factor: close.factor, maxRounds: close.rounds, minFacing: close.minFacing,
-      minEdge: close.minEdgeOfMedian * defaultCloseMinEdge(positions, indices),
+      minEdge: close.minEdgeOfMedian * defaultCloseMinEdge(positions, indices), onlyAtRisk: atRisk,
     });
+    closeSafePairs = r.safePairs;
     if (r.indices !== indices && r.rounds > 0) {
       const prev = source;
       source = prev ? r.origin.map((t) => prev[t]) : r.origin;
@@ -184,7 +206,7 @@ export function prepareMesh(mesh: Mesh, options: PrepareMeshOptions): PreparedMe
       trianglesCut: cut.trianglesCut, sliversDropped: cut.slivers,
       droppedAreaFraction: area > 0 ? cut.droppedArea / area : 0, constraintsFailed: cut.failed,
       candidatePairs: cut.candidates, longMs: t1 - t0, intersectMs: t2 - t1,
-      closeSplit, closeRounds, closeMs: t3 - t2,
+      closeSplit, closeRounds, closeMs: t3 - t2, longKeptWhole, closeSafePairs,
     },
   };
 }
