@@ -9,7 +9,7 @@ import { computeBounds, computeVertexNormals, type Mesh } from '../../src/core/m
 import { buildFixedOrders, octantOf, octantSign } from '../../src/core/orders';
 import { renderInOrder, renderReference } from '../../src/core/reference/render';
 import { generateBuiltin } from '../../src/core/scenes/builtins';
-import { seededRandom } from '../../src/core/scenes/stress';
+import { seededRandom, stressModel } from '../../src/core/scenes/stress';
 import { OrderRisk } from '../../src/core/split/order-risk';
 import { prepareMesh } from '../../src/core/split/index';
 
@@ -130,6 +130,18 @@ describe('the close-layer split only where the key can be wrong', () => {
 });
 
 describe('growth where nothing needs a split', () => {
+  it('the risk rule never adds more triangles than the unconditional rules (stress meshes)', () => {
+    // The small kinds (the others are measured in docs/notes/issue-17.md): layers, cuts, strips.
+    for (const kind of ['stacked-layers', 'boxes', 'folded-sheet', 'cad-strips', 'non-manifold'] as const) {
+      const m = stressModel(kind, 1).mesh;
+      const risk = prepareMesh(m, { mode: 'all' }).report;
+      const old = prepareMesh(m, { mode: 'all', splitOnlyAtRisk: false }).report;
+      console.log(`[split-risk] ${kind}: ${risk.trianglesIn} -> ${risk.trianglesOut} (unconditional ${old.trianglesOut}), ` +
+        `${risk.longKeptWhole} long kept whole, ${risk.closeSafePairs} close pairs safe`);
+      expect(risk.trianglesOut, kind).toBeLessThanOrEqual(old.trianglesOut);
+    }
+  });
+
   it('sphere and bunny: prepare=all adds under 1%', () => {
     for (const name of ['sphere', 'bunny']) {
       const r = prepareMesh(generateBuiltin(name).mesh, { mode: 'all' }).report;
