@@ -1,0 +1,91 @@
+// Raster-neutral drawing of a split mesh: the data for it. Each piece of the split is drawn
+// as its SOURCE triangle (the very same three vertices the unsplit mesh has, so the
+// rasteriser snaps and covers exactly what it covers for the unsplit mesh), at the piece's
+// place in the order, and a fragment test in the source's own reference coordinates keeps
+// only the piece's part. Coverage is then the unsplit mesh's exactly; only the order changes.
+// The cost is fragments: a source cut into k pieces is rasterised k times.
+//
+// Reference coordinates: a point X of source triangle (A, B, C) is A + u (B - A) + v (C - A);
+// on the GPU (u, v) are two interpolated varyings, (0,0), (1,0), (0,1) at A, B, C.
+//
+// Layout: 12 floats per piece (output triangle), for each of its 3 edges (a, b, c, inclusive):
+// the piece keeps a fragment where a u + b v + c > 0, or = 0 when inclusive is 1. An edge on
+// the source's boundary is (0, 0, 1, 1): always kept, the rasteriser's own coverage decides.
+//
+// Exactly one piece keeps each fragment, with no gap and no double cover along an internal
+// cut: the two pieces on either side of an internal edge compute its line from the same two
+// corners, in a canonical order (lexicographically smaller endpoint first, as the reference
+// rasteriser does for edges), round (a, b, c) to float32 once and store it with opposite signs
+// (negation is exact), so they evaluate exactly opposite values; a tie (= 0) belongs to the
+// piece on the positive side of the canonical line alone.
+
+import type { Mesh } from '../mesh';
+
+/** Floats per piece in `pieceClipPlanes`' output. */
+export const PIECE_CLIP_FLOATS = 12;
+
+/** Reference coordinates closer than this to a source edge count as on it (fraction of the triangle). */
+const ON_EDGE = 1e-6;
+
+/**
+ * The fragment tests of every piece (see the file comment). `source[t]` is the source triangle
+ * of output triangle t in `original` (PreparedMesh.source); every piece must lie in its
+ * source's plane, as every piece the split makes does.
+ */
+export function pieceClipPlanes(original: Mesh, split: Mesh, source: Uint32Array): Float32Array {
+  const np = split.indices.length / 3;
+  if (source.length !== np) throw new Error(`piece clip planes: ${source.length} sources for ${np} pieces`);
+  const out = new Float32Array(np * PIECE_CLIP_FLOATS);
+  const op = original.positions, oi = original.indices, sp = split.positions, si = split.indices;
+  const uv = new Float64Array(6);
+  for (let t = 0; t < np; t++) {
+    const s = source[t];
+    const a = oi[s * 3] * 3, b = oi[s * 3 + 1] * 3, c = oi[s * 3 + 2] * 3;
+    const e1x = op[b] - op[a], e1y = op[b + 1] - op[a + 1], e1z = op[b + 2] - op[a + 2];
+    const e2x = op[c] - op[a], e2y = op[c + 1] - op[a + 1], e2z = op[c + 2] - op[a + 2];
+    const g11 = e1x * e1x + e1y * e1y + e1z * e1z, g12 = e1x * e2x + e1y * e2y + e1z * e2z, g22 = e2x * e2x + e2y * e2y + e2z * e2z;
+    const det = g11 * g22 - g12 * g12;
+    for (let k = 0; k < 3; k++) {
+      const v = si[t * 3 + k] * 3;
+      const x = sp[v], y = sp[v + 1], z = sp[v + 2];
+      // The source's own corners exactly (same bits), other points by projection on the plane.
+      if (x === op[a] && y === op[a + 1] && z === op[a + 2]) { uv[k * 2] = 0; uv[k * 2 + 1] = 0; continue; }
+      if (x === op[b] && y === op[b + 1] && z === op[b + 2]) { uv[k * 2] = 1; uv[k * 2 + 1] = 0; continue; }
+      if (x === op[c] && y === op[c + 1] && z === op[c + 2]) { uv[k * 2] = 0; uv[k * 2 + 1] = 1; continue; }
+      const dx = x - op[a], dy = y - op[a + 1], dz = z - op[a + 2];
+      const b1 = e1x * dx + e1y * dy + e1z * dz, b2 = e2x * dx + e2y * dy + e2z * dz;
+      uv[k * 2] = (g22 * b1 - g12 * b2) / det;
+      uv[k * 2 + 1] = (g11 * b2 - g12 * b1) / det;
+    }
+    for (let k = 0; k < 3; k++) {
+      const o = t * PIECE_CLIP_FLOATS + k * 4;
+      const p = k, q = (k + 1) % 3, r = (k + 2) % 3;
+      const pu = uv[p * 2], pv = uv[p * 2 + 1], qu = uv[q * 2], qv = uv[q * 2 + 1];
+      if (onSourceEdge(pu, pv, qu, qv)) { out[o] = 0; out[o + 1] = 0; out[o + 2] = 1; out[o + 3] = 1; continue; }
+      // Canonical line through the lexicographically smaller endpoint first.
+      const swap = pu > qu || (pu === qu && pv > qv);
+      const x0 = swap ? qu : pu, y0 = swap ? qv : pv, x1 = swap ? pu : qu, y1 = swap ? pv : qv;
+      const la = Math.fround(-(y1 - y0)), lb = Math.fround(x1 - x0), lc = Math.fround((y1 - y0) * x0 - (x1 - x0) * y0);
+      const side = la * uv[r * 2] + lb * uv[r * 2 + 1] + lc;
+      const sign = side > 0 ? 1 : -1;
+      out[o] = sign * la; out[o + 1] = sign * lb; out[o + 2] = sign * lc; out[o + 3] = sign > 0 ? 1 : 0;
+    }
+  }
+  return out;
+}
+
+/** Whether segment (p, q) lies on one of the source's edges u = 0, v = 0 or u + v = 1. */
+function onSourceEdge(pu: number, pv: number, qu: number, qv: number): boolean {
+  return (Math.abs(pu) < ON_EDGE && Math.abs(qu) < ON_EDGE) || (Math.abs(pv) < ON_EDGE && Math.abs(qv) < ON_EDGE) ||
+    (Math.abs(pu + pv - 1) < ON_EDGE && Math.abs(qu + qv - 1) < ON_EDGE);
+}
+
+/** Whether piece t keeps a fragment at reference coordinates (u, v) (the GPU test's CPU twin). */
+export function pieceKeeps(planes: Float32Array, t: number, u: number, v: number): boolean {
+  for (let k = 0; k < 3; k++) {
+    const o = t * PIECE_CLIP_FLOATS + k * 4;
+    const e = planes[o] * u + planes[o + 1] * v + planes[o + 2];
+    if (e < 0 || (e === 0 && planes[o + 3] === 0)) return false;
+  }
+  return true;
+}

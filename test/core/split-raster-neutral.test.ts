@@ -1,0 +1,95 @@
+// Raster-neutral drawing of a split mesh (src/core/split/piece-clip.ts), emulated with the
+// reference rasteriser at SwiftShader's 4 sub-pixel bits: each piece drawn as its source
+// triangle with the piece's fragment test covers every pixel exactly as often as the unsplit
+// mesh does, while the re-tessellated mesh drawn as is does not (its new edge vertices snap
+// on their own and bend the contours).
+import { describe, expect, it } from 'vitest';
+import { orbitCamera } from '../../src/core/camera';
+import type { Mesh } from '../../src/core/mesh';
+import { Rasterizer, type FragmentSink } from '../../src/core/reference/rasterize';
+import { mul4, transformPositions } from '../../src/core/reference/render';
+import { stressModel } from '../../src/core/scenes/stress';
+import { prepareMesh } from '../../src/core/split/index';
+import { pieceClipPlanes, pieceKeeps } from '../../src/core/split/piece-clip';
+
+const SIZE = 128;
+const VIEWS = [[20, 25], [110, -30], [200, 50], [290, 10]] as const;
+
+function clipOf(m: Mesh, yaw: number, pitch: number): Float64Array {
+  const cam = orbitCamera({ yaw, pitch, distance: 3.2 }, 1, 2);
+  return transformPositions(mul4(cam.projection, cam.view), m.positions);
+}
+
+/** Fragments per pixel of the mesh drawn as it is (count shading). */
+function counts(m: Mesh, yaw: number, pitch: number): Uint32Array {
+  const c = new Uint32Array(SIZE * SIZE);
+  const sink: FragmentSink = { push: (px) => { c[px]++; } };
+  const colour = new Float32Array((m.positions.length / 3) * 4).fill(1);
+  new Rasterizer(SIZE, SIZE, sink, 4).drawTriangles(clipOf(m, yaw, pitch), colour, m.indices);
+  return c;
+}
+
+/**
+ * Fragments per pixel of the raster-neutral drawing: every source triangle is rasterised with
+ * its reference coordinates as colour (1,0,0), (0,1,0), (0,0,1) at A, B, C (perspective-correct,
+ * as GL varyings are), and each of its pieces keeps what its test keeps. Also counts, per
+ * rasterised source fragment, how many pieces keep it (must be exactly one).
+ */
+function rasterNeutral(original: Mesh, split: Mesh, source: Uint32Array, yaw: number, pitch: number) {
+  const planes = pieceClipPlanes(original, split, source);
+  const pieces: number[][] = Array.from({ length: original.indices.length / 3 }, () => []);
+  for (let t = 0; t < source.length; t++) pieces[source[t]].push(t);
+  const clipAll = clipOf(original, yaw, pitch);
+  const c = new Uint32Array(SIZE * SIZE);
+  let rasterised = 0, notExactlyOne = 0, sourceFragments = 0;
+  let current: number[] = [];
+  const sink: FragmentSink = {
+    push: (px, _depth, _r, g, b) => {
+      sourceFragments++;
+      let keep = 0;
+      for (const t of current) if (pieceKeeps(planes, t, g, b)) keep++;
+      rasterised += current.length;
+      if (keep !== 1) notExactlyOne++;
+      c[px] += keep;
+    },
+  };
+  const ras = new Rasterizer(SIZE, SIZE, sink, 4);
+  const clip = new Float64Array(12);
+  const basis = Float32Array.from([1, 0, 0, 1, 0, 1, 0, 1, 0, 0, 1, 1]);
+  for (let s = 0; s < pieces.length; s++) {
+    current = pieces[s];
+    if (current.length === 0) continue;
+    for (let k = 0; k < 3; k++) clip.set(clipAll.subarray(original.indices[s * 3 + k] * 4, original.indices[s * 3 + k] * 4 + 4), k * 4);
+    ras.triangle(clip, basis, 0, 1, 2);
+  }
+  return { counts: c, rasterised, notExactlyOne, sourceFragments };
+}
+
+function differing(a: Uint32Array, b: Uint32Array): number {
+  let n = 0;
+  for (let i = 0; i < a.length; i++) if (a[i] !== b[i]) n++;
+  return n;
+}
+
+describe('raster-neutral drawing of the split (count shading, 4 sub-pixel bits)', () => {
+  for (const [kind, mode] of [['boxes', 'all'], ['thin-shell', 'all'], ['blobs', 'intersections']] as const) {
+    it(`${kind} (${mode}): the coverage of the unsplit mesh, pixel for pixel`, () => {
+      const original = stressModel(kind, 1).mesh;
+      const prepared = prepareMesh(original, { mode });
+      expect(prepared.report.trianglesOut).toBeGreaterThan(prepared.report.trianglesIn);
+      let plainDiff = 0, rasterised = 0, kept = 0;
+      for (const [yaw, pitch] of VIEWS) {
+        const truth = counts(original, yaw, pitch);
+        const rn = rasterNeutral(original, prepared.mesh, prepared.source, yaw, pitch);
+        expect(rn.notExactlyOne, `${kind} ${yaw}/${pitch}: source fragments not kept by exactly one piece`).toBe(0);
+        expect(differing(rn.counts, truth), `${kind} ${yaw}/${pitch}`).toBe(0);
+        plainDiff += differing(counts(prepared.mesh, yaw, pitch), truth);
+        rasterised += rn.rasterised; kept += rn.sourceFragments;
+      }
+      console.log(`[raster-neutral] ${kind} ${mode}: ${prepared.report.trianglesIn} -> ${prepared.report.trianglesOut} triangles; ` +
+        `re-tessellated drawing differs in ${plainDiff} pixel counts over ${VIEWS.length} views, raster-neutral in 0; ` +
+        `fragment cost ${(rasterised / kept).toFixed(2)}x the unsplit mesh's`);
+      if (kind === 'thin-shell') expect(plainDiff).toBeGreaterThan(0);
+    });
+  }
+});
