@@ -20,12 +20,11 @@
 // piece on the positive side of the canonical line alone.
 
 import type { Mesh } from '../mesh';
+import { weldByPosition } from './bvh';
+import { PairTable } from './long-edges';
 
 /** Floats per piece in `pieceClipPlanes`' output. */
 export const PIECE_CLIP_FLOATS = 12;
-
-/** Reference coordinates closer than this to a source edge count as on it (fraction of the triangle). */
-const ON_EDGE = 1e-6;
 
 /**
  * The fragment tests of every piece (see the file comment). `source[t]` is the source triangle
@@ -38,6 +37,7 @@ export function pieceClipPlanes(original: Mesh, split: Mesh, source: Uint32Array
   const out = new Float32Array(np * PIECE_CLIP_FLOATS);
   const op = original.positions, oi = original.indices, sp = split.positions, si = split.indices;
   const uv = new Float64Array(6);
+  const boundary = sourceBoundaryEdges(split, source);
   for (let t = 0; t < np; t++) {
     const s = source[t];
     const a = oi[s * 3] * 3, b = oi[s * 3 + 1] * 3, c = oi[s * 3 + 2] * 3;
@@ -61,7 +61,7 @@ export function pieceClipPlanes(original: Mesh, split: Mesh, source: Uint32Array
       const o = t * PIECE_CLIP_FLOATS + k * 4;
       const p = k, q = (k + 1) % 3, r = (k + 2) % 3;
       const pu = uv[p * 2], pv = uv[p * 2 + 1], qu = uv[q * 2], qv = uv[q * 2 + 1];
-      if (onSourceEdge(pu, pv, qu, qv)) { out[o] = 0; out[o + 1] = 0; out[o + 2] = 1; out[o + 3] = 1; continue; }
+      if (boundary[t * 3 + k]) { out[o] = 0; out[o + 1] = 0; out[o + 2] = 1; out[o + 3] = 1; continue; }
       // Canonical line through the lexicographically smaller endpoint first.
       const swap = pu > qu || (pu === qu && pv > qv);
       const x0 = swap ? qu : pu, y0 = swap ? qv : pv, x1 = swap ? pu : qu, y1 = swap ? pv : qv;
@@ -74,10 +74,34 @@ export function pieceClipPlanes(original: Mesh, split: Mesh, source: Uint32Array
   return out;
 }
 
-/** Whether segment (p, q) lies on one of the source's edges u = 0, v = 0 or u + v = 1. */
-function onSourceEdge(pu: number, pv: number, qu: number, qv: number): boolean {
-  return (Math.abs(pu) < ON_EDGE && Math.abs(qu) < ON_EDGE) || (Math.abs(pv) < ON_EDGE && Math.abs(qv) < ON_EDGE) ||
-    (Math.abs(pu + pv - 1) < ON_EDGE && Math.abs(qu + qv - 1) < ON_EDGE);
+/**
+ * Per piece edge (3 per piece): 1 where no other piece of the same source uses that edge (by
+ * position), i.e. it lies on the source's boundary. Decided by topology, not by how close its
+ * reference coordinates come to an edge: the pieces of one source tile it conformingly (the
+ * cut's triangulation and the bisections make no T-junction inside a source).
+ */
+function sourceBoundaryEdges(split: Mesh, source: Uint32Array): Uint8Array {
+  const canon = weldByPosition(split.positions);
+  const ix = split.indices, np = source.length;
+  // Edge ids over the whole mesh, then uses per (edge, source): the uses of one edge by pieces
+  // of different sources never cancel.
+  const edges = new PairTable(ix.length);
+  const id = new Uint32Array(ix.length);
+  for (let i = 0; i < ix.length; i++) {
+    const t = i - (i % 3);
+    id[i] = edges.getOrAdd(canon[ix[i]], canon[ix[t + ((i % 3) + 1) % 3]], edges.size);
+  }
+  // (edge id, source) as one exact number: edge ids x sources stays far below 2^53.
+  let maxSource = 1;
+  for (let t = 0; t < np; t++) if (source[t] + 1 > maxSource) maxSource = source[t] + 1;
+  const uses = new Map<number, number>();
+  for (let i = 0; i < ix.length; i++) {
+    const key = id[i] * maxSource + source[(i / 3) | 0];
+    uses.set(key, (uses.get(key) ?? 0) + 1);
+  }
+  const out = new Uint8Array(np * 3);
+  for (let i = 0; i < ix.length; i++) out[i] = uses.get(id[i] * maxSource + source[(i / 3) | 0]) === 1 ? 1 : 0;
+  return out;
 }
 
 /** Whether piece t keeps a fragment at reference coordinates (u, v) (the GPU test's CPU twin). */
