@@ -10,7 +10,7 @@ import { Rasterizer, type FragmentSink } from '../../src/core/reference/rasteriz
 import { mul4, transformPositions } from '../../src/core/reference/render';
 import { stressModel } from '../../src/core/scenes/stress';
 import { prepareMesh } from '../../src/core/split/index';
-import { pieceClipPlanes, pieceKeeps } from '../../src/core/split/piece-clip';
+import { pieceKeeps, rasterNeutralGeometry } from '../../src/core/split/piece-clip';
 
 const SIZE = 128;
 const VIEWS = [[20, 25], [110, -30], [200, 50], [290, 10]] as const;
@@ -36,31 +36,34 @@ function counts(m: Mesh, yaw: number, pitch: number): Uint32Array {
  * rasterised source fragment, how many pieces keep it (must be exactly one).
  */
 function rasterNeutral(original: Mesh, split: Mesh, source: Uint32Array, yaw: number, pitch: number) {
-  const planes = pieceClipPlanes(original, split, source);
+  // The stream a GPU path would upload: piece t = vertices 3t..3t+2, its source's corners.
+  const g = rasterNeutralGeometry(original, split, source);
+  const clipAll = clipOf({ ...original, positions: g.positions }, yaw, pitch);
   const pieces: number[][] = Array.from({ length: original.indices.length / 3 }, () => []);
   for (let t = 0; t < source.length; t++) pieces[source[t]].push(t);
-  const clipAll = clipOf(original, yaw, pitch);
   const c = new Uint32Array(SIZE * SIZE);
   let rasterised = 0, notExactlyOne = 0, sourceFragments = 0;
   let current: number[] = [];
   const sink: FragmentSink = {
-    push: (px, _depth, _r, g, b) => {
+    push: (px, _depth, _r, gu, bv) => {
       sourceFragments++;
       let keep = 0;
-      for (const t of current) if (pieceKeeps(planes, t, g, b)) keep++;
+      for (const t of current) if (pieceKeeps(g.planes, t, gu, bv)) keep++;
       rasterised += current.length;
       if (keep !== 1) notExactlyOne++;
       c[px] += keep;
     },
   };
   const ras = new Rasterizer(SIZE, SIZE, sink, 4);
-  const clip = new Float64Array(12);
-  const basis = Float32Array.from([1, 0, 0, 1, 0, 1, 0, 1, 0, 0, 1, 1]);
+  const basis = new Float32Array(source.length * 12);
+  for (let t = 0; t < source.length; t++) basis.set([1, 0, 0, 1, 0, 1, 0, 1, 0, 0, 1, 1], t * 12);
+  // One rasterisation per source (its pieces' vertices are the same corners, so every piece's
+  // draw makes these very fragments); each piece then applies its own test.
   for (let s = 0; s < pieces.length; s++) {
     current = pieces[s];
     if (current.length === 0) continue;
-    for (let k = 0; k < 3; k++) clip.set(clipAll.subarray(original.indices[s * 3 + k] * 4, original.indices[s * 3 + k] * 4 + 4), k * 4);
-    ras.triangle(clip, basis, 0, 1, 2);
+    const t = current[0];
+    ras.triangle(clipAll, basis, t * 3, t * 3 + 1, t * 3 + 2);
   }
   return { counts: c, rasterised, notExactlyOne, sourceFragments };
 }

@@ -113,3 +113,33 @@ export function pieceKeeps(planes: Float32Array, t: number, u: number, v: number
   }
   return true;
 }
+
+/**
+ * The vertex stream of a raster-neutral draw, for a GPU path to upload as it is. Piece t owns
+ * vertices 3t, 3t + 1, 3t + 2: its source's corners A, B, C in that order (positions and
+ * normals copied from `original`), so a vertex's reference coordinates follow from its id
+ * (corner k = id mod 3: (0,0), (1,0), (0,1)), and its fragment test (`planes`, 12 floats per
+ * piece as pieceClipPlanes) is per-piece data for a flat varying. Draw order: order o of the
+ * split mesh's fixed orders lists pieces (FixedOrders.triangleOrder[o][rank] = piece t); piece t
+ * is drawn as vertices 3t..3t+2 (the split mesh's centroids give the keys, the source's
+ * corners the coverage).
+ * Memory: 9 vertices' worth of position and normal (72 B) plus 48 B of planes per piece.
+ */
+export interface RasterNeutralGeometry {
+  readonly positions: Float32Array;
+  readonly normals: Float32Array;
+  readonly planes: Float32Array;
+}
+
+export function rasterNeutralGeometry(original: Mesh, split: Mesh, source: Uint32Array): RasterNeutralGeometry {
+  const np = source.length;
+  const positions = new Float32Array(np * 9), normals = new Float32Array(np * 9);
+  for (let t = 0; t < np; t++) {
+    for (let k = 0; k < 3; k++) {
+      const v = original.indices[source[t] * 3 + k] * 3, o = (t * 3 + k) * 3;
+      positions[o] = original.positions[v]; positions[o + 1] = original.positions[v + 1]; positions[o + 2] = original.positions[v + 2];
+      normals[o] = original.normals[v]; normals[o + 1] = original.normals[v + 1]; normals[o + 2] = original.normals[v + 2];
+    }
+  }
+  return { positions, normals, planes: pieceClipPlanes(original, split, source) };
+}
