@@ -1,7 +1,10 @@
 // Preprocessing that removes the sources of ordering error left by the 8 fixed orders:
 // long triangles (split conformingly, long-edges.ts), intersecting triangles (cut along
 // their intersection segments, intersections.ts + retriangulate.ts) and, in mode 'all',
-// coarse triangles lying close to another layer (close-layers.ts). Pure: no DOM, no GL.
+// coarse triangles lying close to another layer (close-layers.ts). By default the long-edge
+// and close-layer stages split only where some octant's fixed order can draw a pair wrong for
+// some camera (order-risk.ts, long-at-risk.ts); piece-clip.ts gives the data to draw the
+// result raster-neutrally (each piece as its source triangle). Pure: no DOM, no GL.
 //
 // prepareMesh never mutates its input. When a stage finds nothing to do, it passes its input
 // arrays through, so a clean mesh comes back as the very same Mesh object.
