@@ -18,9 +18,9 @@
 // feasibility problem: clip the simplex by the 9 half-planes (a, b, c)·(s ⊙ h) < 0. Exact up
 // to a margin that makes "separable" the rarer answer: a pair is only called safe with room.
 //
-// Why octants are enough to cover order s and order 7 - s: the keys negate, so F and N swap,
-// and the orthant negates; the conditions are the same set D ∩ O_s, tested once per octant
-// pair in `pairAtRisk` by looking at both (s, -s) with their own F.
+// Order s and order 7 - s (= -s) need one test: the keys negate, so F and N swap, and the
+// orthant negates, which gives the same set D ∩ O_s. `pairAtRisk` therefore tests the 4
+// octant pairs (s, -s), each once (twice on a key tie, once per possible F).
 //
 // Triangles sharing a corner position: D contains 0, and the contact point itself is never
 // misordered visibly, so the shared corner's zero differences are left out (see `separable`);
