@@ -9,9 +9,9 @@
 //                    two close layers everywhere, closed
 //   folded-sheet     an open sheet rolled up three turns: layers at gaps 0.25 .. 0.005
 //   crossing-planes  three planar grids crossing each other (and a fourth tilted one): cuts
-//   stacked-layers   parallel grids at gaps 0.4 .. 0.002 of the extent, shifted and rotated
+//   stacked-layers   wavy grids at gaps 0.4 .. 0.002, shifted and rotated (the closest cross)
 //   non-manifold     three fins on one edge, a box without a lid, a duplicated face
-//   cad-strips       a coarse cylinder (long side strips, fan caps) and a strip plate over it
+//   cad-strips       a coarse cylinder (long side strips, fan caps) and a thin slab over it
 //   scanned-noise    an icosphere with seeded radial noise: bumpy, closed, not self-crossing
 //   boxes            two interpenetrating closed boxes merged into one mesh: closed, crossing
 //   blobs            four interpenetrating noisy spheres: closed, many crossing curves
@@ -233,7 +233,7 @@ function build(kind: StressKind, rand: () => number): Builder {
         b.triangle(down[i], down[j], up[j]); b.triangle(down[i], up[j], up[i]);
         b.triangle(top, up[i], up[j]); b.triangle(bottom, down[j], down[i]);
       }
-      // A closed flat slab close over the cylinder's side, tessellated in long strips.
+      // A thin closed slab (a box of 12 triangles: long faces) 0.01 above the cylinder's side.
       const R = (x: number, y: number, z: number): [number, number, number] => [x * 0.9, y * 0.05 + 0.56, z * 0.7];
       b.box(R);
       break;
