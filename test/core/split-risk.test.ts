@@ -129,6 +129,34 @@ describe('the close-layer split only where the key can be wrong', () => {
   });
 });
 
+describe('the long-edge split only where a partner is at risk', () => {
+  /** A 10x10-cell grid on z = 0 over [0, 1]^2 (the median edge is 0.1) plus one long triangle. */
+  function gridWith(long: number[]): Mesh {
+    const pos: number[] = [];
+    for (let j = 0; j < 10; j++) for (let i = 0; i < 10; i++) {
+      const x = i / 10, y = j / 10, h = 0.1;
+      pos.push(x, y, 0, x + h, y, 0, x + h, y + h, 0, x, y, 0, x + h, y + h, 0, x, y + h, 0);
+    }
+    return mesh([...pos, ...long]);
+  }
+
+  it('leaves a long triangle with nothing near it whole', () => {
+    const m = gridWith([5, 0, 0, 8, 0.05, 0, 5, 0.1, 0.3]);
+    const r = prepareMesh(m, { mode: 'long' });
+    expect(r.report.longKeptWhole).toBe(1);
+    expect(r.mesh).toBe(m);
+    expect(prepareMesh(m, { mode: 'long', splitOnlyAtRisk: false }).report.longSplit).toBe(1);
+  });
+
+  it('splits a long triangle lying just over the grid (pairs at risk), down to the limit', () => {
+    const m = gridWith([-0.5, 0.45, 0.05, 1.5, 0.5, 0.08, -0.5, 0.55, 0.05]);
+    const r = prepareMesh(m, { mode: 'long' });
+    expect(r.report.longKeptWhole).toBe(0);
+    expect(r.report.longSplit).toBeGreaterThanOrEqual(1);
+    expect(r.report.longRemaining).toBe(0);
+  });
+});
+
 describe('growth where nothing needs a split', () => {
   it('the risk rule never adds more triangles than the unconditional rules (stress meshes)', () => {
     // The small kinds (the others are measured in docs/notes/issue-17.md): layers, cuts, strips.
