@@ -8,6 +8,7 @@ import { orbitCamera } from '../../src/core/camera';
 import type { Mesh } from '../../src/core/mesh';
 import { Rasterizer, type FragmentSink } from '../../src/core/reference/rasterize';
 import { mul4, transformPositions } from '../../src/core/reference/render';
+import { generateBuiltin } from '../../src/core/scenes/builtins';
 import { stressModel } from '../../src/core/scenes/stress';
 import { prepareMesh } from '../../src/core/split/index';
 import { pieceKeeps, rasterNeutralGeometry } from '../../src/core/split/piece-clip';
@@ -75,9 +76,9 @@ function differing(a: Uint32Array, b: Uint32Array): number {
 }
 
 describe('raster-neutral drawing of the split (count shading, 4 sub-pixel bits)', () => {
-  for (const [kind, mode] of [['boxes', 'all'], ['thin-shell', 'all'], ['blobs', 'intersections']] as const) {
+  for (const [kind, mode] of [['boxes', 'all'], ['thin-shell', 'all'], ['blobs', 'intersections'], ['teapot', 'all']] as const) {
     it(`${kind} (${mode}): the coverage of the unsplit mesh, pixel for pixel`, () => {
-      const original = stressModel(kind, 1).mesh;
+      const original = kind === 'teapot' ? generateBuiltin('teapot').mesh : stressModel(kind, 1).mesh;
       const prepared = prepareMesh(original, { mode });
       expect(prepared.report.trianglesOut).toBeGreaterThan(prepared.report.trianglesIn);
       let plainDiff = 0, rasterised = 0, kept = 0;

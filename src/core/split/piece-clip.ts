@@ -59,15 +59,19 @@ export function pieceClipPlanes(original: Mesh, split: Mesh, source: Uint32Array
     }
     for (let k = 0; k < 3; k++) {
       const o = t * PIECE_CLIP_FLOATS + k * 4;
-      const p = k, q = (k + 1) % 3, r = (k + 2) % 3;
+      const p = k, q = (k + 1) % 3;
       const pu = uv[p * 2], pv = uv[p * 2 + 1], qu = uv[q * 2], qv = uv[q * 2 + 1];
       if (boundary[t * 3 + k]) { out[o] = 0; out[o + 1] = 0; out[o + 2] = 1; out[o + 3] = 1; continue; }
       // Canonical line through the lexicographically smaller endpoint first.
       const swap = pu > qu || (pu === qu && pv > qv);
       const x0 = swap ? qu : pu, y0 = swap ? qv : pv, x1 = swap ? pu : qu, y1 = swap ? pv : qv;
       const la = Math.fround(-(y1 - y0)), lb = Math.fround(x1 - x0), lc = Math.fround((y1 - y0) * x0 - (x1 - x0) * y0);
-      const side = la * uv[r * 2] + lb * uv[r * 2 + 1] + lc;
-      const sign = side > 0 ? 1 : -1;
+      // The piece lies to the left of its own directed edge p -> q (pieces keep their source's
+      // counter-clockwise winding), and the canonical line is positive to the left of x0 -> x1.
+      // From the winding, not from the third corner: a piece that rounding folded over its
+      // neighbour (clockwise in reference coordinates) then keeps nothing instead of claiming
+      // its neighbour's side of their common edge too.
+      const sign = swap ? -1 : 1;
       out[o] = sign * la; out[o + 1] = sign * lb; out[o + 2] = sign * lc; out[o + 3] = sign > 0 ? 1 : 0;
     }
   }
