@@ -1,13 +1,17 @@
 // Preprocessing that removes the sources of ordering error left by the 8 fixed orders:
 // long triangles (split conformingly, long-edges.ts), intersecting triangles (cut along
 // their intersection segments, intersections.ts + retriangulate.ts) and, in mode 'all',
-// coarse triangles lying close to another layer (close-layers.ts). Pure: no DOM, no GL.
+// coarse triangles lying close to another layer (close-layers.ts). By default the long-edge
+// and close-layer stages split only where some octant's fixed order can draw a pair wrong for
+// some camera (order-risk.ts, long-at-risk.ts); piece-clip.ts gives the data to draw the
+// result raster-neutrally (each piece as its source triangle). Pure: no DOM, no GL.
 //
 // prepareMesh never mutates its input. When a stage finds nothing to do, it passes its input
 // arrays through, so a clean mesh comes back as the very same Mesh object.
 
 import { computeBounds, type Mesh } from '../mesh';
-import { PairTable, splitLongEdges } from './long-edges';
+import { medianEdgeLength, PairTable, splitLongEdges } from './long-edges';
+import { splitLongAtRisk } from './long-at-risk';
 import { CHAIN, findIntersections, isDegenerate, LOC_EDGE, LOC_INSIDE, SLOT_HI, SLOT_LO, type CutSet } from './intersections';
 import { ConstrainedTriangulation, edgePoint } from './retriangulate';
 import { defaultCloseMinEdge, splitCloseLayers } from './close-layers';
@@ -35,6 +39,13 @@ export interface PrepareMeshOptions {
    * edge / factor. Default DEFAULT_CLOSE_LAYERS; null turns it off.
    */
   readonly closeLayers?: CloseLayerSettings | null;
+  /**
+   * Split only where the fixed orders can be wrong (order-risk.ts): a long triangle only
+   * while some triangle near it is at risk of being drawn in the wrong order, a close layer
+   * only where the key misorders it for some camera. Default true; false restores the
+   * unconditional rules (every long edge, every close coarse pair), for comparison.
+   */
+  readonly splitOnlyAtRisk?: boolean;
 }
 
 export interface CloseLayerSettings {
@@ -84,9 +95,13 @@ export interface SplitReport {
   readonly longLimit: number;
   /** Triangles re-triangulated by the intersection pass (cut, or given points by a cut neighbour). */
   readonly trianglesCut: number;
-  /** Pieces dropped after cutting because their area was below SLIVER_AREA of their source. */
+  /**
+   * Pieces dropped after cutting because two of their corners came out as one point (the
+   * exact cut points of different pairs can coincide). Thin pieces of positive extent are
+   * kept, however small: dropping one opens a crack (see `collapsed`).
+   */
   readonly sliversDropped: number;
-  /** Area of the dropped pieces over the total input area. */
+  /** Area of the dropped pieces (in their source's reference coordinates) over the total input area. */
   readonly droppedAreaFraction: number;
   /** Cut segments that could not be made edges (recursion bound); 0 unless input is pathological. */
   readonly constraintsFailed: number;
@@ -98,6 +113,10 @@ export interface SplitReport {
   readonly closeSplit: number;
   readonly closeRounds: number;
   readonly closeMs: number;
+  /** Long input triangles left whole because nothing near them is at risk (splitOnlyAtRisk). */
+  readonly longKeptWhole: number;
+  /** Close coarse pairs left whole because every octant's key orders them right (splitOnlyAtRisk). */
+  readonly closeSafePairs: number;
 }
 
 /**
@@ -116,9 +135,6 @@ export interface SplitReport {
  */
 export const DEFAULT_LONG_EDGE_FACTOR = 4;
 
-/** Pieces smaller than this fraction of their source triangle are dropped (counted). */
-export const SLIVER_AREA = 1e-10;
-
 const clock: { now(): number } = (globalThis as { performance?: { now(): number } }).performance ?? Date;
 
 export interface PreparedMesh {
@@ -136,7 +152,16 @@ export function prepareMesh(mesh: Mesh, options: PrepareMeshOptions): PreparedMe
   let positions = mesh.positions, normals = mesh.normals, indices = mesh.indices;
   let source: Uint32Array | null = null;
   let longSplit = 0, longRounds = 0, longRemaining = 0, medianEdge = 0, longLimit = 0;
-  if (doLong) {
+  const atRisk = options.splitOnlyAtRisk ?? true;
+  let longKeptWhole = 0;
+  if (doLong && atRisk) {
+    medianEdge = medianEdgeLength(positions, indices);
+    longLimit = (options.longEdgeFactor ?? DEFAULT_LONG_EDGE_FACTOR) * medianEdge;
+    const r = splitLongAtRisk(positions, normals, indices, longLimit, options.maxLongRounds ?? 32);
+    if (r.indices !== indices) source = r.origin;
+    ({ positions, normals, indices } = r);
+    longSplit = r.split; longRounds = r.rounds; longRemaining = r.remaining; longKeptWhole = r.keptWhole;
+  } else if (doLong) {
     const r = splitLongEdges(positions, normals, indices, options.longEdgeFactor ?? DEFAULT_LONG_EDGE_FACTOR, options.maxLongRounds ?? 32);
     if (r.indices !== indices) source = r.origin;
     ({ positions, normals, indices } = r);
@@ -154,13 +179,14 @@ export function prepareMesh(mesh: Mesh, options: PrepareMeshOptions): PreparedMe
     cut = r.stats;
   }
   const t2 = clock.now();
-  let closeSplit = 0, closeRounds = 0;
+  let closeSplit = 0, closeRounds = 0, closeSafePairs = 0;
   const close = options.closeLayers === undefined ? DEFAULT_CLOSE_LAYERS : options.closeLayers;
   if (options.mode === 'all' && close) {
     const r = splitCloseLayers(positions, normals, indices, {
       factor: close.factor, maxRounds: close.rounds, minFacing: close.minFacing,
-      minEdge: close.minEdgeOfMedian * defaultCloseMinEdge(positions, indices),
+      minEdge: close.minEdgeOfMedian * defaultCloseMinEdge(positions, indices), onlyAtRisk: atRisk,
     });
+    closeSafePairs = r.safePairs;
     if (r.indices !== indices && r.rounds > 0) {
       const prev = source;
       source = prev ? r.origin.map((t) => prev[t]) : r.origin;
@@ -183,7 +209,7 @@ export function prepareMesh(mesh: Mesh, options: PrepareMeshOptions): PreparedMe
       trianglesCut: cut.trianglesCut, sliversDropped: cut.slivers,
       droppedAreaFraction: area > 0 ? cut.droppedArea / area : 0, constraintsFailed: cut.failed,
       candidatePairs: cut.candidates, longMs: t1 - t0, intersectMs: t2 - t1,
-      closeSplit, closeRounds, closeMs: t3 - t2,
+      closeSplit, closeRounds, closeMs: t3 - t2, longKeptWhole, closeSafePairs,
     },
   };
 }
@@ -484,13 +510,33 @@ function emitPieces(ctx: TriangleContext, vi: number[], c0: number[], e1: number
     // Double area in reference coordinates is the piece's fraction of the source triangle.
     const frac = cdt.orient(a, b, c);
     const ia = map[a], ib = map[b], ic = map[c];
-    if (frac < SLIVER_AREA || ia === ib || ib === ic || ia === ic) {
+    if (collapsed(p, fresh, ia, ib, ic)) {
       stats.slivers++;
       stats.droppedArea += Math.max(frac, 0) * src;
       continue;
     }
     out.push(ia, ib, ic);
   }
+}
+
+/**
+ * Whether two corners of a piece are one point (same bits). Only such a piece is dropped: a
+ * thin piece of positive extent, however small its area, closes the gap between its long edge
+ * and its two short ones, and without it the pieces around it meet in a T-junction (a crack
+ * in a closed mesh). A collapsed piece adds nothing: its two remaining edges coincide.
+ */
+function collapsed(p: Float32Array, fresh: NewVertices, a: number, b: number, c: number): boolean {
+  return samePoint(p, fresh, a, b) || samePoint(p, fresh, b, c) || samePoint(p, fresh, a, c);
+}
+
+function samePoint(p: Float32Array, fresh: NewVertices, a: number, b: number): boolean {
+  if (a === b) return true;
+  for (let k = 0; k < 3; k++) if (coordinate(p, fresh, a, k) !== coordinate(p, fresh, b, k)) return false;
+  return true;
+}
+
+function coordinate(p: Float32Array, fresh: NewVertices, v: number, k: number): number {
+  return v < fresh.base ? p[v * 3 + k] : fresh.pos[(v - fresh.base) * 3 + k];
 }
 
 function dot(a: number[], b: number[]): number {

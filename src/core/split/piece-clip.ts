@@ -1,0 +1,149 @@
+// Raster-neutral drawing of a split mesh: the data for it. Each piece of the split is drawn
+// as its SOURCE triangle (the very same three vertices the unsplit mesh has, so the
+// rasteriser snaps and covers exactly what it covers for the unsplit mesh), at the piece's
+// place in the order, and a fragment test in the source's own reference coordinates keeps
+// only the piece's part. Coverage is then the unsplit mesh's exactly; only the order changes.
+// The cost is fragments: a source cut into k pieces is rasterised k times.
+//
+// Reference coordinates: a point X of source triangle (A, B, C) is A + u (B - A) + v (C - A);
+// on the GPU (u, v) are two interpolated varyings, (0,0), (1,0), (0,1) at A, B, C.
+//
+// Layout: 12 floats per piece (output triangle), for each of its 3 edges (a, b, c, inclusive):
+// the piece keeps a fragment where a u + b v + c > 0, or = 0 when inclusive is 1. An edge on
+// the source's boundary is (0, 0, 1, 1): always kept, the rasteriser's own coverage decides.
+//
+// Exactly one piece keeps each fragment, with no gap and no double cover along an internal
+// cut: the two pieces on either side of an internal edge compute its line from the same two
+// corners, in a canonical order (lexicographically smaller endpoint first, as the reference
+// rasteriser does for edges), round (a, b, c) to float32 once and store it with opposite signs
+// (negation is exact), so they evaluate exactly opposite values; a tie (= 0) belongs to the
+// piece on the positive side of the canonical line alone.
+
+import type { Mesh } from '../mesh';
+import { weldByPosition } from './bvh';
+import { PairTable } from './long-edges';
+
+/** Floats per piece in `pieceClipPlanes`' output. */
+export const PIECE_CLIP_FLOATS = 12;
+
+/**
+ * The fragment tests of every piece (see the file comment). `source[t]` is the source triangle
+ * of output triangle t in `original` (PreparedMesh.source); every piece must lie in its
+ * source's plane, as every piece the split makes does.
+ */
+export function pieceClipPlanes(original: Mesh, split: Mesh, source: Uint32Array): Float32Array {
+  const np = split.indices.length / 3;
+  if (source.length !== np) throw new Error(`piece clip planes: ${source.length} sources for ${np} pieces`);
+  const out = new Float32Array(np * PIECE_CLIP_FLOATS);
+  const op = original.positions, oi = original.indices, sp = split.positions, si = split.indices;
+  const uv = new Float64Array(6);
+  const boundary = sourceBoundaryEdges(split, source);
+  for (let t = 0; t < np; t++) {
+    const s = source[t];
+    const a = oi[s * 3] * 3, b = oi[s * 3 + 1] * 3, c = oi[s * 3 + 2] * 3;
+    const e1x = op[b] - op[a], e1y = op[b + 1] - op[a + 1], e1z = op[b + 2] - op[a + 2];
+    const e2x = op[c] - op[a], e2y = op[c + 1] - op[a + 1], e2z = op[c + 2] - op[a + 2];
+    const g11 = e1x * e1x + e1y * e1y + e1z * e1z, g12 = e1x * e2x + e1y * e2y + e1z * e2z, g22 = e2x * e2x + e2y * e2y + e2z * e2z;
+    const det = g11 * g22 - g12 * g12;
+    for (let k = 0; k < 3; k++) {
+      const v = si[t * 3 + k] * 3;
+      const x = sp[v], y = sp[v + 1], z = sp[v + 2];
+      // The source's own corners exactly (same bits), other points by projection on the plane.
+      if (x === op[a] && y === op[a + 1] && z === op[a + 2]) { uv[k * 2] = 0; uv[k * 2 + 1] = 0; continue; }
+      if (x === op[b] && y === op[b + 1] && z === op[b + 2]) { uv[k * 2] = 1; uv[k * 2 + 1] = 0; continue; }
+      if (x === op[c] && y === op[c + 1] && z === op[c + 2]) { uv[k * 2] = 0; uv[k * 2 + 1] = 1; continue; }
+      const dx = x - op[a], dy = y - op[a + 1], dz = z - op[a + 2];
+      const b1 = e1x * dx + e1y * dy + e1z * dz, b2 = e2x * dx + e2y * dy + e2z * dz;
+      uv[k * 2] = (g22 * b1 - g12 * b2) / det;
+      uv[k * 2 + 1] = (g11 * b2 - g12 * b1) / det;
+    }
+    for (let k = 0; k < 3; k++) {
+      const o = t * PIECE_CLIP_FLOATS + k * 4;
+      const p = k, q = (k + 1) % 3;
+      const pu = uv[p * 2], pv = uv[p * 2 + 1], qu = uv[q * 2], qv = uv[q * 2 + 1];
+      if (boundary[t * 3 + k]) { out[o] = 0; out[o + 1] = 0; out[o + 2] = 1; out[o + 3] = 1; continue; }
+      // Canonical line through the lexicographically smaller endpoint first.
+      const swap = pu > qu || (pu === qu && pv > qv);
+      const x0 = swap ? qu : pu, y0 = swap ? qv : pv, x1 = swap ? pu : qu, y1 = swap ? pv : qv;
+      const la = Math.fround(-(y1 - y0)), lb = Math.fround(x1 - x0), lc = Math.fround((y1 - y0) * x0 - (x1 - x0) * y0);
+      // The piece lies to the left of its own directed edge p -> q (pieces keep their source's
+      // counter-clockwise winding), and the canonical line is positive to the left of x0 -> x1.
+      // From the winding, not from the third corner: a piece that rounding folded over its
+      // neighbour (clockwise in reference coordinates) then keeps nothing instead of claiming
+      // its neighbour's side of their common edge too.
+      const sign = swap ? -1 : 1;
+      out[o] = sign * la; out[o + 1] = sign * lb; out[o + 2] = sign * lc; out[o + 3] = sign > 0 ? 1 : 0;
+    }
+  }
+  return out;
+}
+
+/**
+ * Per piece edge (3 per piece): 1 where no other piece of the same source uses that edge (by
+ * position), i.e. it lies on the source's boundary. Decided by topology, not by how close its
+ * reference coordinates come to an edge: the pieces of one source tile it conformingly (the
+ * cut's triangulation and the bisections make no T-junction inside a source).
+ */
+function sourceBoundaryEdges(split: Mesh, source: Uint32Array): Uint8Array {
+  const canon = weldByPosition(split.positions);
+  const ix = split.indices, np = source.length;
+  // Edge ids over the whole mesh, then uses per (edge, source): the uses of one edge by pieces
+  // of different sources never cancel.
+  const edges = new PairTable(ix.length);
+  const id = new Uint32Array(ix.length);
+  for (let i = 0; i < ix.length; i++) {
+    const t = i - (i % 3);
+    id[i] = edges.getOrAdd(canon[ix[i]], canon[ix[t + ((i % 3) + 1) % 3]], edges.size);
+  }
+  // (edge id, source) as one exact number: edge ids x sources stays far below 2^53.
+  let maxSource = 1;
+  for (let t = 0; t < np; t++) if (source[t] + 1 > maxSource) maxSource = source[t] + 1;
+  const uses = new Map<number, number>();
+  for (let i = 0; i < ix.length; i++) {
+    const key = id[i] * maxSource + source[(i / 3) | 0];
+    uses.set(key, (uses.get(key) ?? 0) + 1);
+  }
+  const out = new Uint8Array(np * 3);
+  for (let i = 0; i < ix.length; i++) out[i] = uses.get(id[i] * maxSource + source[(i / 3) | 0]) === 1 ? 1 : 0;
+  return out;
+}
+
+/** Whether piece t keeps a fragment at reference coordinates (u, v) (the GPU test's CPU twin). */
+export function pieceKeeps(planes: Float32Array, t: number, u: number, v: number): boolean {
+  for (let k = 0; k < 3; k++) {
+    const o = t * PIECE_CLIP_FLOATS + k * 4;
+    const e = planes[o] * u + planes[o + 1] * v + planes[o + 2];
+    if (e < 0 || (e === 0 && planes[o + 3] === 0)) return false;
+  }
+  return true;
+}
+
+/**
+ * The vertex stream of a raster-neutral draw, for a GPU path to upload as it is. Piece t owns
+ * vertices 3t, 3t + 1, 3t + 2: its source's corners A, B, C in that order (positions and
+ * normals copied from `original`), so a vertex's reference coordinates follow from its id
+ * (corner k = id mod 3: (0,0), (1,0), (0,1)), and its fragment test (`planes`, 12 floats per
+ * piece as pieceClipPlanes) is per-piece data for a flat varying. Draw order: order o of the
+ * split mesh's fixed orders lists pieces (FixedOrders.triangleOrder[o][rank] = piece t); piece t
+ * is drawn as vertices 3t..3t+2 (the split mesh's centroids give the keys, the source's
+ * corners the coverage).
+ * Memory: 9 vertices' worth of position and normal (72 B) plus 48 B of planes per piece.
+ */
+export interface RasterNeutralGeometry {
+  readonly positions: Float32Array;
+  readonly normals: Float32Array;
+  readonly planes: Float32Array;
+}
+
+export function rasterNeutralGeometry(original: Mesh, split: Mesh, source: Uint32Array): RasterNeutralGeometry {
+  const np = source.length;
+  const positions = new Float32Array(np * 9), normals = new Float32Array(np * 9);
+  for (let t = 0; t < np; t++) {
+    for (let k = 0; k < 3; k++) {
+      const v = original.indices[source[t] * 3 + k] * 3, o = (t * 3 + k) * 3;
+      positions[o] = original.positions[v]; positions[o + 1] = original.positions[v + 1]; positions[o + 2] = original.positions[v + 2];
+      normals[o] = original.normals[v]; normals[o + 1] = original.normals[v + 1]; normals[o + 2] = original.normals[v + 2];
+    }
+  }
+  return { positions, normals, planes: pieceClipPlanes(original, split, source) };
+}
