@@ -9,6 +9,7 @@ export const PACKAGE_ENTRIES: Record<string, string> = {
   'octosort/worker': 'src/worker/worker.ts',
   'octosort/io': 'src/io/index.ts',
   'octosort/three': 'src/three/index.ts',
+  'octosort/webgpu': 'src/webgpu/index.ts',
 };
 
 // Pages: the demo (index.html), the benchmark (bench.html), the headless render endpoint

@@ -5,8 +5,8 @@
 // the user's bundler resolves them once for the whole app.
 import { build, type Plugin } from 'esbuild';
 import { execFileSync } from 'node:child_process';
-import { copyFileSync, readFileSync, rmSync } from 'node:fs';
-import { dirname, resolve } from 'node:path';
+import { copyFileSync, readFileSync, readdirSync, rmSync } from 'node:fs';
+import { dirname, relative, resolve, sep } from 'node:path';
 import { fileURLToPath } from 'node:url';
 
 const root = resolve(dirname(fileURLToPath(import.meta.url)), '..');
@@ -20,6 +20,15 @@ export const ENTRIES: Record<string, string> = {
   worker: 'src/worker/worker.ts',
   io: 'src/io/index.ts',
   three: 'src/three/index.ts',
+  webgpu: 'src/webgpu/index.ts',
+  // Not an export: the worker that octosort/webgpu's resident outside-order slots start.
+  'outside-order-worker': 'src/methods/outside-order-worker.ts',
+};
+
+/** Worker scripts by source file -> the built entry that a `new URL(..., import.meta.url)` must point at. */
+const WORKERS: Record<string, string> = {
+  'src/worker/worker.ts': 'worker',
+  'src/methods/outside-order-worker.ts': 'outside-order-worker',
 };
 
 const manifest = JSON.parse(readFileSync(resolve(pkgDir, 'package.json'), 'utf8')) as {
@@ -34,12 +43,25 @@ const rawText: Plugin = {
   setup(b) {
     b.onResolve({ filter: /\?raw$/ }, (args) => ({ path: resolve(args.resolveDir, args.path.slice(0, -'?raw'.length)), namespace: 'raw-text' }));
     b.onLoad({ filter: /.*/, namespace: 'raw-text' }, (args) => ({ contents: readFileSync(args.path, 'utf8'), loader: 'text' }));
-    // octosort/three's worker: the built worker entry beside dist/three.js (the module is only
-    // reachable from the three entry, so esbuild places it in three.js itself).
-    b.onLoad({ filter: /src[\\/]three[\\/]default-worker\.ts$/ }, () => ({
-      contents: "export function createDefaultWorker() { return new Worker(new URL('./worker.js', import.meta.url), { type: 'module', name: 'octosort' }); }",
-      loader: 'js',
-    }));
+    // `new Worker(new URL('../x/worker.ts', import.meta.url))` as Vite serves it here -> the
+    // built worker beside the entry file (the modules that start workers are reachable from one
+    // entry each, so esbuild keeps them in that entry's file, next to the workers; checked
+    // after the build: no chunk may hold such a URL).
+    b.onLoad({ filter: /\.ts$/ }, (args) => {
+      const code = readFileSync(args.path, 'utf8');
+      if (!code.includes('import.meta.url')) return undefined;
+      // Code lines only: doc comments show the pattern as usage examples.
+      const out = code
+        .split('\n')
+        .map((line) => /^\s*(\/\/|\*|\/\*)/.test(line) ? line : line.replace(/new URL\((['"])([^'"]+)\1,\s*import\.meta\.url\)/g, (_whole, _q: string, rel: string) => {
+          const target = relative(root, resolve(dirname(args.path), rel)).split(sep).join('/');
+          const built = WORKERS[target];
+          if (!built) throw new Error(`${relative(root, args.path)}: new URL('${rel}', import.meta.url) names no worker entry of the package`);
+          return `new URL('./${built}.js', import.meta.url)`;
+        }))
+        .join('\n');
+      return { contents: out, loader: 'ts' };
+    });
     // Anything else with a query is a bundler-specific import that must not reach the package.
     b.onResolve({ filter: /\?/ }, (args) => ({ errors: [{ text: `bundler-only import '${args.path}' in ${args.importer}: not allowed in the library` }] }));
   },
@@ -64,6 +86,9 @@ export async function buildLibrary(): Promise<void> {
     logLevel: 'warning',
     legalComments: 'none',
   });
+  for (const chunk of readdirSync(resolve(dist, 'chunks')).filter((f) => f.endsWith('.js'))) {
+    if (readFileSync(resolve(dist, 'chunks', chunk), 'utf8').includes('import.meta.url')) throw new Error(`dist/chunks/${chunk} holds an import.meta.url: a worker URL would point at the wrong folder`);
+  }
   execFileSync(process.execPath, [resolve(root, 'node_modules/typescript/bin/tsc'), '-p', resolve(root, 'tsconfig.lib.json')], { stdio: 'inherit' });
   for (const file of ['README.md', 'LICENSE']) copyFileSync(resolve(root, file), resolve(pkgDir, file));
 }

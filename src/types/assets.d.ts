@@ -7,3 +7,7 @@ declare module '*?url' {
   const url: string;
   export default url;
 }
+declare module '*.wgsl?raw' {
+  const source: string;
+  export default source;
+}

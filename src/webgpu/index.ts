@@ -1,3 +1,8 @@
+/**
+ * octosort/webgpu: the WebGPU renderer (see the README's WebGPU section).
+ * @packageDocumentation
+ * @module octosort/webgpu
+ */
 // octosort/webgpu: the WebGPU renderer. A device layer (WebGpuContext), meshes and scenes on
 // a device, the methods (none, octosort, gpusort, abuffer) behind one interface, a frame
 // helper, and the project's GPU radix sort. Types need @webgpu/types (gpu-types.d.ts).

@@ -30,7 +30,7 @@ let project: string;
 beforeAll(async () => {
   packed = await packLibrary(mkdtempSync(join(tmpdir(), 'octosort-pack-')));
   // The example's own dependencies, at the versions this repo tests with.
-  project = consumerProject(packed, ['gl-matrix', '@gltf-transform/core', '@gltf-transform/extensions', 'three', '@types/three']);
+  project = consumerProject(packed, ['gl-matrix', '@gltf-transform/core', '@gltf-transform/extensions', 'three', '@types/three', '@webgpu/types']);
 }, 240_000);
 
 describe('the packed tarball', () => {
@@ -40,7 +40,7 @@ describe('the packed tarball', () => {
     expect(paths.some((p) => /(^|\/)(test|tests|docs|app|bench|cli|examples|src)\//.test(p) && !p.startsWith('dist/'))).toBe(false);
     expect(paths.filter((p) => /results|\.png$|\.obj$|\.glb$/.test(p))).toEqual([]);
     for (const f of packed.files) expect(f.size, f.path).toBeLessThanOrEqual(1 << 20);
-    for (const entry of ['dist/index.js', 'dist/webgl.js', 'dist/worker.js', 'dist/io.js', 'dist/three.js', 'dist/types/three/index.d.ts', 'dist/types/index.d.ts', 'dist/types/webgl/index.d.ts', 'dist/types/io/index.d.ts', 'dist/types/worker/worker.d.ts', 'README.md', 'LICENSE', 'CHANGELOG.md']) {
+    for (const entry of ['dist/index.js', 'dist/webgl.js', 'dist/worker.js', 'dist/io.js', 'dist/three.js', 'dist/types/three/index.d.ts', 'dist/webgpu.js', 'dist/types/webgpu/index.d.ts', 'dist/types/index.d.ts', 'dist/types/webgl/index.d.ts', 'dist/types/io/index.d.ts', 'dist/types/worker/worker.d.ts', 'README.md', 'LICENSE', 'CHANGELOG.md']) {
       expect(paths, entry).toContain(entry);
     }
   });
@@ -112,7 +112,7 @@ describe('the installed package', () => {
 
   it('runs in plain Node: builds the orders of a small mesh and loads an OBJ', () => {
     const out = execFileSync(process.execPath, ['--input-type=module', '-e', NODE_SCRIPT], { cwd: project, encoding: 'utf8' });
-    const r = JSON.parse(out) as { version: string; triangles: number; indices: number; firstOfOrder7: number; firstOfOrder0: number; outside: number; objTriangles: number; webgl: string[]; three: string[] };
+    const r = JSON.parse(out) as { version: string; triangles: number; indices: number; firstOfOrder7: number; firstOfOrder0: number; outside: number; objTriangles: number; webgl: string[]; three: string[]; webgpu: string[] };
     expect(r.version).toBe(libraryManifest.version);
     expect(r.triangles).toBe(2);
     expect(r.indices).toBe(8 * 3 * 2);
@@ -123,6 +123,7 @@ describe('the installed package', () => {
     expect(r.objTriangles).toBe(2);
     expect(r.webgl).toEqual(expect.arrayContaining(['OctosortDrawer', 'octosortFeatures', 'OCTOSORT_VERTEX_CHUNK', 'OCTOSORT_FRAGMENT_CHUNK']));
     expect(r.three).toEqual(expect.arrayContaining(['octosort', 'OctosortMesh', 'OctosortThreeError']));
+    expect(r.webgpu).toEqual(expect.arrayContaining(['WebGpuContext', 'createWebGpuMethod', 'renderWebGpuScene']));
   });
 });
 
@@ -215,6 +216,7 @@ import { loadModelFile, ModelLoadError, configureDraco, type Model } from 'octos
 import 'octosort/worker';
 import { octosort, OctosortMesh, OctosortThreeError } from 'octosort/three';
 import { BufferAttribute, BufferGeometry, Mesh, MeshStandardMaterial } from 'three';
+import { WebGpuContext, WebGpuError, createWebGpuMethod, createTarget } from 'octosort/webgpu';
 
 const positions = new Float32Array([0, 0, 0, 1, 0, 0, 0, 1, 0]);
 const indices = new Uint32Array([0, 1, 2]);
@@ -245,6 +247,19 @@ export function misuses(gl: WebGL2RenderingContext): void {
   void loadModelFile('a.obj', 7);
   // @ts-expect-error: a three.js Mesh
   void octosort('mesh');
+  // @ts-expect-error: a method id is a string
+  void createWebGpuMethod(42, null);
+}
+export async function withWebGpu(): Promise<string> {
+  try {
+    const ctx = await WebGpuContext.create();
+    const method = createWebGpuMethod('octosort', ctx);
+    const target = createTarget(ctx.device, 4, 4);
+    return method.id + target.width;
+  } catch (e) {
+    if (e instanceof WebGpuError) return e.message;
+    throw e;
+  }
 }
 export async function withThree(): Promise<boolean> {
   const geometry = new BufferGeometry().setAttribute('position', new BufferAttribute(positions, 3)).setIndex(new BufferAttribute(indices, 1));
@@ -265,6 +280,7 @@ import { buildMeshOrders, VERSION } from 'octosort';
 import { loadModelFile } from 'octosort/io';
 import * as webgl from 'octosort/webgl';
 import * as three from 'octosort/three';
+import * as webgpu from 'octosort/webgpu';
 // Two triangles facing +z, one at z = 0 and one at z = 1.
 const positions = new Float32Array([0,0,0, 1,0,0, 0,1,0, 0,0,1, 1,0,1, 0,1,1]);
 const indices = new Uint32Array([0,1,2, 3,4,5]);
@@ -272,5 +288,5 @@ const m = buildMeshOrders({ positions, indices }, { outside: 'all' });
 const obj = await loadModelFile('two.obj', new TextEncoder().encode('v 0 0 0\\nv 1 0 0\\nv 0 1 0\\nv 0 0 1\\nf 1 2 3\\nf 1 3 4\\n'));
 console.log(JSON.stringify({ version: VERSION, triangles: m.triangleCount, indices: m.orders.indices.length,
   firstOfOrder7: m.orders.triangleOrder[7][0], firstOfOrder0: m.orders.triangleOrder[0][0], outside: m.outside.indices.length,
-  objTriangles: obj.mesh.indices.length / 3, webgl: Object.keys(webgl), three: Object.keys(three) }));
+  objTriangles: obj.mesh.indices.length / 3, webgl: Object.keys(webgl), three: Object.keys(three), webgpu: Object.keys(webgpu) }));
 `;

@@ -8,6 +8,7 @@ import * as core from '../../src/index';
 import * as webgl from '../../src/webgl/index';
 import * as io from '../../src/io/index';
 import * as three from '../../src/three/index';
+import * as webgpu from '../../src/webgpu/index';
 
 const root = resolve(__dirname, '../..');
 const pages: Array<[string, Record<string, unknown>]> = [
@@ -15,6 +16,7 @@ const pages: Array<[string, Record<string, unknown>]> = [
   ['octosort_webgl', webgl],
   ['octosort_io', io],
   ['octosort_three', three],
+  ['octosort_webgpu', webgpu],
 ];
 
 describe('docs/api', () => {
