@@ -147,13 +147,11 @@ describe('demo page', () => {
     await open();
     const title = s.page.locator('#menu-gui > .lil-title');
     await title.click();
-    await s.page.waitForTimeout(600); // lil-gui animates the height
-    const closed = (await s.page.locator('#menu-gui').boundingBox())!;
-    expect(closed.width).toBeLessThan(140);
-    expect(closed.height).toBeLessThan(40);
+    // lil-gui animates the height; on a loaded machine that takes longer than its nominal time.
+    const box = async () => (await s.page.locator('#menu-gui').boundingBox())!;
+    await expect.poll(async () => { const b = await box(); return b.width < 140 && b.height < 40; }, { timeout: 10_000 }).toBe(true);
     await title.click();
-    await s.page.waitForTimeout(600);
-    expect((await s.page.locator('#menu-gui').boundingBox())!.height).toBeGreaterThan(200);
+    await expect.poll(async () => (await box()).height, { timeout: 10_000 }).toBeGreaterThan(200);
     expect(await s.page.locator('#menu a[href="bench.html"]').textContent()).toMatch(/Benchmark/);
   });
 
