@@ -1,76 +1,64 @@
 // glTF 2.0, as .gltf (JSON with embedded data: URI buffers) or .glb, including
-// KHR_draco_mesh_compression, read through @gltf-transform/core.
+// KHR_draco_mesh_compression and KHR_mesh_quantization, read through @gltf-transform/core.
 //
-// Before gltf-transform sees the file we check the container ourselves: the GLB header and
-// chunks, every buffer's real size, every bufferView and accessor range. gltf-transform
-// trusts those numbers (a bad one becomes a RangeError from a typed-array constructor, or a
-// huge allocation), and a message like "accessor 3 reads 4800 bytes past bufferView 1" is
-// what a user can act on.
-//
-// The scene is flattened: every TRIANGLES / TRIANGLE_STRIP / TRIANGLE_FAN primitive of every
-// node of the default scene is baked into one mesh with that node's world transform.
-// Points and lines are skipped.
-import {
-  Accessor,
-  GLB_BUFFER,
-  Logger,
-  WebIO,
-  type Document,
-  type Node as GltfNode,
-  type Primitive,
-} from '@gltf-transform/core';
+// Three stages, each refusing bad input with a message that names the field:
+// 1. the container (here): the GLB header and chunks, the JSON text;
+// 2. gltf-shape.ts: the JSON's shape, every reference and byte range, and a new document
+//    holding only what draws the default scene, so gltf-transform never sees a field it would
+//    trip on; then the memory budget, from the declared counts, before anything is allocated;
+// 3. gltf-transform decodes the accessors (dequantisation, sparse, Draco), and we bake every
+//    TRIANGLES / TRIANGLE_STRIP / TRIANGLE_FAN primitive of every instance into one mesh with
+//    its world matrix (gltf-scene.ts). Points and lines are skipped.
+import { Accessor, Logger, WebIO, type Document, type Primitive } from '@gltf-transform/core';
 import { KHRONOS_EXTENSIONS } from '@gltf-transform/extensions';
 import type { RawGeometry } from '../core/mesh';
+import { checkBudget, DEFAULT_MEMORY_BUDGET, meshLoadBytes } from './budget';
 import { getDracoDecoder } from './draco';
 import { asLoadError, ModelLoadError } from './errors';
+import { readGltfSubset, type GltfSubset, type PrimitiveRead } from './gltf-shape';
+import { FieldError, isObject, own, type JsonObject } from './json-fields';
+import type { ParseOptions } from './parse-options';
+
+export { decodeDataUri } from './data-uri';
 
 const GLB_MAGIC = 0x46546c67; // 'glTF'
 const CHUNK_JSON = 0x4e4f534a; // 'JSON'
 const CHUNK_BIN = 0x004e4942; // 'BIN\0'
-const DRACO = 'KHR_draco_mesh_compression';
-
-const COMPONENT_BYTES: Record<number, number> = { 5120: 1, 5121: 1, 5122: 2, 5123: 2, 5125: 4, 5126: 4 };
-const TYPE_COMPONENTS: Record<string, number> = { SCALAR: 1, VEC2: 2, VEC3: 3, VEC4: 4, MAT2: 4, MAT3: 9, MAT4: 16 };
-const MODE_TRIANGLES = 4, MODE_STRIP = 5, MODE_FAN = 6;
-
-/** Upper bound for accessors without a bufferView (Draco, sparse-on-zeros): 1 GiB of values. */
-const MAX_UNBACKED_BYTES = 1 << 30;
-
-interface GltfJson {
-  asset?: { version?: string };
-  extensionsUsed?: string[];
-  buffers?: { uri?: string; byteLength?: number }[];
-  bufferViews?: { buffer?: number; byteOffset?: number; byteLength?: number; byteStride?: number }[];
-  accessors?: {
-    bufferView?: number; byteOffset?: number; count?: number; componentType?: number; type?: string;
-    sparse?: { count?: number; indices?: { bufferView?: number; byteOffset?: number; componentType?: number }; values?: { bufferView?: number; byteOffset?: number } };
-  }[];
-  images?: { uri?: string }[];
-}
-
-type Resources = Record<string, Uint8Array<ArrayBuffer>>;
+const MODE_TRIANGLES = 4, MODE_STRIP = 5;
 
 export function isGlb(bytes: Uint8Array): boolean {
   return bytes.length >= 4 && new DataView(bytes.buffer, bytes.byteOffset, 4).getUint32(0, true) === GLB_MAGIC;
 }
 
 /** Reads a .gltf (JSON) or .glb (told apart by the GLB magic, not the extension). */
-export async function parseGltf(file: string, bytes: Uint8Array): Promise<RawGeometry> {
+export async function parseGltf(file: string, bytes: Uint8Array, options: ParseOptions = {}): Promise<RawGeometry> {
   const { json, bin } = isGlb(bytes) ? splitGlb(file, bytes) : { json: parseJson(file, bytes), bin: undefined };
-  const resources = prepareResources(file, json, bin);
-  checkLayout(file, json, resources);
+  let subset: GltfSubset;
+  try {
+    subset = readGltfSubset(json, bin, bytes.length, (text) => options.onNotice?.(`${file}: ${text}`));
+  } catch (error) {
+    if (error instanceof FieldError) throw new ModelLoadError(file, error.message, { cause: error });
+    throw error;
+  }
+  let vertices = 0, triangles = 0;
+  for (const { mesh } of subset.instances) {
+    for (const p of subset.meshes[mesh]) { vertices += p.vertices; triangles += p.triangles; }
+  }
+  // Before gltf-transform allocates the accessors' arrays and we allocate the baked mesh.
+  checkBudget(file, subset.accessorBytes + meshLoadBytes(vertices, triangles), options.memoryBudget ?? DEFAULT_MEMORY_BUDGET, { vertices, triangles });
 
   let document: Document;
   try {
     const io = new WebIO().setLogger(new Logger(Logger.Verbosity.ERROR)).registerExtensions(KHRONOS_EXTENSIONS);
     // Only files that use Draco pay for loading the wasm decoder.
-    if (json.extensionsUsed?.includes(DRACO)) io.registerDependencies({ 'draco3d.decoder': await getDracoDecoder() });
-    document = await io.readJSON({ json: json as never, resources });
+    if (subset.usesDraco) io.registerDependencies({ 'draco3d.decoder': await getDracoDecoder() });
+    document = await io.readJSON({ json: subset.json as never, resources: subset.resources });
   } catch (error) {
     throw asLoadError(file, error, 'glTF');
   }
+  checkDecodedCounts(file, document, subset);
   try {
-    return bake(file, document);
+    return bake(file, document, subset, vertices, triangles);
   } catch (error) {
     throw asLoadError(file, error, 'glTF');
   }
@@ -80,7 +68,7 @@ export async function parseGltf(file: string, bytes: Uint8Array): Promise<RawGeo
  * GLB: a 12-byte header (magic, version 2, total length), a JSON chunk, then optionally a BIN
  * chunk; each chunk is (length, type, data). Lengths are checked against the bytes we have.
  */
-function splitGlb(file: string, bytes: Uint8Array): { json: GltfJson; bin?: Uint8Array<ArrayBuffer> } {
+function splitGlb(file: string, bytes: Uint8Array): { json: JsonObject; bin?: Uint8Array<ArrayBuffer> } {
   const fail = (what: string): never => { throw new ModelLoadError(file, `GLB ${what}`); };
   if (bytes.length < 20) fail(`is ${bytes.length} bytes, too short for its 12-byte header and first chunk header`);
   const view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
@@ -104,192 +92,94 @@ function splitGlb(file: string, bytes: Uint8Array): { json: GltfJson; bin?: Uint
   return { json, bin: bytes.slice(binStart + 8, binStart + 8 + binLength) };
 }
 
-function parseJson(file: string, bytes: Uint8Array): GltfJson {
+function parseJson(file: string, bytes: Uint8Array): JsonObject {
   let value: unknown;
   try {
     value = JSON.parse(new TextDecoder().decode(bytes));
   } catch (error) {
-    throw asLoadError(file, error, 'invalid glTF JSON');
+    // V8 quotes the text around the error; keep the message short whatever the file holds.
+    const text = error instanceof Error ? error.message : String(error);
+    throw new ModelLoadError(file, `invalid glTF JSON: ${text.length > 160 ? `${text.slice(0, 160)}...` : text}`, { cause: error });
   }
-  if (typeof value !== 'object' || value === null || Array.isArray(value)) {
-    throw new ModelLoadError(file, 'glTF JSON is not an object');
-  }
-  const json = value as GltfJson;
-  const version = json.asset?.version;
+  if (!isObject(value)) throw new ModelLoadError(file, 'glTF JSON is not an object');
+  const asset = own(value, 'asset');
+  const version = isObject(asset) ? own(asset, 'version') : undefined;
   if (typeof version !== 'string') throw new ModelLoadError(file, "glTF JSON has no 'asset.version' (is it glTF?)");
-  if (!version.startsWith('2.')) throw new ModelLoadError(file, `glTF version ${version}; only 2.x is supported`);
-  return json;
+  if (!version.startsWith('2.')) throw new ModelLoadError(file, `glTF version ${version.slice(0, 20)}; only 2.x is supported`);
+  return value;
 }
 
 /**
- * The buffers' bytes, keyed as gltf-transform looks them up: the GLB BIN chunk under
- * GLB_BUFFER, data: URIs decoded here (so their real size is known) under '__buffer<i>'.
- * A single dropped file cannot bring its neighbours, so external URIs are an error for
- * buffers; external images are replaced by empty ones, since we draw no textures.
+ * Draco streams carry their own counts; an accessor must describe what its stream decodes to,
+ * or the file is corrupt (and the budget was checked against the wrong number).
  */
-function prepareResources(file: string, json: GltfJson, bin: Uint8Array<ArrayBuffer> | undefined): Resources {
-  const resources: Resources = {};
-  if (bin) resources[GLB_BUFFER] = bin;
-  (json.buffers ?? []).forEach((buffer, i) => {
-    if (buffer.uri === undefined) {
-      if (!bin) throw new ModelLoadError(file, `buffer ${i} has no uri and there is no GLB BIN chunk`);
-      return;
-    }
-    if (!buffer.uri.startsWith('data:')) {
-      throw new ModelLoadError(file, `buffer ${i} refers to the external file '${buffer.uri}'; use a .glb or a .gltf with embedded data: URIs`);
-    }
-    const key = `__buffer${i}`;
-    try {
-      resources[key] = decodeDataUri(buffer.uri);
-    } catch (error) {
-      throw asLoadError(file, error, `buffer ${i}`);
-    }
-    buffer.uri = key;
-  });
-  for (const image of json.images ?? []) {
-    if (image.uri !== undefined && !image.uri.startsWith('data:')) resources[image.uri] = new Uint8Array(0);
-  }
-  return resources;
-}
-
-/** The bytes of a base64 `data:` URI (the only encoding glTF writers use for buffers). */
-export function decodeDataUri(uri: string): Uint8Array<ArrayBuffer> {
-  const comma = uri.indexOf(',');
-  if (!uri.startsWith('data:') || comma < 0) throw new Error('not a data: URI');
-  if (!/;base64$/i.test(uri.slice(0, comma))) throw new Error('only base64 data: URIs are supported');
-  let text: string;
-  try {
-    text = atob(uri.slice(comma + 1));
-  } catch {
-    throw new Error('data: URI is not valid base64');
-  }
-  const out = new Uint8Array(text.length);
-  for (let i = 0; i < text.length; i++) out[i] = text.charCodeAt(i);
-  return out;
-}
-
-function checkLayout(file: string, json: GltfJson, resources: Resources): void {
-  const fail = (what: string): never => { throw new ModelLoadError(file, what); };
-  const isCount = (n: unknown): n is number => typeof n === 'number' && Number.isSafeInteger(n) && n >= 0;
-  const buffers = json.buffers ?? [];
-  const held = buffers.map((b, i) => {
-    const data = resources[b.uri ?? GLB_BUFFER];
-    if (!isCount(b.byteLength)) fail(`buffer ${i} has no valid byteLength`);
-    if (data.length < (b.byteLength as number)) fail(`buffer ${i} declares ${b.byteLength} bytes but holds ${data.length}`);
-    return data.length;
-  });
-  const views = json.bufferViews ?? [];
-  views.forEach((v, i) => {
-    if (!isCount(v.buffer) || v.buffer >= buffers.length) fail(`bufferView ${i} refers to missing buffer ${v.buffer}`);
-    const offset = v.byteOffset ?? 0;
-    if (!isCount(offset) || !isCount(v.byteLength)) fail(`bufferView ${i} has an invalid byteOffset or byteLength`);
-    const end = offset + (v.byteLength as number);
-    if (end > held[v.buffer as number]) {
-      fail(`bufferView ${i} ends at byte ${end} but buffer ${v.buffer} holds ${held[v.buffer as number]}`);
-    }
-  });
-  const inView = (what: string, viewIndex: unknown, offset: unknown, count: number, elementBytes: number, stride?: number) => {
-    if (!isCount(viewIndex) || viewIndex >= views.length) fail(`${what} refers to missing bufferView ${String(viewIndex)}`);
-    const start = offset ?? 0;
-    if (!isCount(start)) fail(`${what} has an invalid byteOffset`);
-    if (count === 0) return;
-    const view = views[viewIndex as number];
-    const step = stride ?? view.byteStride ?? elementBytes;
-    const end = (start as number) + step * (count - 1) + elementBytes;
-    if (end > (view.byteLength as number)) {
-      fail(`${what} reads ${end - (view.byteLength as number)} bytes past the end of bufferView ${viewIndex}`);
-    }
-  };
-  (json.accessors ?? []).forEach((a, i) => {
-    const componentBytes = COMPONENT_BYTES[a.componentType ?? -1];
-    const components = TYPE_COMPONENTS[a.type ?? ''];
-    if (!componentBytes || !components) fail(`accessor ${i} has an invalid componentType or type`);
-    if (!isCount(a.count)) fail(`accessor ${i} has an invalid count`);
-    const count = a.count as number;
-    const elementBytes = componentBytes * components;
-    if (a.bufferView !== undefined) inView(`accessor ${i}`, a.bufferView, a.byteOffset, count, elementBytes);
-    else if (count * elementBytes > MAX_UNBACKED_BYTES) fail(`accessor ${i} declares ${count} elements with no data behind them`);
-    if (a.sparse) {
-      const s = a.sparse;
-      if (!isCount(s.count) || s.count > count) fail(`accessor ${i} has an invalid sparse count`);
-      const indexBytes = COMPONENT_BYTES[s.indices?.componentType ?? -1];
-      if (!indexBytes) fail(`accessor ${i} has an invalid sparse index type`);
-      inView(`accessor ${i} sparse indices`, s.indices?.bufferView, s.indices?.byteOffset, s.count as number, indexBytes, indexBytes);
-      inView(`accessor ${i} sparse values`, s.values?.bufferView, s.values?.byteOffset, s.count as number, elementBytes, elementBytes);
+function checkDecodedCounts(file: string, document: Document, subset: GltfSubset): void {
+  if (!subset.usesDraco) return;
+  document.getRoot().listAccessors().forEach((accessor, i) => {
+    const declared = subset.accessorCounts[i];
+    if (declared && accessor.getCount() !== declared.count) {
+      throw new ModelLoadError(file, `accessors[${declared.file}].count is ${declared.count} but its Draco data decodes to ${accessor.getCount()}`);
     }
   });
 }
 
-/** Merges the triangles of the default scene (or, without scenes, of every mesh) into one soup of indexed parts. */
-function bake(file: string, document: Document): RawGeometry {
-  const root = document.getRoot();
-  const scene = root.getDefaultScene() ?? root.listScenes()[0];
-  const instances: { node: GltfNode | null; mesh: NonNullable<ReturnType<GltfNode['getMesh']>> }[] = [];
-  if (scene) {
-    scene.traverse((node) => {
-      const mesh = node.getMesh();
-      if (mesh) instances.push({ node, mesh });
-    });
-  } else {
-    // A file may hold meshes without instantiating them (a mesh library); show them untransformed.
-    for (const mesh of root.listMeshes()) instances.push({ node: null, mesh });
-  }
-
-  const positions: number[] = [];
-  const normals: number[] = [];
-  const indices: number[] = [];
-  let allNormals = true;
-  let skipped = 0;
-  for (const { node, mesh } of instances) {
-    const m = node ? node.getWorldMatrix() : [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1];
-    mesh.listPrimitives().forEach((primitive, p) => {
-      const where = `mesh '${mesh.getName() || root.listMeshes().indexOf(mesh)}' primitive ${p}`;
-      const triangles = primitiveTriangles(primitive, where);
-      const position = primitive.getAttribute('POSITION');
-      if (!triangles || !position) { skipped++; return; }
-      const base = positions.length / 3;
-      const src = readVec3(position, `${where} POSITION`);
+/** Merges the triangles of every instance into one indexed mesh, in the arrays sized from the declared counts. */
+function bake(file: string, document: Document, subset: GltfSubset, vertexTotal: number, triangleTotal: number): RawGeometry {
+  const meshes = document.getRoot().listMeshes();
+  const allNormals = subset.instances.every(({ mesh }) => subset.meshes[mesh].every((p) => p.hasNormals));
+  const positions = new Float32Array(vertexTotal * 3);
+  const normals = allNormals ? new Float32Array(vertexTotal * 3) : undefined;
+  const indices = new Uint32Array(triangleTotal * 3);
+  let vertexCount = 0, indexCount = 0;
+  for (const { mesh, matrix: m } of subset.instances) {
+    meshes[mesh].listPrimitives().forEach((primitive, p) => {
+      const read = subset.meshes[mesh][p];
+      const where = read.label;
+      const triangles = primitiveTriangles(primitive, read, where);
+      const position = primitive.getAttribute('POSITION')!;
+      const count = position.getCount();
+      if (vertexCount + count > vertexTotal || indexCount + triangles.length > indices.length) {
+        throw new ModelLoadError(file, `${where}: decodes to more data than its accessors declare`);
+      }
+      const base = vertexCount;
+      transformPositions(readVec3(position, `${where} POSITION`), m, positions, base);
       const normal = primitive.getAttribute('NORMAL');
-      const nsrc = normal && normal.getCount() === position.getCount() ? readVec3(normal, `${where} NORMAL`) : null;
-      if (!nsrc) allNormals = false;
-      appendTransformed(src, nsrc, m, positions, normals);
+      if (normals && normal) transformNormals(readVec3(normal, `${where} NORMAL`), m, normals, base);
+      vertexCount += count;
       // glTF: a node whose world matrix has a negative determinant mirrors its meshes, and its
       // triangles' front faces are then clockwise. Swap two corners to keep them counter-clockwise.
       const flip = determinant3(m) < 0;
-      const count = position.getCount();
-      for (let t = 0; t < triangles.length; t += 3) {
+      for (let t = 0; t + 2 < triangles.length; t += 3) {
         const a = triangles[t], b = triangles[t + 1], c = triangles[t + 2];
         for (const v of [a, b, c]) {
           if (!Number.isInteger(v) || v < 0 || v >= count) {
             throw new ModelLoadError(file, `${where}: index ${v} outside its ${count} vertices`);
           }
         }
-        if (flip) indices.push(base + a, base + c, base + b);
-        else indices.push(base + a, base + b, base + c);
+        indices[indexCount++] = base + a;
+        indices[indexCount++] = base + (flip ? c : b);
+        indices[indexCount++] = base + (flip ? b : c);
       }
     });
   }
-  if (indices.length === 0) {
-    const why = skipped > 0 ? ` (${skipped} primitives are points or lines, or have no POSITION)` : '';
+  if (indexCount === 0) {
+    const why = subset.skipped > 0 ? ` (${subset.skipped} primitives are points or lines, or have no POSITION)` : '';
     throw new ModelLoadError(file, `glTF has no triangles to draw${why}`);
   }
-  const out: RawGeometry = { positions: Float32Array.from(positions), indices: Uint32Array.from(indices) };
-  if (allNormals) out.normals = Float32Array.from(normals);
+  const out: RawGeometry = { positions: positions.subarray(0, vertexCount * 3), indices: indices.subarray(0, indexCount) };
+  if (normals) out.normals = normals.subarray(0, vertexCount * 3);
   return out;
 }
 
-/** The primitive's triangles as vertex indices (strips and fans converted), or null to skip it. */
-function primitiveTriangles(primitive: Primitive, where: string): ArrayLike<number> | null {
-  const mode = primitive.getMode();
-  if (mode !== MODE_TRIANGLES && mode !== MODE_STRIP && mode !== MODE_FAN) return null;
-  const position = primitive.getAttribute('POSITION');
-  if (!position) return null;
+/** The primitive's triangles as vertex indices (strips and fans converted to lists). */
+function primitiveTriangles(primitive: Primitive, read: PrimitiveRead, where: string): ArrayLike<number> {
+  const position = primitive.getAttribute('POSITION')!;
   const accessor = primitive.getIndices();
   const order = accessor ? accessor.getArray() : null;
   if (accessor && !order) throw new Error(`${where}: indices accessor has no data`);
   const n = order ? order.length : position.getCount();
   const at = (i: number) => (order ? order[i] : i);
-  if (mode === MODE_TRIANGLES) {
+  if (read.mode === MODE_TRIANGLES) {
     // A trailing partial triangle is ignored (as GPUs do), so it cannot shift the next primitive.
     if (order) return order.length % 3 === 0 ? order : order.subarray(0, order.length - (order.length % 3));
     const seq = new Uint32Array(n - (n % 3));
@@ -300,7 +190,7 @@ function primitiveTriangles(primitive: Primitive, where: string): ArrayLike<numb
   for (let i = 0; i + 2 < n; i++) {
     // glTF 2.0 spec, section 3.7.2.1: strip triangle i is (v[i], v[i+1+i%2], v[i+2-i%2]) and
     // fan triangle i is (v[i+1], v[i+2], v[0]); both keep the primitive's winding.
-    if (mode === MODE_STRIP) {
+    if (read.mode === MODE_STRIP) {
       out[i * 3] = at(i); out[i * 3 + 1] = at(i + 1 + (i % 2)); out[i * 3 + 2] = at(i + 2 - (i % 2));
     } else {
       out[i * 3] = at(i + 1); out[i * 3 + 1] = at(i + 2); out[i * 3 + 2] = at(0);
@@ -324,35 +214,33 @@ function readVec3(accessor: Accessor, where: string): ArrayLike<number> {
   return out;
 }
 
-/**
- * Positions by the column-major world matrix m; normals by the cofactor matrix of its 3x3
- * part, which is det * inverse-transpose: the same direction as the inverse-transpose up to
- * the sign of det (corrected here), without dividing by a determinant that may be tiny.
- * Lengths are normalised later by prepareModel.
- */
-function appendTransformed(p: ArrayLike<number>, n: ArrayLike<number> | null, m: ArrayLike<number>, outP: number[], outN: number[]): void {
-  for (let i = 0; i < p.length; i += 3) {
+/** Positions by the column-major world matrix m, written from vertex `base` on. */
+function transformPositions(p: ArrayLike<number>, m: ArrayLike<number>, out: Float32Array, base: number): void {
+  for (let i = 0, o = base * 3; i + 2 < p.length; i += 3, o += 3) {
     const x = p[i], y = p[i + 1], z = p[i + 2];
-    outP.push(
-      m[0] * x + m[4] * y + m[8] * z + m[12],
-      m[1] * x + m[5] * y + m[9] * z + m[13],
-      m[2] * x + m[6] * y + m[10] * z + m[14],
-    );
+    out[o] = m[0] * x + m[4] * y + m[8] * z + m[12];
+    out[o + 1] = m[1] * x + m[5] * y + m[9] * z + m[13];
+    out[o + 2] = m[2] * x + m[6] * y + m[10] * z + m[14];
   }
-  if (!n) return;
+}
+
+/**
+ * Normals by the cofactor matrix of m's 3x3 part, which is det * inverse-transpose: the same
+ * direction as the inverse-transpose up to the sign of det (corrected here), without dividing
+ * by a determinant that may be tiny. Lengths are normalised later by prepareModel.
+ */
+function transformNormals(n: ArrayLike<number>, m: ArrayLike<number>, out: Float32Array, base: number): void {
   // a(row, col) = m[col * 4 + row]
   const a00 = m[0], a10 = m[1], a20 = m[2], a01 = m[4], a11 = m[5], a21 = m[6], a02 = m[8], a12 = m[9], a22 = m[10];
   const c00 = a11 * a22 - a12 * a21, c01 = a12 * a20 - a10 * a22, c02 = a10 * a21 - a11 * a20;
   const c10 = a02 * a21 - a01 * a22, c11 = a00 * a22 - a02 * a20, c12 = a01 * a20 - a00 * a21;
   const c20 = a01 * a12 - a02 * a11, c21 = a02 * a10 - a00 * a12, c22 = a00 * a11 - a01 * a10;
   const s = determinant3(m) < 0 ? -1 : 1;
-  for (let i = 0; i < n.length; i += 3) {
+  for (let i = 0, o = base * 3; i + 2 < n.length; i += 3, o += 3) {
     const x = n[i], y = n[i + 1], z = n[i + 2];
-    outN.push(
-      s * (c00 * x + c01 * y + c02 * z),
-      s * (c10 * x + c11 * y + c12 * z),
-      s * (c20 * x + c21 * y + c22 * z),
-    );
+    out[o] = s * (c00 * x + c01 * y + c02 * z);
+    out[o + 1] = s * (c10 * x + c11 * y + c12 * z);
+    out[o + 2] = s * (c20 * x + c21 * y + c22 * z);
   }
 }
 

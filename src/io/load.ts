@@ -1,10 +1,12 @@
 // One entry point from a dropped or read file to a Model: the extension picks the format,
 // the bytes pick the variant (ASCII/binary STL, GLB/JSON glTF), prepareModel validates.
 import { prepareModel, type Model, type RawGeometry } from '../core/mesh';
+import { formatBytes } from './budget';
 import { asLoadError, ModelLoadError } from './errors';
 import { parseGltf } from './gltf';
 import { parseObj } from './obj';
 import { parsePly } from './ply';
+import type { ParseOptions } from './parse-options';
 import { parseStl } from './stl';
 
 /**
@@ -16,7 +18,7 @@ export const MAX_MODEL_FILE_BYTES = 1 << 30;
 
 export const MODEL_FILE_EXTENSIONS = ['.obj', '.stl', '.ply', '.gltf', '.glb'] as const;
 
-type Parser = (file: string, bytes: Uint8Array) => RawGeometry | Promise<RawGeometry>;
+type Parser = (file: string, bytes: Uint8Array, options: ParseOptions) => RawGeometry | Promise<RawGeometry>;
 
 const PARSERS: Record<(typeof MODEL_FILE_EXTENSIONS)[number], { format: string; parse: Parser }> = {
   '.obj': { format: 'OBJ', parse: parseObj },
@@ -27,15 +29,9 @@ const PARSERS: Record<(typeof MODEL_FILE_EXTENSIONS)[number], { format: string; 
   '.glb': { format: 'glTF', parse: parseGltf },
 };
 
-export interface LoadOptions {
+export interface LoadOptions extends ParseOptions {
   /** Refuse larger files (bytes). Default and ceiling in practice: MAX_MODEL_FILE_BYTES. */
   maxBytes?: number;
-}
-
-function formatBytes(n: number): string {
-  if (n >= 2 ** 30) return `${+(n / 2 ** 30).toFixed(2)} GiB`;
-  if (n >= 2 ** 20) return `${+(n / 2 ** 20).toFixed(2)} MiB`;
-  return `${n} bytes`;
 }
 
 /** The lower-case extension of a file name or path, with its dot ('' if none). */
@@ -86,7 +82,7 @@ export async function parseModelFile(name: string, bytes: Uint8Array, options: L
   }
   if (bytes.byteLength === 0) throw new ModelLoadError(name, 'file is empty');
   try {
-    return await entry.parse(name, bytes);
+    return await entry.parse(name, bytes, options);
   } catch (error) {
     // A parser's own errors pass through; anything else (a bug, a library exception) is
     // labelled with the format so the message still says which file and which reader.

@@ -150,15 +150,15 @@ describe('glTF', () => {
     tooMany[0].count = 1000;
     await expectLoadError(
       loadModelFile('acc.glb', glb(sceneJson({ byteLength: bin.length }, bufferViews, tooMany), bin)),
-      'acc.glb: accessor 0 reads 11964 bytes past the end of bufferView 0',
+      'acc.glb: accessors[0].count is 1000: read from byteOffset 0 it runs 11964 bytes past the end of bufferViews[0] (36 bytes)',
     );
     await expectLoadError(
       loadModelFile('buf.glb', glb(sceneJson({ byteLength: bin.length + 100 }, bufferViews, accessors), bin)),
-      `buf.glb: buffer 0 declares ${bin.length + 100} bytes but holds ${bin.length}`,
+      `buf.glb: buffers[0].byteLength is ${bin.length + 100} but the buffer holds ${bin.length} bytes`,
     );
     await expectLoadError(
       loadModelFile('ext.gltf', text(JSON.stringify(sceneJson({ uri: 'scene.bin', byteLength: bin.length }, bufferViews, accessors)))),
-      "ext.gltf: buffer 0 refers to the external file 'scene.bin'; use a .glb or a .gltf with embedded data: URIs",
+      "ext.gltf: buffers[0].uri refers to the external file 'scene.bin'; use a .glb or a .gltf with embedded data: URIs",
     );
     const badIndex = structuredClone(PIECES[2].data) as Uint16Array;
     badIndex[2] = 9;
