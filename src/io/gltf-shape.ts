@@ -11,6 +11,7 @@
 // animations, cameras, skins, morph targets, unused meshes and accessors) never reaches it,
 // so it cannot fail there; what changes the picture is reported as a notice.
 import { GLB_BUFFER } from '@gltf-transform/core';
+import { formatBytes } from './budget';
 import { decodeDataUri } from './data-uri';
 import { readScene, type Matrix4 } from './gltf-scene';
 import {
@@ -302,7 +303,7 @@ class SubsetBuilder {
       } else if (read.count * read.elementBytes > this.fileBytes) {
         // No bufferView: gltf-transform allocates `count` zero-filled elements. Data that is
         // not in the file may not be bigger than the file.
-        throw new FieldError(`${path}.count`, `is ${read.count} with no bufferView: ${read.count * read.elementBytes} bytes of zeros, more than the whole ${this.fileBytes}-byte file`);
+        throw new FieldError(`${path}.count`, `is ${read.count} with no bufferView: ${formatBytes(read.count * read.elementBytes)} of zeros, more than the whole file (${formatBytes(this.fileBytes)})`);
       }
       const sparse = own(read.json, 'sparse');
       if (sparse !== undefined) out.sparse = this.sparse(sparse, `${path}.sparse`, read);
