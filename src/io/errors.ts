@@ -29,3 +29,20 @@ export function asLoadError(file: string, error: unknown, context?: string): Mod
   const text = error instanceof Error ? error.message : String(error);
   return new ModelLoadError(file, context ? `${context}: ${text}` : text, { cause: error });
 }
+
+/** Text from a file is quoted at most this long, so a message stays a few hundred characters. */
+const QUOTE_CHARS = 40;
+
+/**
+ * `'abc'`, or the first QUOTE_CHARS characters and the length of a longer string: a file can
+ * hold a million-character token, and a message that repeats it helps nobody.
+ */
+export function quote(text: string, max = QUOTE_CHARS): string {
+  return text.length <= max ? `'${text}'` : `'${text.slice(0, max)}...' (${text.length} characters)`;
+}
+
+/** Names for a message: the first few, quoted, then how many there are in all. */
+export function quoteList(names: readonly string[], max = 8): string {
+  const shown = names.slice(0, max).map((n) => quote(n, 24)).join(', ');
+  return names.length > max ? `${shown}, ... (${names.length} in all)` : shown;
+}

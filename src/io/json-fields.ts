@@ -6,6 +6,10 @@
 // an object by a string from the file), and fail with a short message that names the field
 // as the Khronos validator does: `accessors[3].count is -1; expected a whole number >= 0`.
 
+import { quote } from './errors';
+
+export { quote };
+
 /** A field that is missing, of the wrong type or out of range; `path` is like `nodes[2].mesh`. */
 export class FieldError extends Error {
   constructor(readonly path: string, readonly problem: string) {
@@ -16,23 +20,15 @@ export class FieldError extends Error {
 
 export type JsonObject = { readonly [key: string]: unknown };
 
-/** Strings from the file are quoted at most this long, so a message stays a few hundred characters. */
-const QUOTE_CHARS = 40;
-
 /** A short, safe rendering of a value for a message: never the whole of a long string or array. */
 export function describe(value: unknown): string {
   if (value === null) return 'null';
   if (value === undefined) return 'missing';
   if (typeof value === 'string') return `the string ${quote(value)}`;
-  if (typeof value === 'number') return Number.isFinite(value) ? String(value) : String(value);
+  if (typeof value === 'number') return String(value);
   if (typeof value === 'boolean') return String(value);
   if (Array.isArray(value)) return `an array of ${value.length}`;
   return 'an object';
-}
-
-/** `'abc'`, or the first QUOTE_CHARS characters and the length of a longer string. */
-export function quote(text: string, max = QUOTE_CHARS): string {
-  return text.length <= max ? `'${text}'` : `'${text.slice(0, max)}...' (${text.length} characters)`;
 }
 
 export function isObject(value: unknown): value is JsonObject {

@@ -5,7 +5,7 @@
 // is broken ("line 7: face refers to vertex 9 but only 4 exist"); OBJLoader turns a bad index
 // into undefined coordinates (NaN positions) with no line to point at.
 import type { RawGeometry } from '../core/mesh';
-import { ModelLoadError } from './errors';
+import { ModelLoadError, quote } from './errors';
 import { LineReader, parseNumber, tokens } from './text';
 
 const INDEX = /^-?\d+$/;
@@ -43,7 +43,7 @@ export function parseObj(file: string, bytes: Uint8Array): RawGeometry {
         if (t.length < 4) fail(lineNo, `vertex ${n} has ${t.length - 1} coordinates, expected 3`);
         for (let a = 0; a < 3; a++) {
           const x = parseNumber(t[1 + a]);
-          if (!Number.isFinite(x)) fail(lineNo, `vertex ${n} has an invalid ${'xyz'[a]} coordinate '${t[1 + a]}'`);
+          if (!Number.isFinite(x)) fail(lineNo, `vertex ${n} has an invalid ${'xyz'[a]} coordinate ${quote(t[1 + a])}`);
           v.push(x);
         }
         break;
@@ -53,7 +53,7 @@ export function parseObj(file: string, bytes: Uint8Array): RawGeometry {
         if (t.length < 4) fail(lineNo, `normal ${n} has ${t.length - 1} components, expected 3`);
         for (let a = 0; a < 3; a++) {
           const x = parseNumber(t[1 + a]);
-          if (!Number.isFinite(x)) fail(lineNo, `normal ${n} has an invalid ${'xyz'[a]} component '${t[1 + a]}'`);
+          if (!Number.isFinite(x)) fail(lineNo, `normal ${n} has an invalid ${'xyz'[a]} component ${quote(t[1 + a])}`);
           vn.push(x);
         }
         break;
@@ -65,7 +65,7 @@ export function parseObj(file: string, bytes: Uint8Array): RawGeometry {
         for (let i = 1; i < t.length; i++) {
           // Forms: v, v/vt, v/vt/vn, v//vn.
           const parts = t[i].split('/');
-          if (parts.length > 3) fail(lineNo, `face vertex '${t[i]}' has more than 3 parts`);
+          if (parts.length > 3) fail(lineNo, `face vertex ${quote(t[i])} has more than 3 parts`);
           polygonV.push(resolve(parts[0], v.length / 3, 'vertex', lineNo, t[i]));
           polygonN.push(parts.length === 3 && parts[2] !== '' ? resolve(parts[2], vn.length / 3, 'normal', lineNo, t[i]) : -1);
         }
@@ -88,7 +88,7 @@ export function parseObj(file: string, bytes: Uint8Array): RawGeometry {
   return buildIndexed(v, vn, cornerV, cornerN);
 
   function resolve(token: string, count: number, kind: 'vertex' | 'normal', lineNo: number, whole: string): number {
-    if (!INDEX.test(token)) return fail(lineNo, `face vertex '${whole}' has an invalid ${kind} index '${token}'`);
+    if (!INDEX.test(token)) return fail(lineNo, `face vertex ${quote(whole)} has an invalid ${kind} index ${quote(token)}`);
     const i = Number(token);
     // Positive indices count from 1; negative ones count back from the last element defined
     // so far (-1 is the latest), so they must be resolved while reading, not at the end.

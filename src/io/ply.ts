@@ -9,7 +9,7 @@
 // which -1 ends one strip and starts the next). Every other element is read past.
 // Rows are numbered from 0, as PLY's own vertex references are.
 import type { RawGeometry } from '../core/mesh';
-import { ModelLoadError } from './errors';
+import { ModelLoadError, quote, quoteList } from './errors';
 import { LineReader, parseNumber, startsWithAscii, tokens } from './text';
 
 type ScalarType = 'int8' | 'uint8' | 'int16' | 'uint16' | 'int32' | 'uint32' | 'float32' | 'float64';
@@ -20,6 +20,11 @@ const TYPE_NAMES: Record<string, ScalarType> = {
   int: 'int32', int32: 'int32', uint: 'uint32', uint32: 'uint32',
   float: 'float32', float32: 'float32', double: 'float64', float64: 'float64',
 };
+
+/** The scalar type a header names; own keys only, so 'toString' or '__proto__' is no type. */
+function typeNamed(name: string | undefined): ScalarType | undefined {
+  return name !== undefined && Object.hasOwn(TYPE_NAMES, name) ? TYPE_NAMES[name] : undefined;
+}
 
 const TYPE_BYTES: Record<ScalarType, number> = {
   int8: 1, uint8: 1, int16: 2, uint16: 2, int32: 4, uint32: 4, float32: 4, float64: 8,
@@ -96,12 +101,12 @@ export function parsePly(file: string, bytes: Uint8Array): RawGeometry {
           }
           const n = source.read(prop.countType);
           if (!Number.isInteger(n) || n < 0) {
-            throw new ModelLoadError(file, `element '${element.name}' row ${row}: list '${prop.name}' has invalid length ${n}`);
+            throw new ModelLoadError(file, `element ${quote(element.name)} row ${row}: list ${quote(prop.name)} has invalid length ${n}`);
           }
           // Bound the loop by the bytes left before running it: a corrupt length of 4e9
           // must fail here, not after billions of reads.
           if (n * Math.min(TYPE_BYTES[prop.type], 2) > source.remaining() + 1) {
-            throw new ModelLoadError(file, `element '${element.name}' row ${row}: list '${prop.name}' declares ${n} items, more than the remaining ${source.remaining()} bytes can hold`);
+            throw new ModelLoadError(file, `element ${quote(element.name)} row ${row}: list ${quote(prop.name)} declares ${n} items, more than the remaining ${source.remaining()} bytes can hold`);
           }
           if (p === listIndex) list.length = 0;
           for (let k = 0; k < n; k++) {
@@ -121,7 +126,7 @@ export function parsePly(file: string, bytes: Uint8Array): RawGeometry {
       }
     } catch (e) {
       if (e instanceof EndOfData) {
-        throw new ModelLoadError(file, `unexpected end of file in element '${element.name}' at row ${row} of ${element.count}`);
+        throw new ModelLoadError(file, `unexpected end of file in element ${quote(element.name)} at row ${row} of ${element.count}`);
       }
       throw e;
     }
@@ -145,15 +150,15 @@ function roleOf(file: string, element: Element): 'vertex' | 'face' | 'tristrips'
   if (element.name === 'vertex') {
     for (const axis of ['x', 'y', 'z']) {
       const p = element.properties.find((q) => q.name === axis);
-      if (!p) throw new ModelLoadError(file, `element 'vertex' has no '${axis}' property (has: ${names.join(', ')})`);
-      if (p.countType) throw new ModelLoadError(file, `vertex property '${axis}' is a list`);
+      if (!p) throw new ModelLoadError(file, `element 'vertex' has no ${quote(axis)} property (has: ${quoteList(names)})`);
+      if (p.countType) throw new ModelLoadError(file, `vertex property ${quote(axis)} is a list`);
     }
     return 'vertex';
   }
   if (element.name === 'face' || element.name === 'tristrips') {
     const list = element.properties.find((p) => (p.name === 'vertex_indices' || p.name === 'vertex_index') && p.countType);
     if (!list) {
-      throw new ModelLoadError(file, `element '${element.name}' has no 'vertex_indices' list (has: ${names.join(', ')})`);
+      throw new ModelLoadError(file, `element ${quote(element.name)} has no 'vertex_indices' list (has: ${quoteList(names)})`);
     }
     return element.name;
   }
@@ -205,28 +210,28 @@ function readHeader(file: string, bytes: Uint8Array): Header {
     if (t.length === 0 || t[0] === 'ply' || t[0] === 'comment' || t[0] === 'obj_info') continue;
     if (t[0] === 'format') {
       if (t[1] !== 'ascii' && t[1] !== 'binary_little_endian' && t[1] !== 'binary_big_endian') {
-        bad(`unknown format '${t[1] ?? ''}'`);
+        bad(`unknown format ${quote(t[1] ?? '')}`);
       }
       format = t[1] as Format;
     } else if (t[0] === 'element') {
       const count = t.length === 3 && /^\d+$/.test(t[2]) ? Number(t[2]) : NaN;
-      if (!Number.isSafeInteger(count)) bad(`element line needs a name and a count: '${line}'`);
+      if (!Number.isSafeInteger(count)) bad(`element line needs a name and a count: ${quote(line)}`);
       elements.push({ name: t[1], count, properties: [] });
     } else if (t[0] === 'property') {
       const element = elements[elements.length - 1];
       if (!element) bad('property before any element');
       if (t[1] === 'list') {
-        const countType = TYPE_NAMES[t[2]], type = TYPE_NAMES[t[3]];
-        if (!countType || !type || t.length !== 5) bad(`bad list property '${line}'`);
-        if (countType === 'float32' || countType === 'float64') bad(`list count type '${t[2]}' is not an integer type`);
+        const countType = typeNamed(t[2]), type = typeNamed(t[3]);
+        if (!countType || !type || t.length !== 5) return bad(`bad list property ${quote(line)}`);
+        if (countType === 'float32' || countType === 'float64') bad(`list count type ${quote(t[2])} is not an integer type`);
         element.properties.push({ name: t[4], type, countType });
       } else {
-        const type = TYPE_NAMES[t[1]];
-        if (!type || t.length !== 3) bad(`bad property '${line}'`);
+        const type = typeNamed(t[1]);
+        if (!type || t.length !== 3) return bad(`bad property ${quote(line)}`);
         element.properties.push({ name: t[2], type });
       }
     } else {
-      bad(`unknown header keyword '${t[0]}'`);
+      bad(`unknown header keyword ${quote(t[0])}`);
     }
   }
   if (!format) throw new ModelLoadError(file, "PLY header has no 'format' line");
@@ -248,7 +253,7 @@ function checkCounts(file: string, header: Header, bodyBytes: number): void {
     needed += e.count * row;
     const slack = header.format === 'ascii' ? 1 : 0; // the last token needs no separator
     if (needed > bodyBytes + slack) {
-      throw new ModelLoadError(file, `element '${e.name}' declares ${e.count} rows, more than the remaining ${bodyBytes} bytes of data can hold`);
+      throw new ModelLoadError(file, `element ${quote(e.name)} declares ${e.count} rows, more than the remaining ${bodyBytes} bytes of data can hold`);
     }
   }
 }
@@ -333,7 +338,7 @@ class AsciiSource implements ValueSource {
     // NaN/inf are legal float spellings; a non-finite coordinate is reported by prepareModel.
     const valid = integer ? Number.isInteger(x) : !Number.isNaN(x) || /^[+-]?nan$/i.test(token);
     if (!valid) {
-      throw new ModelLoadError(this.file, `line ${this.headerLines + this.reader.lineNumber}: '${token}' is not a valid ${type}`);
+      throw new ModelLoadError(this.file, `line ${this.headerLines + this.reader.lineNumber}: ${quote(token)} is not a valid ${type}`);
     }
     return x;
   }

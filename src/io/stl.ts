@@ -11,7 +11,7 @@
 // and yields an empty mesh instead of "declares 1000 triangles but holds 12".
 import type { RawGeometry } from '../core/mesh';
 import { weldSoup } from '../core/weld';
-import { ModelLoadError } from './errors';
+import { ModelLoadError, quote } from './errors';
 import { LineReader, parseNumber, startsWithAscii, tokens } from './text';
 
 const HEADER = 80;
@@ -99,7 +99,7 @@ function readAscii(file: string, bytes: Uint8Array): Float32Array {
         for (let a = 0; a < 3; a++) {
           const x = parseNumber(t[1 + a]);
           if (!Number.isFinite(x)) {
-            throw new ModelLoadError(file, `line ${lineNo}: vertex has an invalid ${'xyz'[a]} coordinate '${t[1 + a]}'`);
+            throw new ModelLoadError(file, `line ${lineNo}: vertex has an invalid ${'xyz'[a]} coordinate ${quote(t[1 + a])}`);
           }
           loop.push(x);
         }
