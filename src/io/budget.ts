@@ -7,11 +7,12 @@
 import { ModelLoadError } from './errors';
 
 /**
- * Default budget for one load: 2 GiB. A 1 GiB binary STL (the largest file we accept, about
- * 21M triangles) needs about 1.8 GiB by the estimate below, so every file under the size limit
- * that is not amplified (instances, zero-filled accessors) fits.
+ * Default budget for one load: 4 GiB, about what a desktop browser tab can hold before it is
+ * killed. A 1 GiB binary STL (the largest file we accept, about 21M triangles) needs about
+ * 4 GB by the estimates below, so every file under the size limit that is not amplified
+ * (glTF instances, zero-filled accessors) fits. Phones need a lower budget, set by the caller.
  */
-export const DEFAULT_MEMORY_BUDGET = 2 ** 31;
+export const DEFAULT_MEMORY_BUDGET = 2 ** 32;
 
 /**
  * Bytes a loaded mesh of `vertices` and `triangles` occupies while it is being read: the
@@ -20,6 +21,14 @@ export const DEFAULT_MEMORY_BUDGET = 2 ** 31;
  */
 export function meshLoadBytes(vertices: number, triangles: number): number {
   return 2 * (vertices * 24 + triangles * 12);
+}
+
+/**
+ * Bytes weldSoup (core/weld.ts) needs for a soup of `triangles`: its key copy (36 bytes per
+ * triangle), its hash table (up to 4 int32 slots per corner) and two uint32 arrays per corner.
+ */
+export function weldBytes(triangles: number): number {
+  return triangles * (36 + 48 + 24);
 }
 
 export function formatBytes(n: number): string {
@@ -45,7 +54,7 @@ export function checkBudget(file: string, bytes: number, budget: number, what: {
   if (bytes <= budget) return;
   const subject = typeof what === 'string'
     ? what
-    : `${formatCount(what.vertices)} vertices and ${formatCount(what.triangles)} triangles`;
+    : `${formatCount(what.vertices)} ${what.vertices === 1 ? 'vertex' : 'vertices'} and ${formatCount(what.triangles)} triangle${what.triangles === 1 ? '' : 's'}`;
   throw new ModelLoadError(
     file,
     `${subject} need about ${formatBytes(bytes)} to load, over the ${formatBytes(budget)} memory budget; ` +

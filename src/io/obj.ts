@@ -5,12 +5,14 @@
 // is broken ("line 7: face refers to vertex 9 but only 4 exist"); OBJLoader turns a bad index
 // into undefined coordinates (NaN positions) with no line to point at.
 import type { RawGeometry } from '../core/mesh';
+import { checkBudget, DEFAULT_MEMORY_BUDGET, meshLoadBytes } from './budget';
 import { ModelLoadError, quote } from './errors';
+import type { ParseOptions } from './parse-options';
 import { LineReader, parseNumber, tokens } from './text';
 
 const INDEX = /^-?\d+$/;
 
-export function parseObj(file: string, bytes: Uint8Array): RawGeometry {
+export function parseObj(file: string, bytes: Uint8Array, options: ParseOptions = {}): RawGeometry {
   const fail = (line: number, what: string): never => {
     throw new ModelLoadError(file, `line ${line}: ${what}`);
   };
@@ -85,6 +87,10 @@ export function parseObj(file: string, bytes: Uint8Array): RawGeometry {
   if (cornerV.length === 0) {
     throw new ModelLoadError(file, `no faces (${v.length / 3} vertices; points and lines are not drawn)`);
   }
+  // What was read is bounded by the text; the indexed mesh is next. At most one vertex per
+  // position (more only where normals split one), so the position count is the estimate.
+  const vertices = v.length / 3, triangles = cornerV.length / 3;
+  checkBudget(file, meshLoadBytes(vertices, triangles), options.memoryBudget ?? DEFAULT_MEMORY_BUDGET, { vertices, triangles });
   return buildIndexed(v, vn, cornerV, cornerN);
 
   function resolve(token: string, count: number, kind: 'vertex' | 'normal', lineNo: number, whole: string): number {

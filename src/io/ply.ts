@@ -9,7 +9,9 @@
 // which -1 ends one strip and starts the next). Every other element is read past.
 // Rows are numbered from 0, as PLY's own vertex references are.
 import type { RawGeometry } from '../core/mesh';
+import { checkBudget, DEFAULT_MEMORY_BUDGET, meshLoadBytes } from './budget';
 import { ModelLoadError, quote, quoteList } from './errors';
+import type { ParseOptions } from './parse-options';
 import { LineReader, parseNumber, startsWithAscii, tokens } from './text';
 
 type ScalarType = 'int8' | 'uint8' | 'int16' | 'uint16' | 'int32' | 'uint32' | 'float32' | 'float64';
@@ -61,12 +63,16 @@ interface ValueSource {
   remaining(): number;
 }
 
-export function parsePly(file: string, bytes: Uint8Array): RawGeometry {
+export function parsePly(file: string, bytes: Uint8Array, options: ParseOptions = {}): RawGeometry {
   const header = readHeader(file, bytes);
   const source = header.format === 'ascii'
     ? new AsciiSource(file, bytes, header.bodyStart, countLines(bytes, header.bodyStart))
     : new BinarySource(bytes, header.bodyStart, header.format === 'binary_little_endian');
   checkCounts(file, header, bytes.length - header.bodyStart);
+  // Before the vertex arrays are allocated: one triangle per face row at least (strips unknown).
+  const vertices = header.elements.find((e) => e.name === 'vertex')?.count ?? 0;
+  const triangles = header.elements.find((e) => e.name === 'face')?.count ?? 0;
+  checkBudget(file, meshLoadBytes(vertices, triangles), options.memoryBudget ?? DEFAULT_MEMORY_BUDGET, { vertices, triangles });
 
   let positions: Float32Array | undefined;
   let normals: Float32Array | undefined;

@@ -11,14 +11,17 @@
 // and yields an empty mesh instead of "declares 1000 triangles but holds 12".
 import type { RawGeometry } from '../core/mesh';
 import { weldSoup } from '../core/weld';
+import { checkBudget, DEFAULT_MEMORY_BUDGET, meshLoadBytes, weldBytes } from './budget';
 import { ModelLoadError, quote } from './errors';
+import type { ParseOptions } from './parse-options';
 import { LineReader, parseNumber, startsWithAscii, tokens } from './text';
 
 const HEADER = 80;
 const RECORD = 50; // normal (12) + 3 vertices (36) + attribute byte count (2)
 
-export function parseStl(file: string, bytes: Uint8Array): RawGeometry {
-  const soup = isAsciiStl(bytes) ? readAscii(file, bytes) : readBinary(file, bytes);
+export function parseStl(file: string, bytes: Uint8Array, options: ParseOptions = {}): RawGeometry {
+  const budget = options.memoryBudget ?? DEFAULT_MEMORY_BUDGET;
+  const soup = isAsciiStl(bytes) ? readAscii(file, bytes, budget) : readBinary(file, bytes, budget);
   if (soup.length === 0) throw new ModelLoadError(file, 'STL holds no triangles');
   const welded = weldSoup({ positions: soup });
   return { positions: welded.positions, indices: welded.indices };
@@ -50,7 +53,16 @@ function isSpace(b: number): boolean {
   return b === 32 || b === 9 || b === 10 || b === 13 || b === 12 || b === 11;
 }
 
-function readBinary(file: string, bytes: Uint8Array): Float32Array {
+/**
+ * Checked as soon as the triangle count is known: the soup (36 bytes per triangle), the weld
+ * and the welded mesh, with about one vertex per two triangles (closed meshes; Euler).
+ */
+function checkStlBudget(file: string, triangles: number, budget: number): void {
+  const vertices = Math.ceil(triangles / 2);
+  checkBudget(file, triangles * 36 + weldBytes(triangles) + meshLoadBytes(vertices, triangles), budget, { vertices, triangles });
+}
+
+function readBinary(file: string, bytes: Uint8Array, budget: number): Float32Array {
   if (bytes.length < HEADER + 4) {
     throw new ModelLoadError(file, `binary STL is ${bytes.length} bytes, shorter than its 84-byte header`);
   }
@@ -62,6 +74,7 @@ function readBinary(file: string, bytes: Uint8Array): Float32Array {
   if (held < declared) {
     throw new ModelLoadError(file, `binary STL declares ${declared} triangles but holds ${held}`);
   }
+  checkStlBudget(file, declared, budget);
   const out = new Float32Array(declared * 9);
   for (let t = 0; t < declared; t++) {
     const base = HEADER + 4 + t * RECORD + 12; // skip the facet normal
@@ -76,7 +89,7 @@ function readBinary(file: string, bytes: Uint8Array): Float32Array {
   return out;
 }
 
-function readAscii(file: string, bytes: Uint8Array): Float32Array {
+function readAscii(file: string, bytes: Uint8Array, budget: number): Float32Array {
   const out: number[] = [];
   const reader = new LineReader(bytes);
   const loop: number[] = [];
@@ -123,5 +136,7 @@ function readAscii(file: string, bytes: Uint8Array): Float32Array {
   if (facetLine) {
     throw new ModelLoadError(file, `unexpected end of file inside the facet opened at line ${facetLine}`);
   }
+  // The text bounds what was read so far (1 GiB of text is at most 7M triangles); the weld is next.
+  checkStlBudget(file, out.length / 9, budget);
   return Float32Array.from(out);
 }

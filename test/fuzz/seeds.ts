@@ -172,8 +172,9 @@ function gltfScene(): { json: Record<string, unknown>; bin: Uint8Array } {
 
 /** A .gltf text: the scene's buffer embedded as a base64 data: URI. */
 export function gltfText(json: unknown, bin: Uint8Array): Uint8Array {
-  const doc = structuredClone(json) as { buffers?: unknown };
-  if (Array.isArray(doc.buffers) && doc.buffers.length > 0 && typeof doc.buffers[0] === 'object' && doc.buffers[0] !== null) {
+  const doc = structuredClone(json) as { buffers?: unknown } | null;
+  // A mutated document may be anything, even null; only a first buffer object gets the URI.
+  if (typeof doc === 'object' && doc !== null && Array.isArray(doc.buffers) && doc.buffers.length > 0 && typeof doc.buffers[0] === 'object' && doc.buffers[0] !== null) {
     (doc.buffers[0] as Record<string, unknown>).uri ??= `data:application/octet-stream;base64,${Buffer.from(bin).toString('base64')}`;
   }
   return encode(JSON.stringify(doc));
