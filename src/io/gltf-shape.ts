@@ -187,13 +187,13 @@ class SubsetBuilder {
     const path = `meshes[${m}]`;
     const mesh = expectObject(this.fileMeshes[m], path);
     const nameValue = own(mesh, 'name');
-    const name = typeof nameValue === 'string' && nameValue !== '' ? quote(nameValue).slice(1, -1) : String(m);
+    const name = quote(typeof nameValue === 'string' && nameValue !== '' ? nameValue : String(m));
     const primitives = own(mesh, 'primitives');
     if (!Array.isArray(primitives)) throw new FieldError(`${path}.primitives`, `is ${describe(primitives)}; expected an array`);
     const outPrimitives: JsonObject[] = [];
     const reads: PrimitiveRead[] = [];
     primitives.forEach((value, p) => {
-      const read = this.primitive(value, `${path}.primitives[${p}]`, `mesh '${name}' primitive ${p}`, outPrimitives);
+      const read = this.primitive(value, `${path}.primitives[${p}]`, `mesh ${name} primitive ${p}`, outPrimitives);
       if (read) reads.push(read);
       else this.skipped++;
     });

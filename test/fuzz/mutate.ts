@@ -42,7 +42,7 @@ export type Edit =
   | { kind: 'u32'; at: number; value: number; little: boolean }
   | { kind: 'count'; site: number; value: number }
   | { kind: 'number'; occurrence: number; text: string }
-  | { kind: 'json'; path: number; op: 'set' | 'delete' | 'copy'; value: unknown; from: number };
+  | { kind: 'json'; path: number; op: 'set' | 'delete' | 'copy' | 'add'; value: unknown; from: number; key: string };
 
 const position = fc.nat({ max: 1 << 20 });
 
@@ -60,9 +60,14 @@ const numberEdit: fc.Arbitrary<Edit> = fc.record({ kind: fc.constant('number' as
 const jsonEdit: fc.Arbitrary<Edit> = fc.record({
   kind: fc.constant('json' as const),
   path: fc.nat(),
-  op: fc.constantFrom('set' as const, 'set' as const, 'set' as const, 'delete' as const, 'copy' as const),
+  op: fc.constantFrom('set' as const, 'set' as const, 'set' as const, 'delete' as const, 'copy' as const, 'add' as const),
   value: jsonValue,
   from: fc.nat(),
+  key: fc.constantFrom(
+    'bufferView', 'byteOffset', 'byteStride', 'byteLength', 'buffer', 'uri', 'count', 'componentType', 'type', 'normalized',
+    'sparse', 'indices', 'values', 'mode', 'attributes', 'POSITION', 'NORMAL', 'targets', 'extensions', 'KHR_draco_mesh_compression',
+    'children', 'mesh', 'matrix', 'translation', 'rotation', 'scale', 'skin', 'camera', 'scene', 'nodes', 'primitives', '__proto__',
+  ),
 });
 
 /** The edits that make sense for a seed: JSON fields for glTF, numbers for text, counts for binary. */
@@ -162,6 +167,15 @@ function applyJson(root: { doc: unknown }, edit: Extract<Edit, { kind: 'json' }>
   if (edit.op === 'delete' && container !== (root as Container)) {
     if (Array.isArray(container)) container.splice(key as number, 1);
     else delete (container as Record<string, unknown>)[key as string];
+    return;
+  }
+  if (edit.op === 'add') {
+    // A field the seed lacks, on some object of the document (e.g. a sparse block on an accessor).
+    const objects = all.map(([c, k]) => get(c, k)).filter((v): v is Record<string, unknown> => typeof v === 'object' && v !== null && !Array.isArray(v));
+    if (objects.length === 0) return;
+    const target = objects[edit.path % objects.length];
+    // defineProperty, so '__proto__' becomes an own key as JSON.parse would make it.
+    Object.defineProperty(target, edit.key, { value: structuredClone(edit.value), enumerable: true, writable: true, configurable: true });
     return;
   }
   // 'copy' moves another field's value here: a real index, name or array in the wrong place
