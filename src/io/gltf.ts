@@ -118,7 +118,9 @@ function checkDecodedCounts(file: string, document: Document, subset: GltfSubset
   document.getRoot().listAccessors().forEach((accessor, i) => {
     const declared = subset.accessorCounts[i];
     if (declared && accessor.getCount() !== declared.count) {
-      throw new ModelLoadError(file, `accessors[${declared.file}].count is ${declared.count} but its Draco data decodes to ${accessor.getCount()}`);
+      // 0: the attribute id named in the primitive's extension is not in the Draco stream.
+      const decoded = accessor.getCount() === 0 ? 'its Draco attribute is not in the stream' : `its Draco data decodes to ${accessor.getCount()}`;
+      throw new ModelLoadError(file, `accessors[${declared.file}].count is ${declared.count} but ${decoded}`);
     }
   });
 }

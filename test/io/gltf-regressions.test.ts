@@ -7,6 +7,8 @@ import { describe, expect, it } from 'vitest';
 import { ModelLoadError } from '../../src/io/errors';
 import { FieldError } from '../../src/io/json-fields';
 import { loadModelFile } from '../../src/io/load';
+import { dracoSeed, glbBytes } from '../fuzz/seeds';
+import { expectLoadError } from './helpers';
 
 const fixture = (name: string): Uint8Array => readFileSync(new URL(`../fixtures/gltf/${name}`, import.meta.url));
 const MAX_MESSAGE = 300;
@@ -80,5 +82,33 @@ describe('glTF regressions from hostile files', () => {
     const model = await loadModelFile(name, fixture(name), { onNotice: (n) => notices.push(n) });
     expect(model.mesh.indices.length).toBe(3);
     expect(notices).toEqual(expected.map((n) => `${name}: ${n}`));
+  });
+});
+
+/** The parts of Suzanne's JSON the Draco cases edit. */
+interface SuzanneJson {
+  accessors: { count: number }[];
+  bufferViews: { byteLength: number }[];
+  meshes: { primitives: { extensions: { KHR_draco_mesh_compression: { attributes: Record<string, number> } } }[] }[];
+}
+
+describe('Draco fields that disagree with the stream', () => {
+  /** Suzanne (a Draco GLB: POSITION is accessor 1, NORMAL accessor 2) with its JSON edited. */
+  async function suzanneWith(edit: (json: SuzanneJson) => void): Promise<Uint8Array> {
+    const seed = await dracoSeed();
+    const json = structuredClone(seed.json) as SuzanneJson;
+    edit(json);
+    return glbBytes(json, seed.bin!);
+  }
+
+  it.each<[string, (json: SuzanneJson) => void, string]>([
+    ['an attribute id the stream lacks', (j) => { j.meshes[0].primitives[0].extensions.KHR_draco_mesh_compression.attributes.NORMAL = 7; },
+      'accessors[2].count is 7872 but its Draco attribute is not in the stream'],
+    ['a count the stream does not decode to', (j) => { j.accessors[1].count = 100; },
+      'accessors[1].count is 100 but its Draco data decodes to 7872'],
+    // The decoder's own refusal, passed on with the stage named.
+    ['a stream cut short', (j) => { j.bufferViews[0].byteLength = 100; }, 'glTF: [KHR_draco_mesh_compression] Decoding failure.'],
+  ])('%s is refused', async (_, edit, detail) => {
+    await expectLoadError(loadModelFile('s.glb', await suzanneWith(edit)), `s.glb: ${detail}`);
   });
 });
