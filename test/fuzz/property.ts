@@ -12,17 +12,19 @@ export class FuzzFailure extends Error {
   }
 }
 
-export function seedProperty(seed: Seed): fc.IAsyncPropertyWithHooks<[Edit[]]> {
+/** `onInput` sees each input before it is loaded (the runner's hang watchdog). */
+export function seedProperty(seed: Seed, onInput?: (input: Uint8Array) => void): fc.IAsyncPropertyWithHooks<[Edit[]]> {
   return fc.asyncProperty(editsFor(seed), async (edits) => {
     const input = applyEdits(seed, edits);
+    onInput?.(input);
     const problem = await violation(seed.name, input);
     if (problem !== null) throw new FuzzFailure(seed, input, problem);
   });
 }
 
 /** Runs the property; on failure returns the shrunk input and what is wrong with it. */
-export async function fuzzSeed(seed: Seed, runs: number, rngSeed: number): Promise<FuzzFailure | null> {
-  const details = await fc.check(seedProperty(seed), { numRuns: runs, seed: rngSeed, endOnFailure: false });
+export async function fuzzSeed(seed: Seed, runs: number, rngSeed: number, onInput?: (input: Uint8Array) => void): Promise<FuzzFailure | null> {
+  const details = await fc.check(seedProperty(seed, onInput), { numRuns: runs, seed: rngSeed, endOnFailure: false });
   if (!details.failed) return null;
   const edits = details.counterexample?.[0];
   if (!edits) return new FuzzFailure(seed, seed.bytes, String(details.errorInstance ?? 'failed without a counterexample'));

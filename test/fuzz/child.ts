@@ -1,0 +1,19 @@
+// The fuzz loop for one seed file, run in a child process by run.ts so that a loader that
+// hangs for good (which no timer in its own thread can interrupt) or runs out of memory is
+// caught: before each input the child sends it, and run.ts kills a child silent too long.
+import { fuzzSeed, type FuzzFailure } from './property';
+import { dracoSeed, makeSeeds } from './seeds';
+
+export interface ChildJob { seedName: string; runs: number; rngSeed: number }
+export type ChildMessage =
+  | { type: 'input'; bytes: Uint8Array }
+  | { type: 'done'; failure: { problem: string; input: Uint8Array } | null };
+
+const job = JSON.parse(process.argv[2] ?? '{}') as ChildJob;
+const seed = job.seedName === 'suzanne.glb' ? await dracoSeed() : makeSeeds().find((s) => s.name === job.seedName);
+if (!seed) throw new Error(`no seed named ${job.seedName}`);
+const post = (message: ChildMessage) => process.send!(message);
+const failure: FuzzFailure | null = await fuzzSeed(seed, job.runs, job.rngSeed, (bytes) => post({ type: 'input', bytes }));
+post({ type: 'done', failure: failure ? { problem: failure.problem, input: failure.input } : null });
+process.disconnect?.();
+
