@@ -30,7 +30,7 @@ describe('readScene', () => {
     expect(instances.map((i) => i.mesh)).toEqual([0, 1, 2]);
   });
 
-  it('walks a 20,000-deep chain (deeper than a recursive walk could go) without overflowing the stack', () => {
+  it('walks a 20,000-deep chain (iteratively: no call stack per level) without overflowing the stack', () => {
     const n = 20000;
     const nodes = Array.from({ length: n }, (_, i) => (i + 1 < n ? { children: [i + 1], translation: [1, 0, 0] } : { mesh: 0 }));
     const { instances } = readScene({ scenes: [{ nodes: [0] }], nodes }, 1);
