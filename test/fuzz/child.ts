@@ -14,6 +14,7 @@ const seed = job.seedName === 'suzanne.glb' ? await dracoSeed() : makeSeeds().fi
 if (!seed) throw new Error(`no seed named ${job.seedName}`);
 const post = (message: ChildMessage) => process.send!(message);
 const failure: FuzzFailure | null = await fuzzSeed(seed, job.runs, job.rngSeed, (bytes) => post({ type: 'input', bytes }));
+// No exit or disconnect here: either could drop the inputs still queued on the channel. The
+// parent kills this process once it has read 'done'.
 post({ type: 'done', failure: failure ? { problem: failure.problem, input: failure.input } : null });
-process.disconnect?.();
 

@@ -56,6 +56,7 @@ function fuzzInChild(seedName: string): Promise<{ problem: string; input: Uint8A
       if (message.type === 'input') last = message.bytes;
       else finish(message.failure);
     });
+    // The child never exits by itself (see child.ts), so an exit before 'done' is a death.
     child.on('exit', (code, signal) => {
       if (!settled) finish({ problem: `the fuzz process died (exit ${code}, ${signal ?? 'no signal'}): out of memory or a crash`, input: last });
     });
