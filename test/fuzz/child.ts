@@ -12,7 +12,15 @@ export type ChildMessage =
 const job = JSON.parse(process.argv[2] ?? '{}') as ChildJob;
 const seed = job.seedName === 'suzanne.glb' ? await dracoSeed() : makeSeeds().find((s) => s.name === job.seedName);
 if (!seed) throw new Error(`no seed named ${job.seedName}`);
-const post = (message: ChildMessage) => process.send!(message);
+/**
+ * Resolves once the message is written to the channel. Awaiting it before each load matters:
+ * the loads resolve as microtasks, so without it the event loop never turns, the channel
+ * stops flowing once its buffer is full, and the parent sees silence (a false hang) and,
+ * on a real hang, an old input instead of the one that hangs.
+ */
+const post = (message: ChildMessage) => new Promise<void>((resolve, reject) => {
+  process.send!(message, undefined, undefined, (error) => (error ? reject(error) : resolve()));
+});
 const failure: FuzzFailure | null = await fuzzSeed(seed, job.runs, job.rngSeed, (bytes) => post({ type: 'input', bytes }));
 // No exit or disconnect here: either could drop the inputs still queued on the channel. The
 // parent kills this process once it has read 'done'.

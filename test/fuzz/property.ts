@@ -12,18 +12,18 @@ export class FuzzFailure extends Error {
   }
 }
 
-/** `onInput` sees each input before it is loaded (the runner's hang watchdog). */
-export function seedProperty(seed: Seed, onInput?: (input: Uint8Array) => void): fc.IAsyncPropertyWithHooks<[Edit[]]> {
+/** `onInput` sees each input before it is loaded, and is awaited (the runner's hang watchdog). */
+export function seedProperty(seed: Seed, onInput?: (input: Uint8Array) => Promise<void>): fc.IAsyncPropertyWithHooks<[Edit[]]> {
   return fc.asyncProperty(editsFor(seed), async (edits) => {
     const input = applyEdits(seed, edits);
-    onInput?.(input);
+    await onInput?.(input);
     const problem = await violation(seed.name, input);
     if (problem !== null) throw new FuzzFailure(seed, input, problem);
   });
 }
 
 /** Runs the property; on failure returns the shrunk input and what is wrong with it. */
-export async function fuzzSeed(seed: Seed, runs: number, rngSeed: number, onInput?: (input: Uint8Array) => void): Promise<FuzzFailure | null> {
+export async function fuzzSeed(seed: Seed, runs: number, rngSeed: number, onInput?: (input: Uint8Array) => Promise<void>): Promise<FuzzFailure | null> {
   const details = await fc.check(seedProperty(seed, onInput), { numRuns: runs, seed: rngSeed, endOnFailure: false });
   if (!details.failed) return null;
   const edits = details.counterexample?.[0];
