@@ -97,15 +97,37 @@ export function roundUpToFloat32(x: number): number {
 
 /** Builds the 8 orders with the radix sorter: 8 key passes, 8 sorts, typed arrays only. */
 export function buildFixedOrders(mesh: Mesh, options: BuildOrdersOptions = {}): FixedOrders {
-  const { positions: p, indices: ix } = mesh;
-  const T = ix.length / 3;
+  const T = mesh.indices.length / 3;
   const centroids = triangleCentroids(mesh);
   const sorter = new RadixSorter(T);
   const key = new Float32Array(T);
   const orderAll = new Uint32Array(OCTANTS * T);
+  const keys = options.keepKeys ? new Float32Array(OCTANTS * T) : undefined;
+  for (let o = 0; o < OCTANTS; o++) {
+    const [sx, sy, sz] = octantSign(o);
+    for (let t = 0; t < T; t++) {
+      key[t] = sx * centroids[t * 3] + sy * centroids[t * 3 + 1] + sz * centroids[t * 3 + 2];
+    }
+    const order = orderAll.subarray(o * T, (o + 1) * T);
+    sorter.sort(key, 'descending', order);
+    if (keys) for (let r = 0; r < T; r++) keys[o * T + r] = key[order[r]];
+  }
+  return { ...fixedOrdersFromTriangleOrders(mesh, orderAll), keys };
+}
+
+/**
+ * The rest of FixedOrders from the 8 triangle orders alone (rank -> triangle id, order o at
+ * [o*T, (o+1)*T) of `orderAll`, which is kept, not copied): the index buffers (one gather) and
+ * the reach data (one pass over the triangles, one suffix maximum per order). This is what a
+ * reader of stored orders runs instead of the sorts; it trusts `orderAll` to be 8 permutations
+ * (the caller checks that).
+ */
+export function fixedOrdersFromTriangleOrders(mesh: Mesh, orderAll: Uint32Array): FixedOrders {
+  const { positions: p, indices: ix } = mesh;
+  const T = ix.length / 3;
+  if (orderAll.length !== OCTANTS * T) throw new RangeError(`fixed orders: ${orderAll.length} ranks for ${T} triangles, need ${OCTANTS * T}`);
   const indices = new Uint32Array(OCTANTS * 3 * T);
   const reach = new Float32Array(OCTANTS * T);
-  const keys = options.keepKeys ? new Float32Array(OCTANTS * T) : undefined;
   const triangleOrder: Uint32Array[] = [];
 
   // Pass 1, in triangle-id order (the mesh's own vertex locality, one gather of 9
@@ -131,12 +153,7 @@ export function buildFixedOrders(mesh: Mesh, options: BuildOrdersOptions = {}): 
 
   const mt = new Float32Array(T);
   for (let o = 0; o < OCTANTS; o++) {
-    const [sx, sy, sz] = octantSign(o);
-    for (let t = 0; t < T; t++) {
-      key[t] = sx * centroids[t * 3] + sy * centroids[t * 3 + 1] + sz * centroids[t * 3 + 2];
-    }
     const order = orderAll.subarray(o * T, (o + 1) * T);
-    sorter.sort(key, 'descending', order);
     triangleOrder.push(order);
     writeSortedIndices(ix, order, indices.subarray(o * 3 * T, (o + 1) * 3 * T));
 
@@ -150,9 +167,8 @@ export function buildFixedOrders(mesh: Mesh, options: BuildOrdersOptions = {}): 
       if (m > running) running = m;
       seg[r] = running;
     }
-    if (keys) for (let r = 0; r < T; r++) keys[o * T + r] = key[order[r]];
   }
-  return { triangleCount: T, indices, triangleOrder, reach, keys };
+  return { triangleCount: T, indices, triangleOrder, reach };
 }
 
 /**
@@ -337,26 +353,46 @@ export interface OutsideOrders {
  * the sorter are the caller's, so building several orders computes them once.
  */
 export function buildOutsideOrder(meshIndices: Uint32Array, centroids: Float32Array, k: number, sorter: RadixSorter, out: Uint32Array): Uint32Array {
-  const T = meshIndices.length / 3;
+  writeSortedIndices(meshIndices, outsideTriangleOrder(centroids, k, sorter), out);
+  return out;
+}
+
+/** Outside order k as rank -> triangle id (see buildOutsideOrder); a fresh array (the sorter's own is reused). */
+export function outsideTriangleOrder(centroids: Float32Array, k: number, sorter: RadixSorter): Uint32Array {
+  const T = centroids.length / 3;
   if (!(k >= 0 && k < OUTSIDE_ORDER_COUNT)) throw new RangeError(`outside order ${k}: expected 0..${OUTSIDE_ORDER_COUNT - 1}`);
   const [sx, sy, sz] = OUTSIDE_DIRECTIONS[k];
   const key = new Float32Array(T);
   for (let t = 0; t < T; t++) {
     key[t] = sx * centroids[t * 3] + sy * centroids[t * 3 + 1] + sz * centroids[t * 3 + 2];
   }
-  const order = sorter.sort(key, 'descending');
-  writeSortedIndices(meshIndices, order, out);
-  return out;
+  return sorter.sort(key, 'descending', new Uint32Array(T));
 }
 
 /** Builds the 18 outside orders back to back (see buildOutsideOrder). */
 export function buildOutsideOrders(mesh: Mesh): OutsideOrders {
-  const ix = mesh.indices;
-  const T = ix.length / 3;
+  return outsideOrdersFromTriangleOrders(mesh, buildOutsideTriangleOrders(mesh));
+}
+
+/** The 18 outside orders as rank -> triangle id, order k at [k*T, (k+1)*T): what the baked format stores. */
+export function buildOutsideTriangleOrders(mesh: Mesh): Uint32Array {
+  const T = mesh.indices.length / 3;
   const centroids = triangleCentroids(mesh);
   const sorter = new RadixSorter(T);
+  const all = new Uint32Array(OUTSIDE_ORDER_COUNT * T);
+  for (let k = 0; k < OUTSIDE_ORDER_COUNT; k++) all.set(outsideTriangleOrder(centroids, k, sorter), k * T);
+  return all;
+}
+
+/** OutsideOrders from the 18 triangle orders (one gather each); trusts them to be permutations. */
+export function outsideOrdersFromTriangleOrders(mesh: Mesh, orderAll: Uint32Array): OutsideOrders {
+  const ix = mesh.indices;
+  const T = ix.length / 3;
+  if (orderAll.length !== OUTSIDE_ORDER_COUNT * T) throw new RangeError(`outside orders: ${orderAll.length} ranks for ${T} triangles, need ${OUTSIDE_ORDER_COUNT * T}`);
   const indices = new Uint32Array(OUTSIDE_ORDER_COUNT * 3 * T);
-  for (let k = 0; k < OUTSIDE_ORDER_COUNT; k++) buildOutsideOrder(ix, centroids, k, sorter, indices.subarray(k * 3 * T, (k + 1) * 3 * T));
+  for (let k = 0; k < OUTSIDE_ORDER_COUNT; k++) {
+    writeSortedIndices(ix, orderAll.subarray(k * T, (k + 1) * T), indices.subarray(k * 3 * T, (k + 1) * 3 * T));
+  }
   return { triangleCount: T, indices };
 }
 

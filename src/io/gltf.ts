@@ -13,6 +13,7 @@
 import {
   Accessor,
   GLB_BUFFER,
+  type Extension,
   Logger,
   WebIO,
   type Document,
@@ -28,6 +29,7 @@ const GLB_MAGIC = 0x46546c67; // 'glTF'
 const CHUNK_JSON = 0x4e4f534a; // 'JSON'
 const CHUNK_BIN = 0x004e4942; // 'BIN\0'
 const DRACO = 'KHR_draco_mesh_compression';
+const MESHOPT = 'EXT_meshopt_compression';
 
 const COMPONENT_BYTES: Record<number, number> = { 5120: 1, 5121: 1, 5122: 2, 5123: 2, 5125: 4, 5126: 4 };
 const TYPE_COMPONENTS: Record<string, number> = { SCALAR: 1, VEC2: 2, VEC3: 3, VEC4: 4, MAT2: 4, MAT3: 9, MAT4: 16 };
@@ -39,8 +41,11 @@ const MAX_UNBACKED_BYTES = 1 << 30;
 interface GltfJson {
   asset?: { version?: string };
   extensionsUsed?: string[];
-  buffers?: { uri?: string; byteLength?: number }[];
-  bufferViews?: { buffer?: number; byteOffset?: number; byteLength?: number; byteStride?: number }[];
+  buffers?: { uri?: string; byteLength?: number; extensions?: { [MESHOPT]?: { fallback?: boolean } } }[];
+  bufferViews?: {
+    buffer?: number; byteOffset?: number; byteLength?: number; byteStride?: number;
+    extensions?: { [MESHOPT]?: { buffer?: number; byteOffset?: number; byteLength?: number; byteStride?: number; count?: number } };
+  }[];
   accessors?: {
     bufferView?: number; byteOffset?: number; count?: number; componentType?: number; type?: string;
     sparse?: { count?: number; indices?: { bufferView?: number; byteOffset?: number; componentType?: number }; values?: { bufferView?: number; byteOffset?: number } };
@@ -54,15 +59,26 @@ export function isGlb(bytes: Uint8Array): boolean {
   return bytes.length >= 4 && new DataView(bytes.buffer, bytes.byteOffset, 4).getUint32(0, true) === GLB_MAGIC;
 }
 
+/**
+ * For readers of extensions built on this one (the baked format, src/io/baked): extra
+ * extensions and their dependencies to register, and the document once it is flattened.
+ */
+export interface GltfReadHooks {
+  extensions?: readonly (typeof Extension)[];
+  dependencies?: Record<string, unknown>;
+  onDocument?: (document: Document) => void;
+}
+
 /** Reads a .gltf (JSON) or .glb (told apart by the GLB magic, not the extension). */
-export async function parseGltf(file: string, bytes: Uint8Array): Promise<RawGeometry> {
+export async function parseGltf(file: string, bytes: Uint8Array, hooks: GltfReadHooks = {}): Promise<RawGeometry> {
   const { json, bin } = isGlb(bytes) ? splitGlb(file, bytes) : { json: parseJson(file, bytes), bin: undefined };
   const resources = prepareResources(file, json, bin);
   checkLayout(file, json, resources);
 
   let document: Document;
   try {
-    const io = new WebIO().setLogger(new Logger(Logger.Verbosity.ERROR)).registerExtensions(KHRONOS_EXTENSIONS);
+    const io = new WebIO().setLogger(new Logger(Logger.Verbosity.ERROR)).registerExtensions([...KHRONOS_EXTENSIONS, ...(hooks.extensions ?? [])]);
+    if (hooks.dependencies) io.registerDependencies(hooks.dependencies);
     // Only files that use Draco pay for loading the wasm decoder.
     if (json.extensionsUsed?.includes(DRACO)) io.registerDependencies({ 'draco3d.decoder': await getDracoDecoder() });
     document = await io.readJSON({ json: json as never, resources });
@@ -70,7 +86,9 @@ export async function parseGltf(file: string, bytes: Uint8Array): Promise<RawGeo
     throw asLoadError(file, error, 'glTF');
   }
   try {
-    return bake(file, document);
+    const raw = bake(file, document);
+    hooks.onDocument?.(document);
+    return raw;
   } catch (error) {
     throw asLoadError(file, error, 'glTF');
   }
@@ -175,6 +193,8 @@ function checkLayout(file: string, json: GltfJson, resources: Resources): void {
   const held = buffers.map((b, i) => {
     const data = resources[b.uri ?? GLB_BUFFER];
     if (!isCount(b.byteLength)) fail(`buffer ${i} has no valid byteLength`);
+    // EXT_meshopt_compression: a fallback buffer holds no bytes; decoding fills its views.
+    if (b.extensions?.[MESHOPT]?.fallback === true && b.uri === undefined) return b.byteLength as number;
     if (data.length < (b.byteLength as number)) fail(`buffer ${i} declares ${b.byteLength} bytes but holds ${data.length}`);
     return data.length;
   });
@@ -186,6 +206,13 @@ function checkLayout(file: string, json: GltfJson, resources: Resources): void {
     const end = offset + (v.byteLength as number);
     if (end > held[v.buffer as number]) {
       fail(`bufferView ${i} ends at byte ${end} but buffer ${v.buffer} holds ${held[v.buffer as number]}`);
+    }
+    const m = v.extensions?.[MESHOPT];
+    if (m) {
+      // The compressed bytes must lie in a real buffer, and decode to exactly the view.
+      if (!isCount(m.buffer) || m.buffer >= buffers.length || !isCount(m.byteLength) || !isCount(m.byteOffset ?? 0)) fail(`bufferView ${i} ${MESHOPT} has an invalid buffer range`);
+      if ((m.byteOffset ?? 0) + (m.byteLength as number) > resources[buffers[m.buffer as number].uri ?? GLB_BUFFER].length) fail(`bufferView ${i} ${MESHOPT} reads past the end of buffer ${m.buffer}`);
+      if (!isCount(m.count) || !isCount(m.byteStride) || m.count * m.byteStride !== v.byteLength) fail(`bufferView ${i} ${MESHOPT} decodes to count x byteStride bytes, not its byteLength ${v.byteLength}`);
     }
   });
   const inView = (what: string, viewIndex: unknown, offset: unknown, count: number, elementBytes: number, stride?: number) => {
@@ -279,7 +306,7 @@ function bake(file: string, document: Document): RawGeometry {
 }
 
 /** The primitive's triangles as vertex indices (strips and fans converted), or null to skip it. */
-function primitiveTriangles(primitive: Primitive, where: string): ArrayLike<number> | null {
+export function primitiveTriangles(primitive: Primitive, where: string): ArrayLike<number> | null {
   const mode = primitive.getMode();
   if (mode !== MODE_TRIANGLES && mode !== MODE_STRIP && mode !== MODE_FAN) return null;
   const position = primitive.getAttribute('POSITION');
@@ -310,7 +337,7 @@ function primitiveTriangles(primitive: Primitive, where: string): ArrayLike<numb
 }
 
 /** 3 floats per element, dequantised (KHR_mesh_quantization stores int8/int16, normalised or not). */
-function readVec3(accessor: Accessor, where: string): ArrayLike<number> {
+export function readVec3(accessor: Accessor, where: string): ArrayLike<number> {
   if (accessor.getElementSize() !== 3) throw new Error(`${where} is ${accessor.getType()}, expected VEC3`);
   const array = accessor.getArray();
   if (!array) throw new Error(`${where} has no data`);

@@ -1,8 +1,9 @@
 // One entry point from a dropped or read file to a Model: the extension picks the format,
 // the bytes pick the variant (ASCII/binary STL, GLB/JSON glTF), prepareModel validates.
 import { prepareModel, type Model, type RawGeometry } from '../core/mesh';
+import { bakedReaderFor } from './baked/read';
 import { asLoadError, ModelLoadError } from './errors';
-import { parseGltf } from './gltf';
+import { parseGltf, type GltfReadHooks } from './gltf';
 import { parseObj } from './obj';
 import { parsePly } from './ply';
 import { parseStl } from './stl';
@@ -16,7 +17,7 @@ export const MAX_MODEL_FILE_BYTES = 1 << 30;
 
 export const MODEL_FILE_EXTENSIONS = ['.obj', '.stl', '.ply', '.gltf', '.glb'] as const;
 
-type Parser = (file: string, bytes: Uint8Array) => RawGeometry | Promise<RawGeometry>;
+type Parser = (file: string, bytes: Uint8Array, gltf?: GltfReadHooks) => RawGeometry | Promise<RawGeometry>;
 
 const PARSERS: Record<(typeof MODEL_FILE_EXTENSIONS)[number], { format: string; parse: Parser }> = {
   '.obj': { format: 'OBJ', parse: parseObj },
@@ -30,6 +31,13 @@ const PARSERS: Record<(typeof MODEL_FILE_EXTENSIONS)[number], { format: string; 
 export interface LoadOptions {
   /** Refuse larger files (bytes). Default and ceiling in practice: MAX_MODEL_FILE_BYTES. */
   maxBytes?: number;
+  /** What a glTF read should also read (the baked format's orders); see src/io/baked/read.ts. */
+  gltf?: GltfReadHooks;
+  /**
+   * Told when a baked file's stored orders are not used (each message names the accessor or
+   * the reason; the orders are then built as for any file). Default: console.warn.
+   */
+  onNotice?: (message: string) => void;
 }
 
 function formatBytes(n: number): string {
@@ -64,19 +72,28 @@ export async function loadModelFile(name: string, data: ArrayBuffer | ArrayBuffe
   const bytes = ArrayBuffer.isView(data)
     ? new Uint8Array(data.buffer, data.byteOffset, data.byteLength)
     : new Uint8Array(data);
-  const raw = await parseModelFile(name, bytes, options);
+  // A baked glTF (src/io/baked) brings its orders: read them with the geometry, attach them after.
+  const sniff = entryFor(name)?.format === 'glTF' && bytes.byteLength <= (options.maxBytes ?? MAX_MODEL_FILE_BYTES);
+  const baked = sniff ? await bakedReaderFor(bytes) : null;
+  const raw = await parseModelFile(name, bytes, baked ? { ...options, gltf: baked.hooks } : options);
+  let model: Model;
   try {
-    return prepareModel(modelNameOf(name), name, raw);
+    model = prepareModel(modelNameOf(name), name, raw);
   } catch (error) {
     throw asLoadError(name, error);
   }
+  return baked ? baked.attach(model, options.onNotice ?? ((m) => console.warn(`${name}: ${m}`))) : model;
+}
+
+function entryFor(name: string): { format: string; parse: Parser } | undefined {
+  return (PARSERS as Record<string, { format: string; parse: Parser } | undefined>)[extensionOf(name)];
 }
 
 /** The raw geometry of a model file, before prepareModel (for tools that want source units). */
 export async function parseModelFile(name: string, bytes: Uint8Array, options: LoadOptions = {}): Promise<RawGeometry> {
   const maxBytes = options.maxBytes ?? MAX_MODEL_FILE_BYTES;
   const ext = extensionOf(name);
-  const entry = (PARSERS as Record<string, { format: string; parse: Parser } | undefined>)[ext];
+  const entry = entryFor(name);
   if (!entry) {
     const what = ext ? `unknown file extension '${ext}'` : 'no file extension';
     throw new ModelLoadError(name, `${what}; supported: ${MODEL_FILE_EXTENSIONS.join(', ')}`);
@@ -86,7 +103,7 @@ export async function parseModelFile(name: string, bytes: Uint8Array, options: L
   }
   if (bytes.byteLength === 0) throw new ModelLoadError(name, 'file is empty');
   try {
-    return await entry.parse(name, bytes);
+    return await entry.parse(name, bytes, options.gltf);
   } catch (error) {
     // A parser's own errors pass through; anything else (a bug, a library exception) is
     // labelled with the format so the message still says which file and which reader.

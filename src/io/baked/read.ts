@@ -1,0 +1,168 @@
+// Reading the baked format into the project's Model. The loader (load.ts) flattens a glTF
+// scene into one mesh; the file's orders are per primitive, in the primitive's own space, so
+// they are the Model's orders exactly when the scene draws one triangle primitive once and
+// the flattening (node transform, then normalisation) maps that space to model space by a
+// translation and a positive uniform scale, which keeps every key order. Anything else (and
+// anything that fails check.ts) leaves the Model without orders, so the methods build them as
+// for any file, and a notice says why.
+import { Accessor, Primitive, type Document, type Node as GltfNode } from '@gltf-transform/core';
+import { EXTMeshoptCompression } from '@gltf-transform/extensions';
+import type { Model } from '../../core/mesh';
+import { fixedOrdersFromTriangleOrders, OCTANTS, OUTSIDE_ORDER_COUNT, outsideOrdersFromTriangleOrders } from '../../core/orders';
+import { triangleCentroids } from '../../core/sort/triangle-keys';
+import type { GltfReadHooks } from '../gltf';
+import { checkOrders, keyTolerance, OCTANT_SIGNS, OUTSIDE_SIGNS, type StoredOrder } from './check';
+import { BakedOrders, OctosortFixedOrders, OCTOSORT_FIXED_ORDERS } from './extension';
+import { getMeshoptDecoder } from './meshopt';
+
+const TRIANGLE_MODES = new Set<number>([Primitive.Mode.TRIANGLES, Primitive.Mode.TRIANGLE_STRIP, Primitive.Mode.TRIANGLE_FAN]);
+
+/** What a glTF read needs to also read the baked orders, and what to do with them after. */
+export interface BakedReader {
+  readonly hooks: GltfReadHooks;
+  /** The model with the file's orders attached when they are usable; `notice` hears why not. */
+  attach(model: Model, notice: (message: string) => void): Model;
+}
+
+/**
+ * A reader for a glTF or GLB whose JSON names OCTOSORT_fixed_orders or EXT_meshopt_compression,
+ * or null for any other file (which then loads exactly as before). Looks at the JSON text only.
+ */
+export async function bakedReaderFor(bytes: Uint8Array): Promise<BakedReader | null> {
+  const json = jsonText(bytes);
+  const baked = json.includes(OCTOSORT_FIXED_ORDERS);
+  const meshopt = json.includes('EXT_meshopt_compression');
+  if (!baked && !meshopt) return null;
+  let document: Document | null = null;
+  const hooks: GltfReadHooks = {
+    extensions: [OctosortFixedOrders, EXTMeshoptCompression],
+    dependencies: meshopt ? { 'meshopt.decoder': await getMeshoptDecoder() } : undefined,
+    onDocument: (d) => { document = d; },
+  };
+  return {
+    hooks,
+    attach: (model, notice) => {
+      if (!document || !baked) return model;
+      try {
+        return attachOrders(document, model, notice);
+      } catch (error) {
+        // A malformed extension must never stop the mesh from loading.
+        notice(`${OCTOSORT_FIXED_ORDERS}: ${error instanceof Error ? error.message : String(error)}; building the orders instead`);
+        return model;
+      }
+    },
+  };
+}
+
+/** The JSON chunk of a GLB (bounded by its header), or the whole text of a .gltf. */
+function jsonText(bytes: Uint8Array): string {
+  const view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+  if (bytes.length >= 20 && view.getUint32(0, true) === 0x46546c67) {
+    const length = Math.min(view.getUint32(12, true), bytes.length - 20);
+    return new TextDecoder().decode(bytes.subarray(20, 20 + length));
+  }
+  return new TextDecoder().decode(bytes);
+}
+
+function attachOrders(document: Document, model: Model, notice: (message: string) => void): Model {
+  const fallback = (why: string) => { notice(`${OCTOSORT_FIXED_ORDERS} not used: ${why}; building the orders instead`); return model; };
+  const instances = triangleInstances(document);
+  const withOrders = instances.filter((i) => i.primitive.getExtension(OCTOSORT_FIXED_ORDERS));
+  if (withOrders.length === 0) return model;
+  if (instances.length !== 1) {
+    return fallback(`the scene draws ${instances.length} triangle primitives, which the loader merges into one mesh (the stored orders are per primitive)`);
+  }
+  const { node, primitive, where } = instances[0];
+  const orders = primitive.getExtension<BakedOrders>(OCTOSORT_FIXED_ORDERS) as BakedOrders;
+  if (orders.problem) return fallback(orders.problem);
+  if (primitive.getMode() !== Primitive.Mode.TRIANGLES || !primitive.getIndices()) return fallback(`${where} is not an indexed TRIANGLES primitive`);
+  const T = model.mesh.indices.length / 3;
+  const stored = (primitive.getIndices() as Accessor).getCount() / 3;
+  if (stored !== T) return fallback(`${where} has ${stored} triangles but ${stored - T} of them are degenerate in the loaded mesh`);
+  if (node && !keepsKeyOrder(node.getWorldMatrix())) return fallback(`node '${node.getName()}' rotates, mirrors or scales ${where} unevenly, so its orders are not the loaded mesh's`);
+
+  const accessorName = (what: string) => (i: number, a: Accessor) => `accessor ${document.getRoot().listAccessors().indexOf(a)} (${what} ${i})`;
+  const octants = orders.listOctants();
+  if (octants.length !== OCTANTS) return fallback(`${where}: ${octants.length} octant orders, expected ${OCTANTS}`);
+  const tolerance = keyTolerance(model.mesh, sourceMagnitude(model));
+  const centroids = triangleCentroids(model.mesh);
+  const octantValues = readOrders(octants, accessorName('octant'));
+  if (typeof octantValues === 'string') return fallback(octantValues);
+  const bad = checkOrders(model.mesh, octantValues, OCTANT_SIGNS, tolerance, centroids);
+  if (bad) return fallback(bad);
+  const fixedOrders = fixedOrdersFromTriangleOrders(model.mesh, concat(octantValues, T));
+
+  const outside = orders.listOutside();
+  if (outside.length === 0) return { ...model, fixedOrders };
+  const keepOctants = (why: string) => { notice(`${OCTOSORT_FIXED_ORDERS} outside orders not used: ${why}; the octant orders are`); return { ...model, fixedOrders }; };
+  if (outside.length !== OUTSIDE_ORDER_COUNT) return keepOctants(`${where}: ${outside.length} outside orders, expected ${OUTSIDE_ORDER_COUNT}`);
+  const outsideValues = readOrders(outside, accessorName('outside'));
+  if (typeof outsideValues === 'string') return keepOctants(outsideValues);
+  const badOutside = checkOrders(model.mesh, outsideValues, OUTSIDE_SIGNS, tolerance, centroids);
+  if (badOutside) return keepOctants(badOutside);
+  return { ...model, fixedOrders, outsideOrders: outsideOrdersFromTriangleOrders(model.mesh, concat(outsideValues, T)) };
+}
+
+/** The accessors' values, or a message when one is not a SCALAR of unsigned integers. */
+function readOrders(accessors: Accessor[], name: (i: number, a: Accessor) => string): StoredOrder[] | string {
+  const out: StoredOrder[] = [];
+  for (let i = 0; i < accessors.length; i++) {
+    const a = accessors[i];
+    const type = a.getComponentType();
+    const values = a.getArray();
+    if (a.getType() !== 'SCALAR' || (type !== Accessor.ComponentType.UNSIGNED_SHORT && type !== Accessor.ComponentType.UNSIGNED_INT) || a.getNormalized() || !values) {
+      return `${name(i, a)} is not a SCALAR accessor of UNSIGNED_SHORT or UNSIGNED_INT`;
+    }
+    if (a.getSparse()) return `${name(i, a)} is sparse (orders must be stored whole)`;
+    out.push({ name: name(i, a), values });
+  }
+  return out;
+}
+
+function concat(orders: readonly StoredOrder[], T: number): Uint32Array {
+  const all = new Uint32Array(orders.length * T);
+  orders.forEach((o, i) => all.set(o.values, i * T));
+  return all;
+}
+
+/**
+ * How large the file's coordinates were relative to the model's half-extent: a model far
+ * from its origin was stored with coarser float32 steps, and the key check must allow for
+ * them (see keyTolerance). 1 + |offset| * scale in the terms of Normalisation.
+ */
+function sourceMagnitude(model: Model): number {
+  const { offset, scale } = model.normalisation;
+  return 1 + Math.max(...offset.map(Math.abs)) * scale;
+}
+
+/** True when the 3x3 part of a column-major matrix is a positive multiple of the identity (to 1e-6). */
+function keepsKeyOrder(m: ArrayLike<number>): boolean {
+  const s = m[0];
+  if (!(s > 0)) return false;
+  for (let col = 0; col < 3; col++) {
+    for (let row = 0; row < 3; row++) {
+      const expected = row === col ? s : 0;
+      if (Math.abs(m[col * 4 + row] - expected) > 1e-6 * s) return false;
+    }
+  }
+  return true;
+}
+
+interface Instance { node: GltfNode | null; primitive: Primitive; where: string }
+
+/** Triangle primitives as the loader (gltf.ts) flattens them: default scene's nodes, or every mesh without scenes. */
+function triangleInstances(document: Document): Instance[] {
+  const root = document.getRoot();
+  const scene = root.getDefaultScene() ?? root.listScenes()[0];
+  const out: Instance[] = [];
+  const add = (node: GltfNode | null, mesh: NonNullable<ReturnType<GltfNode['getMesh']>>) => {
+    mesh.listPrimitives().forEach((primitive, p) => {
+      if (TRIANGLE_MODES.has(primitive.getMode()) && primitive.getAttribute('POSITION')) {
+        out.push({ node, primitive, where: `mesh '${mesh.getName() || root.listMeshes().indexOf(mesh)}' primitive ${p}` });
+      }
+    });
+  };
+  if (scene) scene.traverse((node) => { const mesh = node.getMesh(); if (mesh) add(node, mesh); });
+  else for (const mesh of root.listMeshes()) add(null, mesh);
+  return out;
+}

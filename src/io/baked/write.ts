@@ -1,0 +1,207 @@
+// Writes the baked format: a GLB whose triangle primitives carry OCTOSORT_fixed_orders
+// (docs/OCTOSORT_fixed_orders/README.md). A glTF input keeps its scene: nodes and their
+// transforms, names, materials, several meshes, meshes shared by several nodes; each
+// primitive gets its own orders in its own (local) space, which is what a renderer that
+// draws it with its node's transform needs. OBJ, STL and PLY become one mesh on one node.
+import { Accessor, Document, Primitive, WebIO, type Mesh as GltfMesh } from '@gltf-transform/core';
+import { EXTMeshoptCompression, KHRONOS_EXTENSIONS } from '@gltf-transform/extensions';
+import type { RawGeometry } from '../../core/mesh';
+import { OCTANTS, OUTSIDE_ORDER_COUNT } from '../../core/orders';
+import type { SplitMode } from '../../core/split/index';
+import { asLoadError, ModelLoadError } from '../errors';
+import { parseGltf, primitiveTriangles, readVec3 } from '../gltf';
+import { extensionOf, modelNameOf, parseModelFile } from '../load';
+import { bakePart, type BakedPart } from './bake-part';
+import { OctosortFixedOrders, OCTOSORT_FIXED_ORDERS } from './extension';
+import { getMeshoptEncoder } from './meshopt';
+
+export type Compression = 'none' | 'meshopt';
+
+export interface BakeOptions {
+  /** Preprocessing (split) before the orders are built. Default 'none'. */
+  readonly prepare?: SplitMode;
+  /** Also store the 18 outside orders. Default true. */
+  readonly outside?: boolean;
+  readonly compress?: Compression;
+}
+
+export interface BakeReport {
+  readonly primitives: number;
+  readonly triangles: number;
+  readonly trianglesIn: number;
+  /** Things the bake had to give up, one line each (attributes dropped by a split). */
+  readonly warnings: readonly string[];
+}
+
+export interface BakeResult {
+  readonly glb: Uint8Array;
+  readonly report: BakeReport;
+}
+
+const TRIANGLE_MODES = new Set<number>([Primitive.Mode.TRIANGLES, Primitive.Mode.TRIANGLE_STRIP, Primitive.Mode.TRIANGLE_FAN]);
+
+/** Bakes the model file `name` (OBJ, STL, PLY, glTF, GLB) to a baked GLB. Errors are ModelLoadErrors naming `name`. */
+export async function bakeModelFile(name: string, bytes: Uint8Array, options: BakeOptions = {}): Promise<BakeResult> {
+  const ext = extensionOf(name);
+  let document: Document;
+  let report: BakeReport;
+  try {
+    if (ext === '.gltf' || ext === '.glb') {
+      let input: Document | null = null;
+      await parseGltf(name, bytes, { onDocument: (d) => { input = d; } });
+      document = input as unknown as Document;
+      report = bakeDocument(name, document, options);
+    } else {
+      ({ document, report } = documentFromGeometry(name, await parseModelFile(name, bytes), options));
+    }
+    return { glb: await writeBakedGlb(document, options.compress ?? 'none'), report };
+  } catch (error) {
+    throw asLoadError(name, error, 'bake');
+  }
+}
+
+/** A baked document of one mesh on one node from raw geometry (the OBJ, STL, PLY path; also builtin models). */
+export function documentFromGeometry(name: string, raw: RawGeometry, options: BakeOptions = {}): { document: Document; report: BakeReport } {
+  const document = new Document();
+  const buffer = document.createBuffer();
+  const part = bakePart(modelNameOf(name), raw, partOptions(options));
+  const primitive = document.createPrimitive()
+    .setAttribute('POSITION', document.createAccessor().setType('VEC3').setArray(plain(part.positions)).setBuffer(buffer))
+    .setAttribute('NORMAL', document.createAccessor().setType('VEC3').setArray(plain(part.normals)).setBuffer(buffer))
+    .setIndices(indexAccessor(document, part.indices, part.positions.length / 3));
+  attachOrders(document, primitive, part);
+  const mesh = document.createMesh(modelNameOf(name)).addPrimitive(primitive);
+  document.createScene().addChild(document.createNode(modelNameOf(name)).setMesh(mesh));
+  const T = part.indices.length / 3;
+  return { document, report: { primitives: 1, triangles: T, trianglesIn: part.model.report.sourceTriangles, warnings: [] } };
+}
+
+/**
+ * Adds the orders to every triangle primitive of a glTF document, in place. Nodes, names,
+ * materials and the scene stay; what fixed orders cannot serve is refused: skins and morph
+ * targets move the triangles at run time, and animation moves nodes (which the orders would
+ * survive, but a baked asset that animates is not what this format is for: say so, not guess).
+ */
+export function bakeDocument(name: string, document: Document, options: BakeOptions = {}): BakeReport {
+  const root = document.getRoot();
+  const refuse = (what: string) => { throw new ModelLoadError(name, `cannot bake ${what}: fixed triangle orders need a static mesh (remove it first)`); };
+  if (root.listSkins().length) refuse(`${root.listSkins().length} skin(s)`);
+  if (root.listAnimations().length) refuse(`${root.listAnimations().length} animation(s)`);
+  for (const mesh of root.listMeshes()) {
+    if (mesh.listPrimitives().some((p) => p.listTargets().length > 0)) refuse(`morph targets (mesh '${mesh.getName()}')`);
+  }
+  // Compression extensions of the input are decoded on read; the output is written plain or
+  // with meshopt, never re-encoded with an encoder we do not ship.
+  for (const ext of root.listExtensionsUsed()) {
+    if (ext.extensionName === 'KHR_draco_mesh_compression' || ext.extensionName === 'EXT_meshopt_compression') ext.dispose();
+  }
+  const warnings: string[] = [];
+  let primitives = 0, triangles = 0, trianglesIn = 0;
+  root.listMeshes().forEach((mesh, m) => {
+    mesh.listPrimitives().forEach((primitive, p) => {
+      const where = `mesh '${mesh.getName() || m}' primitive ${p}`;
+      const position = primitive.getAttribute('POSITION');
+      const tris = TRIANGLE_MODES.has(primitive.getMode()) && position ? primitiveTriangles(primitive, where) : null;
+      if (!tris || !position) return; // points and lines stay as they are
+      const normal = primitive.getAttribute('NORMAL');
+      const raw: RawGeometry = {
+        positions: readVec3(position, `${where} POSITION`),
+        indices: tris,
+        normals: normal && normal.getCount() === position.getCount() ? readVec3(normal, `${where} NORMAL`) : undefined,
+      };
+      const part = bakePart(`${name} ${where}`, raw, partOptions(options));
+      replaceGeometry(document, mesh, primitive, part, warnings, where);
+      attachOrders(document, primitive, part);
+      primitives++;
+      triangles += part.indices.length / 3;
+      trianglesIn += part.model.report.sourceTriangles;
+    });
+  });
+  if (primitives === 0) throw new ModelLoadError(name, 'has no triangle primitives to bake');
+  onOneBuffer(document);
+  return { primitives, triangles, trianglesIn, warnings };
+}
+
+function partOptions(options: BakeOptions) {
+  return { prepare: options.prepare ?? 'none', outside: options.outside ?? true };
+}
+
+/**
+ * The part's triangles become the primitive's (indexed TRIANGLES). When no vertex moved or
+ * was added, every attribute still fits and is kept (POSITION bit for bit); a split made new
+ * vertices, for which we know positions and normals only: the other attributes (texture
+ * coordinates, colours, tangents) are dropped, with a warning.
+ */
+function replaceGeometry(document: Document, _mesh: GltfMesh, primitive: Primitive, part: BakedPart, warnings: string[], where: string): void {
+  const buffer = document.getRoot().listBuffers()[0] ?? document.createBuffer();
+  const old = new Set<Accessor>(primitive.listAttributes());
+  const oldIndices = primitive.getIndices();
+  if (oldIndices) old.add(oldIndices);
+  const vertexCount = part.positions.length / 3;
+  if (!part.sameVertices) {
+    const dropped = primitive.listSemantics().filter((s) => s !== 'POSITION' && s !== 'NORMAL');
+    for (const s of dropped) primitive.setAttribute(s, null);
+    if (dropped.length) warnings.push(`${where}: the split added vertices; dropped ${dropped.join(', ')} (only positions and normals are interpolated)`);
+    primitive.setAttribute('POSITION', document.createAccessor().setType('VEC3').setArray(plain(part.positions)).setBuffer(buffer));
+    primitive.setAttribute('NORMAL', document.createAccessor().setType('VEC3').setArray(plain(part.normals)).setBuffer(buffer));
+  } else if (!primitive.getAttribute('NORMAL') || primitive.getAttribute('NORMAL')?.getCount() !== vertexCount) {
+    primitive.setAttribute('NORMAL', document.createAccessor().setType('VEC3').setArray(plain(part.normals)).setBuffer(buffer));
+  }
+  primitive.setMode(Primitive.Mode.TRIANGLES).setIndices(indexAccessor(document, part.indices, vertexCount));
+  for (const a of old) if (a.listParents().every((p) => p === document.getRoot())) a.dispose();
+}
+
+function indexAccessor(document: Document, indices: Uint32Array, vertexCount: number): Accessor {
+  const array = vertexCount <= 65536 ? Uint16Array.from(indices) : plain(indices);
+  return document.createAccessor().setType('SCALAR').setArray(array).setBuffer(document.getRoot().listBuffers()[0]);
+}
+
+/** The orders as SCALAR accessors of the narrowest unsigned type that holds a triangle id. */
+function attachOrders(document: Document, primitive: Primitive, part: BakedPart): void {
+  const ext = document.createExtension(OctosortFixedOrders);
+  const buffer = document.getRoot().listBuffers()[0];
+  const T = part.indices.length / 3;
+  const accessor = (all: Uint32Array, i: number, name: string) => {
+    const values = all.subarray(i * T, (i + 1) * T);
+    return document.createAccessor(name).setType('SCALAR').setBuffer(buffer)
+      .setArray(T <= 65536 ? Uint16Array.from(values) : plain(values.slice()));
+  };
+  const orders = ext.createBakedOrders();
+  for (let o = 0; o < OCTANTS; o++) orders.addOctant(accessor(part.octants, o, `octosort octant ${o}`));
+  if (part.outside) for (let k = 0; k < OUTSIDE_ORDER_COUNT; k++) orders.addOutside(accessor(part.outside, k, `octosort outside ${k}`));
+  primitive.setExtension(OCTOSORT_FIXED_ORDERS, orders);
+}
+
+/** GLB holds one buffer: a .gltf input with several data: URI buffers is merged into the first. */
+function onOneBuffer(document: Document): void {
+  const [first, ...rest] = document.getRoot().listBuffers();
+  if (!first) return;
+  first.setURI('');
+  for (const b of rest) {
+    for (const parent of b.listParents()) if (parent instanceof Accessor) parent.setBuffer(first);
+    b.dispose();
+  }
+}
+
+/**
+ * The GLB bytes. With meshopt, every accessor (geometry and orders) goes through
+ * EXT_meshopt_compression's lossless codecs (no quantisation, no filters: the orders are
+ * integers that must come back exactly, and positions stay float32), and that extension is
+ * required, as it is for any meshopt file; OCTOSORT_fixed_orders itself is never required.
+ */
+export async function writeBakedGlb(document: Document, compress: Compression): Promise<Uint8Array> {
+  const io = new WebIO().registerExtensions([...KHRONOS_EXTENSIONS, OctosortFixedOrders, EXTMeshoptCompression]);
+  if (compress === 'meshopt') {
+    io.registerDependencies({ 'meshopt.encoder': await getMeshoptEncoder() });
+    document.createExtension(EXTMeshoptCompression).setRequired(true)
+      .setEncoderOptions({ method: EXTMeshoptCompression.EncoderMethod.QUANTIZE });
+  }
+  return io.writeBinary(document);
+}
+
+/** gltf-transform takes arrays on plain ArrayBuffers; the core's arrays never sit on a SharedArrayBuffer. */
+function plain(a: Float32Array): Float32Array<ArrayBuffer>;
+function plain(a: Uint32Array): Uint32Array<ArrayBuffer>;
+function plain(a: Float32Array | Uint32Array): Float32Array<ArrayBuffer> | Uint32Array<ArrayBuffer> {
+  return a as Float32Array<ArrayBuffer> | Uint32Array<ArrayBuffer>;
+}
