@@ -1,4 +1,5 @@
 import { UsageError } from './args';
+import { BAKE_USAGE, bakeCommand } from './bake';
 import { BENCH_USAGE, benchCommand } from './bench';
 import { QUALITY_USAGE, qualityCommand } from './quality';
 import { RENDER_USAGE, renderCommand } from './render';
@@ -11,6 +12,8 @@ ${RENDER_USAGE}
 ${QUALITY_USAGE}
 
 ${BENCH_USAGE}
+
+${BAKE_USAGE}
 `;
 
 type Command = (argv: string[]) => Promise<number>;
@@ -19,6 +22,7 @@ const COMMANDS: Record<string, Command> = {
   render: renderCommand,
   quality: qualityCommand,
   bench: benchCommand,
+  bake: bakeCommand,
 };
 
 /** Returns the exit code. Errors print one clear line (no stack) and exit non-zero. */

@@ -4,7 +4,7 @@
 // floats the unbaked path sorts, so a file with one untransformed primitive bakes to the very
 // orders an in-memory build gives. Normalising is a translation and a positive uniform scale,
 // which keeps every key order (up to float32 rounding, which the reader's check tolerates).
-import { prepareModel, type Model, type RawGeometry } from '../../core/mesh';
+import { prepareModel, triangleDoubleArea, type Mesh, type Model, type RawGeometry } from '../../core/mesh';
 import { buildFixedOrders, buildOutsideTriangleOrders, OCTANTS } from '../../core/orders';
 import { prepareMesh, type SplitMode, type SplitReport } from '../../core/split/index';
 
@@ -23,6 +23,8 @@ export interface BakedPart {
   /** The normalised model the orders were built on (what the loader will make of the part). */
   readonly model: Model;
   readonly split?: SplitReport;
+  /** Split pieces of zero area in the stored (float32, source-unit) positions: left out, see dropFlat. */
+  readonly droppedFlat: number;
 }
 
 export interface BakePartOptions {
@@ -39,13 +41,35 @@ export function bakePart(name: string, raw: RawGeometry, options: BakePartOption
     model = { ...loaded, mesh: r.mesh };
     split = r.report;
   }
-  const { mesh } = model;
+  const stored = toSourceUnits(raw, loaded, model);
+  const { mesh, dropped } = dropFlat(model.mesh, stored.positions);
+  model = { ...model, mesh };
   const T = mesh.indices.length / 3;
   const first = buildFixedOrders(mesh).triangleOrder[0];
   // The 8 orders are views of one 8T buffer (see buildFixedOrders).
   const octants = new Uint32Array(first.buffer, first.byteOffset, OCTANTS * T);
   const outside = options.outside ? buildOutsideTriangleOrders(mesh) : null;
-  return { ...toSourceUnits(raw, loaded, model), indices: mesh.indices, octants, outside, model, split };
+  return { ...stored, indices: mesh.indices, octants, outside, model, split, droppedFlat: dropped };
+}
+
+/**
+ * The loader drops zero-area triangles (prepareModel), judged on the positions the file
+ * stores. A split can make pieces that are zero-area already, or become so when their new
+ * vertices are rounded to float32 in source units; such a piece draws nothing, but left in,
+ * it would make the loaded mesh shorter than its orders. So the bake leaves them out before
+ * building the orders: the file's triangles are exactly the ones its loader keeps.
+ */
+function dropFlat(mesh: Mesh, stored: Float32Array): { mesh: Mesh; dropped: number } {
+  const ix = mesh.indices;
+  const kept = new Uint32Array(ix.length);
+  let n = 0;
+  for (let t = 0; t < ix.length; t += 3) {
+    const a = ix[t], b = ix[t + 1], c = ix[t + 2];
+    if (a === b || b === c || a === c || triangleDoubleArea(stored, a, b, c) === 0) continue;
+    kept[n++] = a; kept[n++] = b; kept[n++] = c;
+  }
+  if (n === ix.length) return { mesh, dropped: 0 };
+  return { mesh: { ...mesh, indices: kept.slice(0, n) }, dropped: (ix.length - n) / 3 };
 }
 
 /**

@@ -12,7 +12,7 @@ import { asLoadError, ModelLoadError } from '../errors';
 import { parseGltf, primitiveTriangles, readVec3 } from '../gltf';
 import { extensionOf, modelNameOf, parseModelFile } from '../load';
 import { bakePart, type BakedPart } from './bake-part';
-import { OctosortFixedOrders, OCTOSORT_FIXED_ORDERS } from './extension';
+import { OctosortFixedOrders, OCTOSORT_FIXED_ORDERS, type BakedOrders } from './extension';
 import { getMeshoptEncoder } from './meshopt';
 
 export type Compression = 'none' | 'meshopt';
@@ -73,7 +73,7 @@ export function documentFromGeometry(name: string, raw: RawGeometry, options: Ba
   const mesh = document.createMesh(modelNameOf(name)).addPrimitive(primitive);
   document.createScene().addChild(document.createNode(modelNameOf(name)).setMesh(mesh));
   const T = part.indices.length / 3;
-  return { document, report: { primitives: 1, triangles: T, trianglesIn: part.model.report.sourceTriangles, warnings: [] } };
+  return { document, report: { primitives: 1, triangles: T, trianglesIn: part.model.report.sourceTriangles, warnings: flatWarning(part, modelNameOf(name)) } };
 }
 
 /**
@@ -112,6 +112,7 @@ export function bakeDocument(name: string, document: Document, options: BakeOpti
       const part = bakePart(`${name} ${where}`, raw, partOptions(options));
       replaceGeometry(document, mesh, primitive, part, warnings, where);
       attachOrders(document, primitive, part);
+      warnings.push(...flatWarning(part, where));
       primitives++;
       triangles += part.indices.length / 3;
       trianglesIn += part.model.report.sourceTriangles;
@@ -120,6 +121,10 @@ export function bakeDocument(name: string, document: Document, options: BakeOpti
   if (primitives === 0) throw new ModelLoadError(name, 'has no triangle primitives to bake');
   onOneBuffer(document);
   return { primitives, triangles, trianglesIn, warnings };
+}
+
+function flatWarning(part: BakedPart, where: string): string[] {
+  return part.droppedFlat ? [`${where}: left out ${part.droppedFlat} zero-area piece(s) of the split (they draw nothing, and the loader would drop them)`] : [];
 }
 
 function partOptions(options: BakeOptions) {
@@ -192,11 +197,31 @@ function onOneBuffer(document: Document): void {
 export async function writeBakedGlb(document: Document, compress: Compression): Promise<Uint8Array> {
   const io = new WebIO().registerExtensions([...KHRONOS_EXTENSIONS, OctosortFixedOrders, EXTMeshoptCompression]);
   if (compress === 'meshopt') {
+    widenOrders(document);
     io.registerDependencies({ 'meshopt.encoder': await getMeshoptEncoder() });
     document.createExtension(EXTMeshoptCompression).setRequired(true)
       .setEncoderOptions({ method: EXTMeshoptCompression.EncoderMethod.QUANTIZE });
   }
   return io.writeBinary(document);
+}
+
+/**
+ * meshopt's attribute codec needs 4-byte elements; gltf-transform pads 2-byte ones in the
+ * compressed data, but a bufferView that no vertex attribute reads may have no byteStride,
+ * so readers would then see the padding as values. Orders are therefore written as
+ * UNSIGNED_INT under meshopt (the zero high bytes cost almost nothing once compressed).
+ */
+function widenOrders(document: Document): void {
+  for (const mesh of document.getRoot().listMeshes()) {
+    for (const primitive of mesh.listPrimitives()) {
+      const orders = primitive.getExtension<BakedOrders>(OCTOSORT_FIXED_ORDERS);
+      if (!orders) continue;
+      for (const a of [...orders.listOctants(), ...orders.listOutside()]) {
+        const values = a.getArray();
+        if (values instanceof Uint16Array) a.setArray(Uint32Array.from(values));
+      }
+    }
+  }
 }
 
 /** gltf-transform takes arrays on plain ArrayBuffers; the core's arrays never sit on a SharedArrayBuffer. */

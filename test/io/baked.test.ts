@@ -1,0 +1,174 @@
+// The baked format's round trip and its reader's distrust: bake, load, compare with what the
+// in-memory path builds; then corrupt each thing the reader must check and see it named and
+// replaced by a build.
+import { beforeAll, describe, expect, it } from 'vitest';
+import { triangleDoubleArea, type Mesh, type Model } from '../../src/core/mesh';
+import { buildFixedOrders, buildOutsideOrders, fixedOrdersFor, outsideOrdersFor } from '../../src/core/orders';
+import { prepareForOrdering, type SplitMode } from '../../src/core/prepared-model';
+import { bakeModelFile } from '../../src/io/baked/write';
+import { loadModelFile } from '../../src/io/load';
+import {
+  accessorValues, crossingGridsObj, expectCloseMesh, expectSameArray, expectSameOrders, expectSameOutside, expectSameTriangles,
+  joinGlb, orderAccessor, splitGlb,
+} from './baked-helpers';
+
+const OBJ = crossingGridsObj();
+
+async function inMemory(mode: SplitMode): Promise<Model> {
+  return prepareForOrdering(await loadModelFile('grids.obj', OBJ), mode);
+}
+
+/**
+ * The reference mesh restricted to the triangles `loaded` kept, after checking that they are
+ * a subsequence of the reference's and that every one left out has (almost) no area.
+ */
+function withoutSlivers(reference: Mesh, loaded: Uint32Array, warnings: readonly string[]): Mesh {
+  const ix = reference.indices;
+  const kept: number[] = [];
+  let j = 0, dropped = 0;
+  for (let t = 0; t < ix.length; t += 3) {
+    if (j < loaded.length && ix[t] === loaded[j] && ix[t + 1] === loaded[j + 1] && ix[t + 2] === loaded[j + 2]) {
+      kept.push(ix[t], ix[t + 1], ix[t + 2]);
+      j += 3;
+    } else {
+      dropped++;
+      expect(triangleDoubleArea(reference.positions, ix[t], ix[t + 1], ix[t + 2]), `dropped triangle ${t / 3}`).toBeLessThan(1e-9);
+    }
+  }
+  expect(j, 'every loaded triangle is one of the reference').toBe(loaded.length);
+  if (dropped) expect(warnings.join('\n')).toMatch(new RegExp(`left out ${dropped} zero-area`));
+  return { ...reference, indices: Uint32Array.from(kept) };
+}
+
+async function loadBaked(glb: Uint8Array): Promise<{ model: Model; notices: string[] }> {
+  const notices: string[] = [];
+  const model = await loadModelFile('grids.glb', glb, { onNotice: (m) => notices.push(m) });
+  return { model, notices };
+}
+
+describe('baked round trip', () => {
+  for (const mode of ['none', 'all'] as const) {
+    it(`prepare=${mode}: the loaded model has the in-memory path's triangles and orders, byte for byte`, async () => {
+      const reference = await inMemory(mode);
+      const { glb, report } = await bakeModelFile('grids.obj', OBJ, { prepare: mode });
+      if (mode === 'all') expect(report.triangles, 'the split had something to cut').toBeGreaterThan(report.trianglesIn);
+      const { model, notices } = await loadBaked(glb);
+      expect(notices).toEqual([]);
+      expect(model.fixedOrders, 'orders come from the file').toBeDefined();
+      // The bake leaves out split pieces of zero area (the loader would drop them): only
+      // those, i.e. the loaded triangles are the reference's in order, minus slivers.
+      const expected = withoutSlivers(reference.mesh, model.mesh.indices, report.warnings);
+      // Unsplit, positions are the file's own floats; split vertices went to source units and back.
+      expectCloseMesh(model.mesh, expected, mode === 'none' ? 0 : 1e-6);
+      // Reach is computed from the loaded positions: exact unsplit, float32 rounding apart split.
+      expectSameOrders(model.fixedOrders!, buildFixedOrders(expected), { reachTolerance: mode === 'none' ? 0 : 1e-6 });
+      expectSameOutside(model.outsideOrders, buildOutsideOrders(expected));
+    });
+  }
+
+  it('--outside off stores the octant orders only', async () => {
+    const { glb } = await bakeModelFile('grids.obj', OBJ, { outside: false });
+    const { json } = splitGlb(glb);
+    expect(json.meshes[0].primitives[0].extensions!.OCTOSORT_fixed_orders.outside).toBeUndefined();
+    const { model, notices } = await loadBaked(glb);
+    expect(notices).toEqual([]);
+    expect(model.fixedOrders).toBeDefined();
+    expect(model.outsideOrders).toBeUndefined();
+  });
+
+  it('declares the extension used, never required', async () => {
+    const { json } = splitGlb((await bakeModelFile('grids.obj', OBJ)).glb);
+    expect(json.extensionsUsed).toContain('OCTOSORT_fixed_orders');
+    expect(json.extensionsRequired ?? []).not.toContain('OCTOSORT_fixed_orders');
+  });
+
+  // meshopt's index codec may rotate a triangle's corners (same triangle, same winding): the
+  // orders are triangle ids, so they come back exactly all the same.
+  it('meshopt: the orders come back exactly, the triangles up to a rotation of corners, and the file is smaller', async () => {
+    const plain = await bakeModelFile('grids.obj', OBJ);
+    const packed = await bakeModelFile('grids.obj', OBJ, { compress: 'meshopt' });
+    expect(splitGlb(packed.glb).json.extensionsRequired).toContain('EXT_meshopt_compression');
+    expect(packed.glb.length).toBeLessThan(plain.glb.length);
+    const a = await loadBaked(plain.glb), b = await loadBaked(packed.glb);
+    expect(b.notices).toEqual([]);
+    expectSameTriangles(b.model.mesh.indices, a.model.mesh.indices, 'mesh indices');
+    expectSameArray(b.model.mesh.positions, a.model.mesh.positions, 'positions');
+    expectSameOrders(b.model.fixedOrders!, a.model.fixedOrders!, { rotated: true });
+    expectSameOutside(b.model.outsideOrders, a.model.outsideOrders!, true);
+  });
+});
+
+describe('the reader trusts nothing', () => {
+  let glb: Uint8Array;
+  let T: number;
+  let reference: Model;
+  beforeAll(async () => {
+    glb = (await bakeModelFile('grids.obj', OBJ)).glb;
+    reference = await inMemory('none');
+    T = reference.mesh.indices.length / 3;
+  });
+
+  /** Loads a corrupted copy; the message must name the accessor, and the model must still get correct orders. */
+  async function expectRejected(corrupt: (c: ReturnType<typeof splitGlb>) => void, message: RegExp, keepsOctants = false) {
+    const copy = splitGlb(glb);
+    corrupt(copy);
+    const { model, notices } = await loadBaked(joinGlb(copy.json, copy.bin));
+    expect(notices.length, notices.join('\n')).toBe(1);
+    expect(notices[0]).toMatch(message);
+    // Falls back: nothing wrong is attached, and what the methods then build is the right thing.
+    if (keepsOctants) expect(model.fixedOrders).toBeDefined();
+    else expect(model.fixedOrders).toBeUndefined();
+    expect(model.outsideOrders).toBeUndefined();
+    expectSameOrders(fixedOrdersFor(model), buildFixedOrders(reference.mesh));
+    expectSameOutside(outsideOrdersFor(model), buildOutsideOrders(reference.mesh));
+    return notices[0];
+  }
+
+  it('an order of the wrong length', async () => {
+    let a = -1;
+    await expectRejected(({ json }) => { a = orderAccessor(json, 'octants', 2); json.accessors[a].count = T - 1; },
+      new RegExp(`accessor \\d+ \\(octant 2\\) has ${T - 1} entries; the primitive has ${T} triangles`));
+    expect(a).toBeGreaterThan(0);
+  });
+
+  it('an index out of range', async () => {
+    await expectRejected(({ json, bin }) => { accessorValues(json, bin, orderAccessor(json, 'octants', 5))[7] = T; },
+      new RegExp(`accessor \\d+ \\(octant 5\\)\\[7\\] = ${T} is not a triangle of the primitive`));
+  });
+
+  it('an order that is not a permutation', async () => {
+    await expectRejected(({ json, bin }) => {
+      const v = accessorValues(json, bin, orderAccessor(json, 'octants', 0));
+      v[10] = v[11];
+    }, /accessor \d+ \(octant 0\) is not a permutation: triangle \d+ appears twice/);
+  });
+
+  it('a permutation whose key order does not hold', async () => {
+    await expectRejected(({ json, bin }) => {
+      const v = accessorValues(json, bin, orderAccessor(json, 'octants', 6));
+      const first = v[0];
+      v[0] = v[T - 1];
+      v[T - 1] = first;
+    }, /accessor \d+ \(octant 6\) is not sorted farthest first/);
+  });
+
+  it('an order reversed: each step climbs a little, the whole climbs a lot', async () => {
+    await expectRejected(({ json, bin }) => { accessorValues(json, bin, orderAccessor(json, 'octants', 3)).reverse(); },
+      /accessor \d+ \(octant 3\) is not sorted farthest first/);
+  });
+
+  it('a reference that is not an accessor', async () => {
+    await expectRejected(({ json }) => { json.meshes[0].primitives[0].extensions!.OCTOSORT_fixed_orders.octants[4] = 9999; },
+      /octants\[4\] = 9999 is not an accessor/);
+  });
+
+  it('an order stored as floats', async () => {
+    await expectRejected(({ json }) => { json.accessors[orderAccessor(json, 'octants', 1)].componentType = 5126; },
+      /accessor \d+ \(octant 1\) is not a SCALAR accessor of UNSIGNED_SHORT or UNSIGNED_INT/);
+  });
+
+  it('a bad outside order loses the outside orders only', async () => {
+    await expectRejected(({ json, bin }) => { accessorValues(json, bin, orderAccessor(json, 'outside', 11)).fill(0); },
+      /outside orders not used: accessor \d+ \(outside 11\) is not a permutation/, true);
+  });
+});
