@@ -372,7 +372,9 @@ describe('demo page without features', () => {
       await page.addInitScript(() => {
         const get = WebGL2RenderingContext.prototype.getExtension;
         WebGL2RenderingContext.prototype.getExtension = function (this: WebGL2RenderingContext, name: string) {
-          return name === 'EXT_float_blend' || name === 'EXT_disjoint_timer_query_webgl2' ? null : get.call(this, name);
+          // Reflect.apply, not get.call: with @types/three loaded, @types/webxr adds an overload
+          // of getExtension for one literal name, and .call then rejects a plain string.
+          return name === 'EXT_float_blend' || name === 'EXT_disjoint_timer_query_webgl2' ? null : Reflect.apply(get, this, [name]);
         } as typeof get;
       });
       await page.goto(`${s.url}/index.html?method=dualpeel`);
