@@ -106,7 +106,7 @@ describe('baking a glTF scene', () => {
     }
   });
 
-  it('gives every triangle primitive its own 8 + 18 orders, valid in its own space', async () => {
+  it('gives every triangle primitive its own orders (4 + 9 stored, mirrored), valid in its own space', async () => {
     for (const glb of [plain, packed]) {
       const doc = await readBaked(glb);
       let checked = 0;
@@ -119,10 +119,11 @@ describe('baking a glTF scene', () => {
           const indices = Uint32Array.from(primitive.getIndices()!.getArray()!);
           const local = { positions, indices, normals: new Float32Array(0), bounds: computeBounds(positions) };
           const values = (list: Accessor[]) => list.map((a, i) => ({ name: `order ${i}`, values: a.getArray()! }));
-          expect(orders!.listOctants()).toHaveLength(8);
-          expect(orders!.listOutside()).toHaveLength(OUTSIDE_ORDER_COUNT);
-          expect(checkOrders(local, values(orders!.listOctants()), OCTANT_SIGNS, keyTolerance(local))).toBeNull();
-          expect(checkOrders(local, values(orders!.listOutside()), OUTSIDE_SIGNS, keyTolerance(local))).toBeNull();
+          expect(orders!.getMirrored()).toBe(true);
+          expect(orders!.listOctants()).toHaveLength(4);
+          expect(orders!.listOutside()).toHaveLength(OUTSIDE_ORDER_COUNT / 2);
+          expect(checkOrders(local, values(orders!.listOctants()), OCTANT_SIGNS.slice(0, 4), keyTolerance(local))).toBeNull();
+          expect(checkOrders(local, values(orders!.listOutside()), OUTSIDE_SIGNS.slice(0, 9), keyTolerance(local))).toBeNull();
           checked++;
         }
       }

@@ -55,7 +55,7 @@ export interface GltfJson {
   extensionsRequired?: string[];
   accessors: { bufferView?: number; byteOffset?: number; count: number; componentType: number; type: string }[];
   bufferViews: { buffer: number; byteOffset?: number; byteLength: number }[];
-  meshes: { name?: string; primitives: { extensions?: Record<string, { octants: number[]; outside?: number[] }> }[] }[];
+  meshes: { name?: string; primitives: { extensions?: Record<string, { octants: number[]; outside?: number[]; mirrored?: boolean }> }[] }[];
   [key: string]: unknown;
 }
 

@@ -3,7 +3,10 @@
 // replaced by a build.
 import { beforeAll, describe, expect, it } from 'vitest';
 import { triangleDoubleArea, type Mesh, type Model } from '../../src/core/mesh';
-import { buildFixedOrders, buildOutsideOrders, fixedOrdersFor, outsideOrdersFor } from '../../src/core/orders';
+import {
+  buildFixedOrders, buildOutsideOrders, buildOutsideTriangleOrders, fixedOrdersFor, octantSign, OUTSIDE_DIRECTIONS, outsideOrdersFor,
+} from '../../src/core/orders';
+import { triangleCentroids } from '../../src/core/sort/triangle-keys';
 import { prepareForOrdering, type SplitMode } from '../../src/core/prepared-model';
 import { bakeModelFile } from '../../src/io/baked/write';
 import { loadModelFile } from '../../src/io/load';
@@ -40,6 +43,33 @@ function withoutSlivers(reference: Mesh, loaded: Uint32Array, warnings: readonly
   return { ...reference, indices: Uint32Array.from(kept) };
 }
 
+/** Every order of `model` has, rank by rank, the key the in-memory order has (to 1e-6); the stored halves are byte-equal. */
+function expectSameKeysByRank(model: Model, reference: Mesh): void {
+  const fixed = buildFixedOrders(reference), outside = buildOutsideTriangleOrders(reference);
+  const T = reference.indices.length / 3;
+  const centroids = triangleCentroids(reference);
+  const key = (s: readonly number[], t: number) => s[0] * centroids[t * 3] + s[1] * centroids[t * 3 + 1] + s[2] * centroids[t * 3 + 2];
+  const loadedOutside = outsideTriangleOrdersOf(model);
+  for (let i = 0; i < 26; i++) {
+    const s = i < 8 ? octantSign(i) : OUTSIDE_DIRECTIONS[i - 8];
+    const got = i < 8 ? model.fixedOrders!.triangleOrder[i] : loadedOutside.subarray((i - 8) * T, (i - 7) * T);
+    const want = i < 8 ? fixed.triangleOrder[i] : outside.subarray((i - 8) * T, (i - 7) * T);
+    if (i < 4 || (i >= 8 && i < 17)) expectSameArray(got, want, `stored order ${i}`);
+    let worst = 0;
+    for (let r = 0; r < T; r++) worst = Math.max(worst, Math.abs(key(s, got[r]) - key(s, want[r])));
+    expect(worst, `order ${i}: key difference by rank`).toBeLessThan(1e-6);
+  }
+}
+
+/** The outside orders of a loaded model as rank -> triangle id (recovered from its index buffers). */
+function outsideTriangleOrdersOf(model: Model): Uint32Array {
+  const ix = model.mesh.indices, T = ix.length / 3;
+  const byTriple = new Map<string, number>();
+  for (let t = 0; t < T; t++) byTriple.set(`${ix[t * 3]},${ix[t * 3 + 1]},${ix[t * 3 + 2]}`, t);
+  const o = model.outsideOrders!.indices;
+  return Uint32Array.from({ length: o.length / 3 }, (_, r) => byTriple.get(`${o[r * 3]},${o[r * 3 + 1]},${o[r * 3 + 2]}`)!);
+}
+
 async function loadBaked(glb: Uint8Array): Promise<{ model: Model; notices: string[] }> {
   const notices: string[] = [];
   const model = await loadModelFile('grids.glb', glb, { onNotice: (m) => notices.push(m) });
@@ -60,11 +90,31 @@ describe('baked round trip', () => {
       const expected = withoutSlivers(reference.mesh, model.mesh.indices, report.warnings);
       // Unsplit, positions are the file's own floats; split vertices went to source units and back.
       expectCloseMesh(model.mesh, expected, mode === 'none' ? 0 : 1e-6);
-      // Reach is computed from the loaded positions: exact unsplit, float32 rounding apart split.
-      expectSameOrders(model.fixedOrders!, buildFixedOrders(expected), { reachTolerance: mode === 'none' ? 0 : 1e-6 });
-      expectSameOutside(model.outsideOrders, buildOutsideOrders(expected));
+      if (mode === 'none') {
+        expectSameOrders(model.fixedOrders!, buildFixedOrders(expected));
+        expectSameOutside(model.outsideOrders, buildOutsideOrders(expected));
+      } else {
+        // Split vertices went to source units and back, so the loaded positions differ by
+        // float32 rounding: the stored orders are the in-memory ones byte for byte, and the
+        // mirrored ones (rebuilt from the loaded positions' keys) may order differently only
+        // triangles whose keys tie to within that rounding.
+        expectSameKeysByRank(model, expected);
+      }
     });
   }
+
+  it('mirrored (the default) stores half the orders; unmirrored all 26; both load to the same orders', async () => {
+    const half = await bakeModelFile('grids.obj', OBJ);
+    const full = await bakeModelFile('grids.obj', OBJ, { mirrored: false });
+    const ext = (glb: Uint8Array) => splitGlb(glb).json.meshes[0].primitives[0].extensions!.OCTOSORT_fixed_orders;
+    expect([ext(half.glb).octants.length, ext(half.glb).outside!.length, ext(half.glb).mirrored]).toEqual([4, 9, true]);
+    expect([ext(full.glb).octants.length, ext(full.glb).outside!.length, ext(full.glb).mirrored]).toEqual([8, 18, undefined]);
+    expect(half.glb.length).toBeLessThan(full.glb.length * 0.7);
+    const a = await loadBaked(half.glb), b = await loadBaked(full.glb);
+    expect([...a.notices, ...b.notices]).toEqual([]);
+    expectSameOrders(a.model.fixedOrders!, b.model.fixedOrders!);
+    expectSameOutside(a.model.outsideOrders, b.model.outsideOrders!);
+  });
 
   it('--outside off stores the octant orders only', async () => {
     const { glb } = await bakeModelFile('grids.obj', OBJ, { outside: false });
@@ -132,8 +182,8 @@ describe('the reader trusts nothing', () => {
   });
 
   it('an index out of range', async () => {
-    await expectRejected(({ json, bin }) => { accessorValues(json, bin, orderAccessor(json, 'octants', 5))[7] = T; },
-      new RegExp(`accessor \\d+ \\(octant 5\\)\\[7\\] = ${T} is not a triangle of the primitive`));
+    await expectRejected(({ json, bin }) => { accessorValues(json, bin, orderAccessor(json, 'octants', 1))[7] = T; },
+      new RegExp(`accessor \\d+ \\(octant 1\\)\\[7\\] = ${T} is not a triangle of the primitive`));
   });
 
   it('an order that is not a permutation', async () => {
@@ -145,11 +195,11 @@ describe('the reader trusts nothing', () => {
 
   it('a permutation whose key order does not hold', async () => {
     await expectRejected(({ json, bin }) => {
-      const v = accessorValues(json, bin, orderAccessor(json, 'octants', 6));
+      const v = accessorValues(json, bin, orderAccessor(json, 'octants', 2));
       const first = v[0];
       v[0] = v[T - 1];
       v[T - 1] = first;
-    }, /accessor \d+ \(octant 6\) is not sorted farthest first/);
+    }, /accessor \d+ \(octant 2\) is not sorted farthest first/);
   });
 
   it('an order reversed: each step climbs a little, the whole climbs a lot', async () => {
@@ -158,8 +208,15 @@ describe('the reader trusts nothing', () => {
   });
 
   it('a reference that is not an accessor', async () => {
-    await expectRejected(({ json }) => { json.meshes[0].primitives[0].extensions!.OCTOSORT_fixed_orders.octants[4] = 9999; },
-      /octants\[4\] = 9999 is not an accessor/);
+    await expectRejected(({ json }) => { json.meshes[0].primitives[0].extensions!.OCTOSORT_fixed_orders.octants[3] = 9999; },
+      /octants\[3\] = 9999 is not an accessor/);
+  });
+
+  it('a mirrored file with all 8 octant orders listed', async () => {
+    await expectRejected(({ json }) => {
+      const ext = json.meshes[0].primitives[0].extensions!.OCTOSORT_fixed_orders;
+      ext.octants = [...ext.octants, ...ext.octants];
+    }, /8 octant orders, expected 4 \(mirrored\)/);
   });
 
   it('an order stored as floats', async () => {
@@ -168,7 +225,7 @@ describe('the reader trusts nothing', () => {
   });
 
   it('a bad outside order loses the outside orders only', async () => {
-    await expectRejected(({ json, bin }) => { accessorValues(json, bin, orderAccessor(json, 'outside', 11)).fill(0); },
-      /outside orders not used: accessor \d+ \(outside 11\) is not a permutation/, true);
+    await expectRejected(({ json, bin }) => { accessorValues(json, bin, orderAccessor(json, 'outside', 7)).fill(0); },
+      /outside orders not used: accessor \d+ \(outside 7\) is not a permutation/, true);
   });
 });

@@ -25,15 +25,18 @@ const ORDER_USAGE = 'OCTOSORT_ORDER';
 
 /** The JSON of the extension on a primitive, as the specification defines it. */
 export interface FixedOrdersDef {
-  /** 8 accessor indices: octant o's order (o = bit mask of the positive axes). */
+  /** 8 accessor indices (4 when mirrored): octant o's order (o = bit mask of the positive axes). */
   octants: number[];
-  /** 18 accessor indices, optional: outside order k (OUTSIDE_DIRECTIONS[k]). */
+  /** 18 accessor indices (9 when mirrored), optional: outside order k (OUTSIDE_DIRECTIONS[k]). */
   outside?: number[];
+  /** Only the first half of each list is stored; the rest are their mirrors (mirror.ts). Default false. */
+  mirrored?: boolean;
 }
 
 interface IBakedOrders extends IProperty {
   octants: RefList<Accessor>;
   outside: RefList<Accessor>;
+  mirrored: boolean;
 }
 
 /**
@@ -55,8 +58,11 @@ export class BakedOrders extends ExtensionProperty<IBakedOrders> {
   }
 
   protected override getDefaults(): Nullable<IBakedOrders> {
-    return Object.assign(super.getDefaults() as IProperty, { octants: new RefList<Accessor>(), outside: new RefList<Accessor>() });
+    return Object.assign(super.getDefaults() as IProperty, { octants: new RefList<Accessor>(), outside: new RefList<Accessor>(), mirrored: false });
   }
+
+  getMirrored(): boolean { return this.get('mirrored'); }
+  setMirrored(mirrored: boolean): this { return this.set('mirrored', mirrored); }
 
   listOctants(): Accessor[] { return this.listRefs('octants'); }
   listOutside(): Accessor[] { return this.listRefs('outside'); }
@@ -92,6 +98,8 @@ export class OctosortFixedOrders extends Extension {
         };
         const octants = refs('octants', def.octants);
         const outside = def.outside === undefined ? [] : refs('outside', def.outside);
+        if (def.mirrored !== undefined && typeof def.mirrored !== 'boolean') orders.problem = `${where}.mirrored is not a boolean`;
+        else orders.setMirrored(def.mirrored === true);
         if (octants && outside) {
           octants.forEach((a) => orders.addOctant(a));
           outside.forEach((a) => orders.addOutside(a));
@@ -114,6 +122,7 @@ export class OctosortFixedOrders extends Extension {
         const def: FixedOrdersDef = { octants: orders.listOctants().map(index) };
         const outside = orders.listOutside();
         if (outside.length) def.outside = outside.map(index);
+        if (orders.getMirrored()) def.mirrored = true;
         const primDef = meshDef.primitives[p];
         primDef.extensions = { ...primDef.extensions, [OCTOSORT_FIXED_ORDERS]: def };
       });

@@ -14,6 +14,8 @@ import type { GltfReadHooks } from '../gltf';
 import { checkOrders, keyTolerance, OCTANT_SIGNS, OUTSIDE_SIGNS, type StoredOrder } from './check';
 import { BakedOrders, OctosortFixedOrders, OCTOSORT_FIXED_ORDERS } from './extension';
 import { getMeshoptDecoder } from './meshopt';
+import { mirroredOrder } from './mirror';
+import type { Vec3 } from '../../core/vec';
 
 const TRIANGLE_MODES = new Set<number>([Primitive.Mode.TRIANGLES, Primitive.Mode.TRIANGLE_STRIP, Primitive.Mode.TRIANGLE_FAN]);
 
@@ -82,25 +84,43 @@ function attachOrders(document: Document, model: Model, notice: (message: string
   if (node && !keepsKeyOrder(node.getWorldMatrix())) return fallback(`node '${node.getName()}' rotates, mirrors or scales ${where} unevenly, so its orders are not the loaded mesh's`);
 
   const accessorName = (what: string) => (i: number, a: Accessor) => `accessor ${document.getRoot().listAccessors().indexOf(a)} (${what} ${i})`;
+  const mirrored = orders.getMirrored();
+  const half = (n: number) => (mirrored ? n / 2 : n);
   const octants = orders.listOctants();
-  if (octants.length !== OCTANTS) return fallback(`${where}: ${octants.length} octant orders, expected ${OCTANTS}`);
+  if (octants.length !== half(OCTANTS)) return fallback(`${where}: ${octants.length} octant orders, expected ${half(OCTANTS)}${mirrored ? ' (mirrored)' : ''}`);
   const tolerance = keyTolerance(model.mesh, sourceMagnitude(model));
   const centroids = triangleCentroids(model.mesh);
   const octantValues = readOrders(octants, accessorName('octant'));
   if (typeof octantValues === 'string') return fallback(octantValues);
-  const bad = checkOrders(model.mesh, octantValues, OCTANT_SIGNS, tolerance, centroids);
+  const bad = checkOrders(model.mesh, octantValues, OCTANT_SIGNS.slice(0, octants.length), tolerance, centroids);
   if (bad) return fallback(bad);
-  const fixedOrders = fixedOrdersFromTriangleOrders(model.mesh, concat(octantValues, T));
+  const fixedOrders = fixedOrdersFromTriangleOrders(model.mesh, complete(octantValues, OCTANT_SIGNS, mirrored, centroids, T));
 
   const outside = orders.listOutside();
   if (outside.length === 0) return { ...model, fixedOrders };
   const keepOctants = (why: string) => { notice(`${OCTOSORT_FIXED_ORDERS} outside orders not used: ${why}; the octant orders are`); return { ...model, fixedOrders }; };
-  if (outside.length !== OUTSIDE_ORDER_COUNT) return keepOctants(`${where}: ${outside.length} outside orders, expected ${OUTSIDE_ORDER_COUNT}`);
+  if (outside.length !== half(OUTSIDE_ORDER_COUNT)) return keepOctants(`${where}: ${outside.length} outside orders, expected ${half(OUTSIDE_ORDER_COUNT)}${mirrored ? ' (mirrored)' : ''}`);
   const outsideValues = readOrders(outside, accessorName('outside'));
   if (typeof outsideValues === 'string') return keepOctants(outsideValues);
-  const badOutside = checkOrders(model.mesh, outsideValues, OUTSIDE_SIGNS, tolerance, centroids);
+  const badOutside = checkOrders(model.mesh, outsideValues, OUTSIDE_SIGNS.slice(0, outside.length), tolerance, centroids);
   if (badOutside) return keepOctants(badOutside);
-  return { ...model, fixedOrders, outsideOrders: outsideOrdersFromTriangleOrders(model.mesh, concat(outsideValues, T)) };
+  return { ...model, fixedOrders, outsideOrders: outsideOrdersFromTriangleOrders(model.mesh, complete(outsideValues, OUTSIDE_SIGNS, mirrored, centroids, T)) };
+}
+
+/**
+ * All n orders back to back: the stored ones, and when mirrored the second half, order
+ * n - 1 - i being the mirror of order i (its sign vector is the negation). A mirror needs no
+ * check of its own: reversing a sequence and negating its keys keeps "no rank climbs above an
+ * earlier one by more than the tolerance", and a reversed permutation is a permutation.
+ */
+function complete(stored: readonly StoredOrder[], signs: readonly Vec3[], mirrored: boolean, centroids: Float32Array, T: number): Uint32Array {
+  const n = signs.length;
+  const all = new Uint32Array(n * T);
+  stored.forEach((o, i) => all.set(o.values, i * T));
+  if (mirrored) {
+    for (let i = 0; i < n / 2; i++) all.set(mirroredOrder(stored[i].values, centroids, signs[i]), (n - 1 - i) * T);
+  }
+  return all;
 }
 
 /** The accessors' values, or a message when one is not a SCALAR of unsigned integers. */
@@ -117,12 +137,6 @@ function readOrders(accessors: Accessor[], name: (i: number, a: Accessor) => str
     out.push({ name: name(i, a), values });
   }
   return out;
-}
-
-function concat(orders: readonly StoredOrder[], T: number): Uint32Array {
-  const all = new Uint32Array(orders.length * T);
-  orders.forEach((o, i) => all.set(o.values, i * T));
-  return all;
 }
 
 /**

@@ -22,6 +22,11 @@ export interface BakeOptions {
   readonly prepare?: SplitMode;
   /** Also store the 18 outside orders. Default true. */
   readonly outside?: boolean;
+  /**
+   * Store half of the orders and let the reader mirror the rest (mirror.ts): about half the
+   * order bytes for one key pass per order on load. Default true.
+   */
+  readonly mirrored?: boolean;
   readonly compress?: Compression;
 }
 
@@ -69,7 +74,7 @@ export function documentFromGeometry(name: string, raw: RawGeometry, options: Ba
     .setAttribute('POSITION', document.createAccessor().setType('VEC3').setArray(plain(part.positions)).setBuffer(buffer))
     .setAttribute('NORMAL', document.createAccessor().setType('VEC3').setArray(plain(part.normals)).setBuffer(buffer))
     .setIndices(indexAccessor(document, part.indices, part.positions.length / 3));
-  attachOrders(document, primitive, part);
+  attachOrders(document, primitive, part, options.mirrored ?? true);
   const mesh = document.createMesh(modelNameOf(name)).addPrimitive(primitive);
   document.createScene().addChild(document.createNode(modelNameOf(name)).setMesh(mesh));
   const T = part.indices.length / 3;
@@ -111,7 +116,7 @@ export function bakeDocument(name: string, document: Document, options: BakeOpti
       };
       const part = bakePart(`${name} ${where}`, raw, partOptions(options));
       replaceGeometry(document, mesh, primitive, part, warnings, where);
-      attachOrders(document, primitive, part);
+      attachOrders(document, primitive, part, options.mirrored ?? true);
       warnings.push(...flatWarning(part, where));
       primitives++;
       triangles += part.indices.length / 3;
@@ -161,8 +166,11 @@ function indexAccessor(document: Document, indices: Uint32Array, vertexCount: nu
   return document.createAccessor().setType('SCALAR').setArray(array).setBuffer(document.getRoot().listBuffers()[0]);
 }
 
-/** The orders as SCALAR accessors of the narrowest unsigned type that holds a triangle id. */
-function attachOrders(document: Document, primitive: Primitive, part: BakedPart): void {
+/**
+ * The orders as SCALAR accessors of the narrowest unsigned type that holds a triangle id;
+ * mirrored, only octants 0..3 and outside orders 0..8 (the others are their mirrors).
+ */
+function attachOrders(document: Document, primitive: Primitive, part: BakedPart, mirrored: boolean): void {
   const ext = document.createExtension(OctosortFixedOrders);
   const buffer = document.getRoot().listBuffers()[0];
   const T = part.indices.length / 3;
@@ -171,9 +179,10 @@ function attachOrders(document: Document, primitive: Primitive, part: BakedPart)
     return document.createAccessor(name).setType('SCALAR').setBuffer(buffer)
       .setArray(T <= 65536 ? Uint16Array.from(values) : plain(values.slice()));
   };
-  const orders = ext.createBakedOrders();
-  for (let o = 0; o < OCTANTS; o++) orders.addOctant(accessor(part.octants, o, `octosort octant ${o}`));
-  if (part.outside) for (let k = 0; k < OUTSIDE_ORDER_COUNT; k++) orders.addOutside(accessor(part.outside, k, `octosort outside ${k}`));
+  const orders = ext.createBakedOrders().setMirrored(mirrored);
+  const octants = mirrored ? OCTANTS / 2 : OCTANTS, outside = mirrored ? OUTSIDE_ORDER_COUNT / 2 : OUTSIDE_ORDER_COUNT;
+  for (let o = 0; o < octants; o++) orders.addOctant(accessor(part.octants, o, `octosort octant ${o}`));
+  if (part.outside) for (let k = 0; k < outside; k++) orders.addOutside(accessor(part.outside, k, `octosort outside ${k}`));
   primitive.setExtension(OCTOSORT_FIXED_ORDERS, orders);
 }
 
