@@ -26,5 +26,8 @@ export function parseSplitMode(text: string): SplitMode {
 export function prepareForOrdering(model: Model, mode: SplitMode, longEdgeFactor = DEFAULT_LONG_EDGE_FACTOR): PreparedModel {
   if (mode === 'none') return model;
   const { mesh, report } = prepareMesh(model.mesh, { mode, longEdgeFactor });
-  return { ...model, mesh, split: report };
+  if (mesh === model.mesh) return { ...model, split: report };
+  // Orders that came with the model (a baked file, a worker) belong to the old mesh.
+  const { fixedOrders: _f, outsideOrders: _o, ...rest } = model;
+  return { ...rest, mesh, split: report };
 }

@@ -116,6 +116,16 @@ describe('baked round trip', () => {
     expectSameOutside(a.model.outsideOrders, b.model.outsideOrders!);
   });
 
+  it('splitting a loaded baked model again drops its stored orders (they belong to the old mesh)', async () => {
+    const { model } = await loadBaked((await bakeModelFile('grids.obj', OBJ)).glb);
+    expect(model.fixedOrders).toBeDefined();
+    const split = prepareForOrdering(model, 'all');
+    expect(split.mesh.indices.length).toBeGreaterThan(model.mesh.indices.length);
+    expect(split.fixedOrders).toBeUndefined();
+    expect(split.outsideOrders).toBeUndefined();
+    expect(fixedOrdersFor(split).triangleCount).toBe(split.mesh.indices.length / 3);
+  });
+
   it('--outside off stores the octant orders only', async () => {
     const { glb } = await bakeModelFile('grids.obj', OBJ, { outside: false });
     const { json } = splitGlb(glb);
