@@ -164,6 +164,25 @@ describe('baking a glTF scene', () => {
   });
 });
 
+describe('a .gltf with an external texture', () => {
+  it('bakes without the image it could not read, says so, and stays valid', async () => {
+    const doc = sceneDocument((d) => {
+      const texture = d.createTexture('albedo').setURI('albedo.png').setMimeType('image/png').setImage(new Uint8Array([137, 80, 78, 71]));
+      d.getRoot().listMaterials()[0].setBaseColorTexture(texture);
+    });
+    const { json, resources } = await new WebIO().writeJSON(doc);
+    // One .gltf file: the buffer embedded as a data: URI, the image left outside.
+    for (const b of json.buffers ?? []) b.uri = `data:application/octet-stream;base64,${Buffer.from(resources[b.uri!]).toString('base64')}`;
+    const { glb, report } = await bakeModelFile('scene.gltf', new TextEncoder().encode(JSON.stringify(json)));
+    expect(report.warnings.join('\n')).toMatch(/texture 'albedo' refers to an external image that was not read; left out/);
+    const issues = await validate(glb);
+    expect(issues.numErrors, JSON.stringify(issues.messages.filter((m) => m.severity === 0))).toBe(0);
+    const baked = await readBaked(glb);
+    expect(baked.getRoot().listTextures()).toHaveLength(0);
+    expect(baked.getRoot().listMaterials().map((m) => m.getName())).toEqual(['red', 'blue']);
+  });
+});
+
 describe('a glTF of one primitive on one node', () => {
   const single = (place: (n: GltfNode) => void) => {
     const doc = new Document();

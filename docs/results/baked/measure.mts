@@ -30,8 +30,8 @@ async function time(f: () => Promise<unknown>): Promise<number> {
   return median(ms);
 }
 
-/** The mesh alone as a GLB: what the asset would be without the extension. */
-async function plainGlb(model: Model): Promise<Uint8Array> {
+/** The mesh alone: what the asset would be without the extension. */
+function plainDocument(model: Model): Document {
   const doc = new Document();
   const buffer = doc.createBuffer();
   const m = model.mesh;
@@ -39,7 +39,7 @@ async function plainGlb(model: Model): Promise<Uint8Array> {
     .setAttribute('POSITION', doc.createAccessor().setType('VEC3').setArray(m.positions as Float32Array<ArrayBuffer>).setBuffer(buffer))
     .setAttribute('NORMAL', doc.createAccessor().setType('VEC3').setArray(m.normals as Float32Array<ArrayBuffer>).setBuffer(buffer))
     .setIndices(doc.createAccessor().setType('SCALAR').setArray(m.positions.length / 3 <= 65536 ? Uint16Array.from(m.indices) : m.indices as Uint32Array<ArrayBuffer>).setBuffer(buffer)))));
-  return new WebIO().writeBinary(doc);
+  return doc;
 }
 
 /** Bytes per triangle per order of the orders under each encoding (all 26 orders). */
@@ -77,22 +77,22 @@ for (const name of names) {
   const loaded = fromFile ? await loadModelFile('stanford-bunny.obj', fileBytes!) : await loadBuiltinModel(name);
   const model = prepareForOrdering(loaded, prepare);
   const T = model.mesh.indices.length / 3;
-  const plain = await plainGlb(model);
+  const plain = await new WebIO().writeBinary(plainDocument(model));
+  const plainMo = await writeBakedGlb(plainDocument(model), 'meshopt');
   const raw = { positions: model.mesh.positions, indices: model.mesh.indices, normals: model.mesh.normals };
   // The model is already split: bake it with prepare none (the orders are the same either way).
   const bake = async (outside: boolean, compress: 'none' | 'meshopt') => writeBakedGlb(documentFromGeometry(`${name}.glb`, raw, { outside }).document, compress);
   const octRaw = await bake(false, 'none'), allRaw = await bake(true, 'none');
   const octMo = await bake(false, 'meshopt'), allMo = await bake(true, 'meshopt');
-  const plainMo = await writeBakedGlb(documentFromGeometry(`${name}.glb`, raw, { outside: false }).document, 'meshopt'); // reference only
-  void plainMo;
   console.log(`\n## ${name}: ${T} triangles, ${model.mesh.positions.length / 3} vertices (prepare=${prepare})`);
   if (fileBytes) console.log(`input OBJ ${kb(fileBytes.length)}`);
   const row = (label: string, b: Uint8Array) => console.log(`${label.padEnd(34)} ${kb(b.length).padStart(10)}  gzip ${kb(gzipSync(b, { level: 9 }).length).padStart(9)}  ${(b.length / T).toFixed(1)} B/tri`);
   row('plain GLB (mesh only)', plain);
-  row('baked, 8 orders', octRaw);
-  row('baked, 8 + 18 orders', allRaw);
-  row('baked, 8 orders, meshopt', octMo);
-  row('baked, 8 + 18 orders, meshopt', allMo);
+  row('plain GLB, meshopt', plainMo);
+  row('baked, 8 orders (4 stored)', octRaw);
+  row('baked, 8 + 18 (4 + 9 stored)', allRaw);
+  row('baked, 8 (4 stored), meshopt', octMo);
+  row('baked, 8 + 18 (4 + 9), meshopt', allMo);
   if (T <= 400_000) {
     console.log('orders, bytes per triangle per order:');
     for (const [k, v] of Object.entries(encodings(model))) console.log(`  ${k.padEnd(50)} ${v.toFixed(2)}`);

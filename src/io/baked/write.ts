@@ -101,6 +101,15 @@ export function bakeDocument(name: string, document: Document, options: BakeOpti
     if (ext.extensionName === 'KHR_draco_mesh_compression' || ext.extensionName === 'EXT_meshopt_compression') ext.dispose();
   }
   const warnings: string[] = [];
+  // The reader (gltf.ts) stands in an empty image for each external one, since one dropped
+  // file cannot bring its neighbours; written out, it would be a broken image.
+  for (const texture of root.listTextures()) {
+    const image = texture.getImage();
+    if (!image || image.byteLength === 0) {
+      warnings.push(`texture '${texture.getName() || texture.getURI()}' refers to an external image that was not read; left out (use a .glb or embedded images)`);
+      texture.dispose();
+    }
+  }
   let primitives = 0, triangles = 0, trianglesIn = 0;
   root.listMeshes().forEach((mesh, m) => {
     mesh.listPrimitives().forEach((primitive, p) => {
