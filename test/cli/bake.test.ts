@@ -15,8 +15,11 @@ describe('octosort bake', () => {
     const input = join(dir, 'grids.obj'), output = join(dir, 'out', 'grids.glb');
     writeFileSync(input, crossingGridsObj());
     const log = vi.spyOn(console, 'log').mockImplementation(() => {});
+    const warn = vi.spyOn(console, 'warn').mockImplementation(() => {}); // the split's warnings, if any
     const code = await main(['bake', input, output, '--prepare', 'intersections', '--outside', 'off', '--compress', 'meshopt']);
+    expect(log.mock.calls.map((c) => String(c[0])).join('\n')).toMatch(/^wrote .*grids\.glb: \d+ bytes/);
     log.mockRestore();
+    warn.mockRestore();
     expect(code).toBe(0);
     const glb = new Uint8Array(readFileSync(output));
     const { json } = splitGlb(glb);
