@@ -126,6 +126,18 @@ describe('baked round trip', () => {
     expect(fixedOrdersFor(split).triangleCount).toBe(split.mesh.indices.length / 3);
   });
 
+  it('a baked (meshopt) file bakes again with other options, leaving no old order behind', async () => {
+    const first = (await bakeModelFile('grids.obj', OBJ, { compress: 'meshopt' })).glb;
+    const again = (await bakeModelFile('grids.glb', first, { outside: false })).glb;
+    const fresh = (await bakeModelFile('grids.obj', OBJ, { outside: false })).glb;
+    expect(splitGlb(again).json.accessors.length).toBe(splitGlb(fresh).json.accessors.length);
+    const a = await loadBaked(again), b = await loadBaked(fresh);
+    expect(a.notices).toEqual([]);
+    expect(a.model.outsideOrders).toBeUndefined();
+    expectSameTriangles(a.model.mesh.indices, b.model.mesh.indices, 'mesh indices');
+    expectSameOrders(a.model.fixedOrders!, b.model.fixedOrders!, { rotated: true });
+  });
+
   it('--outside off stores the octant orders only', async () => {
     const { glb } = await bakeModelFile('grids.obj', OBJ, { outside: false });
     const { json } = splitGlb(glb);

@@ -14,6 +14,7 @@ import { extensionOf, modelNameOf, parseModelFile } from '../load';
 import { bakePart, type BakedPart } from './bake-part';
 import { OctosortFixedOrders, OCTOSORT_FIXED_ORDERS, type BakedOrders } from './extension';
 import { getMeshoptEncoder } from './meshopt';
+import { bakedReaderFor } from './read';
 
 export type Compression = 'none' | 'meshopt';
 
@@ -53,7 +54,9 @@ export async function bakeModelFile(name: string, bytes: Uint8Array, options: Ba
   try {
     if (ext === '.gltf' || ext === '.glb') {
       let input: Document | null = null;
-      await parseGltf(name, bytes, { onDocument: (d) => { input = d; } });
+      // A baked or meshopt input (re-baking with other options) needs the baked reader's extensions.
+      const hooks = (await bakedReaderFor(bytes))?.hooks ?? {};
+      await parseGltf(name, bytes, { ...hooks, onDocument: (d) => { input = d; } });
       document = input as unknown as Document;
       report = bakeDocument(name, document, options);
     } else {
@@ -124,6 +127,7 @@ export function bakeDocument(name: string, document: Document, options: BakeOpti
         normals: normal && normal.getCount() === position.getCount() ? readVec3(normal, `${where} NORMAL`) : undefined,
       };
       const part = bakePart(`${name} ${where}`, raw, partOptions(options));
+      dropOldOrders(document, primitive);
       replaceGeometry(document, mesh, primitive, part, warnings, where);
       attachOrders(document, primitive, part, options.mirrored ?? true);
       warnings.push(...flatWarning(part, where));
@@ -168,6 +172,16 @@ function replaceGeometry(document: Document, _mesh: GltfMesh, primitive: Primiti
   }
   primitive.setMode(Primitive.Mode.TRIANGLES).setIndices(indexAccessor(document, part.indices, vertexCount));
   for (const a of old) if (a.listParents().every((p) => p === document.getRoot())) a.dispose();
+}
+
+/** A re-baked file's previous orders: removed with their accessors, so none are left behind unused. */
+function dropOldOrders(document: Document, primitive: Primitive): void {
+  const old = primitive.getExtension<BakedOrders>(OCTOSORT_FIXED_ORDERS);
+  if (!old) return;
+  const accessors = [...old.listOctants(), ...old.listOutside()];
+  primitive.setExtension(OCTOSORT_FIXED_ORDERS, null);
+  old.dispose();
+  for (const a of accessors) if (a.listParents().every((p) => p === document.getRoot())) a.dispose();
 }
 
 function indexAccessor(document: Document, indices: Uint32Array, vertexCount: number): Accessor {
