@@ -150,17 +150,21 @@ describe('baking a glTF scene', () => {
     }
   });
 
-  it('opens in three.js GLTFLoader, with no plugin, as plain meshes', async () => {
-    const ab = plain.buffer.slice(plain.byteOffset, plain.byteOffset + plain.byteLength) as ArrayBuffer;
-    const gltf = await new Promise<{ scene: Object3D }>((resolve, reject) => new GLTFLoader().parse(ab, '', resolve, reject));
-    const meshes: ThreeMesh[] = [];
-    gltf.scene.traverse((o) => { if ((o as ThreeMesh).isMesh) meshes.push(o as ThreeMesh); });
-    // panels (2 primitives) on two nodes + strip's triangles; the points primitive is a Points object.
-    expect(meshes).toHaveLength(5);
+  it('opens in three.js GLTFLoader, with no octosort plugin, as plain meshes (meshopt: with three\'s own meshopt decoder)', async () => {
     const doc = await readBaked(plain);
     const expected = doc.getRoot().listMeshes()[0].listPrimitives()[0].getIndices()!.getCount();
-    expect(meshes.map((m) => m.geometry.index?.count)).toContain(expected);
-    for (const m of meshes) expect(m.geometry.getAttribute('position').count).toBeGreaterThan(0);
+    for (const glb of [plain, packed]) {
+      const ab = glb.buffer.slice(glb.byteOffset, glb.byteOffset + glb.byteLength) as ArrayBuffer;
+      await MeshoptDecoder.ready;
+      const loader = new GLTFLoader().setMeshoptDecoder(MeshoptDecoder);
+      const gltf = await new Promise<{ scene: Object3D }>((resolve, reject) => loader.parse(ab, '', resolve, reject));
+      const meshes: ThreeMesh[] = [];
+      gltf.scene.traverse((o) => { if ((o as ThreeMesh).isMesh) meshes.push(o as ThreeMesh); });
+      // panels (2 primitives) on two nodes + strip's triangles; the points primitive is a Points object.
+      expect(meshes).toHaveLength(5);
+      expect(meshes.map((m) => m.geometry.index?.count)).toContain(expected);
+      for (const m of meshes) expect(m.geometry.getAttribute('position').count).toBeGreaterThan(0);
+    }
   });
 });
 
