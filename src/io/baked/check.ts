@@ -35,7 +35,12 @@ export function keyTolerance(mesh: Mesh, magnitude = 1): number {
  * s·centroid (within `tolerance`), with s = signs[i] for order i; otherwise the first
  * problem found, naming the order.
  */
-export function checkOrders(mesh: Mesh, orders: readonly StoredOrder[], signs: readonly Vec3[], tolerance: number, centroids = triangleCentroids(mesh)): string | null {
+export function checkOrders(
+  mesh: Mesh, orders: readonly StoredOrder[], signs: readonly Vec3[], tolerance: number,
+  centroids = triangleCentroids(mesh),
+  /** When given, keysOut[i][r] receives order i's float32 key at rank r (what mirroring needs). */
+  keysOut?: readonly Float32Array[],
+): string | null {
   const T = mesh.indices.length / 3;
   if (orders.length !== signs.length) return `expected ${signs.length} orders, found ${orders.length}`;
   const seen = new Uint32Array(T); // seen[t] === i + 1: triangle t already met in order i (no reset between orders)
@@ -53,6 +58,7 @@ export function checkOrders(mesh: Mesh, orders: readonly StoredOrder[], signs: r
       if (seen[t] === stamp) return `${name} is not a permutation: triangle ${t} appears twice (again at rank ${r})`;
       seen[t] = stamp;
       const key = sx * centroids[t * 3] + sy * centroids[t * 3 + 1] + sz * centroids[t * 3 + 2];
+      if (keysOut) keysOut[i][r] = key;
       if (key > lowest + tolerance) {
         return `${name} is not sorted farthest first: rank ${r} (triangle ${t}) has key ${key}, above the key ${lowest} of an earlier rank`;
       }

@@ -21,6 +21,12 @@ export function mirroredOrder(order: ArrayLike<number>, centroids: Float32Array,
     const t = order[r] * 3;
     key[r] = sx * centroids[t] + sy * centroids[t + 1] + sz * centroids[t + 2];
   }
+  return mirroredOrderByKeys(order, key);
+}
+
+/** As mirroredOrder, given the float32 keys of `order` by rank (checkOrders collects them). */
+export function mirroredOrderByKeys(order: ArrayLike<number>, key: Float32Array): Uint32Array {
+  const T = order.length;
   const out = new Uint32Array(T);
   // Walk runs of equal keys from the back of `order`; each run is copied forwards (ids ascending).
   let w = 0;

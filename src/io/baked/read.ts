@@ -14,8 +14,7 @@ import type { GltfReadHooks } from '../gltf';
 import { checkOrders, keyTolerance, OCTANT_SIGNS, OUTSIDE_SIGNS, type StoredOrder } from './check';
 import { BakedOrders, OctosortFixedOrders, OCTOSORT_FIXED_ORDERS } from './extension';
 import { getMeshoptDecoder } from './meshopt';
-import { mirroredOrder } from './mirror';
-import type { Vec3 } from '../../core/vec';
+import { mirroredOrderByKeys } from './mirror';
 
 const TRIANGLE_MODES = new Set<number>([Primitive.Mode.TRIANGLES, Primitive.Mode.TRIANGLE_STRIP, Primitive.Mode.TRIANGLE_FAN]);
 
@@ -92,9 +91,10 @@ function attachOrders(document: Document, model: Model, notice: (message: string
   const centroids = triangleCentroids(model.mesh);
   const octantValues = readOrders(octants, accessorName('octant'));
   if (typeof octantValues === 'string') return fallback(octantValues);
-  const bad = checkOrders(model.mesh, octantValues, OCTANT_SIGNS.slice(0, octants.length), tolerance, centroids);
+  const octantKeys = keyArrays(mirrored, octants.length, T);
+  const bad = checkOrders(model.mesh, octantValues, OCTANT_SIGNS.slice(0, octants.length), tolerance, centroids, octantKeys);
   if (bad) return fallback(bad);
-  const fixedOrders = fixedOrdersFromTriangleOrders(model.mesh, complete(octantValues, OCTANT_SIGNS, mirrored, centroids, T));
+  const fixedOrders = fixedOrdersFromTriangleOrders(model.mesh, complete(octantValues, OCTANT_SIGNS.length, octantKeys, T));
 
   const outside = orders.listOutside();
   if (outside.length === 0) return { ...model, fixedOrders };
@@ -102,24 +102,27 @@ function attachOrders(document: Document, model: Model, notice: (message: string
   if (outside.length !== half(OUTSIDE_ORDER_COUNT)) return keepOctants(`${where}: ${outside.length} outside orders, expected ${half(OUTSIDE_ORDER_COUNT)}${mirrored ? ' (mirrored)' : ''}`);
   const outsideValues = readOrders(outside, accessorName('outside'));
   if (typeof outsideValues === 'string') return keepOctants(outsideValues);
-  const badOutside = checkOrders(model.mesh, outsideValues, OUTSIDE_SIGNS.slice(0, outside.length), tolerance, centroids);
+  const outsideKeys = keyArrays(mirrored, outside.length, T);
+  const badOutside = checkOrders(model.mesh, outsideValues, OUTSIDE_SIGNS.slice(0, outside.length), tolerance, centroids, outsideKeys);
   if (badOutside) return keepOctants(badOutside);
-  return { ...model, fixedOrders, outsideOrders: outsideOrdersFromTriangleOrders(model.mesh, complete(outsideValues, OUTSIDE_SIGNS, mirrored, centroids, T)) };
+  return { ...model, fixedOrders, outsideOrders: outsideOrdersFromTriangleOrders(model.mesh, complete(outsideValues, OUTSIDE_SIGNS.length, outsideKeys, T)) };
+}
+
+/** Where checkOrders leaves each stored order's keys by rank, when mirroring will need them. */
+function keyArrays(mirrored: boolean, n: number, T: number): Float32Array[] | undefined {
+  return mirrored ? Array.from({ length: n }, () => new Float32Array(T)) : undefined;
 }
 
 /**
- * All n orders back to back: the stored ones, and when mirrored the second half, order
- * n - 1 - i being the mirror of order i (its sign vector is the negation). A mirror needs no
- * check of its own: reversing a sequence and negating its keys keeps "no rank climbs above an
- * earlier one by more than the tolerance", and a reversed permutation is a permutation.
+ * All n orders back to back: the stored ones, and when mirrored (keys given) the second half,
+ * order n - 1 - i being the mirror of order i (its sign vector is the negation). A mirror
+ * needs no check of its own: reversing a sequence and negating its keys keeps "no rank climbs
+ * above an earlier one by more than the tolerance", and a reversed permutation is one.
  */
-function complete(stored: readonly StoredOrder[], signs: readonly Vec3[], mirrored: boolean, centroids: Float32Array, T: number): Uint32Array {
-  const n = signs.length;
+function complete(stored: readonly StoredOrder[], n: number, keys: readonly Float32Array[] | undefined, T: number): Uint32Array {
   const all = new Uint32Array(n * T);
   stored.forEach((o, i) => all.set(o.values, i * T));
-  if (mirrored) {
-    for (let i = 0; i < n / 2; i++) all.set(mirroredOrder(stored[i].values, centroids, signs[i]), (n - 1 - i) * T);
-  }
+  if (keys) for (let i = 0; i < n / 2; i++) all.set(mirroredOrderByKeys(stored[i].values, keys[i]), (n - 1 - i) * T);
   return all;
 }
 
