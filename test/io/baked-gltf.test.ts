@@ -10,7 +10,8 @@ import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import type { Mesh as ThreeMesh, Object3D } from 'three';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { computeBounds } from '../../src/core/mesh';
-import { OUTSIDE_ORDER_COUNT } from '../../src/core/orders';
+import { buildFixedOrders, OUTSIDE_ORDER_COUNT } from '../../src/core/orders';
+import { triangleCentroids } from '../../src/core/sort/triangle-keys';
 import { checkOrders, keyTolerance, OCTANT_SIGNS, OUTSIDE_SIGNS } from '../../src/io/baked/check';
 import { OctosortFixedOrders, OCTOSORT_FIXED_ORDERS, type BakedOrders } from '../../src/io/baked/extension';
 import { bakeModelFile } from '../../src/io/baked/write';
@@ -131,15 +132,41 @@ describe('baking a glTF scene', () => {
     }
   });
 
-  it('loads in octosort as the same merged mesh, building orders for a scene of several primitives', async () => {
+  it('loads in octosort as the same merged mesh; a rotated node makes octosort build the orders', async () => {
     const unbaked = await loadModelFile('scene.glb', input);
     const notices: string[] = [];
     const baked = await loadModelFile('scene.glb', plain, { onNotice: (m) => notices.push(m) });
     expect(baked.mesh.indices).toEqual(unbaked.mesh.indices);
     expect(baked.mesh.positions).toEqual(unbaked.mesh.positions);
     expect(notices).toHaveLength(1);
-    expect(notices[0]).toMatch(/the scene draws 5 triangle primitives/);
+    expect(notices[0]).toMatch(/node 'a' rotates, mirrors or scales mesh 'panels' primitive 0 unevenly/);
     expect(baked.fixedOrders).toBeUndefined();
+  });
+
+  it('merges the orders of several moved and evenly scaled primitives into the merged mesh\'s', async () => {
+    const moved = await writeGlb(sceneDocument((_, [, a]) => { a.setRotation([0, 0, 0, 1]); }));
+    const notices: string[] = [];
+    for (const compress of ['none', 'meshopt'] as const) {
+      const glb = (await bakeModelFile('scene.glb', moved, { compress })).glb;
+      const model = await loadModelFile('scene.glb', glb, { onNotice: (m) => notices.push(m) });
+      expect(notices).toEqual([]);
+      expect(model.fixedOrders && model.outsideOrders, 'orders from the file').toBeTruthy();
+      // Orders of the merged mesh: rank by rank the keys of a fresh build (ties may differ),
+      // i.e. valid back-to-front orders of all 5 primitives' triangles together.
+      const built = buildFixedOrders(model.mesh);
+      const T = model.mesh.indices.length / 3;
+      const c = triangleCentroids(model.mesh);
+      for (let o = 0; o < 8; o++) {
+        const s = OCTANT_SIGNS[o];
+        const key = (t: number) => s[0] * c[t * 3] + s[1] * c[t * 3 + 1] + s[2] * c[t * 3 + 2];
+        let worst = 0;
+        for (let r = 0; r < T; r++) worst = Math.max(worst, Math.abs(key(model.fixedOrders!.triangleOrder[o][r]) - key(built.triangleOrder[o][r])));
+        expect(worst, `octant ${o}`).toBeLessThan(1e-6);
+      }
+      const values = Array.from({ length: 8 }, (_, o) => ({ name: `octant ${o}`, values: model.fixedOrders!.triangleOrder[o] }));
+      expect(checkOrders(model.mesh, values, OCTANT_SIGNS, keyTolerance(model.mesh))).toBeNull();
+      expect(model.outsideOrders!.indices.length).toBe(OUTSIDE_ORDER_COUNT * 3 * T);
+    }
   });
 
   it('passes the Khronos validator with no errors, plain and meshopt', async () => {

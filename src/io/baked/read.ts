@@ -1,10 +1,11 @@
 // Reading the baked format into the project's Model. The loader (load.ts) flattens a glTF
-// scene into one mesh; the file's orders are per primitive, in the primitive's own space, so
-// they are the Model's orders exactly when the scene draws one triangle primitive once and
-// the flattening (node transform, then normalisation) maps that space to model space by a
-// translation and a positive uniform scale, which keeps every key order. Anything else (and
-// anything that fails check.ts) leaves the Model without orders, so the methods build them as
-// for any file, and a notice says why.
+// scene into one mesh; the file's orders are per primitive, in the primitive's own space.
+// When the flattening (node transform, then normalisation) maps each primitive's space to
+// model space by a translation and a positive uniform scale, which keeps every key order, a
+// primitive's orders are orders of its part of the mesh, and several parts' orders merge
+// into the mesh's (mergeOrders: no sort). A rotated or mirrored node, or anything that fails
+// check.ts, leaves the Model without orders, so the methods build them as for any file, and
+// a notice says why.
 import { Accessor, Primitive, type Document, type Node as GltfNode } from '@gltf-transform/core';
 import { EXTMeshoptCompression } from '@gltf-transform/extensions';
 import type { Model } from '../../core/mesh';
@@ -15,6 +16,7 @@ import { checkOrders, keyTolerance, OCTANT_SIGNS, OUTSIDE_SIGNS, type StoredOrde
 import { BakedOrders, OctosortFixedOrders, OCTOSORT_FIXED_ORDERS } from './extension';
 import { getMeshoptDecoder } from './meshopt';
 import { mirroredOrderByKeys } from './mirror';
+import type { Vec3 } from '../../core/vec';
 
 const TRIANGLE_MODES = new Set<number>([Primitive.Mode.TRIANGLES, Primitive.Mode.TRIANGLE_STRIP, Primitive.Mode.TRIANGLE_FAN]);
 
@@ -68,44 +70,117 @@ function jsonText(bytes: Uint8Array): string {
 function attachOrders(document: Document, model: Model, notice: (message: string) => void): Model {
   const fallback = (why: string) => { notice(`${OCTOSORT_FIXED_ORDERS} not used: ${why}; building the orders instead`); return model; };
   const instances = triangleInstances(document);
-  const withOrders = instances.filter((i) => i.primitive.getExtension(OCTOSORT_FIXED_ORDERS));
-  if (withOrders.length === 0) return model;
-  if (instances.length !== 1) {
-    return fallback(`the scene draws ${instances.length} triangle primitives, which the loader merges into one mesh (the stored orders are per primitive)`);
-  }
-  const { node, primitive, where } = instances[0];
-  const orders = primitive.getExtension<BakedOrders>(OCTOSORT_FIXED_ORDERS) as BakedOrders;
-  if (orders.problem) return fallback(orders.problem);
-  if (primitive.getMode() !== Primitive.Mode.TRIANGLES || !primitive.getIndices()) return fallback(`${where} is not an indexed TRIANGLES primitive`);
-  const T = model.mesh.indices.length / 3;
-  const stored = (primitive.getIndices() as Accessor).getCount() / 3;
-  if (stored !== T) return fallback(`${where} has ${stored} triangles but ${stored - T} of them are degenerate in the loaded mesh`);
-  if (node && !keepsKeyOrder(node.getWorldMatrix())) return fallback(`node '${node.getName()}' rotates, mirrors or scales ${where} unevenly, so its orders are not the loaded mesh's`);
+  if (!instances.some((i) => i.primitive.getExtension(OCTOSORT_FIXED_ORDERS))) return model;
 
-  const accessorName = (what: string) => (i: number, a: Accessor) => `accessor ${document.getRoot().listAccessors().indexOf(a)} (${what} ${i})`;
-  const mirrored = orders.getMirrored();
-  const half = (n: number) => (mirrored ? n / 2 : n);
-  const octants = orders.listOctants();
-  if (octants.length !== half(OCTANTS)) return fallback(`${where}: ${octants.length} octant orders, expected ${half(OCTANTS)}${mirrored ? ' (mirrored)' : ''}`);
+  // The loaded mesh is the instances' triangles back to back, in this order (gltf.ts).
+  const T = model.mesh.indices.length / 3;
+  const offsets: number[] = [];
+  let total = 0;
+  for (const { node, primitive, where } of instances) {
+    const orders = primitive.getExtension<BakedOrders>(OCTOSORT_FIXED_ORDERS);
+    if (!orders) return fallback(`${where} has no stored orders`);
+    if (orders.problem) return fallback(orders.problem);
+    if (primitive.getMode() !== Primitive.Mode.TRIANGLES || !primitive.getIndices()) return fallback(`${where} is not an indexed TRIANGLES primitive`);
+    if (node && !keepsKeyOrder(node.getWorldMatrix())) return fallback(`node '${node.getName()}' rotates, mirrors or scales ${where} unevenly, so its orders are not the loaded mesh's`);
+    offsets.push(total);
+    total += Math.floor((primitive.getIndices() as Accessor).getCount() / 3);
+  }
+  if (total !== T) return fallback(`the file has ${total} triangles but ${total - T} of them are degenerate in the loaded mesh`);
+
   const tolerance = keyTolerance(model.mesh, sourceMagnitude(model));
   const centroids = triangleCentroids(model.mesh);
-  const octantValues = readOrders(octants, accessorName('octant'));
-  if (typeof octantValues === 'string') return fallback(octantValues);
-  const octantKeys = keyArrays(mirrored, octants.length, T);
-  const bad = checkOrders(model.mesh, octantValues, OCTANT_SIGNS.slice(0, octants.length), tolerance, centroids, octantKeys);
-  if (bad) return fallback(bad);
-  const fixedOrders = fixedOrdersFromTriangleOrders(model.mesh, complete(octantValues, OCTANT_SIGNS.length, octantKeys, T));
+  const accessorName = (what: string) => (i: number, a: Accessor) => `accessor ${document.getRoot().listAccessors().indexOf(a)} (${what} ${i})`;
+  /** Instance k's n orders in its own triangle ids, or a message. */
+  const ordersOf = (k: number, list: 'octants' | 'outside'): Uint32Array | string => {
+    const { primitive, where } = instances[k];
+    const orders = primitive.getExtension<BakedOrders>(OCTOSORT_FIXED_ORDERS) as BakedOrders;
+    const n = list === 'octants' ? OCTANTS : OUTSIDE_ORDER_COUNT;
+    const signs = list === 'octants' ? OCTANT_SIGNS : OUTSIDE_SIGNS;
+    const mirrored = orders.getMirrored();
+    const accessors = list === 'octants' ? orders.listOctants() : orders.listOutside();
+    const want = mirrored ? n / 2 : n;
+    if (accessors.length !== want) return `${where}: ${accessors.length} ${list === 'octants' ? 'octant' : 'outside'} orders, expected ${want}${mirrored ? ' (mirrored)' : ''}`;
+    const values = readOrders(accessors, accessorName(list === 'octants' ? 'octant' : 'outside'));
+    if (typeof values === 'string') return values;
+    // The instance's triangles within the loaded mesh, and their centroids.
+    const Tk = (k + 1 < offsets.length ? offsets[k + 1] : T) - offsets[k];
+    const part = { ...model.mesh, indices: model.mesh.indices.subarray(offsets[k] * 3, (offsets[k] + Tk) * 3) };
+    const c = centroids.subarray(offsets[k] * 3, (offsets[k] + Tk) * 3);
+    const keys = keyArrays(mirrored, accessors.length, Tk);
+    const bad = checkOrders(part, values, signs.slice(0, accessors.length), tolerance, c, keys);
+    return bad ?? complete(values, n, keys, Tk);
+  };
+  const merged = (list: 'octants' | 'outside'): Uint32Array | string => {
+    const parts: Uint32Array[] = [];
+    for (let k = 0; k < instances.length; k++) {
+      const r = ordersOf(k, list);
+      if (typeof r === 'string') return r;
+      parts.push(r);
+    }
+    return parts.length === 1 ? parts[0] : mergeOrders(parts, offsets, centroids, list === 'octants' ? OCTANT_SIGNS : OUTSIDE_SIGNS, T);
+  };
 
-  const outside = orders.listOutside();
-  if (outside.length === 0) return { ...model, fixedOrders };
+  const octants = merged('octants');
+  if (typeof octants === 'string') return fallback(octants);
+  const fixedOrders = fixedOrdersFromTriangleOrders(model.mesh, octants);
+  const withOutside = instances.filter((i) => (i.primitive.getExtension<BakedOrders>(OCTOSORT_FIXED_ORDERS) as BakedOrders).listOutside().length > 0).length;
+  if (withOutside === 0) return { ...model, fixedOrders };
   const keepOctants = (why: string) => { notice(`${OCTOSORT_FIXED_ORDERS} outside orders not used: ${why}; the octant orders are`); return { ...model, fixedOrders }; };
-  if (outside.length !== half(OUTSIDE_ORDER_COUNT)) return keepOctants(`${where}: ${outside.length} outside orders, expected ${half(OUTSIDE_ORDER_COUNT)}${mirrored ? ' (mirrored)' : ''}`);
-  const outsideValues = readOrders(outside, accessorName('outside'));
-  if (typeof outsideValues === 'string') return keepOctants(outsideValues);
-  const outsideKeys = keyArrays(mirrored, outside.length, T);
-  const badOutside = checkOrders(model.mesh, outsideValues, OUTSIDE_SIGNS.slice(0, outside.length), tolerance, centroids, outsideKeys);
-  if (badOutside) return keepOctants(badOutside);
-  return { ...model, fixedOrders, outsideOrders: outsideOrdersFromTriangleOrders(model.mesh, complete(outsideValues, OUTSIDE_SIGNS.length, outsideKeys, T)) };
+  if (withOutside !== instances.length) return keepOctants(`${instances.length - withOutside} of ${instances.length} primitives have none`);
+  const outside = merged('outside');
+  if (typeof outside === 'string') return keepOctants(outside);
+  return { ...model, fixedOrders, outsideOrders: outsideOrdersFromTriangleOrders(model.mesh, outside) };
+}
+
+/**
+ * Several primitives' orders as orders of the loaded mesh: for each sign vector, a k-way merge
+ * of the instances' orders (their ids shifted by each instance's offset) by the key
+ * s·centroid in the loaded mesh, largest first, ties to the lower id. Each instance's order
+ * is sorted by that key to within the tolerance (its node moves and scales it evenly), and a
+ * merge of such lists is too: an element taken later is at most the tolerance above the head
+ * its list had when any earlier element was taken, and that head was not above it. O(T log k).
+ */
+function mergeOrders(parts: readonly Uint32Array[], offsets: readonly number[], centroids: Float32Array, signs: readonly Vec3[], T: number): Uint32Array {
+  const n = signs.length, k = parts.length;
+  const out = new Uint32Array(n * T);
+  const sizes = parts.map((p) => p.length / n);
+  const heap = new Int32Array(k); // instance indices, ordered by their head (key desc, id asc)
+  const pos = new Int32Array(k);
+  const headKey = new Float64Array(k), headId = new Float64Array(k);
+  for (let o = 0; o < n; o++) {
+    const [sx, sy, sz] = signs[o];
+    const load = (j: number) => {
+      const t = offsets[j] + parts[j][o * sizes[j] + pos[j]];
+      headId[j] = t;
+      headKey[j] = Math.fround(sx * centroids[t * 3] + sy * centroids[t * 3 + 1] + sz * centroids[t * 3 + 2]);
+    };
+    const before = (a: number, b: number) => headKey[a] > headKey[b] || (headKey[a] === headKey[b] && headId[a] < headId[b]);
+    let size = 0;
+    const down = (i: number) => {
+      for (;;) {
+        const l = 2 * i + 1, r = l + 1;
+        let m = i;
+        if (l < size && before(heap[l], heap[m])) m = l;
+        if (r < size && before(heap[r], heap[m])) m = r;
+        if (m === i) return;
+        const x = heap[i]; heap[i] = heap[m]; heap[m] = x;
+        i = m;
+      }
+    };
+    for (let j = 0; j < k; j++) {
+      pos[j] = 0;
+      if (sizes[j] > 0) { load(j); heap[size++] = j; }
+    }
+    for (let i = (size >> 1) - 1; i >= 0; i--) down(i);
+    for (let r = o * T; size > 0; r++) {
+      const j = heap[0];
+      out[r] = headId[j];
+      if (++pos[j] < sizes[j]) load(j);
+      else heap[0] = heap[--size];
+      down(0);
+    }
+  }
+  return out;
 }
 
 /** Where checkOrders leaves each stored order's keys by rank, when mirroring will need them. */
