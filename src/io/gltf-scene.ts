@@ -18,6 +18,7 @@ import {
   optionalIndex,
   optionalObjects,
   own,
+  quote,
   type JsonObject,
 } from './json-fields';
 
@@ -28,6 +29,8 @@ export interface Instance {
   readonly mesh: number;
   /** World matrix, column-major. */
   readonly matrix: Matrix4;
+  /** For messages: "node 'name'" (quoted short), or "nodes[3]" when it has no name. */
+  readonly node: string;
 }
 
 export interface SceneRead {
@@ -47,7 +50,7 @@ export function readScene(json: JsonObject, meshCount: number): SceneRead {
   const scenes = optionalObjects(json, 'scenes', 'scenes');
   const sceneIndex = optionalIndex(own(json, 'scene'), 'scene', scenes.length, 'scenes') ?? (scenes.length > 0 ? 0 : undefined);
   if (sceneIndex === undefined) {
-    return { instances: Array.from({ length: meshCount }, (_, mesh) => ({ mesh, matrix: IDENTITY() })), skinned: 0 };
+    return { instances: Array.from({ length: meshCount }, (_, mesh) => ({ mesh, matrix: IDENTITY(), node: 'no node (the file has no scene)' })), skinned: 0 };
   }
 
   const children = nodes.map((node, i) =>
@@ -80,7 +83,8 @@ export function readScene(json: JsonObject, meshCount: number): SceneRead {
     const world = multiply(parent, localMatrix(def, `nodes[${node}]`));
     const mesh = optionalIndex(own(def, 'mesh'), `nodes[${node}].mesh`, meshCount, 'meshes');
     if (mesh !== undefined) {
-      instances.push({ mesh, matrix: world });
+      const name = own(def, 'name');
+      instances.push({ mesh, matrix: world, node: typeof name === 'string' && name !== '' ? `node ${quote(name)}` : `nodes[${node}]` });
       if (has(def, 'skin')) skinned++;
     }
     for (let k = children[node].length - 1; k >= 0; k--) stack.push({ node: children[node][k], parent: world });

@@ -10,6 +10,14 @@
 // holding just that, renumbered. Everything else (materials, textures, images, samplers,
 // animations, cameras, skins, morph targets, unused meshes and accessors) never reaches it,
 // so it cannot fail there; what changes the picture is reported as a notice.
+//
+// Two extensions that carry geometry are followed too: EXT_meshopt_compression on the
+// bufferViews we use (the compressed range checked against its real buffer, the decoded size
+// against the view and against the densest the codec can be, so a few bytes cannot ask for
+// gigabytes), and the baked format's OCTOSORT_fixed_orders on primitives (its order accessors
+// checked like any other and carried, renumbered, for src/io/baked/read.ts). A malformed
+// OCTOSORT_fixed_orders is dropped with a notice, never fatal: the orders are optional, the
+// loader builds them when they are absent.
 import { GLB_BUFFER } from '@gltf-transform/core';
 import { formatBytes } from './budget';
 import { decodeDataUri } from './data-uri';
@@ -35,6 +43,19 @@ import {
 
 export const DRACO = 'KHR_draco_mesh_compression';
 const QUANTIZATION = 'KHR_mesh_quantization';
+export const MESHOPT = 'EXT_meshopt_compression';
+/** Same text as src/io/baked/extension.ts (not imported: that module pulls in gltf-transform classes). */
+export const FIXED_ORDERS = 'OCTOSORT_fixed_orders';
+/**
+ * The most a meshopt stream can expand: the attribute codec's densest case, an all-zero byte
+ * channel, is 2 header bits per 256 bytes (1024x; the encoder measured 1018x on 4 MiB of
+ * zeros). The index codecs expand at most 12x (a code byte per triangle) and 4x (a byte per index).
+ */
+const MESHOPT_MAX_EXPANSION = 1024;
+const MESHOPT_MODES = ['ATTRIBUTES', 'TRIANGLES', 'INDICES'] as const;
+const MESHOPT_FILTERS = ['NONE', 'OCTAHEDRAL', 'QUATERNION', 'EXPONENTIAL', 'COLOR'] as const;
+/** 8 octant and 18 outside orders at most (half of each when mirrored). */
+const MAX_ORDERS = 18;
 /** Required extensions that change only how a mesh looks, not its triangles: safe to ignore. */
 const APPEARANCE_ONLY = /^(KHR|EXT|MSFT|ADOBE|AGI|CESIUM|FB|GOOGLE|NV|OMI)_(materials?|texture|lights?|xmp|animation|techniques|image)/;
 
@@ -77,10 +98,16 @@ export interface GltfSubset {
   readonly json: JsonObject;
   readonly resources: Resources;
   readonly usesDraco: boolean;
+  /** Some carried bufferView is EXT_meshopt_compression-compressed (the decoder is needed). */
+  readonly usesMeshopt: boolean;
+  /** Some carried primitive has a (checked) OCTOSORT_fixed_orders. */
+  readonly usesFixedOrders: boolean;
+  /** Bytes the meshopt decoder will allocate (each compressed view's decoded size). */
+  readonly decodedBytes: number;
   /** Per mesh of `json.meshes`, in order, its primitives in order. */
   readonly meshes: readonly (readonly PrimitiveRead[])[];
   /** Instances of `json.meshes` (renumbered) with their world matrices. */
-  readonly instances: readonly { readonly mesh: number; readonly matrix: Matrix4 }[];
+  readonly instances: readonly { readonly mesh: number; readonly matrix: Matrix4; readonly node: string }[];
   /** Primitives of drawn meshes that are points or lines or have no POSITION. */
   readonly skipped: number;
   /** Bytes gltf-transform will allocate for the accessors' arrays (each one's dense size). */
@@ -98,9 +125,12 @@ interface AccessorRead {
 }
 
 interface BufferRead {
+  readonly index: number;
   readonly out: number;
   readonly data: Uint8Array<ArrayBuffer>;
   readonly byteLength: number;
+  /** An EXT_meshopt_compression fallback buffer without bytes: only compressed views may use it. */
+  readonly fallback: boolean;
 }
 
 interface ViewRead {
@@ -110,6 +140,8 @@ interface ViewRead {
   readonly byteOffset: number;
   readonly byteLength: number;
   readonly byteStride?: number;
+  /** Its bytes come from the meshopt decoder, not from `buffer` (which may hold none). */
+  readonly compressed: boolean;
 }
 
 type Notice = (text: string) => void;
@@ -146,6 +178,9 @@ class SubsetBuilder {
   private readonly accessorCounts: { file: number; count: number }[] = [];
   private skipped = 0;
   private usesDraco = false;
+  private usesMeshopt = false;
+  private usesFixedOrders = false;
+  private decodedBytes = 0;
   private morphs = 0;
   private droppedNormals = 0;
   private accessorBytes = 0;
@@ -163,10 +198,13 @@ class SubsetBuilder {
   build(): GltfSubset {
     const scene = readScene(this.root, this.fileMeshes.length);
     if (scene.skinned > 0) this.notice(`${scene.skinned} skinned mesh instance(s) drawn in their bind pose (skins are not applied)`);
-    const instances = scene.instances.map((instance) => ({ mesh: this.mesh(instance.mesh), matrix: instance.matrix }));
+    const instances = scene.instances.map((instance) => ({ mesh: this.mesh(instance.mesh), matrix: instance.matrix, node: instance.node }));
     if (this.morphs > 0) this.notice(`morph targets of ${this.morphs} primitive(s) ignored (drawn with their base shape)`);
     if (this.droppedNormals > 0) this.notice(`NORMAL of ${this.droppedNormals} primitive(s) unusable (not VEC3 with one per vertex); normals are computed instead`);
-    const used = [...(this.usesDraco ? [DRACO] : []), ...(this.extensionsUsed.includes(QUANTIZATION) ? [QUANTIZATION] : [])];
+    const used = [
+      ...(this.usesDraco ? [DRACO] : []), ...(this.extensionsUsed.includes(QUANTIZATION) ? [QUANTIZATION] : []),
+      ...(this.usesMeshopt ? [MESHOPT] : []), ...(this.usesFixedOrders ? [FIXED_ORDERS] : []),
+    ];
     const json: JsonObject = {
       asset: { version: '2.0' },
       ...(used.length > 0 ? { extensionsUsed: used } : {}),
@@ -176,7 +214,8 @@ class SubsetBuilder {
       meshes: this.outMeshes,
     };
     return {
-      json, resources: this.resources, usesDraco: this.usesDraco, meshes: this.meshes, instances,
+      json, resources: this.resources, usesDraco: this.usesDraco, usesMeshopt: this.usesMeshopt,
+      usesFixedOrders: this.usesFixedOrders, decodedBytes: this.decodedBytes, meshes: this.meshes, instances,
       skipped: this.skipped, accessorBytes: this.accessorBytes, accessorCounts: this.accessorCounts,
     };
   }
@@ -245,14 +284,69 @@ class SubsetBuilder {
     } else if (draco) {
       throw new FieldError(`${path}.indices`, 'is missing; a Draco-compressed primitive needs an indices accessor');
     }
+    const extensions: Record<string, unknown> = {};
     if (draco) {
       const ids: Record<string, number> = { POSITION: draco.position };
       if (hasNormals && draco.normal !== undefined) ids.NORMAL = draco.normal;
-      def.extensions = { [DRACO]: { bufferView: draco.view.out, attributes: ids } };
+      extensions[DRACO] = { bufferView: draco.view.out, attributes: ids };
     }
-    out.push(def);
     const triangles = mode === MODE_TRIANGLES ? Math.floor(elements / 3) : Math.max(0, elements - 2);
+    const orders = this.fixedOrders(primitive, path, label, triangles);
+    if (orders) extensions[FIXED_ORDERS] = orders;
+    if (Object.keys(extensions).length > 0) def.extensions = extensions;
+    out.push(def);
     return { label, mode, vertices: positionRead.count, triangles, hasNormals };
+  }
+
+  /**
+   * The primitive's OCTOSORT_fixed_orders with its order accessors carried (renumbered), or
+   * undefined when it has none or it is malformed (then a notice says why). Every order must
+   * be a SCALAR accessor of unsigned 16- or 32-bit ids, one per triangle, backed by bytes
+   * (what baked/read.ts then checks is their content). Contents are not read here.
+   */
+  private fixedOrders(primitive: JsonObject, path: string, label: string, triangles: number): JsonObject | undefined {
+    const extensions = own(primitive, 'extensions');
+    if (!isObject(extensions) || !has(extensions, FIXED_ORDERS)) return undefined;
+    const ep = `${path}.extensions.${FIXED_ORDERS}`;
+    try {
+      const def = expectObject(own(extensions, FIXED_ORDERS), ep);
+      const mirrored = optionalBoolean(own(def, 'mirrored'), `${ep}.mirrored`);
+      const list = (key: 'octants' | 'outside'): number[] => {
+        const value = own(def, key);
+        if (value === undefined && key === 'outside') return [];
+        if (!Array.isArray(value)) throw new FieldError(`${ep}.${key}`, `is ${describe(value)}; expected an array of accessor indices`);
+        if (value.length > MAX_ORDERS) throw new FieldError(`${ep}.${key}`, `has ${value.length} entries; at most ${MAX_ORDERS}`);
+        return value.map((v, i) => {
+          const p = `${ep}.${key}[${i}]`;
+          const a = index(v, p, this.fileAccessors.length, 'accessors');
+          const read = this.accessorRead(a);
+          const ap = `accessors[${a}]`;
+          if (read.type !== 'SCALAR' || (read.componentType !== 5123 && read.componentType !== 5125)) {
+            throw new FieldError(`${ap}.componentType`, `is ${read.componentType} (${read.type}); an order needs SCALAR UNSIGNED_SHORT (5123) or UNSIGNED_INT (5125)`);
+          }
+          if (read.count !== triangles) throw new FieldError(`${ap}.count`, `is ${read.count}; an order of ${label} needs one entry per triangle (${triangles})`);
+          if (own(read.json, 'normalized') === true) throw new FieldError(`${ap}.normalized`, 'is true; order entries are triangle ids');
+          if (own(read.json, 'sparse') !== undefined) throw new FieldError(`${ap}.sparse`, 'is present; orders must be stored whole');
+          if (own(read.json, 'bufferView') === undefined) throw new FieldError(`${ap}.bufferView`, 'is missing; an order must be stored');
+          return a;
+        });
+      };
+      const octants = list('octants').map((a) => this.accessor(a, false));
+      // A bad outside list costs the outside orders only (as a bad outside order does in read.ts).
+      let outside: number[] = [];
+      try {
+        outside = list('outside').map((a) => this.accessor(a, false));
+      } catch (error) {
+        if (!(error instanceof FieldError)) throw error;
+        this.notice(`${FIXED_ORDERS} outside orders of ${label} not used: ${error.message}; the octant orders are`);
+      }
+      this.usesFixedOrders = true;
+      return { octants, ...(outside.length > 0 ? { outside } : {}), ...(mirrored ? { mirrored } : {}) };
+    } catch (error) {
+      if (!(error instanceof FieldError)) throw error;
+      this.notice(`${FIXED_ORDERS} of ${label} not used: ${error.message}; the orders are built instead`);
+      return undefined;
+    }
   }
 
   /** The primitive's KHR_draco_mesh_compression, checked, or undefined when it has none. */
@@ -327,6 +421,8 @@ class SubsetBuilder {
     const part = (json: JsonObject, p: string, elementBytes: number) => {
       const view = this.view(own(json, 'bufferView'), `${p}.bufferView`);
       if (view.byteStride !== undefined) throw new FieldError(`${p}.bufferView`, `is ${view.index}, a bufferView with a byteStride; sparse data must be tightly packed`);
+      // The indices are checked below from the raw bytes, which a compressed view does not hold.
+      if (view.compressed) throw new FieldError(`${p}.bufferView`, `is ${view.index}, an ${MESHOPT} view; sparse data must be stored uncompressed`);
       const byteOffset = optionalCount(own(json, 'byteOffset'), `${p}.byteOffset`, 0);
       checkRange(`${path}.count`, n, byteOffset, elementBytes, elementBytes, view);
       return { view, byteOffset };
@@ -357,7 +453,12 @@ class SubsetBuilder {
     if (known) return known;
     const vp = `bufferViews[${v}]`;
     const json = expectObject(this.fileViews[v], vp);
+    const viewExtensions = own(json, 'extensions');
+    const meshoptValue = isObject(viewExtensions) ? own(viewExtensions, MESHOPT) : undefined;
     const buffer = this.buffer(own(json, 'buffer'), `${vp}.buffer`);
+    if (buffer.fallback && meshoptValue === undefined) {
+      throw new FieldError(`${vp}.buffer`, `is ${buffer.index}, an ${MESHOPT} fallback buffer with no bytes, but the view is not compressed`);
+    }
     const byteOffset = optionalCount(own(json, 'byteOffset'), `${vp}.byteOffset`, 0);
     const byteLength = count(own(json, 'byteLength'), `${vp}.byteLength`, 1);
     if (byteOffset + byteLength > buffer.byteLength) {
@@ -369,10 +470,44 @@ class SubsetBuilder {
       byteStride = count(strideValue, `${vp}.byteStride`, 4);
       if (byteStride > 252 || byteStride % 4 !== 0) throw new FieldError(`${vp}.byteStride`, `is ${byteStride}; expected a multiple of 4 from 4 to 252`);
     }
-    const read: ViewRead = { index: v, out: this.outViews.length, buffer, byteOffset, byteLength, byteStride };
-    this.outViews.push({ buffer: buffer.out, byteOffset, byteLength, ...(byteStride !== undefined ? { byteStride } : {}) });
+    const meshopt = meshoptValue === undefined ? undefined : this.meshopt(meshoptValue, `${vp}.extensions.${MESHOPT}`, byteLength);
+    const read: ViewRead = { index: v, out: this.outViews.length, buffer, byteOffset, byteLength, byteStride, compressed: meshopt !== undefined };
+    this.outViews.push({
+      buffer: buffer.out, byteOffset, byteLength, ...(byteStride !== undefined ? { byteStride } : {}),
+      ...(meshopt ? { extensions: { [MESHOPT]: meshopt } } : {}),
+    });
     this.viewReads.set(v, read);
     return read;
+  }
+
+  /**
+   * A view's EXT_meshopt_compression: the compressed range inside a buffer that has bytes, the
+   * decoded size (count x byteStride) equal to the view's byteLength and within what the codec
+   * can produce from that many bytes. The JSON for the new document, renumbered.
+   */
+  private meshopt(value: unknown, path: string, viewLength: number): JsonObject {
+    const m = expectObject(value, path);
+    const source = this.buffer(own(m, 'buffer'), `${path}.buffer`);
+    if (source.fallback) throw new FieldError(`${path}.buffer`, `is ${source.index}, a fallback buffer with no bytes`);
+    const byteOffset = optionalCount(own(m, 'byteOffset'), `${path}.byteOffset`, 0);
+    const byteLength = count(own(m, 'byteLength'), `${path}.byteLength`, 1);
+    if (byteOffset + byteLength > source.byteLength) {
+      throw new FieldError(`${path}.byteLength`, `is ${byteLength}: from byteOffset ${byteOffset} it ends at byte ${byteOffset + byteLength}, but buffers[${source.index}] holds ${source.byteLength}`);
+    }
+    const mode = oneOf(own(m, 'mode'), `${path}.mode`, MESHOPT_MODES);
+    const filter = own(m, 'filter') === undefined ? undefined : oneOf(own(m, 'filter'), `${path}.filter`, MESHOPT_FILTERS);
+    const n = count(own(m, 'count'), `${path}.count`, 1);
+    const stride = count(own(m, 'byteStride'), `${path}.byteStride`, 1);
+    const strideOk = mode === 'ATTRIBUTES' ? stride % 4 === 0 && stride <= 256 : stride === 2 || stride === 4;
+    if (!strideOk) throw new FieldError(`${path}.byteStride`, `is ${stride}; mode ${mode} needs ${mode === 'ATTRIBUTES' ? 'a multiple of 4 up to 256' : '2 or 4'}`);
+    if (mode === 'TRIANGLES' && n % 3 !== 0) throw new FieldError(`${path}.count`, `is ${n}; mode TRIANGLES needs a multiple of 3`);
+    if (n * stride !== viewLength) throw new FieldError(`${path}.count`, `is ${n}: ${n} x byteStride ${stride} is not the view's byteLength ${viewLength}`);
+    if (n * stride > MESHOPT_MAX_EXPANSION * byteLength) {
+      throw new FieldError(`${path}.byteLength`, `is ${byteLength}, too few bytes to decode to ${formatBytes(n * stride)} (at most ${MESHOPT_MAX_EXPANSION}x)`);
+    }
+    this.usesMeshopt = true;
+    this.decodedBytes += n * stride;
+    return { buffer: source.out, byteOffset, byteLength, byteStride: stride, count: n, mode, ...(filter !== undefined ? { filter } : {}) };
   }
 
   /**
@@ -387,6 +522,15 @@ class SubsetBuilder {
     const json = expectObject(this.fileBuffers[b], bp);
     const byteLength = count(own(json, 'byteLength'), `${bp}.byteLength`, 1);
     const uri = optionalString(own(json, 'uri'), `${bp}.uri`);
+    const extensions = own(json, 'extensions');
+    const meshopt = isObject(extensions) ? own(extensions, MESHOPT) : undefined;
+    if (uri === undefined && isObject(meshopt) && own(meshopt, 'fallback') === true) {
+      // No bytes: the decoder fills the views that use it (view() lets no other view use it).
+      const read: BufferRead = { index: b, out: this.outBuffers.length, data: new Uint8Array(0), byteLength, fallback: true };
+      this.outBuffers.push({ byteLength, extensions: { [MESHOPT]: { fallback: true } } });
+      this.bufferReads.set(b, read);
+      return read;
+    }
     let data: Uint8Array<ArrayBuffer>;
     let key: string | undefined;
     if (uri === undefined) {
@@ -405,7 +549,7 @@ class SubsetBuilder {
     }
     if (data.length < byteLength) throw new FieldError(`${bp}.byteLength`, `is ${byteLength} but the buffer holds ${data.length} bytes`);
     if (uri === undefined) this.resources[GLB_BUFFER] = data;
-    const read: BufferRead = { out: this.outBuffers.length, data, byteLength };
+    const read: BufferRead = { index: b, out: this.outBuffers.length, data, byteLength, fallback: false };
     this.outBuffers.push(key === undefined ? { byteLength } : { byteLength, uri: key });
     this.bufferReads.set(b, read);
     return read;
@@ -427,9 +571,9 @@ function strings(root: JsonObject, key: string): string[] {
 function checkRequired(required: readonly string[], notice: Notice): void {
   const ignored: string[] = [];
   for (const name of required) {
-    if (name === DRACO || name === QUANTIZATION) continue;
+    if (name === DRACO || name === QUANTIZATION || name === MESHOPT) continue;
     if (APPEARANCE_ONLY.test(name)) { ignored.push(name); continue; }
-    throw new FieldError('extensionsRequired', `lists ${quote(name)}, which this reader does not support (supported: ${DRACO}, ${QUANTIZATION})`);
+    throw new FieldError('extensionsRequired', `lists ${quote(name)}, which this reader does not support (supported: ${DRACO}, ${QUANTIZATION}, ${MESHOPT})`);
   }
   if (ignored.length > 0) {
     notice(`required extension(s) ${ignored.slice(0, 4).map((n) => quote(n)).join(', ')}${ignored.length > 4 ? ', ...' : ''} ignored: they change appearance only`);

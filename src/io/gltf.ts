@@ -9,13 +9,16 @@
 // 3. gltf-transform decodes the accessors (dequantisation, sparse, Draco), and we bake every
 //    TRIANGLES / TRIANGLE_STRIP / TRIANGLE_FAN primitive of every instance into one mesh with
 //    its world matrix (gltf-scene.ts). Points and lines are skipped.
-import { Accessor, Logger, WebIO, type Document, type Primitive } from '@gltf-transform/core';
-import { KHRONOS_EXTENSIONS } from '@gltf-transform/extensions';
+// EXT_meshopt_compression views (checked in stage 2) are decoded by gltf-transform too; the
+// baked format's reader (src/io/baked/read.ts) adds its extension through GltfReadHooks.
+import { Accessor, Logger, WebIO, type Document, type Extension, type Primitive } from '@gltf-transform/core';
+import { EXTMeshoptCompression, KHRONOS_EXTENSIONS } from '@gltf-transform/extensions';
 import type { RawGeometry } from '../core/mesh';
 import { checkBudget, DEFAULT_MEMORY_BUDGET, meshLoadBytes } from './budget';
 import { getDracoDecoder } from './draco';
+import { getMeshoptDecoder } from './baked/meshopt';
 import { asLoadError, ModelLoadError } from './errors';
-import { readGltfSubset, type GltfSubset, type PrimitiveRead } from './gltf-shape';
+import { readGltfSubset, type GltfSubset } from './gltf-shape';
 import { FieldError, isObject, own, type JsonObject } from './json-fields';
 import type { ParseOptions } from './parse-options';
 
@@ -26,13 +29,28 @@ const CHUNK_JSON = 0x4e4f534a; // 'JSON'
 const CHUNK_BIN = 0x004e4942; // 'BIN\0'
 const MODE_TRIANGLES = 4, MODE_STRIP = 5;
 
+/**
+ * For readers of extensions built on this one (the baked format, src/io/baked): gltf-transform
+ * extensions to register for the checked subset, and the document with the subset it came from
+ * (its renumbered meshes, instances and the file's accessor numbers) once the mesh is built.
+ * Only what gltf-shape.ts checked and carried reaches those extensions.
+ */
+export interface GltfReadHooks {
+  extensions?: readonly (typeof Extension)[];
+  onDocument?: (document: Document, subset: GltfSubset) => void;
+}
+
+export interface GltfParseOptions extends ParseOptions {
+  gltf?: GltfReadHooks;
+}
+
 export function isGlb(bytes: Uint8Array): boolean {
   return bytes.length >= 4 && new DataView(bytes.buffer, bytes.byteOffset, 4).getUint32(0, true) === GLB_MAGIC;
 }
 
 /** Reads a .gltf (JSON) or .glb (told apart by the GLB magic, not the extension). */
-export async function parseGltf(file: string, bytes: Uint8Array, options: ParseOptions = {}): Promise<RawGeometry> {
-  const { json, bin } = isGlb(bytes) ? splitGlb(file, bytes) : { json: parseJson(file, bytes), bin: undefined };
+export async function parseGltf(file: string, bytes: Uint8Array, options: GltfParseOptions = {}): Promise<RawGeometry> {
+  const { json, bin } = readGltfJson(file, bytes);
   let subset: GltfSubset;
   try {
     subset = readGltfSubset(json, bin, bytes.length, (text) => options.onNotice?.(`${file}: ${text}`));
@@ -45,23 +63,31 @@ export async function parseGltf(file: string, bytes: Uint8Array, options: ParseO
     for (const p of subset.meshes[mesh]) { vertices += p.vertices; triangles += p.triangles; }
   }
   // Before gltf-transform allocates the accessors' arrays and we allocate the baked mesh.
-  checkBudget(file, subset.accessorBytes + meshLoadBytes(vertices, triangles), options.memoryBudget ?? DEFAULT_MEMORY_BUDGET, { vertices, triangles });
+  checkBudget(file, subset.accessorBytes + subset.decodedBytes + meshLoadBytes(vertices, triangles), options.memoryBudget ?? DEFAULT_MEMORY_BUDGET, { vertices, triangles });
 
   let document: Document;
   try {
-    const io = new WebIO().setLogger(new Logger(Logger.Verbosity.ERROR)).registerExtensions(KHRONOS_EXTENSIONS);
-    // Only files that use Draco pay for loading the wasm decoder.
+    const io = new WebIO().setLogger(new Logger(Logger.Verbosity.ERROR)).registerExtensions([...KHRONOS_EXTENSIONS, EXTMeshoptCompression, ...(options.gltf?.extensions ?? [])]);
+    // Only files that use Draco or meshopt pay for loading the wasm decoder.
     if (subset.usesDraco) io.registerDependencies({ 'draco3d.decoder': await getDracoDecoder() });
+    if (subset.usesMeshopt) io.registerDependencies({ 'meshopt.decoder': await getMeshoptDecoder() });
     document = await io.readJSON({ json: subset.json as never, resources: subset.resources });
   } catch (error) {
     throw asLoadError(file, error, 'glTF');
   }
   checkDecodedCounts(file, document, subset);
   try {
-    return bake(file, document, subset, vertices, triangles);
+    const raw = bake(file, document, subset, vertices, triangles);
+    options.gltf?.onDocument?.(document, subset);
+    return raw;
   } catch (error) {
     throw asLoadError(file, error, 'glTF');
   }
+}
+
+/** The JSON (checked to be an object with asset.version 2.x) and the GLB BIN chunk, if any. */
+export function readGltfJson(file: string, bytes: Uint8Array): { json: JsonObject; bin?: Uint8Array<ArrayBuffer> } {
+  return isGlb(bytes) ? splitGlb(file, bytes) : { json: parseJson(file, bytes), bin: undefined };
 }
 
 /**
@@ -137,7 +163,7 @@ function bake(file: string, document: Document, subset: GltfSubset, vertexTotal:
     meshes[mesh].listPrimitives().forEach((primitive, p) => {
       const read = subset.meshes[mesh][p];
       const where = read.label;
-      const triangles = primitiveTriangles(primitive, read, where);
+      const triangles = primitiveTriangles(primitive, read.mode, where);
       const position = primitive.getAttribute('POSITION')!;
       const count = position.getCount();
       if (vertexCount + count > vertexTotal || indexCount + triangles.length > indices.length) {
@@ -173,15 +199,18 @@ function bake(file: string, document: Document, subset: GltfSubset, vertexTotal:
   return out;
 }
 
-/** The primitive's triangles as vertex indices (strips and fans converted to lists). */
-function primitiveTriangles(primitive: Primitive, read: PrimitiveRead, where: string): ArrayLike<number> {
+/**
+ * The primitive's triangles as vertex indices (strips and fans converted to lists); `mode` is
+ * a triangle mode (4, 5 or 6). Exported for the bake, which reads primitives the same way.
+ */
+export function primitiveTriangles(primitive: Primitive, mode: number, where: string): ArrayLike<number> {
   const position = primitive.getAttribute('POSITION')!;
   const accessor = primitive.getIndices();
   const order = accessor ? accessor.getArray() : null;
   if (accessor && !order) throw new Error(`${where}: indices accessor has no data`);
   const n = order ? order.length : position.getCount();
   const at = (i: number) => (order ? order[i] : i);
-  if (read.mode === MODE_TRIANGLES) {
+  if (mode === MODE_TRIANGLES) {
     // A trailing partial triangle is ignored (as GPUs do), so it cannot shift the next primitive.
     if (order) return order.length % 3 === 0 ? order : order.subarray(0, order.length - (order.length % 3));
     const seq = new Uint32Array(n - (n % 3));
@@ -192,7 +221,7 @@ function primitiveTriangles(primitive: Primitive, read: PrimitiveRead, where: st
   for (let i = 0; i + 2 < n; i++) {
     // glTF 2.0 spec, section 3.7.2.1: strip triangle i is (v[i], v[i+1+i%2], v[i+2-i%2]) and
     // fan triangle i is (v[i+1], v[i+2], v[0]); both keep the primitive's winding.
-    if (read.mode === MODE_STRIP) {
+    if (mode === MODE_STRIP) {
       out[i * 3] = at(i); out[i * 3 + 1] = at(i + 1 + (i % 2)); out[i * 3 + 2] = at(i + 2 - (i % 2));
     } else {
       out[i * 3] = at(i + 1); out[i * 3 + 1] = at(i + 2); out[i * 3 + 2] = at(0);
@@ -202,7 +231,7 @@ function primitiveTriangles(primitive: Primitive, read: PrimitiveRead, where: st
 }
 
 /** 3 floats per element, dequantised (KHR_mesh_quantization stores int8/int16, normalised or not). */
-function readVec3(accessor: Accessor, where: string): ArrayLike<number> {
+export function readVec3(accessor: Accessor, where: string): ArrayLike<number> {
   if (accessor.getElementSize() !== 3) throw new Error(`${where} is ${accessor.getType()}, expected VEC3`);
   const array = accessor.getArray();
   if (!array) throw new Error(`${where} has no data`);

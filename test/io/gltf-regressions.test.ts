@@ -44,13 +44,13 @@ const REFUSED: [string, string, string][] = [
   ['draco-no-position.gltf', 'meshes[0].primitives[0].extensions.KHR_draco_mesh_compression.attributes.POSITION',
     'meshes[0].primitives[0].extensions.KHR_draco_mesh_compression.attributes.POSITION is missing; expected a whole number >= 0'],
   ['sparse-index-out-of-range.gltf', 'accessors[0].sparse.indices', "accessors[0].sparse.indices entry 0 is 7, outside the accessor's 3 elements"],
-  ['required-meshopt.gltf', 'extensionsRequired',
-    "extensionsRequired lists 'EXT_meshopt_compression', which this reader does not support (supported: KHR_draco_mesh_compression, KHR_mesh_quantization)"],
 ];
 
 /** [file, the notices it must give]: broken only in what we do not draw, so the triangle loads. */
 const LOADED: [string, string[]][] = [
   ['triangle.gltf', []],
+  // EXT_meshopt_compression is supported since the baked format (issue 13); none of its views is compressed.
+  ['required-meshopt.gltf', []],
   ['images-not-array.gltf', []],
   ['image-bufferview-null.gltf', []],
   ['proto-image-uri.gltf', []],

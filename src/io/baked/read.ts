@@ -1,0 +1,259 @@
+// Reading the baked format into the project's Model. The loader (load.ts) flattens a glTF
+// scene into one mesh; the file's orders are per primitive, in the primitive's own space.
+// When the flattening (node transform, then normalisation) maps each primitive's space to
+// model space by a translation and a positive uniform scale, which keeps every key order, a
+// primitive's orders are orders of its part of the mesh, and several parts' orders merge
+// into the mesh's (mergeOrders: no sort). A rotated or mirrored node, or anything that fails
+// check.ts, leaves the Model without orders, so the methods build them as for any file, and
+// a notice says why.
+//
+// What this reads has been through the glTF reader's checks (gltf-shape.ts: the extension's
+// shape, its accessors' types, counts and byte ranges, meshopt views); it gets the renumbered
+// document those checks built, and the subset that says which file accessor each one was and
+// which mesh each instance draws with which world matrix, in the order gltf.ts flattens them.
+import { Accessor, Primitive, type Document } from '@gltf-transform/core';
+import type { Model } from '../../core/mesh';
+import { fixedOrdersFromTriangleOrders, OCTANTS, OUTSIDE_ORDER_COUNT, outsideOrdersFromTriangleOrders } from '../../core/orders';
+import { triangleCentroids } from '../../core/sort/triangle-keys';
+import type { GltfReadHooks } from '../gltf';
+import type { GltfSubset } from '../gltf-shape';
+import { checkOrders, keyTolerance, OCTANT_SIGNS, OUTSIDE_SIGNS, type StoredOrder } from './check';
+import { BakedOrders, OctosortFixedOrders, OCTOSORT_FIXED_ORDERS } from './extension';
+import { mirroredOrderByKeys } from './mirror';
+import type { Vec3 } from '../../core/vec';
+
+/** What a glTF read needs to also read the baked orders, and what to do with them after. */
+export interface BakedReader {
+  readonly hooks: GltfReadHooks;
+  /** The model with the file's orders attached when they are usable; `notice` hears why not. */
+  attach(model: Model, notice: (message: string) => void): Model;
+}
+
+/**
+ * A reader for a glTF or GLB whose JSON names OCTOSORT_fixed_orders, or null for any other
+ * file (which then loads exactly as before). Looks at the JSON text only.
+ */
+export function bakedReaderFor(bytes: Uint8Array): BakedReader | null {
+  if (!jsonText(bytes).includes(OCTOSORT_FIXED_ORDERS)) return null;
+  let read: { document: Document; subset: GltfSubset } | null = null;
+  const hooks: GltfReadHooks = {
+    extensions: [OctosortFixedOrders],
+    onDocument: (document, subset) => { read = { document, subset }; },
+  };
+  return {
+    hooks,
+    attach: (model, notice) => {
+      const done = read as { document: Document; subset: GltfSubset } | null;
+      if (!done || !done.subset.usesFixedOrders) return model;
+      try {
+        return attachOrders(done.document, done.subset, model, notice);
+      } catch (error) {
+        // A malformed extension must never stop the mesh from loading.
+        notice(`${OCTOSORT_FIXED_ORDERS}: ${error instanceof Error ? error.message : String(error)}; building the orders instead`);
+        return model;
+      }
+    },
+  };
+}
+
+/** The JSON chunk of a GLB (bounded by its header), or the whole text of a .gltf. */
+function jsonText(bytes: Uint8Array): string {
+  const view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+  if (bytes.length >= 20 && view.getUint32(0, true) === 0x46546c67) {
+    const length = Math.min(view.getUint32(12, true), bytes.length - 20);
+    return new TextDecoder().decode(bytes.subarray(20, 20 + length));
+  }
+  return new TextDecoder().decode(bytes);
+}
+
+function attachOrders(document: Document, subset: GltfSubset, model: Model, notice: (message: string) => void): Model {
+  const fallback = (why: string) => { notice(`${OCTOSORT_FIXED_ORDERS} not used: ${why}; building the orders instead`); return model; };
+  const instances = triangleInstances(document, subset);
+  if (!instances.some((i) => i.primitive.getExtension(OCTOSORT_FIXED_ORDERS))) return model;
+
+  // The loaded mesh is the instances' triangles back to back, in this order (gltf.ts).
+  const T = model.mesh.indices.length / 3;
+  const offsets: number[] = [];
+  let total = 0;
+  for (const { matrix, node, primitive, where } of instances) {
+    const orders = primitive.getExtension<BakedOrders>(OCTOSORT_FIXED_ORDERS);
+    if (!orders) return fallback(`${where} has no stored orders`);
+    if (orders.problem) return fallback(orders.problem);
+    if (primitive.getMode() !== Primitive.Mode.TRIANGLES || !primitive.getIndices()) return fallback(`${where} is not an indexed TRIANGLES primitive`);
+    if (!keepsKeyOrder(matrix)) return fallback(`${node} rotates, mirrors or scales ${where} unevenly, so its orders are not the loaded mesh's`);
+    offsets.push(total);
+    total += Math.floor((primitive.getIndices() as Accessor).getCount() / 3);
+  }
+  if (total !== T) return fallback(`the file has ${total} triangles but ${total - T} of them are degenerate in the loaded mesh`);
+
+  const tolerance = keyTolerance(model.mesh, sourceMagnitude(model));
+  const centroids = triangleCentroids(model.mesh);
+  // Messages name the file's accessor numbers, not the renumbered document's.
+  const fileAccessor = new Map(document.getRoot().listAccessors().map((a, i) => [a, subset.accessorCounts[i]?.file ?? i]));
+  const accessorName = (what: string) => (i: number, a: Accessor) => `accessor ${fileAccessor.get(a) ?? '?'} (${what} ${i})`;
+  /** Instance k's n orders in its own triangle ids, or a message. */
+  const ordersOf = (k: number, list: 'octants' | 'outside'): Uint32Array | string => {
+    const { primitive, where } = instances[k];
+    const orders = primitive.getExtension<BakedOrders>(OCTOSORT_FIXED_ORDERS) as BakedOrders;
+    const n = list === 'octants' ? OCTANTS : OUTSIDE_ORDER_COUNT;
+    const signs = list === 'octants' ? OCTANT_SIGNS : OUTSIDE_SIGNS;
+    const mirrored = orders.getMirrored();
+    const accessors = list === 'octants' ? orders.listOctants() : orders.listOutside();
+    const want = mirrored ? n / 2 : n;
+    if (accessors.length !== want) return `${where}: ${accessors.length} ${list === 'octants' ? 'octant' : 'outside'} orders, expected ${want}${mirrored ? ' (mirrored)' : ''}`;
+    const values = readOrders(accessors, accessorName(list === 'octants' ? 'octant' : 'outside'));
+    if (typeof values === 'string') return values;
+    // The instance's triangles within the loaded mesh, and their centroids.
+    const Tk = (k + 1 < offsets.length ? offsets[k + 1] : T) - offsets[k];
+    const part = { ...model.mesh, indices: model.mesh.indices.subarray(offsets[k] * 3, (offsets[k] + Tk) * 3) };
+    const c = centroids.subarray(offsets[k] * 3, (offsets[k] + Tk) * 3);
+    const keys = keyArrays(mirrored, accessors.length, Tk);
+    const bad = checkOrders(part, values, signs.slice(0, accessors.length), tolerance, c, keys);
+    return bad ?? complete(values, n, keys, Tk);
+  };
+  const merged = (list: 'octants' | 'outside'): Uint32Array | string => {
+    const parts: Uint32Array[] = [];
+    for (let k = 0; k < instances.length; k++) {
+      const r = ordersOf(k, list);
+      if (typeof r === 'string') return r;
+      parts.push(r);
+    }
+    return parts.length === 1 ? parts[0] : mergeOrders(parts, offsets, centroids, list === 'octants' ? OCTANT_SIGNS : OUTSIDE_SIGNS, T);
+  };
+
+  const octants = merged('octants');
+  if (typeof octants === 'string') return fallback(octants);
+  const fixedOrders = fixedOrdersFromTriangleOrders(model.mesh, octants);
+  const withOutside = instances.filter((i) => (i.primitive.getExtension<BakedOrders>(OCTOSORT_FIXED_ORDERS) as BakedOrders).listOutside().length > 0).length;
+  if (withOutside === 0) return { ...model, fixedOrders };
+  const keepOctants = (why: string) => { notice(`${OCTOSORT_FIXED_ORDERS} outside orders not used: ${why}; the octant orders are`); return { ...model, fixedOrders }; };
+  if (withOutside !== instances.length) return keepOctants(`${instances.length - withOutside} of ${instances.length} primitives have none`);
+  const outside = merged('outside');
+  if (typeof outside === 'string') return keepOctants(outside);
+  return { ...model, fixedOrders, outsideOrders: outsideOrdersFromTriangleOrders(model.mesh, outside) };
+}
+
+/**
+ * Several primitives' orders as orders of the loaded mesh: for each sign vector, a k-way merge
+ * of the instances' orders (their ids shifted by each instance's offset) by the key
+ * s·centroid in the loaded mesh, largest first, ties to the lower id. Each instance's order
+ * is sorted by that key to within the tolerance (its node moves and scales it evenly), and a
+ * merge of such lists is too: an element taken later is at most the tolerance above the head
+ * its list had when any earlier element was taken, and that head was not above it. O(T log k).
+ */
+function mergeOrders(parts: readonly Uint32Array[], offsets: readonly number[], centroids: Float32Array, signs: readonly Vec3[], T: number): Uint32Array {
+  const n = signs.length, k = parts.length;
+  const out = new Uint32Array(n * T);
+  const sizes = parts.map((p) => p.length / n);
+  const heap = new Int32Array(k); // instance indices, ordered by their head (key desc, id asc)
+  const pos = new Int32Array(k);
+  const headKey = new Float64Array(k), headId = new Float64Array(k);
+  for (let o = 0; o < n; o++) {
+    const [sx, sy, sz] = signs[o];
+    const load = (j: number) => {
+      const t = offsets[j] + parts[j][o * sizes[j] + pos[j]];
+      headId[j] = t;
+      headKey[j] = Math.fround(sx * centroids[t * 3] + sy * centroids[t * 3 + 1] + sz * centroids[t * 3 + 2]);
+    };
+    const before = (a: number, b: number) => headKey[a] > headKey[b] || (headKey[a] === headKey[b] && headId[a] < headId[b]);
+    let size = 0;
+    const down = (i: number) => {
+      for (;;) {
+        const l = 2 * i + 1, r = l + 1;
+        let m = i;
+        if (l < size && before(heap[l], heap[m])) m = l;
+        if (r < size && before(heap[r], heap[m])) m = r;
+        if (m === i) return;
+        const x = heap[i]; heap[i] = heap[m]; heap[m] = x;
+        i = m;
+      }
+    };
+    for (let j = 0; j < k; j++) {
+      pos[j] = 0;
+      if (sizes[j] > 0) { load(j); heap[size++] = j; }
+    }
+    for (let i = (size >> 1) - 1; i >= 0; i--) down(i);
+    for (let r = o * T; size > 0; r++) {
+      const j = heap[0];
+      out[r] = headId[j];
+      if (++pos[j] < sizes[j]) load(j);
+      else heap[0] = heap[--size];
+      down(0);
+    }
+  }
+  return out;
+}
+
+/** Where checkOrders leaves each stored order's keys by rank, when mirroring will need them. */
+function keyArrays(mirrored: boolean, n: number, T: number): Float32Array[] | undefined {
+  return mirrored ? Array.from({ length: n }, () => new Float32Array(T)) : undefined;
+}
+
+/**
+ * All n orders back to back: the stored ones, and when mirrored (keys given) the second half,
+ * order n - 1 - i being the mirror of order i (its sign vector is the negation). A mirror
+ * needs no check of its own: reversing a sequence and negating its keys keeps "no rank climbs
+ * above an earlier one by more than the tolerance", and a reversed permutation is one.
+ */
+function complete(stored: readonly StoredOrder[], n: number, keys: readonly Float32Array[] | undefined, T: number): Uint32Array {
+  const all = new Uint32Array(n * T);
+  stored.forEach((o, i) => all.set(o.values, i * T));
+  if (keys) for (let i = 0; i < n / 2; i++) all.set(mirroredOrderByKeys(stored[i].values, keys[i]), (n - 1 - i) * T);
+  return all;
+}
+
+/** The accessors' values, or a message when one is not a SCALAR of unsigned integers. */
+function readOrders(accessors: Accessor[], name: (i: number, a: Accessor) => string): StoredOrder[] | string {
+  const out: StoredOrder[] = [];
+  for (let i = 0; i < accessors.length; i++) {
+    const a = accessors[i];
+    const type = a.getComponentType();
+    const values = a.getArray();
+    if (a.getType() !== 'SCALAR' || (type !== Accessor.ComponentType.UNSIGNED_SHORT && type !== Accessor.ComponentType.UNSIGNED_INT) || a.getNormalized() || !values) {
+      return `${name(i, a)} is not a SCALAR accessor of UNSIGNED_SHORT or UNSIGNED_INT`;
+    }
+    if (a.getSparse()) return `${name(i, a)} is sparse (orders must be stored whole)`;
+    out.push({ name: name(i, a), values });
+  }
+  return out;
+}
+
+/**
+ * How large the file's coordinates were relative to the model's half-extent: a model far
+ * from its origin was stored with coarser float32 steps, and the key check must allow for
+ * them (see keyTolerance). 1 + |offset| * scale in the terms of Normalisation.
+ */
+function sourceMagnitude(model: Model): number {
+  const { offset, scale } = model.normalisation;
+  return 1 + Math.max(...offset.map(Math.abs)) * scale;
+}
+
+/** True when the 3x3 part of a column-major matrix is a positive multiple of the identity (to 1e-6). */
+function keepsKeyOrder(m: ArrayLike<number>): boolean {
+  const s = m[0];
+  if (!(s > 0)) return false;
+  for (let col = 0; col < 3; col++) {
+    for (let row = 0; row < 3; row++) {
+      const expected = row === col ? s : 0;
+      if (Math.abs(m[col * 4 + row] - expected) > 1e-6 * s) return false;
+    }
+  }
+  return true;
+}
+
+interface Instance { matrix: ArrayLike<number>; node: string; primitive: Primitive; where: string }
+
+/**
+ * Triangle primitives as gltf.ts flattens them: the subset's instances in order, each mesh's
+ * carried primitives (only triangle primitives with a POSITION are carried) in order.
+ */
+function triangleInstances(document: Document, subset: GltfSubset): Instance[] {
+  const meshes = document.getRoot().listMeshes();
+  const out: Instance[] = [];
+  for (const { mesh, matrix, node } of subset.instances) {
+    meshes[mesh].listPrimitives().forEach((primitive, p) => {
+      out.push({ matrix, node, primitive, where: subset.meshes[mesh][p].label });
+    });
+  }
+  return out;
+}
