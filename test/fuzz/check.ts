@@ -22,7 +22,8 @@ export async function violation(name: string, bytes: Uint8Array): Promise<string
   const started = performance.now();
   let problem: string | null;
   try {
-    const model = await loadModelFile(name, bytes);
+    // Notices are no part of the property (and the baked reader warns on the console by default).
+    const model = await loadModelFile(name, bytes, { onNotice: () => {} });
     problem = badMesh(model.mesh.positions, model.mesh.normals, model.mesh.indices);
   } catch (error) {
     problem = badError(name, error);

@@ -2,7 +2,7 @@
 // hangs for good (which no timer in its own thread can interrupt) or runs out of memory is
 // caught: before each input the child sends it, and run.ts kills a child silent too long.
 import { fuzzSeed, type FuzzFailure } from './property';
-import { dracoSeed, makeSeeds } from './seeds';
+import { bakedSeed, dracoSeed, makeSeeds } from './seeds';
 
 export interface ChildJob { seedName: string; runs: number; rngSeed: number }
 export type ChildMessage =
@@ -10,7 +10,7 @@ export type ChildMessage =
   | { type: 'done'; failure: { problem: string; input: Uint8Array } | null };
 
 const job = JSON.parse(process.argv[2] ?? '{}') as ChildJob;
-const seed = job.seedName === 'suzanne.glb' ? await dracoSeed() : makeSeeds().find((s) => s.name === job.seedName);
+const seed = job.seedName === 'suzanne.glb' ? await dracoSeed() : job.seedName === 'baked.glb' ? await bakedSeed() : makeSeeds().find((s) => s.name === job.seedName);
 if (!seed) throw new Error(`no seed named ${job.seedName}`);
 /**
  * Resolves once the message is written to the channel. Awaiting it before each load matters:

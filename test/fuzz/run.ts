@@ -64,7 +64,7 @@ function fuzzInChild(seedName: string): Promise<{ problem: string; input: Uint8A
   });
 }
 
-const names = [...makeSeeds().map((s) => s.name), 'suzanne.glb'].filter((n) => !only || n.includes(only));
+const names = [...makeSeeds().map((s) => s.name), 'suzanne.glb', 'baked.glb'].filter((n) => !only || n.includes(only));
 const outDir = fileURLToPath(new URL('../fixtures/fuzz/', import.meta.url));
 console.log(`fuzz: ${runs} runs per seed, seed ${rngSeed}, ${names.length} seed files`);
 let failed = 0;

@@ -219,6 +219,21 @@ export function makeSeeds(): Seed[] {
 }
 
 /**
+ * The OBJ seed baked (octosort bake, no compression, outside orders, mirrored): the one seed
+ * that reaches OCTOSORT_fixed_orders, its order accessors and the baked reader's checks
+ * (src/io/baked). Made with the project's own writer, so it follows the format as written.
+ */
+export async function bakedSeed(): Promise<Seed> {
+  const { bakeModelFile } = await import('../../src/io/baked/write');
+  const { glb } = await bakeModelFile('seed.obj', encode(OBJ));
+  const view = new DataView(glb.buffer, glb.byteOffset, glb.byteLength);
+  const jsonLength = view.getUint32(12, true);
+  const json: unknown = JSON.parse(new TextDecoder().decode(glb.subarray(20, 20 + jsonLength)));
+  const bin = glb.slice(28 + jsonLength, 28 + jsonLength + view.getUint32(20 + jsonLength, true));
+  return { name: 'baked.glb', kind: 'glb', bytes: glb, json, bin, countOffsets: [8, 12, 20 + jsonLength] };
+}
+
+/**
  * Blender's Suzanne as the package ships it: a Draco-compressed GLB (21 KB), the one seed that
  * reaches the Draco decoder. Not made here (that would need the Draco encoder), but fixed.
  */

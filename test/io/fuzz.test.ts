@@ -3,13 +3,17 @@
 // seeds: `npm run fuzz -- --runs N`. A failing input found either way is kept in
 // test/fixtures/ with a regression test that checks its exact message.
 import { describe, expect, it } from 'vitest';
+import { loadModelFile } from '../../src/io/load';
 import { violation } from '../fuzz/check';
 import { fuzzSeed } from '../fuzz/property';
-import { dracoSeed, makeSeeds, type Seed } from '../fuzz/seeds';
+import { bakedSeed, dracoSeed, makeSeeds, type Seed } from '../fuzz/seeds';
 
 const RNG_SEED = 16;
-/** Runs per seed: the glTF reader has the most fields to get wrong, so it gets the most. */
-const runsFor = (seed: Seed): number => (seed.json !== undefined ? 2500 : 1200);
+/**
+ * Runs per seed: the glTF reader has the most fields to get wrong, so it gets the most. The
+ * two scene seeds gave 300 runs each to the baked seed below (same total time, about).
+ */
+const runsFor = (seed: Seed): number => (seed.json !== undefined ? 2200 : 1200);
 
 describe('fuzz: mutated files load or fail with our own ModelLoadError', () => {
   const seeds = makeSeeds();
@@ -27,6 +31,17 @@ describe('fuzz: mutated files load or fail with our own ModelLoadError', () => {
     const seed = await dracoSeed();
     expect(await violation(seed.name, seed.bytes)).toBeNull();
     const failure = await fuzzSeed(seed, 250, RNG_SEED);
+    expect(failure?.message ?? null).toBeNull();
+  });
+
+  it('baked GLB (OCTOSORT_fixed_orders) mutations', async () => {
+    const seed = await bakedSeed();
+    expect(await violation(seed.name, seed.bytes)).toBeNull();
+    // The seed must reach the baked reader, or its mutations test nothing new.
+    const model = await loadModelFile(seed.name, seed.bytes, { onNotice: () => {} });
+    expect(model.fixedOrders).toBeDefined();
+    expect(model.outsideOrders).toBeDefined();
+    const failure = await fuzzSeed(seed, 600, RNG_SEED);
     expect(failure?.message ?? null).toBeNull();
   });
 });
