@@ -1,10 +1,13 @@
 // One entry point from a dropped or read file to a Model: the extension picks the format,
 // the bytes pick the variant (ASCII/binary STL, GLB/JSON glTF), prepareModel validates.
 import { prepareModel, type Model, type RawGeometry } from '../core/mesh';
+import { bakedReaderFor } from './baked/read';
+import { formatBytes } from './budget';
 import { asLoadError, ModelLoadError } from './errors';
-import { parseGltf } from './gltf';
+import { parseGltf, type GltfReadHooks } from './gltf';
 import { parseObj } from './obj';
 import { parsePly } from './ply';
+import type { ParseOptions } from './parse-options';
 import { parseStl } from './stl';
 
 /**
@@ -16,7 +19,7 @@ export const MAX_MODEL_FILE_BYTES = 1 << 30;
 
 export const MODEL_FILE_EXTENSIONS = ['.obj', '.stl', '.ply', '.gltf', '.glb'] as const;
 
-type Parser = (file: string, bytes: Uint8Array) => RawGeometry | Promise<RawGeometry>;
+type Parser = (file: string, bytes: Uint8Array, options: LoadOptions) => RawGeometry | Promise<RawGeometry>;
 
 const PARSERS: Record<(typeof MODEL_FILE_EXTENSIONS)[number], { format: string; parse: Parser }> = {
   '.obj': { format: 'OBJ', parse: parseObj },
@@ -27,15 +30,11 @@ const PARSERS: Record<(typeof MODEL_FILE_EXTENSIONS)[number], { format: string; 
   '.glb': { format: 'glTF', parse: parseGltf },
 };
 
-export interface LoadOptions {
+export interface LoadOptions extends ParseOptions {
   /** Refuse larger files (bytes). Default and ceiling in practice: MAX_MODEL_FILE_BYTES. */
   maxBytes?: number;
-}
-
-function formatBytes(n: number): string {
-  if (n >= 2 ** 30) return `${+(n / 2 ** 30).toFixed(2)} GiB`;
-  if (n >= 2 ** 20) return `${+(n / 2 ** 20).toFixed(2)} MiB`;
-  return `${n} bytes`;
+  /** What a glTF read should also read (the baked format's orders); see src/io/baked/read.ts. */
+  gltf?: GltfReadHooks;
 }
 
 /** The lower-case extension of a file name or path, with its dot ('' if none). */
@@ -64,19 +63,30 @@ export async function loadModelFile(name: string, data: ArrayBuffer | ArrayBuffe
   const bytes = ArrayBuffer.isView(data)
     ? new Uint8Array(data.buffer, data.byteOffset, data.byteLength)
     : new Uint8Array(data);
-  const raw = await parseModelFile(name, bytes, options);
+  // A baked glTF (src/io/baked) brings its orders: read them with the geometry, attach them after.
+  const sniff = entryFor(name)?.format === 'glTF' && bytes.byteLength <= (options.maxBytes ?? MAX_MODEL_FILE_BYTES);
+  const baked = sniff ? bakedReaderFor(bytes) : null;
+  const raw = await parseModelFile(name, bytes, baked ? { ...options, gltf: baked.hooks } : options);
+  let model: Model;
   try {
-    return prepareModel(modelNameOf(name), name, raw);
+    model = prepareModel(modelNameOf(name), name, raw);
   } catch (error) {
     throw asLoadError(name, error);
   }
+  // Why stored orders were not used matters to whoever baked the file: default console.warn.
+  const notice = options.onNotice ?? console.warn;
+  return baked ? baked.attach(model, (m) => notice(`${name}: ${m}`)) : model;
+}
+
+function entryFor(name: string): { format: string; parse: Parser } | undefined {
+  return (PARSERS as Record<string, { format: string; parse: Parser } | undefined>)[extensionOf(name)];
 }
 
 /** The raw geometry of a model file, before prepareModel (for tools that want source units). */
 export async function parseModelFile(name: string, bytes: Uint8Array, options: LoadOptions = {}): Promise<RawGeometry> {
   const maxBytes = options.maxBytes ?? MAX_MODEL_FILE_BYTES;
   const ext = extensionOf(name);
-  const entry = (PARSERS as Record<string, { format: string; parse: Parser } | undefined>)[ext];
+  const entry = entryFor(name);
   if (!entry) {
     const what = ext ? `unknown file extension '${ext}'` : 'no file extension';
     throw new ModelLoadError(name, `${what}; supported: ${MODEL_FILE_EXTENSIONS.join(', ')}`);
@@ -86,7 +96,7 @@ export async function parseModelFile(name: string, bytes: Uint8Array, options: L
   }
   if (bytes.byteLength === 0) throw new ModelLoadError(name, 'file is empty');
   try {
-    return await entry.parse(name, bytes);
+    return await entry.parse(name, bytes, options);
   } catch (error) {
     // A parser's own errors pass through; anything else (a bug, a library exception) is
     // labelled with the format so the message still says which file and which reader.
