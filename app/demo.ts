@@ -208,9 +208,12 @@ export class Demo {
     for (const file of files) {
       this.loads++;
       try {
-        const name = await this.library.addFile(file, this.settings.prepare, (p) => this.notices.showProgress(progressLabel(file.name, p), p.fraction));
+        const said: string[] = [];
+        this.notices.hideNotices();
+        const name = await this.library.addFile(file, this.settings.prepare, (p) => this.notices.showProgress(progressLabel(file.name, p), p.fraction), (m) => said.push(m));
         this.menu.setScenes(this.library.names());
         this.notices.hideError();
+        this.notices.showNotices(said);
         await this.selectScene(name);
       } catch (e) {
         this.notices.showError((e as Error).message);

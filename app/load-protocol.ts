@@ -14,6 +14,8 @@ export type LoadStage = 'read' | 'parse' | 'split' | 'orders';
 export type LoadReply =
   | { type: 'progress'; stage: LoadStage; loaded: number; total: number }
   | { type: 'parsed'; scene: Scene }
+  /** What the loader skipped or changed in a file that loads (LoadOptions.onNotice). */
+  | { type: 'notice'; message: string }
   | { type: 'error'; message: string };
 
 /**

@@ -44,7 +44,7 @@ async function parse(job: LoadJob): Promise<Scene> {
   if (job.kind === 'scene') return loadScene(job.name);
   const bytes = await readWithProgress(job.file);
   post({ type: 'progress', stage: 'parse', loaded: 0, total: 1 });
-  return singleModelScene(await loadModelFile(job.file.name, bytes));
+  return singleModelScene(await loadModelFile(job.file.name, bytes, { onNotice: (message) => post({ type: 'notice', message }) }));
 }
 
 self.addEventListener('message', async (e: MessageEvent) => {

@@ -14,24 +14,28 @@ export interface LoadProgress {
   fraction: number | null;
 }
 
-export async function loadInWorker(job: LoadJob, onProgress: (p: LoadProgress) => void): Promise<Scene> {
+export async function loadInWorker(job: LoadJob, onProgress: (p: LoadProgress) => void, onNotice: (message: string) => void = () => {}): Promise<Scene> {
   const what = job.kind === 'file' ? job.file.name : job.name;
   const worker = new Worker(new URL('./load-worker.ts', import.meta.url), { type: 'module' });
   try {
     const orders = new OctosortWorker(worker);
-    const scene = await parseInWorker(worker, job, what, onProgress);
+    const scene = await parseInWorker(worker, job, what, onProgress, onNotice);
     return await withOrders(scene, orders, job.prepare, what, onProgress);
   } finally {
     worker.terminate();
   }
 }
 
-function parseInWorker(worker: Worker, job: LoadJob, what: string, onProgress: (p: LoadProgress) => void): Promise<Scene> {
+function parseInWorker(worker: Worker, job: LoadJob, what: string, onProgress: (p: LoadProgress) => void, onNotice: (message: string) => void): Promise<Scene> {
   return new Promise<Scene>((resolve, reject) => {
     const onMessage = (e: MessageEvent<LoadReply>) => {
       const r = e.data;
       if (r.type === 'progress') {
         onProgress({ stage: r.stage, fraction: r.stage === 'read' && r.total > 0 ? r.loaded / r.total : null });
+        return;
+      }
+      if (r.type === 'notice') {
+        onNotice(r.message);
         return;
       }
       if (r.type !== 'parsed' && r.type !== 'error') return; // octosort/worker's replies

@@ -10,6 +10,7 @@ export class Notices {
   private readonly barProgress: HTMLProgressElement;
   private readonly error: HTMLElement;
   private readonly errorText: HTMLElement;
+  private readonly notice: HTMLElement;
 
   constructor(messageBox: HTMLElement) {
     this.message = messageBox;
@@ -30,7 +31,13 @@ export class Notices {
     close.title = 'Dismiss';
     close.addEventListener('click', () => (this.error.hidden = true));
     this.error.append(this.errorText, close);
-    dock.append(this.bar, this.error);
+    // What a loader skipped or changed in a file that still loaded (animations ignored, a
+    // baked file's orders rebuilt): information, not an error.
+    this.notice = el('div', 'load-notice');
+    this.notice.id = 'load-notice';
+    this.notice.setAttribute('role', 'status');
+    this.notice.hidden = true;
+    dock.append(this.bar, this.error, this.notice);
     document.body.appendChild(dock);
   }
 
@@ -63,6 +70,19 @@ export class Notices {
 
   hideError(): void {
     this.error.hidden = true;
+  }
+
+  /** The loader's notices for the file just loaded (at most 5 lines; the rest counted). */
+  showNotices(messages: readonly string[]): void {
+    if (messages.length === 0) return this.hideNotices();
+    const shown = messages.slice(0, 5);
+    if (messages.length > 5) shown.push(`(and ${messages.length - 5} more)`);
+    this.notice.textContent = shown.join('\n');
+    this.notice.hidden = false;
+  }
+
+  hideNotices(): void {
+    this.notice.hidden = true;
   }
 
   get errorShown(): string | null {

@@ -33,8 +33,8 @@ export class SceneLibrary {
    * file name, with a counter when that is taken (the same file dropped twice). A file that
    * does not load rejects and adds nothing.
    */
-  async addFile(file: File, prepare: SplitMode, onProgress: ProgressListener): Promise<string> {
-    const scene = await loadInWorker({ kind: 'file', file, prepare }, onProgress);
+  async addFile(file: File, prepare: SplitMode, onProgress: ProgressListener, onNotice?: (message: string) => void): Promise<string> {
+    const scene = await loadInWorker({ kind: 'file', file, prepare }, onProgress, onNotice);
     let name = file.name;
     for (let k = 2; this.has(name); k++) name = `${file.name} (${k})`;
     this.files.set(name, file);

@@ -14,6 +14,13 @@ export { parseStl } from './stl';
 export { parsePly } from './ply';
 export { parseGltf } from './gltf';
 export type { DracoSource } from './draco';
+// The baked format (docs/OCTOSORT_fixed_orders): write a GLB whose meshes carry their fixed
+// orders; loadModelFile reads them back (checked, with a fallback to building them).
+export type { BakeOptions, BakeReport, BakeResult, Compression } from './baked/write';
+export { bakeModelFile } from './baked/write';
+export { OCTOSORT_FIXED_ORDERS, OctosortFixedOrders } from './baked/extension';
 export { configureDraco } from './draco';
+export type { ParseOptions } from './parse-options';
+export { DEFAULT_MEMORY_BUDGET } from './budget';
 export type { Model, RawGeometry, Normalisation, MeshReport } from '../core/mesh';
 export { prepareModel } from '../core/mesh';

@@ -1,3 +1,5 @@
+import { readFileSync } from 'node:fs';
+import { resolve } from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { PNG } from 'pngjs';
 import { HeadlessSession } from '../../cli/headless';
@@ -208,6 +210,19 @@ describe('demo page', () => {
     await s.page.waitForFunction(() => (window as unknown as { octosortDemo: DemoTestHook }).octosortDemo.state().settings.scene === 'tetra.stl', null, { timeout: 60_000 });
     await settle(2);
     expect((await demo<ReturnType<DemoTestHook['stats']>>('stats()')).triangles).toBe(4);
+    expect(s.errors).toEqual([]);
+  });
+
+  it('a file that loads with notices (animations ignored) shows them, and renders', async () => {
+    await open('?scene=sphere');
+    await settle();
+    const text = readFileSync(resolve(__dirname, '../fixtures/gltf/malformed-animations.gltf'), 'utf8');
+    await dropFiles([{ name: 'malformed-animations.gltf', text }]);
+    const notice = s.page.locator('#load-notice');
+    await notice.waitFor({ state: 'visible', timeout: 60_000 });
+    expect(await notice.textContent()).toBe('malformed-animations.gltf: 2 animations ignored (the mesh is drawn at rest)');
+    await expect.poll(async () => (await state()).settings.scene, { timeout: 30_000 }).toBe('malformed-animations.gltf');
+    expect(await s.page.locator('#load-error').isHidden()).toBe(true);
     expect(s.errors).toEqual([]);
   });
 

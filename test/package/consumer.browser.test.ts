@@ -84,7 +84,7 @@ describe('the packed tarball', () => {
 
   it('keeps the dependencies of a user\'s app to what the library needs at run time', () => {
     expect(Object.keys(libraryManifest.dependencies).sort()).toEqual(['gl-matrix', 'robust-predicates']);
-    expect(Object.keys(libraryManifest.peerDependencies).sort()).toEqual(['@gltf-transform/core', '@gltf-transform/extensions', 'draco3d', 'three']);
+    expect(Object.keys(libraryManifest.peerDependencies).sort()).toEqual(['@gltf-transform/core', '@gltf-transform/extensions', 'draco3d', 'meshoptimizer', 'three']);
     for (const tool of ['vite', 'playwright-core', 'pngjs', 'tsx', 'lil-gui', 'vitest', 'typescript']) {
       expect(statSafe(join(project, 'node_modules', tool)), `${tool} installed into the consumer`).toBe(false);
     }
