@@ -8,6 +8,9 @@ import type { Scene } from '../src/core/scene';
 import { OctosortWorker } from '../src/worker/client';
 import { receivedScene, type LoadJob, type LoadReply, type LoadStage } from './load-protocol';
 
+/** How often the loader asked octosort/worker for orders (a baked file needs none; tests). */
+export const loaderStats = { orderBuilds: 0 };
+
 export interface LoadProgress {
   stage: LoadStage;
   /** 0..1 within the stage; null where the stage cannot tell (parsing, splitting). */
@@ -60,7 +63,11 @@ async function withOrders(scene: Scene, orders: OctosortWorker, prepare: SplitMo
   const objects = [];
   for (const o of scene.objects) {
     let model = done.get(o.model);
+    // A baked file (docs/OCTOSORT_fixed_orders) arrives with its orders, checked by the
+    // reader: without preprocessing there is nothing to build.
+    if (!model && prepare === 'none' && o.model.fixedOrders) model = o.model;
     if (!model) {
+      loaderStats.orderBuilds++;
       const r = await orders
         .build(o.model.mesh, { prepare, outside: 'auto', transferInput: true, onProgress: (stage) => onProgress({ stage: stage === 'prepare' ? 'split' : 'orders', fraction: null }) })
         .catch((e: unknown) => {

@@ -1,6 +1,7 @@
 // window.octosortDemo: what the browser tests read (and the settings they change) without
 // scraping the menu. Plain JSON values only, so they cross page.evaluate unchanged.
 import type { Demo } from './demo';
+import { loaderStats } from './model-loader';
 import type { Notices } from './notices';
 import { CAMERA_MODES, type CameraMode } from './settings';
 
@@ -21,6 +22,8 @@ export interface DemoTestHook {
   change(key: string, value: unknown): boolean;
   /** GPU bytes held by every live resource of the context (the leak check). */
   gpuBytes(): number;
+  /** Order builds the loader asked octosort/worker for so far. */
+  orderBuilds(): number;
   /** The budget's estimate for what is shown, and what the scene and methods hold. */
   gpuEstimate(): { estimate: number; held: number } | null;
   prebuiltOrders(): ReturnType<Demo['prebuiltOrders']>;
@@ -43,6 +46,7 @@ export function installTestHook(demo: Demo, notices: Notices): void {
     setCameraMode: (mode) => (CAMERA_MODES as readonly string[]).includes(mode) && demo.change('camera', mode),
     change: (key, value) => demo.change(key as never, value as never),
     gpuBytes: () => demo.gpuBytes,
+    orderBuilds: () => loaderStats.orderBuilds,
     gpuEstimate: () => demo.gpuEstimate(),
   };
   (window as unknown as { octosortDemo: DemoTestHook }).octosortDemo = hook;

@@ -1,5 +1,6 @@
 import { readFileSync } from 'node:fs';
 import { resolve } from 'node:path';
+import { bakeModelFile } from '../../src/io/baked/write';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { PNG } from 'pngjs';
 import { HeadlessSession } from '../../cli/headless';
@@ -222,6 +223,27 @@ describe('demo page', () => {
     await notice.waitFor({ state: 'visible', timeout: 60_000 });
     expect(await notice.textContent()).toBe('malformed-animations.gltf: 2 animations ignored (the mesh is drawn at rest)');
     await expect.poll(async () => (await state()).settings.scene, { timeout: 30_000 }).toBe('malformed-animations.gltf');
+    expect(await s.page.locator('#load-error').isHidden()).toBe(true);
+    expect(s.errors).toEqual([]);
+  });
+
+  it('a dropped baked .glb uses its stored orders: no order building, no notice', async () => {
+    await open('?scene=sphere&method=octosort');
+    await settle();
+    const obj = readFileSync(resolve(__dirname, '../../examples/webgl/teapot.obj'));
+    const baked = await bakeModelFile('teapot.obj', new Uint8Array(obj), { outside: true });
+    const before = await demo<number>('orderBuilds()');
+    await s.page.evaluate(([name, b64]) => {
+      const dt = new DataTransfer();
+      dt.items.add(new File([Uint8Array.from(atob(b64), (c) => c.charCodeAt(0))], name));
+      const target = document.getElementById('view')!;
+      for (const type of ['dragenter', 'dragover', 'drop']) target.dispatchEvent(new DragEvent(type, { dataTransfer: dt, bubbles: true, cancelable: true }));
+    }, ['teapot-baked.glb', Buffer.from(baked.glb).toString('base64')] as const);
+    await expect.poll(async () => (await state()).settings.scene, { timeout: 60_000 }).toBe('teapot-baked.glb');
+    await settle(2);
+    expect(await demo<number>('orderBuilds()')).toBe(before);
+    expect(await demo<Array<{ fixed: boolean; outside: boolean }>>('prebuiltOrders()')).toEqual([{ name: 'teapot-baked', fixed: true, outside: true }]);
+    expect(await s.page.locator('#load-notice').isHidden()).toBe(true);
     expect(await s.page.locator('#load-error').isHidden()).toBe(true);
     expect(s.errors).toEqual([]);
   });
