@@ -13,7 +13,7 @@ let s: HeadlessSession;
 
 beforeAll(async () => {
   s = await HeadlessSession.start();
-  await s.page.setViewportSize({ width: 360, height: 240 });
+  await s.page.setViewportSize({ width: 240, height: 160 });
 });
 
 afterAll(async () => {
