@@ -1,4 +1,5 @@
 import { ObjectMatrices } from '../core/object-matrices';
+import type { ObjectView } from '../core/object-view';
 import type { Program } from '../gl/program';
 import type { FrameCounters } from '../core/counters';
 import type { Frame, RenderObject } from './types';
@@ -10,7 +11,7 @@ type ObjectUniforms = ObjectMatrices;
 const SHADING_CODE = { lit: 0, position: 1, count: 2 } as const;
 
 /** Uploads the shared shading uniforms (shade.glsl) for one object. */
-export function setShadingUniforms(program: Program, frame: Frame, u: ObjectUniforms): void {
+export function setShadingUniforms(program: Program, frame: Frame, u: Pick<ObjectView, 'modelView'>): void {
   program.mat4('uModelView', u.modelView);
   program.mat4('uProjection', frame.projection);
   program.float('uAlpha', frame.alpha);

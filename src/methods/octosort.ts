@@ -19,7 +19,7 @@ import { OctosortDrawer, type OutsideSlotsOption } from '../webgl/drawer';
 import { octosortFeatures } from '../webgl/features';
 import { UNSORTED_PROGRAM } from './none';
 import { bindTarget } from './mesh-indices';
-import { ObjectUniforms, setShadingUniforms } from './object-uniforms';
+import { setShadingUniforms } from './object-uniforms';
 import { createOutsideOrderSource, type OutsideOrderSource } from './outside-order-source';
 import type { Frame, MethodDescriptor, MethodOptions, RenderObject, RenderTarget, TransparencyMethod } from './types';
 
@@ -50,7 +50,6 @@ export class OctosortMethod implements TransparencyMethod {
   private readonly program: Program;
   /** Method none's program: a plan drawn plainly needs no clip planes and no ray test. */
   private readonly plainProgram: Program;
-  private readonly uniforms = new ObjectUniforms();
   private readonly meshes = new Map<GpuMesh, OctosortMeshEntry>();
   private readonly viewport = new Int32Array(4);
   /** Builds outside orders for meshes in 'slots' residency; made on first need. */
@@ -133,7 +132,6 @@ export class OctosortMethod implements TransparencyMethod {
     for (const o of objects) {
       const entry = this.meshes.get(o.mesh);
       if (!entry) throw new Error(`octosort: mesh '${o.mesh.model.name}' was not prepared`);
-      const u = this.uniforms.updateFor(frame, o);
       const plan = entry.drawer.plan({ modelMatrix: o.modelMatrix, viewMatrix: frame.view, projectionMatrix: frame.projection, viewport: this.viewport });
       const passes = plan.passes;
       culledByBounds += passes.culledByBounds;
@@ -149,7 +147,8 @@ export class OctosortMethod implements TransparencyMethod {
         p.use();
         current = p;
       }
-      setShadingUniforms(p, frame, u);
+      // The plan's matrices are the object's for this frame: no second model-view per object.
+      setShadingUniforms(p, frame, plan.view);
       o.mesh.vertexArray.bind();
       counters.drawCalls += entry.drawer.draw(plan, { rayTest });
       counters.triangles += plan.triangles;
