@@ -45,6 +45,11 @@ export interface ObjectInfo {
   triangles: number;
   vertices: number;
   indexType: 'uint16' | 'uint32';
+  /**
+   * 'baked': the model's fixed orders came from its file (OCTOSORT_fixed_orders), so no
+   * method built them; 'built': they are built when a method needs them.
+   */
+  orders: 'baked' | 'built';
   /** Present when the model was preprocessed: triangle growth and time. */
   split?: { mode: SplitMode; trianglesIn: number; trianglesOut: number; ms: number; intersectingPairs: number; coplanarPairs: number; longSplit: number };
 }

@@ -90,6 +90,7 @@ async function render(req: RenderRequest): Promise<RenderResult> {
         triangles: o.mesh.triangleCount,
         vertices: o.mesh.vertexCount,
         indexType: o.mesh.indexType === gl.UNSIGNED_SHORT ? 'uint16' : 'uint32',
+        orders: o.mesh.model.fixedOrders ? 'baked' : 'built',
         ...splitInfo(o.mesh.model as PreparedModel, req.prepare),
       })),
       counters,

@@ -119,6 +119,7 @@ async function render(req: RenderRequest): Promise<RenderResult> {
         triangles: o.mesh.triangleCount,
         vertices: o.mesh.vertexCount,
         indexType: 'uint32',
+        orders: o.mesh.model.fixedOrders ? 'baked' : 'built',
       })),
       counters,
       renderer: `WebGPU ${c.caps.adapter}`,

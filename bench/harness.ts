@@ -3,6 +3,7 @@
 // on a fence: clientWaitSync's timeout is capped at 0), so wall time is the work of the
 // frame, not the display's 60 Hz. CPU time is the JS spent submitting; GPU time comes from
 // timer queries where EXT_disjoint_timer_query_webgl2 exists.
+import { base64ToBytes } from '../app/base64';
 import { addCounters, emptyCounters } from '../src/core/counters';
 import { fitDistance } from '../src/core/view';
 import { orbitCamera, testPathOrbit } from '../src/core/camera';
@@ -40,32 +41,37 @@ export async function runBenchmark(ctx: GlContext, canvas: HTMLCanvasElement, co
   const specs = config.methods.map(parseMethodSpec);
   // One upload per preprocessing mode in use: `sort` and `sort:prepare=all` draw different meshes.
   const scenes = new Map<SplitMode, { scene: GpuScene; splitMs: number }>();
+  // A file (a baked .glb above all) goes through the loader as a dropped file does.
+  const file = config.file ? { name: config.file.name, data: base64ToBytes(config.file.base64).buffer as ArrayBuffer } : undefined;
   for (const mode of new Set(specs.map((s) => s.prepare ?? 'none'))) {
     progress(`loading scene ${config.scene}${mode === 'none' ? '' : ` (prepare ${mode})`}`);
     const t0 = performance.now();
-    const loaded = await loadScene(config.scene, undefined, { prepare: mode });
+    const loaded = await loadScene(config.scene, file, { prepare: mode });
     const splitMs = mode === 'none' ? 0 : performance.now() - t0;
     scenes.set(mode, { scene: new GpuScene(ctx, loaded), splitMs });
   }
   const sceneOf = (spec: MethodSpec) => scenes.get(spec.prepare ?? 'none')!;
   // The unsplit scene (or the first one) defines the camera path and the reported triangle count.
   const scene = (scenes.get('none') ?? [...scenes.values()][0]).scene;
-  const methods = new Map<string, { method: TransparencyMethod; prepare: BenchResult['prepare']; spec: MethodSpec }>();
+  const methods = new Map<string, { method: TransparencyMethod; prepare: BenchResult['prepare']; spec: MethodSpec; orders: BenchResult['orders'] }>();
   try {
     for (const spec of specs) {
       progress(`preparing ${spec.label}`);
       const method = createMethod(spec.id, ctx, spec.options);
       const prepare: BenchResult['prepare'] = [];
       const seen = new Set<number>();
+      // Orders that came with the model (a baked file) are used as they are (fixedOrdersFor).
+      let orders: BenchResult['orders'] = 'baked';
       for (const o of sceneOf(spec).scene.objects) {
         if (seen.has(o.mesh.id)) continue;
         seen.add(o.mesh.id);
+        if (!o.mesh.model.fixedOrders) orders = 'built';
         const t0 = performance.now();
         method.prepare(o.mesh);
         prepare.push({ mesh: o.mesh.model.name, triangles: o.mesh.triangleCount, ms: performance.now() - t0 });
       }
       method.resize(config.width, config.height);
-      methods.set(spec.label, { method, prepare, spec });
+      methods.set(spec.label, { method, prepare, spec, orders });
     }
     const radius = scene.scene.radius;
     const distance = fitDistance(radius);
@@ -125,7 +131,7 @@ export async function runBenchmark(ctx: GlContext, canvas: HTMLCanvasElement, co
 
     const results: BenchResult[] = [];
     for (const cell of cells.values()) {
-      const { method, prepare, spec } = methods.get(cell.label)!;
+      const { method, prepare, spec, orders } = methods.get(cell.label)!;
       const own = sceneOf(spec);
       const wall = summarise(cell.wall), cpu = summarise(cell.cpu), gpu = summarise(cell.gpu);
       const prepareMs = prepare.reduce((s, p) => s + p.ms, 0);
@@ -151,6 +157,7 @@ export async function runBenchmark(ctx: GlContext, canvas: HTMLCanvasElement, co
         prepareTrianglesPerSecond: prepareMs > 0.5 ? (prepareTriangles / prepareMs) * 1000 : null,
         prepare,
         split: spec.prepare && spec.prepare !== 'none' ? { mode: spec.prepare, ms: own.splitMs, triangles: own.scene.triangleCount } : null,
+        orders,
       });
     }
     for (const r of results) {

@@ -39,6 +39,13 @@ export interface BenchResult {
   prepare: Array<{ mesh: string; triangles: number; ms: number }>;
   /** For `ID:prepare=MODE`: the splitting of the scene's meshes (load + split time) and the triangles after it. */
   split: { mode: string; ms: number; triangles: number } | null;
+  /**
+   * Where the fixed orders of the meshes this method drew came from: 'baked' when every mesh
+   * arrived with them from its file (OCTOSORT_fixed_orders, checked by the loader), so
+   * `prepareMs` is only their upload; 'built' when at least one was built here (a method that
+   * uses no orders, such as none, still says where they would have come from).
+   */
+  orders: 'baked' | 'built';
 }
 
 export interface BenchReport {
@@ -50,6 +57,8 @@ export interface BenchConfig {
   /** Method labels: `ID` or `ID:KEY=VALUE/KEY=VALUE`. */
   methods: string[];
   scene: string;
+  /** A model file to bench instead of a named scene (`scene` is then its name), as in RenderRequest. */
+  file?: { name: string; base64: string };
   loads: number[];
   frames: number;
   warmup: number;

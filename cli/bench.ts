@@ -4,11 +4,14 @@ import { benchMarkdown, fpsChart, ratioChart, scalingChart, timeChart } from '..
 import { DEFAULT_BENCH, type BenchConfig, type BenchReport } from '../bench/types';
 import { parseFlags, parseList, parseSize, UsageError } from './args';
 import { HeadlessSession } from './headless';
+import { sceneFields } from './scene-arg';
 
-export const BENCH_USAGE = `octosort bench [--methods none,sort,wboit,mcfo,octosort,dualpeel] [--scene default|NAME]
+export const BENCH_USAGE = `octosort bench [--methods none,sort,wboit,mcfo,octosort,dualpeel] [--scene default|NAME|FILE]
                [--load 1,10,50] [--frames 300] [--warmup 10] [--rounds 3] [--size 1280x720]
                [--alpha 0.5] [--scaling [--scaling-scenes sphere,sphere@100k,sphere@1m]] --out DIR
   Drives bench.html in headless Chromium; writes DIR/bench.json, DIR/bench.md and SVG charts.
+  A baked FILE.glb (octosort bake) is drawn with its stored orders: each result's 'orders' is
+  'baked' and its prepareMs only the upload.
   --scaling measures each method at load 1 on scenes of growing triangle count and writes
   DIR/scaling.json and DIR/scaling-wall.svg, DIR/scaling-cpu.svg.`;
 
@@ -41,7 +44,8 @@ export function parseBenchFlags(argv: string[]) {
   if (!methods.includes('none')) methods.unshift('none'); // every ratio is to none, in the same run
   const config: BenchConfig = {
     methods,
-    scene: String(f.scene ?? 'default'),
+    // A path is read here and shipped to the page (a baked .glb brings its orders).
+    ...sceneFields(String(f.scene ?? 'default')),
     loads: parseList(String(f.load ?? '1,10,50')).map((v) => int('load', v, 1, 1)),
     frames: int('frames', f.frames, DEFAULT_BENCH.frames, 1),
     warmup: int('warmup', f.warmup, DEFAULT_BENCH.warmup, 0),
@@ -68,9 +72,10 @@ export async function benchCommand(argv: string[]): Promise<number> {
     await session.open('/bench.html');
     if (scaling) {
       const reports: BenchReport[] = [];
+      const { file: _file, ...named } = config; // the scaling scenes are built-in names
       for (const scene of scalingScenes) {
         log(`— scene ${scene}`);
-        reports.push(await runBenchInPage(session, { ...config, scene, loads: [1] }, log));
+        reports.push(await runBenchInPage(session, { ...named, scene, loads: [1] }, log));
       }
       writeFileSync(join(out, 'scaling.json'), JSON.stringify({ reports }, null, 2) + '\n');
       writeFileSync(join(out, 'scaling-wall.svg'), scalingChart(reports, 'wall'));

@@ -1,0 +1,114 @@
+// Baked files (OCTOSORT_fixed_orders) on the GPU path, headless Chromium (SwiftShader): the
+// benchmark and the render page draw them with the file's orders (no order building), with
+// the same work and the same image as the unbaked file; a split bake (prepare=all) draws the
+// image of the in-memory split.
+import { mkdtempSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import type { RenderRequest, RenderResult } from '../../app/render-api';
+import type { BenchReport } from '../../bench/types';
+import { parseBenchFlags, runBenchInPage } from '../../cli/bench';
+import { HeadlessSession } from '../../cli/headless';
+import type { SplitMode } from '../../src/core/prepared-model';
+import { bakeModelFile } from '../../src/io/baked/write';
+import { crossingGridsObj } from '../io/baked-helpers';
+import { coveredPixels, decodePixels } from '../support/browser';
+
+const dir = mkdtempSync(join(tmpdir(), 'octosort-baked-'));
+const OBJ = crossingGridsObj();
+const objPath = join(dir, 'grids.obj');
+const bakedPath = join(dir, 'grids.glb');
+const splitPath = join(dir, 'grids-all.glb');
+
+let s: HeadlessSession;
+beforeAll(async () => {
+  writeFileSync(objPath, OBJ);
+  writeFileSync(bakedPath, (await bakeModelFile('grids.obj', OBJ, { outside: true })).glb);
+  writeFileSync(splitPath, (await bakeModelFile('grids.obj', OBJ, { prepare: 'all', outside: true })).glb);
+  s = await HeadlessSession.start();
+});
+afterAll(async () => {
+  await s?.close();
+  rmSync(dir, { recursive: true, force: true });
+});
+
+/** The CLI's own flag parsing (which reads the file), then the page's benchmark. */
+async function bench(scene: string): Promise<BenchReport> {
+  const { config } = parseBenchFlags(['--scene', scene, '--methods', 'none,mcfo,octosort', '--frames', '2', '--warmup', '0', '--rounds', '1', '--load', '1,3', '--size', '64x64', '--out', dir]);
+  return runBenchInPage(s, config, () => {});
+}
+
+describe('octosort bench --scene FILE.glb', () => {
+  it('draws the baked file with its stored orders: none built, the same counters as the unbaked file', async () => {
+    await s.open('/bench.html');
+    const baked = await bench(bakedPath);
+    const plain = await bench(objPath);
+    expect(baked.env.scene).toBe('grids.glb');
+    expect(baked.env.sceneTriangles).toBe(plain.env.sceneTriangles);
+    expect(baked.results.map((r) => r.orders)).toEqual(baked.results.map(() => 'baked'));
+    expect(plain.results.map((r) => r.orders)).toEqual(plain.results.map(() => 'built'));
+    expect(baked.results).toHaveLength(6);
+    for (const r of baked.results) {
+      const twin = plain.results.find((p) => p.method === r.method && p.load === r.load)!;
+      expect(r.counters, `${r.method} load ${r.load}`).toEqual(twin.counters);
+      expect(r.split).toBeNull();
+      expect(r.frames).toBe(2);
+    }
+    // The octant passes (counters.passes) differ between views, so equal counters are not trivial.
+    expect(baked.results.find((r) => r.method === 'octosort' && r.load === 3)!.counters.triangles).toBeGreaterThan(0);
+    expect(s.warnings.filter((w) => w.includes('OCTOSORT'))).toEqual([]);
+    expect(s.errors).toEqual([]);
+  });
+});
+
+describe('the render page with a baked file', () => {
+  const base: Omit<RenderRequest, 'scene' | 'method'> = {
+    view: { kind: 'orbit', yaw: 35, pitch: 25, distance: 3.2 },
+    width: 128,
+    height: 128,
+    alpha: 0.5,
+    background: 'dark',
+    shading: 'lit',
+  };
+  const render = (path: string, method: string, prepare?: SplitMode, view = base.view): Promise<RenderResult> => {
+    const { scene, file } = parseBenchFlags(['--scene', path, '--out', dir]).config;
+    return s.render({ ...base, view, method, scene, ...(file ? { file } : {}), ...(prepare ? { prepare } : {}) });
+  };
+
+  it('prepare=none: the stored orders are used and the image equals the one of the unbaked file', async () => {
+    await s.openRenderPage();
+    for (const view of [base.view, { kind: 'orbit' as const, yaw: 200, pitch: -40, distance: 2.6 }]) {
+      const b = await render(bakedPath, 'octosort', undefined, view);
+      const p = await render(objPath, 'octosort', undefined, view);
+      expect(b.info.objects.map((o) => o.orders)).toEqual(['baked']);
+      expect(p.info.objects.map((o) => o.orders)).toEqual(['built']);
+      expect(coveredPixels(b)).toBeGreaterThan(1000);
+      expect(b.info.counters).toEqual(p.info.counters);
+      expect(Buffer.from(decodePixels(b.pixels)).equals(Buffer.from(decodePixels(p.pixels)))).toBe(true);
+    }
+    expect(s.errors).toEqual([]);
+  });
+
+  it('a split bake (prepare=all) draws the image of the in-memory split', async () => {
+    for (const view of [base.view, { kind: 'orbit' as const, yaw: 120, pitch: 10, distance: 2.4 }]) {
+      const b = await render(splitPath, 'octosort', undefined, view);
+      const m = await render(objPath, 'octosort', 'all', view);
+      expect(b.info.objects.map((o) => o.orders)).toEqual(['baked']);
+      expect(m.info.objects[0].split!.trianglesOut).toBeGreaterThan(m.info.objects[0].split!.trianglesIn); // the grids were cut
+      // The bake leaves out the split's zero-area pieces (they cover no pixel): a few fewer.
+      expect(b.info.objects[0].triangles).toBeLessThanOrEqual(m.info.objects[0].triangles);
+      expect(b.info.objects[0].triangles).toBeGreaterThan(m.info.objects[0].triangles - 10);
+      expect(coveredPixels(b)).toBeGreaterThan(1000);
+      const bp = decodePixels(b.pixels), mp = decodePixels(m.pixels);
+      let differ = 0, maxDiff = 0;
+      for (let i = 0; i < bp.length; i++) {
+        const d = Math.abs(bp[i] - mp[i]);
+        if (d) differ++;
+        maxDiff = Math.max(maxDiff, d);
+      }
+      expect({ differ, maxDiff }).toEqual({ differ: 0, maxDiff: 0 });
+    }
+    expect(s.errors).toEqual([]);
+  });
+});
