@@ -1,6 +1,7 @@
 import { readFileSync } from 'node:fs';
 import { resolve } from 'node:path';
 import { bakeModelFile } from '../../src/io/baked/write';
+import { accessorValues, joinGlb, orderAccessor, splitGlb } from '../io/baked-helpers';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { PNG } from 'pngjs';
 import { HeadlessSession } from '../../cli/headless';
@@ -57,11 +58,15 @@ function litPixels(png: PNG): number {
   return n;
 }
 
-/** Pixels right of the menu (whose statistics change by themselves) that differ. */
-function differingPixels(a: PNG, b: PNG): number {
+type Box = { x: number; y: number; width: number; height: number };
+
+/** Pixels right of the menu (whose statistics change by themselves) that differ, outside `skip` (a notice). */
+function differingPixels(a: PNG, b: PNG, skip: Box | null = null): number {
   let n = 0;
   for (let y = 0; y < a.height; y++) {
     for (let x = 310; x < a.width; x++) {
+      // The box's fractional edges are blended into the pixels around it: skip one more pixel.
+      if (skip && x >= Math.floor(skip.x) - 1 && x <= Math.ceil(skip.x + skip.width) && y >= Math.floor(skip.y) - 1 && y <= Math.ceil(skip.y + skip.height)) continue;
       const o = (y * a.width + x) * 4;
       if (Math.abs(a.data[o] - b.data[o]) + Math.abs(a.data[o + 1] - b.data[o + 1]) + Math.abs(a.data[o + 2] - b.data[o + 2]) > 6) n++;
     }
@@ -244,6 +249,46 @@ describe('demo page', () => {
     expect(await demo<number>('orderBuilds()')).toBe(before);
     expect(await demo<Array<{ fixed: boolean; outside: boolean }>>('prebuiltOrders()')).toEqual([{ name: 'teapot-baked', fixed: true, outside: true }]);
     expect(await s.page.locator('#load-notice').isHidden()).toBe(true);
+    expect(await s.page.locator('#load-error').isHidden()).toBe(true);
+    expect(s.errors).toEqual([]);
+  });
+
+  it('a baked .glb draws the image of its unbaked file; a corrupted one shows the notice, builds, and draws it too', async () => {
+    await open('?scene=sphere&method=octosort&camera=orbit');
+    await settle();
+    const obj = readFileSync(resolve(__dirname, '../../examples/webgl/teapot.obj'));
+    const baked = (await bakeModelFile('teapot.obj', new Uint8Array(obj), { outside: true })).glb;
+    // Corrupted in the test: octant 2's first and last triangles swapped (not sorted by its key).
+    const bad = splitGlb(baked);
+    const v = accessorValues(bad.json, bad.bin, orderAccessor(bad.json, 'octants', 2));
+    [v[0], v[v.length - 1]] = [v[v.length - 1], v[0]];
+    const drop = async (name: string, bytes: Uint8Array) => {
+      await s.page.evaluate(([n, b64]) => {
+        const dt = new DataTransfer();
+        dt.items.add(new File([Uint8Array.from(atob(b64), (c) => c.charCodeAt(0))], n));
+        const target = document.getElementById('view')!;
+        for (const type of ['dragenter', 'dragover', 'drop']) target.dispatchEvent(new DragEvent(type, { dataTransfer: dt, bubbles: true, cancelable: true }));
+      }, [name, Buffer.from(bytes).toString('base64')] as const);
+      await expect.poll(async () => (await state()).settings.scene, { timeout: 60_000 }).toBe(name);
+      await settle(3);
+    };
+    const builds = () => demo<number>('orderBuilds()');
+    const b0 = await builds();
+    await drop('teapot.obj', obj);
+    expect(await builds()).toBe(b0 + 1);
+    const unbaked = await screenshot();
+    expect(litPixels(unbaked)).toBeGreaterThan(2000);
+    await drop('teapot-baked.glb', baked);
+    expect(await builds()).toBe(b0 + 1);
+    expect(differingPixels(unbaked, await screenshot())).toBe(0);
+    await drop('teapot-bad.glb', joinGlb(bad.json, bad.bin));
+    const notice = s.page.locator('#load-notice');
+    await notice.waitFor({ state: 'visible', timeout: 60_000 });
+    expect(await notice.textContent()).toMatch(/^teapot-bad\.glb: .*accessor \d+ \(octant 2\) is not sorted farthest first/);
+    expect(await builds()).toBe(b0 + 2);
+    expect(await demo<Array<{ fixed: boolean }>>('prebuiltOrders()')).toMatchObject([{ name: 'teapot-bad' }]);
+    const box = await notice.boundingBox();
+    expect(differingPixels(unbaked, await screenshot(), box)).toBe(0);
     expect(await s.page.locator('#load-error').isHidden()).toBe(true);
     expect(s.errors).toEqual([]);
   });
