@@ -35,6 +35,8 @@ export function benchMarkdown(r: BenchReport): string {
       );
     }
   }
+  const baked = r.results.filter((x) => x.orders === 'baked').map((x) => x.method);
+  if (baked.length) lines.push('', `Fixed orders read from the baked file (none built; prepare ms is their upload): ${[...new Set(baked)].join(', ')}.`);
   lines.push('');
   return lines.join('\n');
 }

@@ -67,12 +67,15 @@ async function plainSet(models: Model[]): Promise<FileSet> {
   return { files, meshoptBytes: meshopt.reduce((s, b) => s + b.length, 0) };
 }
 
-async function bakedSet(models: Model[], options: BakeOptions): Promise<FileSet> {
+/** `tag` keeps the names of different bakes of one model apart (the page fetches by name). */
+async function bakedSet(models: Model[], options: BakeOptions, tag: string): Promise<FileSet> {
   const files = [];
   let meshoptBytes = 0;
   for (const m of models) {
     const raw = { positions: m.mesh.positions, indices: m.mesh.indices, normals: m.mesh.normals };
-    files.push({ name: `${m.name}-baked.glb`, bytes: await writeBakedGlb(documentFromGeometry(`${m.name}.glb`, raw, options).document, 'none') });
+    const { document, report } = documentFromGeometry(`${m.name}.glb`, raw, options);
+    process.stderr.write(`  ${m.name}: ${report.trianglesIn} triangles in, ${report.triangles} baked${report.warnings.map((w) => `; warning: ${w}`).join('')}\n`);
+    files.push({ name: `${m.name}-${tag}.glb`, bytes: await writeBakedGlb(document, 'none') });
     meshoptBytes += (await writeBakedGlb(documentFromGeometry(`${m.name}.glb`, raw, options).document, 'meshopt')).length;
   }
   return { files, meshoptBytes };
@@ -84,7 +87,7 @@ async function makeCase(name: string): Promise<Case> {
   if (name === 'sponge' || name === 'sponge-all') {
     const model = { ...(await loadBuiltinModel('sponge@1m')), name: 'sponge-1m' };
     const prepare = name === 'sponge' ? 'none' : 'all';
-    return { label: `sponge@1m, prepare=${prepare}`, prepare, unbaked: await plainSet([model]), baked: await bakedSet([model], { prepare, outside: false }) };
+    return { label: `sponge@1m, prepare=${prepare}`, prepare, unbaked: await plainSet([model]), baked: await bakedSet([model], { prepare, outside: false }, `baked-${prepare}`) };
   }
   if (name === 'bunny' || name === 'bunny-all') {
     const bytes = new Uint8Array(readFileSync(BUNNY));
@@ -92,17 +95,18 @@ async function makeCase(name: string): Promise<Case> {
     const bake = (compress: 'none' | 'meshopt') => bakeModelFile('stanford-bunny.obj', bytes, { prepare, outside: true, compress });
     const baked = await bake('none'), meshopt = await bake('meshopt');
     for (const w of baked.report.warnings) log(`warning: ${w}`);
+    log(`  ${baked.report.trianglesIn} triangles in, ${baked.report.triangles} baked`);
     return {
       label: `stanford-bunny (OBJ), prepare=${prepare}`,
       prepare,
       // The OBJ has no meshopt form: its size column repeats the OBJ's.
       unbaked: { files: [{ name: 'stanford-bunny.obj', bytes }], meshoptBytes: bytes.length },
-      baked: { files: [{ name: 'stanford-bunny-baked.glb', bytes: baked.glb }], meshoptBytes: meshopt.glb.length },
+      baked: { files: [{ name: `stanford-bunny-baked-${prepare}.glb`, bytes: baked.glb }], meshoptBytes: meshopt.glb.length },
     };
   }
   if (name === 'default') {
     const models = await Promise.all(['sphere', 'sponge', 'teapot', 'suzanne'].map((n) => loadBuiltinModel(n)));
-    return { label: 'default scene (4 files)', prepare: 'none', unbaked: await plainSet(models), baked: await bakedSet(models, { outside: true }) };
+    return { label: 'default scene (4 files)', prepare: 'none', unbaked: await plainSet(models), baked: await bakedSet(models, { outside: true }, 'baked') };
   }
   throw new Error(`unknown case '${name}' (sponge, sponge-all, bunny, bunny-all, default)`);
 }
@@ -127,7 +131,15 @@ try {
     const body = served.get(new URL(route.request().url()).pathname.split('/').pop()!);
     return body ? route.fulfill({ body: Buffer.from(body), contentType: 'application/octet-stream' }) : route.fulfill({ status: 404 });
   });
-  for (const c of cases) for (const s of [c.unbaked, c.baked]) for (const f of s.files) served.set(f.name, f.bytes);
+  for (const c of cases) {
+    for (const s of [c.unbaked, c.baked]) {
+      for (const f of s.files) {
+        const other = served.get(f.name);
+        if (other && !Buffer.from(other).equals(Buffer.from(f.bytes))) throw new Error(`two different files named ${f.name}`);
+        served.set(f.name, f.bytes);
+      }
+    }
+  }
   await page.goto(`${url}/bench.html`);
   await page.waitForFunction(() => /ready|bench/i.test(document.title), null, { timeout: 120_000 });
   const measure = (job: FirstFrameJob) => page.evaluate(async (j) => {

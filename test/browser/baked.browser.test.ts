@@ -7,6 +7,7 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import type { RenderRequest, RenderResult } from '../../app/render-api';
+import { benchMarkdown } from '../../bench/report';
 import type { BenchReport } from '../../bench/types';
 import { parseBenchFlags, runBenchInPage } from '../../cli/bench';
 import { HeadlessSession } from '../../cli/headless';
@@ -57,6 +58,8 @@ describe('octosort bench --scene FILE.glb', () => {
     }
     // The octant passes (counters.passes) differ between views, so equal counters are not trivial.
     expect(baked.results.find((r) => r.method === 'octosort' && r.load === 3)!.counters.triangles).toBeGreaterThan(0);
+    expect(benchMarkdown(baked)).toContain('Fixed orders read from the baked file (none built; prepare ms is their upload): none, mcfo, octosort.');
+    expect(benchMarkdown(plain)).not.toContain('baked file');
     expect(s.warnings.filter((w) => w.includes('OCTOSORT'))).toEqual([]);
     expect(s.errors).toEqual([]);
   });
