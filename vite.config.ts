@@ -29,6 +29,7 @@ export default defineConfig({
         main: resolve(__dirname, 'index.html'),
         render: resolve(__dirname, 'render.html'),
         bench: resolve(__dirname, 'bench.html'),
+        'bench-three': resolve(__dirname, 'bench-three.html'),
         'example-webgl': resolve(__dirname, 'examples/webgl/index.html'),
         three: resolve(__dirname, 'three.html'),
         'examples-three': resolve(__dirname, 'examples/three/index.html'),
@@ -41,7 +42,7 @@ export default defineConfig({
   // one at a time and Vite re-optimises mid-session ("504 outdated optimize dep", a reload),
   // which would make a cold CI run flaky.
   optimizeDeps: {
-    entries: ['index.html', 'render.html', 'bench.html', 'three.html', 'webgpu.html', 'examples/*/index.html'],
+    entries: ['index.html', 'render.html', 'bench.html', 'bench-three.html', 'three.html', 'webgpu.html', 'examples/*/index.html'],
     include: [
       'gl-matrix',
       'three',

@@ -2,13 +2,13 @@
 // project's scenes, with octosort or with three's own transparency, driven by the browser
 // tests through `window.octosortThree` (app/three-api.ts).
 import * as THREE from 'three';
-import { mat4 } from 'gl-matrix';
 import { flipRows } from '../src/core/image';
 import type { Scene } from '../src/core/scene';
 import { cameraForView, type ViewSpec } from '../src/core/view';
 import { loadScene } from '../src/io/scenes';
 import { octosort, type OctosortMesh } from '../src/three/index';
 import { bytesToBase64 } from './base64';
+import { positionMaterial, setCameraMatrices, threeMeshOf } from './three-scene';
 import type { ThreePageApi, ThreeRenderRequest, ThreeRenderResult } from './three-api';
 
 const canvas = document.createElement('canvas');
@@ -35,16 +35,8 @@ function projectScene(name: string, prepare: ThreeRenderRequest['prepare']): Pro
   return s;
 }
 
-/**
- * The material of the project's `position` shading: colour clamp(p * 0.5 + 0.5) per vertex
- * (a vertex colour here), premultiplied by alpha, blended ONE, ONE_MINUS_SRC_ALPHA (three's
- * NormalBlending with premultipliedAlpha), no depth test, both faces.
- */
-function positionMaterial(alpha: number, mode: ThreeRenderRequest['mode']): THREE.Material {
-  return new THREE.MeshBasicMaterial({
-    vertexColors: true, transparent: true, opacity: alpha, premultipliedAlpha: true, blending: THREE.NormalBlending,
-    depthTest: false, depthWrite: false, side: THREE.DoubleSide, forceSinglePass: mode === 'plain',
-  });
+function positionMaterialFor(alpha: number, mode: ThreeRenderRequest['mode']): THREE.Material {
+  return positionMaterial(alpha, THREE.DoubleSide, mode === 'plain');
 }
 
 function standardMaterial(alpha: number, mode: ThreeRenderRequest['mode']): THREE.Material {
@@ -74,19 +66,8 @@ async function build(req: ThreeRenderRequest): Promise<Built> {
   }
   const meshes: THREE.Mesh[] = [];
   for (const o of ps.objects) {
-    const m = o.model.mesh;
-    const g = new THREE.BufferGeometry();
-    g.setAttribute('position', new THREE.BufferAttribute(m.positions, 3));
-    g.setAttribute('normal', new THREE.BufferAttribute(m.normals, 3));
-    const colours = new Float32Array(m.positions.length);
-    for (let i = 0; i < colours.length; i++) colours[i] = Math.min(1, Math.max(0, m.positions[i] * 0.5 + 0.5));
-    g.setAttribute('color', new THREE.BufferAttribute(colours, 3));
-    g.setIndex(new THREE.BufferAttribute(m.indices, 1));
-    const material = req.material === 'standard' ? standardMaterial(req.alpha, req.mode) : req.material === 'count' ? countMaterial() : positionMaterial(req.alpha, req.mode);
-    const mesh = new THREE.Mesh(g, material);
-    mesh.name = o.name;
-    mesh.matrixAutoUpdate = false;
-    mesh.matrix.fromArray(o.modelMatrix);
+    const material = req.material === 'standard' ? standardMaterial(req.alpha, req.mode) : req.material === 'count' ? countMaterial() : positionMaterialFor(req.alpha, req.mode);
+    const mesh = threeMeshOf(o, material);
     scene.add(mesh);
     meshes.push(mesh);
   }
@@ -108,16 +89,10 @@ function builtFor(req: ThreeRenderRequest): Promise<Built> {
 }
 
 const camera = new THREE.PerspectiveCamera();
-camera.matrixAutoUpdate = false;
-camera.matrixWorldAutoUpdate = false;
 
 /** The project's camera for a view (core/view.ts), set on three's camera as matrices. */
 function setCamera(view: ViewSpec, radius: number, width: number, height: number): void {
-  const cam = cameraForView(view, radius, width / height);
-  camera.matrixWorldInverse.fromArray(cam.view);
-  camera.matrixWorld.fromArray(mat4.invert(mat4.create(), cam.view)!);
-  camera.projectionMatrix.fromArray(cam.projection);
-  camera.projectionMatrixInverse.copy(camera.projectionMatrix).invert();
+  setCameraMatrices(camera, cameraForView(view, radius, width / height));
 }
 
 async function renderFrame(req: ThreeRenderRequest, view: ViewSpec): Promise<Built> {

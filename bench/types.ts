@@ -14,6 +14,10 @@ export interface BenchEnv {
   timerQuery: boolean;
   /** How each frame was waited for: the figure is the work, not the display rate. */
   sync: 'readPixels';
+  /** Which renderer drew the rows: absent for the project's WebGL2 methods; 'three' for three.js (bench/three-harness.ts). */
+  backend?: string;
+  /** three.REVISION, for three.js rows. */
+  threeRevision?: string;
 }
 
 export interface BenchResult {
@@ -39,6 +43,11 @@ export interface BenchResult {
   prepare: Array<{ mesh: string; triangles: number; ms: number }>;
   /** For `ID:prepare=MODE`: the splitting of the scene's meshes (load + split time) and the triangles after it. */
   split: { mode: string; ms: number; triangles: number } | null;
+  /** Median wall ms over `unit`'s at the same scene and load, same run (three.js rows: the unit is three's single draw). */
+  ratioToUnit?: number | null;
+  unit?: string;
+  /** Image error against the project's `peel` of the same geometry and cameras (position shading, load 1): % of covered pixels whose largest channel difference exceeds 1/255 and 2/255, mean over `views` views. */
+  imageError?: { reference: string; views: number; pctOver1: number; pctOver2: number };
 }
 
 export interface BenchReport {

@@ -4,11 +4,17 @@ import { benchMarkdown, fpsChart, ratioChart, scalingChart, timeChart } from '..
 import { DEFAULT_BENCH, type BenchConfig, type BenchReport } from '../bench/types';
 import { parseFlags, parseList, parseSize, UsageError } from './args';
 import { HeadlessSession } from './headless';
+import { THREE_METHODS } from '../bench/three-methods';
+import { benchThreeCommand } from './bench-three';
 
 export const BENCH_USAGE = `octosort bench [--methods none,sort,wboit,mcfo,octosort,dualpeel] [--scene default|NAME]
                [--load 1,10,50] [--frames 300] [--warmup 10] [--rounds 3] [--size 1280x720]
-               [--alpha 0.5] [--scaling [--scaling-scenes sphere,sphere@100k,sphere@1m]] --out DIR
+               [--alpha 0.5] [--scaling [--scaling-scenes sphere,sphere@100k,sphere@1m]]
+               [--backend webgl|three] --out DIR
   Drives bench.html in headless Chromium; writes DIR/bench.json, DIR/bench.md and SVG charts.
+  --backend three measures three.js r187 instead (bench-three.html: three:single, the unit,
+  three:double, three:octosort), each row with its image error against peel; --scene may
+  then also be a model file.
   --scaling measures each method at load 1 on scenes of growing triangle count and writes
   DIR/scaling.json and DIR/scaling-wall.svg, DIR/scaling-cpu.svg.`;
 
@@ -29,7 +35,10 @@ export function parseBenchFlags(argv: string[]) {
     scaling: { type: 'boolean' },
     'scaling-scenes': { type: 'string' },
     out: { type: 'string' },
+    backend: { type: 'string' },
   });
+  const backend = String(f.backend ?? 'webgl');
+  if (backend !== 'webgl' && backend !== 'three') throw new UsageError(`--backend '${backend}' must be webgl or three`);
   if (!f.out) throw new UsageError('bench needs --out DIR');
   const int = (name: string, v: unknown, d: number, min: number) => {
     const n = v === undefined ? d : Number(v);
@@ -37,8 +46,8 @@ export function parseBenchFlags(argv: string[]) {
     return n;
   };
   const [width, height] = parseSize(String(f.size ?? `${DEFAULT_BENCH.width}x${DEFAULT_BENCH.height}`));
-  const methods = parseList(String(f.methods ?? DEFAULT_BENCH.methods.join(',')));
-  if (!methods.includes('none')) methods.unshift('none'); // every ratio is to none, in the same run
+  const methods = parseList(String(f.methods ?? (backend === 'three' ? THREE_METHODS : DEFAULT_BENCH.methods).join(',')));
+  if (backend === 'webgl' && !methods.includes('none')) methods.unshift('none'); // every ratio is to none, in the same run
   const config: BenchConfig = {
     methods,
     scene: String(f.scene ?? 'default'),
@@ -51,7 +60,7 @@ export function parseBenchFlags(argv: string[]) {
     alpha: Number(f.alpha ?? DEFAULT_BENCH.alpha),
   };
   const scalingScenes = parseList(String(f['scaling-scenes'] ?? 'sphere,sphere@100k,sphere@1m'));
-  return { config, scaling: !!f.scaling, scalingScenes, out: String(f.out) };
+  return { config, scaling: !!f.scaling, scalingScenes, out: String(f.out), backend };
 }
 
 export async function runBenchInPage(session: HeadlessSession, config: BenchConfig, log: (s: string) => void): Promise<BenchReport> {
@@ -60,7 +69,8 @@ export async function runBenchInPage(session: HeadlessSession, config: BenchConf
 }
 
 export async function benchCommand(argv: string[]): Promise<number> {
-  const { config, scaling, scalingScenes, out } = parseBenchFlags(argv);
+  const { config, scaling, scalingScenes, out, backend } = parseBenchFlags(argv);
+  if (backend === 'three') return benchThreeCommand(config, out);
   mkdirSync(out, { recursive: true });
   const session = await HeadlessSession.start();
   const log = (s: string) => process.stderr.write(`${s}\n`);

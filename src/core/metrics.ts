@@ -65,6 +65,26 @@ export function compareImages(reference: RgbaImage, test: RgbaImage, mask?: Uint
 }
 
 /**
+ * Percentage (0..100) of the pixels set in `mask` (default: all) whose largest RGB channel
+ * |difference| exceeds `limit` (0..255): compareImages' pctOver2 for any threshold.
+ */
+export function percentOver(reference: RgbaImage, test: RgbaImage, limit: number, mask?: Uint8Array): number {
+  checkSameSize(reference, test);
+  const n = reference.width * reference.height;
+  if (mask && mask.length !== n) throw new Error(`mask has ${mask.length} entries, the images ${n} pixels`);
+  const a = reference.data, b = test.data;
+  let pixels = 0, over = 0;
+  for (let p = 0; p < n; p++) {
+    if (mask && !mask[p]) continue;
+    pixels++;
+    const o = p * 4;
+    const worst = Math.max(Math.abs(a[o] - b[o]), Math.abs(a[o + 1] - b[o + 1]), Math.abs(a[o + 2] - b[o + 2]));
+    if (worst > limit) over++;
+  }
+  return pixels ? (100 * over) / pixels : 0;
+}
+
+/**
  * 1 where any of `images` differs from the background colour (0..255 RGB) at that pixel,
  * else 0: the pixels some method drew on, so that metrics are not diluted by empty screen.
  */
