@@ -42,6 +42,22 @@ export interface ThreeRenderResult {
   clipEnabled: boolean[] | null;
 }
 
+/** Four frames (RGBA8, rows bottom-up, base64) of the shadow scene: see ThreePageApi.shadowCheck. */
+export interface ShadowCheckResult {
+  /** three's own mesh casting the shadow. */
+  three: string;
+  /** The same mesh through octosort. */
+  octosort: string;
+  /** castShadow off: the receiver unshadowed. */
+  noShadow: string;
+  /** The receiver hidden: the caster alone, its screen footprint. */
+  footprint: string;
+  /** octosort's frame mode in its frame, and three's draw calls there. */
+  mode: string;
+  calls: number;
+  glError: number;
+}
+
 export interface ThreePageApi {
   render(req: ThreeRenderRequest): Promise<ThreeRenderResult>;
   /** Renders `views` one after the other with the same objects; programs after each frame. */
@@ -58,5 +74,7 @@ export interface ThreePageApi {
    * Median ms per frame over `frames` frames of one view, each waited for with a 1-pixel
    * read (the work, not the display rate), after `warmup` frames. A measurement, not a test.
    */
+  /** A transparent teapot casting a DirectionalLight shadow onto an opaque floor, with and without octosort (renderer.shadowMap on for this call only). */
+  shadowCheck(size: number): Promise<ShadowCheckResult>;
   timeFrames(req: ThreeRenderRequest, frames: number, warmup: number): Promise<{ medianMs: number; /** Median JS time of renderer.render alone. */ cpuMs: number; calls: number; triangles: number; modes: string[] }>;
 }

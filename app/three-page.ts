@@ -9,7 +9,7 @@ import { loadScene } from '../src/io/scenes';
 import { octosort, type OctosortMesh } from '../src/three/index';
 import { bytesToBase64 } from './base64';
 import { positionMaterial, setCameraMatrices, threeMeshOf } from './three-scene';
-import type { ThreePageApi, ThreeRenderRequest, ThreeRenderResult } from './three-api';
+import type { ShadowCheckResult, ThreePageApi, ThreeRenderRequest, ThreeRenderResult } from './three-api';
 
 const canvas = document.createElement('canvas');
 canvas.width = canvas.height = 1;
@@ -285,6 +285,71 @@ async function materialsCheck(size: number): Promise<Array<{ kind: string; modes
   return out;
 }
 
-const api: ThreePageApi = { render, programsOver, badInput, loseAndRestoreContext, timeFrames, materialsCheck };
+/**
+ * The teapot (MeshStandardMaterial, transparent, DoubleSide, castShadow) above an opaque
+ * receiver, lit by a DirectionalLight with a shadow map, from a camera outside the teapot's
+ * box: three's own mesh, the same mesh through octosort, the scene with castShadow off, and
+ * the teapot alone (its screen footprint, which the comparisons leave out).
+ */
+async function shadowCheck(size: number): Promise<ShadowCheckResult> {
+  const ps = await projectScene('teapot', 'none');
+  const o = ps.objects[0];
+  const scene = new THREE.Scene();
+  scene.add(new THREE.AmbientLight(0xffffff, 0.3));
+  const sun = new THREE.DirectionalLight(0xffffff, 2.5);
+  // From the side and above: the shadow falls beside the teapot, mostly off its footprint.
+  sun.position.set(o.modelMatrix[12] + 3, o.modelMatrix[13] + 4, o.modelMatrix[14] + 0.5);
+  sun.target.position.set(o.modelMatrix[12], o.modelMatrix[13], o.modelMatrix[14]);
+  sun.castShadow = true;
+  sun.shadow.mapSize.set(512, 512);
+  Object.assign(sun.shadow.camera, { left: -4, right: 4, top: 4, bottom: -4, near: 0.1, far: 20 });
+  sun.shadow.camera.updateProjectionMatrix();
+  scene.add(sun, sun.target);
+  const floor = new THREE.Mesh(new THREE.PlaneGeometry(10, 10), new THREE.MeshLambertMaterial({ color: 0xbbbbbb }));
+  floor.rotation.x = -Math.PI / 2;
+  // The model's box is [-1, 1]^3 in model space: the floor a little below it.
+  floor.position.set(o.modelMatrix[12], o.modelMatrix[13] - 1.2 * Math.abs(o.modelMatrix[5]), o.modelMatrix[14]);
+  floor.receiveShadow = true;
+  scene.add(floor);
+  const material = new THREE.MeshStandardMaterial({ color: 0x66aaff, roughness: 0.4, metalness: 0.1, transparent: true, opacity: 0.6, depthWrite: false, side: THREE.DoubleSide });
+  const teapot = threeMeshOf(o, material);
+  teapot.castShadow = true;
+  scene.add(teapot);
+  renderer.setSize(size, size, false);
+  const wasEnabled = renderer.shadowMap.enabled;
+  renderer.shadowMap.enabled = true;
+  const view: ViewSpec = { kind: 'look', eye: [o.modelMatrix[12] - 1.5, o.modelMatrix[13] + 4, o.modelMatrix[14] + 4], target: [o.modelMatrix[12] - 1, o.modelMatrix[13] - 1, o.modelMatrix[14]] };
+  setCamera(view, ps.radius * 3, size, size);
+  const shot = (): string => {
+    renderer.render(scene, camera);
+    const pixels = new Uint8Array(size * size * 4);
+    gl.readPixels(0, 0, size, size, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
+    return bytesToBase64(pixels);
+  };
+  try {
+    const three = shot();
+    const handle = await octosort(teapot);
+    const withOctosort = shot();
+    const mode = handle.frame.mode;
+    const calls = renderer.info.render.calls;
+    teapot.castShadow = false;
+    const noShadow = shot();
+    teapot.castShadow = true;
+    floor.visible = false;
+    const footprint = shot();
+    floor.visible = true;
+    handle.dispose();
+    return { three, octosort: withOctosort, noShadow, footprint, mode, calls, glError: gl.getError() };
+  } finally {
+    renderer.shadowMap.enabled = wasEnabled;
+    teapot.geometry.dispose();
+    material.dispose();
+    floor.geometry.dispose();
+    (floor.material as THREE.Material).dispose();
+    sun.shadow.dispose();
+  }
+}
+
+const api: ThreePageApi = { render, programsOver, badInput, loseAndRestoreContext, timeFrames, materialsCheck, shadowCheck };
 (window as unknown as { octosortThree: ThreePageApi }).octosortThree = api;
 document.title = 'octosort three: ready';

@@ -4,7 +4,7 @@
 // one program over 100 frames, clip distances off after a frame, no GL error, context loss).
 import type { Page } from 'playwright-core';
 import { beforeAll, describe, expect, it } from 'vitest';
-import type { ThreePageApi, ThreeRenderRequest, ThreeRenderResult } from '../../app/three-api';
+import type { ShadowCheckResult, ThreePageApi, ThreeRenderRequest, ThreeRenderResult } from '../../app/three-api';
 import type { RenderResult } from '../../app/render-api';
 import { coverageMask } from '../../src/core/metrics';
 import type { RgbaImage } from '../../src/core/image';
@@ -219,6 +219,31 @@ describe('octosort/three', () => {
     expect(after.frameModes).toEqual(['clipped']);
     expect(after.clipEnabled).toEqual([false, false, false]);
     expect(after.pixels).toBe(before.pixels);
+    expect(session().errors).toEqual([]);
+  });
+
+  it("casts the same shadow as three's own mesh (the shadow pass sees every triangle once), and a real one", async () => {
+    const r = await call<ShadowCheckResult>((api, size: number) => api.shadowCheck(size), SIZE);
+    expect(r.glError).toBe(0);
+    expect(['outside', 'single']).toContain(r.mode); // one draw of a whole order range, no clipped passes
+    const [three, ours, bare, caster] = [r.three, r.octosort, r.noShadow, r.footprint].map(image);
+    // The receiver's pixels: every pixel the teapot does not cover (grown by one pixel).
+    const foot = coverageMask([caster], [0, 0, 0]);
+    const receiver = new Uint8Array(foot.length);
+    for (let y = 0; y < SIZE; y++) {
+      for (let x = 0; x < SIZE; x++) {
+        let near = 0;
+        for (let dy = -1; dy <= 1; dy++) for (let dx = -1; dx <= 1; dx++) near |= foot[Math.min(SIZE - 1, Math.max(0, y + dy)) * SIZE + Math.min(SIZE - 1, Math.max(0, x + dx))];
+        receiver[y * SIZE + x] = near ? 0 : 1;
+      }
+    }
+    const floor = coverageMask([bare], [0, 0, 0]);
+    for (let p = 0; p < receiver.length; p++) receiver[p] &= floor[p];
+    const shadowed = shareOver(three, bare, receiver, 8);
+    const differs = shareOver(ours, three, receiver, 0);
+    console.log(`three shadow: ${(100 * shadowed).toFixed(2)}% of the receiver's visible pixels in shadow; octosort's shadow differs from three's on ${(100 * differs).toFixed(4)}%`);
+    expect(shadowed).toBeGreaterThan(0.01); // a shadow at all (2.5% of the visible receiver measured)
+    expect(differs).toBe(0);
     expect(session().errors).toEqual([]);
   });
 });
