@@ -13,13 +13,13 @@
 // which mesh each instance draws with which world matrix, in the order gltf.ts flattens them.
 import { Accessor, Primitive, type Document } from '@gltf-transform/core';
 import type { Model } from '../../core/mesh';
-import { fixedOrdersFromTriangleOrders, OCTANTS, OUTSIDE_ORDER_COUNT, outsideOrdersFromTriangleOrders } from '../../core/orders';
+import { fixedOrdersFromTriangleOrders, outsideOrdersFromTriangleOrders } from '../../core/orders';
 import { triangleCentroids } from '../../core/sort/triangle-keys';
 import type { GltfReadHooks } from '../gltf';
 import type { GltfSubset } from '../gltf-shape';
-import { checkOrders, keyTolerance, OCTANT_SIGNS, OUTSIDE_SIGNS, type StoredOrder } from './check';
+import { keyTolerance, OCTANT_SIGNS, OUTSIDE_SIGNS, type StoredOrder } from './check';
 import { BakedOrders, OctosortFixedOrders, OCTOSORT_FIXED_ORDERS } from './extension';
-import { mirroredOrderByKeys } from './mirror';
+import { completeStoredOrders, type OrderList } from './stored';
 import type { Vec3 } from '../../core/vec';
 
 /** What a glTF read needs to also read the baked orders, and what to do with them after. */
@@ -92,24 +92,17 @@ function attachOrders(document: Document, subset: GltfSubset, model: Model, noti
   const fileAccessor = new Map(document.getRoot().listAccessors().map((a, i) => [a, subset.accessorCounts[i]?.file ?? i]));
   const accessorName = (what: string) => (i: number, a: Accessor) => `accessor ${fileAccessor.get(a) ?? '?'} (${what} ${i})`;
   /** Instance k's n orders in its own triangle ids, or a message. */
-  const ordersOf = (k: number, list: 'octants' | 'outside'): Uint32Array | string => {
+  const ordersOf = (k: number, list: OrderList): Uint32Array | string => {
     const { primitive, where } = instances[k];
     const orders = primitive.getExtension<BakedOrders>(OCTOSORT_FIXED_ORDERS) as BakedOrders;
-    const n = list === 'octants' ? OCTANTS : OUTSIDE_ORDER_COUNT;
-    const signs = list === 'octants' ? OCTANT_SIGNS : OUTSIDE_SIGNS;
-    const mirrored = orders.getMirrored();
     const accessors = list === 'octants' ? orders.listOctants() : orders.listOutside();
-    const want = mirrored ? n / 2 : n;
-    if (accessors.length !== want) return `${where}: ${accessors.length} ${list === 'octants' ? 'octant' : 'outside'} orders, expected ${want}${mirrored ? ' (mirrored)' : ''}`;
     const values = readOrders(accessors, accessorName(list === 'octants' ? 'octant' : 'outside'));
     if (typeof values === 'string') return values;
     // The instance's triangles within the loaded mesh, and their centroids.
     const Tk = (k + 1 < offsets.length ? offsets[k + 1] : T) - offsets[k];
     const part = { ...model.mesh, indices: model.mesh.indices.subarray(offsets[k] * 3, (offsets[k] + Tk) * 3) };
     const c = centroids.subarray(offsets[k] * 3, (offsets[k] + Tk) * 3);
-    const keys = keyArrays(mirrored, accessors.length, Tk);
-    const bad = checkOrders(part, values, signs.slice(0, accessors.length), tolerance, c, keys);
-    return bad ?? complete(values, n, keys, Tk);
+    return completeStoredOrders(part, list, values, orders.getMirrored(), tolerance, c, where);
   };
   const merged = (list: 'octants' | 'outside'): Uint32Array | string => {
     const parts: Uint32Array[] = [];
@@ -182,24 +175,6 @@ function mergeOrders(parts: readonly Uint32Array[], offsets: readonly number[], 
     }
   }
   return out;
-}
-
-/** Where checkOrders leaves each stored order's keys by rank, when mirroring will need them. */
-function keyArrays(mirrored: boolean, n: number, T: number): Float32Array[] | undefined {
-  return mirrored ? Array.from({ length: n }, () => new Float32Array(T)) : undefined;
-}
-
-/**
- * All n orders back to back: the stored ones, and when mirrored (keys given) the second half,
- * order n - 1 - i being the mirror of order i (its sign vector is the negation). A mirror
- * needs no check of its own: reversing a sequence and negating its keys keeps "no rank climbs
- * above an earlier one by more than the tolerance", and a reversed permutation is one.
- */
-function complete(stored: readonly StoredOrder[], n: number, keys: readonly Float32Array[] | undefined, T: number): Uint32Array {
-  const all = new Uint32Array(n * T);
-  stored.forEach((o, i) => all.set(o.values, i * T));
-  if (keys) for (let i = 0; i < n / 2; i++) all.set(mirroredOrderByKeys(stored[i].values, keys[i]), (n - 1 - i) * T);
-  return all;
 }
 
 /** The accessors' values, or a message when one is not a SCALAR of unsigned integers. */
