@@ -58,6 +58,33 @@ export interface ShadowCheckResult {
   glError: number;
 }
 
+export interface GltfCheckRequest {
+  /** Damage before writing: 'octant' makes octant order 1 not a permutation, 'outside' outside order 2. */
+  corrupt: 'none' | 'octant' | 'outside';
+  views: ViewSpec[];
+  size: number;
+  alpha: number;
+}
+
+export interface GltfCheckResult {
+  /** The plugin's notices. */
+  notices: string[];
+  /** Worker builds while the file loaded with the plugin; and for octosort() of the plain mesh. */
+  buildsByPlugin: number;
+  buildsByAdapter: number;
+  /** gltf.userData.octosort: meshes made octosort meshes, and how many with the file's orders (-1: none there). */
+  octosortMeshes: number;
+  fromFile: number;
+  /** The file loaded without the plugin: any octosort result, its index count (3T: a plain mesh), T, its material's type. */
+  plainHasOctosort: boolean;
+  plainIndexCount: number;
+  plainTriangles: number;
+  plainMaterial: string;
+  /** Per view (RGBA8 rows top to bottom, base64): the plugin's mesh, the adapter's on the plain mesh, the plain mesh by three. */
+  views: Array<{ plugin: string; pluginCalls: number; pluginMode: string; adapter: string; plain: string }>;
+  glError: number;
+}
+
 export interface ThreePageApi {
   render(req: ThreeRenderRequest): Promise<ThreeRenderResult>;
   /** Renders `views` one after the other with the same objects; programs after each frame. */
@@ -76,5 +103,7 @@ export interface ThreePageApi {
    */
   /** A transparent teapot casting a DirectionalLight shadow onto an opaque floor, with and without octosort (renderer.shadowMap on for this call only). */
   shadowCheck(size: number): Promise<ShadowCheckResult>;
+  /** A baked GLB through GLTFLoader with octosort's plugin and without (see GltfCheckResult). */
+  gltfCheck(req: GltfCheckRequest): Promise<GltfCheckResult>;
   timeFrames(req: ThreeRenderRequest, frames: number, warmup: number): Promise<{ medianMs: number; /** Median JS time of renderer.render alone. */ cpuMs: number; calls: number; triangles: number; modes: string[] }>;
 }

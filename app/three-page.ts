@@ -6,10 +6,14 @@ import { flipRows } from '../src/core/image';
 import type { Scene } from '../src/core/scene';
 import { cameraForView, type ViewSpec } from '../src/core/view';
 import { loadScene } from '../src/io/scenes';
-import { octosort, type OctosortMesh } from '../src/three/index';
+import { octosort, octosortGLTFPlugin, type OctosortGLTFResult, type OctosortMesh } from '../src/three/index';
 import { bytesToBase64 } from './base64';
-import { positionMaterial, setCameraMatrices, threeMeshOf } from './three-scene';
-import type { ShadowCheckResult, ThreePageApi, ThreeRenderRequest, ThreeRenderResult } from './three-api';
+import type { BakedOrders } from '../src/io/baked/extension';
+import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
+import { createDefaultWorker } from '../src/three/default-worker';
+import { OctosortWorker } from '../src/worker/client';
+import { positionColours, positionMaterial, setCameraMatrices, threeMeshOf } from './three-scene';
+import type { GltfCheckRequest, GltfCheckResult, ShadowCheckResult, ThreePageApi, ThreeRenderRequest, ThreeRenderResult } from './three-api';
 
 const canvas = document.createElement('canvas');
 canvas.width = canvas.height = 1;
@@ -350,6 +354,96 @@ async function shadowCheck(size: number): Promise<ShadowCheckResult> {
   }
 }
 
-const api: ThreePageApi = { render, programsOver, badInput, loseAndRestoreContext, timeFrames, materialsCheck, shadowCheck };
+/**
+ * A GLB baked in the page (octosort bake's code, src/io/baked/write.ts) from the teapot, with
+ * position colours (COLOR_0) and an unlit blended double-sided material, so that three's
+ * GLTFLoader gives it the project's `position` shading. `corrupt` damages one stored order
+ * before writing. The same bytes are loaded with the plugin and without; the plain mesh is
+ * drawn, then octosort()-ed from its own geometry (the adapter's reference). Every build of
+ * orders goes through one counted worker.
+ */
+async function gltfCheck(req: GltfCheckRequest): Promise<GltfCheckResult> {
+  const ps = await projectScene('teapot', 'none');
+  const o = ps.objects[0];
+  const m = o.model.mesh;
+  const { documentFromGeometry, writeBakedGlb } = await import('../src/io/baked/write');
+  const { OCTOSORT_FIXED_ORDERS } = await import('../src/io/baked/extension');
+  const { KHRMaterialsUnlit } = await import('@gltf-transform/extensions');
+  const { document } = documentFromGeometry('teapot.obj', { positions: m.positions, indices: m.indices, normals: m.normals });
+  const primitive = document.getRoot().listMeshes()[0].listPrimitives()[0];
+  const positions = primitive.getAttribute('POSITION')!.getArray() as Float32Array;
+  primitive.setAttribute('COLOR_0', document.createAccessor().setType('VEC3').setArray(positionColours(positions) as Float32Array<ArrayBuffer>).setBuffer(document.getRoot().listBuffers()[0]));
+  const unlit = document.createExtension(KHRMaterialsUnlit).createUnlit();
+  primitive.setMaterial(document.createMaterial('glass').setAlphaMode('BLEND').setBaseColorFactor([1, 1, 1, req.alpha]).setDoubleSided(true).setExtension('KHR_materials_unlit', unlit));
+  const stored = primitive.getExtension<BakedOrders>(OCTOSORT_FIXED_ORDERS)!;
+  if (req.corrupt !== 'none') {
+    const order = (req.corrupt === 'octant' ? stored.listOctants()[1] : stored.listOutside()[2]).getArray() as Uint16Array | Uint32Array;
+    // Triangle order[7] drawn twice, order[6] never: not a permutation.
+    order[6] = order[7];
+  }
+  const glb = await writeBakedGlb(document, 'none');
+  const bytes = glb.buffer.slice(glb.byteOffset, glb.byteOffset + glb.byteLength) as ArrayBuffer;
+
+  const worker = new OctosortWorker(createDefaultWorker());
+  let builds = 0;
+  const build = worker.build.bind(worker);
+  worker.build = (...args: Parameters<typeof build>) => { builds++; return build(...args); };
+  const notices: string[] = [];
+  const withPlugin = new GLTFLoader().register(octosortGLTFPlugin({ worker, onNotice: (n) => notices.push(n) }));
+  const baked = await withPlugin.parseAsync(bytes, '');
+  const buildsByPlugin = builds;
+  const plain = await new GLTFLoader().parseAsync(bytes, '');
+  const place = (g: THREE.Group): THREE.Scene => {
+    const scene = new THREE.Scene();
+    g.matrixAutoUpdate = false;
+    g.matrix.fromArray(o.modelMatrix);
+    scene.add(g);
+    scene.updateMatrixWorld(true);
+    return scene;
+  };
+  const bakedScene = place(baked.scene), plainScene = place(plain.scene);
+  const meshOf = (g: THREE.Object3D): THREE.Mesh => {
+    let found: THREE.Mesh | null = null;
+    g.traverse((x) => { if ((x as THREE.Mesh).isMesh) found = x as THREE.Mesh; });
+    if (!found) throw new Error('no mesh in the loaded file');
+    return found;
+  };
+  const plainMesh = meshOf(plain.scene);
+  const result = (baked.userData.octosort ?? null) as OctosortGLTFResult | null;
+  const out: GltfCheckResult = {
+    notices, buildsByPlugin, buildsByAdapter: 0,
+    fromFile: result ? result.fromFile : -1, octosortMeshes: result ? result.meshes.length : -1,
+    plainHasOctosort: plain.userData.octosort !== undefined,
+    plainIndexCount: plainMesh.geometry.index?.count ?? -1,
+    plainTriangles: m.indices.length / 3,
+    plainMaterial: (plainMesh.material as THREE.Material).type,
+    views: [], glError: 0,
+  };
+  renderer.setSize(req.size, req.size, false);
+  const shot = (scene: THREE.Scene, view: ViewSpec) => {
+    setCamera(view, ps.radius, req.size, req.size);
+    renderer.render(scene, camera);
+    const pixels = new Uint8Array(req.size * req.size * 4);
+    gl.readPixels(0, 0, req.size, req.size, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
+    flipRows(pixels, req.size, req.size);
+    return { pixels: bytesToBase64(pixels), calls: renderer.info.render.calls };
+  };
+  const plainShots = req.views.map((v) => shot(plainScene, v).pixels);
+  const before = builds;
+  const adapter = await octosort(plainMesh, { worker });
+  out.buildsByAdapter = builds - before;
+  req.views.forEach((v, i) => {
+    const p = shot(bakedScene, v);
+    const a = shot(plainScene, v);
+    out.views.push({ plugin: p.pixels, pluginCalls: p.calls, pluginMode: result?.meshes[0]?.frame.mode ?? 'none', adapter: a.pixels, plain: plainShots[i] });
+  });
+  out.glError = gl.getError();
+  adapter.dispose();
+  for (const h of result?.meshes ?? []) h.dispose();
+  worker.terminate();
+  return out;
+}
+
+const api: ThreePageApi = { render, programsOver, badInput, loseAndRestoreContext, timeFrames, materialsCheck, shadowCheck, gltfCheck };
 (window as unknown as { octosortThree: ThreePageApi }).octosortThree = api;
 document.title = 'octosort three: ready';

@@ -9,3 +9,5 @@
 export { OctosortMesh, octosort } from './octosort-mesh';
 export type { OctosortFrameInfo, OctosortThreeOptions } from './octosort-mesh';
 export { OctosortThreeError } from './errors';
+export { OctosortGLTFPlugin, octosortGLTFPlugin } from './gltf-plugin';
+export type { OctosortGLTFPluginOptions, OctosortGLTFResult } from './gltf-plugin';

@@ -45,6 +45,17 @@ export interface OctosortFrameInfo {
 const attached = new WeakSet<Object3D>();
 
 /**
+ * Where the orders come from when not from the options' worker: the GLTFLoader plugin's
+ * stored orders (gltf-plugin.ts). Not a public option: its builder checks the file's orders
+ * against the mesh (src/io/baked) and falls back to `fallback`, the options' own builder.
+ */
+export const ORDER_SOURCE = Symbol('octosort/three order source');
+export type OrderSource = (fallback: OrderBuilder) => OrderBuilder;
+interface InternalOptions extends OctosortThreeOptions {
+  readonly [ORDER_SOURCE]?: OrderSource;
+}
+
+/**
  * octosort for one THREE.Mesh, in place: exact back-to-front order of its triangles from
  * every camera, through three's public API.
  *
@@ -105,7 +116,9 @@ export class OctosortMesh {
     this.ownHooks = { before: Object.prototype.hasOwnProperty.call(mesh, 'onBeforeRender'), after: Object.prototype.hasOwnProperty.call(mesh, 'onAfterRender') };
     this.previousBefore = mesh.onBeforeRender;
     this.previousAfter = mesh.onAfterRender;
-    const builder: OrderBuilder = options.worker === false ? mainThreadBuilder : options.worker ? workerBuilder(options.worker) : defaultBuilder;
+    const own: OrderBuilder = options.worker === false ? mainThreadBuilder : options.worker ? workerBuilder(options.worker) : defaultBuilder;
+    const source = (options as InternalOptions)[ORDER_SOURCE];
+    const builder = source ? source(own) : own;
     this.ready = this.build(builder).then(
       () => this,
       (e: unknown) => {

@@ -4,7 +4,7 @@
 // one program over 100 frames, clip distances off after a frame, no GL error, context loss).
 import type { Page } from 'playwright-core';
 import { beforeAll, describe, expect, it } from 'vitest';
-import type { ShadowCheckResult, ThreePageApi, ThreeRenderRequest, ThreeRenderResult } from '../../app/three-api';
+import type { GltfCheckRequest, GltfCheckResult, ShadowCheckResult, ThreePageApi, ThreeRenderRequest, ThreeRenderResult } from '../../app/three-api';
 import type { RenderResult } from '../../app/render-api';
 import { coverageMask } from '../../src/core/metrics';
 import type { RgbaImage } from '../../src/core/image';
@@ -247,3 +247,66 @@ describe('octosort/three', () => {
     expect(session().errors).toEqual([]);
   });
 });
+
+describe("octosort/three's GLTFLoader plugin (a file baked by octosort bake's code)", () => {
+  const insideTeapot = async (): Promise<ViewSpec> => {
+    const d = await session().describeScene({ scene: 'teapot' });
+    const m = d.objects[0].modelMatrix;
+    return { kind: 'look', eye: [m[12] + 0.1 * m[0], m[13] + 0.05 * m[5], m[14] + 0.1 * m[10]], target: [m[12] + m[0], m[13] + 0.2 * m[5], m[14] + 0.3 * m[10]] };
+  };
+  const gltf = (req: GltfCheckRequest) => call<GltfCheckResult>((api, r: GltfCheckRequest) => api.gltfCheck(r), req);
+
+  it('uses the stored orders (no worker build), equals the adapter on the same geometry and peel; the file without the plugin is a plain mesh', async () => {
+    const views: ViewSpec[] = [{ kind: 'test', frame: 90 }, await insideTeapot()];
+    const r = await gltf({ corrupt: 'none', views, size: SIZE, alpha: ALPHA });
+    expect(r.glError).toBe(0);
+    expect(r.notices).toEqual([]);
+    expect([r.octosortMeshes, r.fromFile, r.buildsByPlugin]).toEqual([1, 1, 0]);
+    expect(r.buildsByAdapter).toBe(1); // the counter counts
+    // Without the plugin: three's plain mesh, its own index (3 per triangle), the material GLTFLoader made.
+    expect(r.plainHasOctosort).toBe(false);
+    expect(r.plainIndexCount).toBe(3 * r.plainTriangles);
+    expect(r.plainMaterial).toBe('MeshBasicMaterial');
+    for (let i = 0; i < views.length; i++) {
+      const v = r.views[i];
+      const peel = await project('peel', 'teapot', views[i]);
+      const a = image(v.plugin), b = image(v.adapter), p = image(v.plain);
+      const mask = coverageMask([a, b, peel], [0, 0, 0]);
+      expect(v.pluginMode).toBe(i === 0 ? 'outside' : 'clipped');
+      if (i === 0) expect(v.pluginCalls).toBe(1);
+      expect(shareOver(a, b, mask, 0)).toBe(0);
+      const vsPeel = shareOver(a, peel, mask, 1);
+      const plainVsPeel = shareOver(p, peel, mask, 1);
+      console.log(`three GLTF plugin view ${i}: >1/255 vs peel ${(100 * vsPeel).toFixed(3)}%, the plain mesh (three's DoubleSide) ${(100 * plainVsPeel).toFixed(3)}%`);
+      expect(vsPeel).toBeLessThanOrEqual(0.001);
+      expect(plainVsPeel).toBeGreaterThan(vsPeel + 0.005);
+    }
+    expect(session().errors).toEqual([]);
+  });
+
+  it('a corrupted octant order: a notice naming the accessor, the orders built in the worker, the same image', async () => {
+    const views: ViewSpec[] = [await insideTeapot()];
+    const good = await gltf({ corrupt: 'none', views, size: SIZE, alpha: ALPHA });
+    const r = await gltf({ corrupt: 'octant', views, size: SIZE, alpha: ALPHA });
+    expect(r.notices).toHaveLength(1);
+    expect(r.notices[0]).toMatch(/accessor \d+ \(octant 1\) is not a permutation/);
+    expect(r.notices[0]).toMatch(/building the orders instead/);
+    expect([r.octosortMeshes, r.fromFile, r.buildsByPlugin]).toEqual([1, 0, 1]);
+    expect(r.views[0].pluginMode).toBe('clipped');
+    expect(r.views[0].plugin).toBe(good.views[0].plugin);
+    expect(r.views[0].plugin).toBe(r.views[0].adapter);
+  });
+
+  it('a corrupted outside order: a notice, the octant orders still from the file (no build), the same image', async () => {
+    const views: ViewSpec[] = [{ kind: 'test', frame: 90 }];
+    const r = await gltf({ corrupt: 'outside', views, size: SIZE, alpha: ALPHA });
+    expect(r.notices).toHaveLength(1);
+    expect(r.notices[0]).toMatch(/outside orders not used.*accessor \d+ \(outside 2\)/);
+    expect([r.octosortMeshes, r.fromFile, r.buildsByPlugin]).toEqual([1, 1, 0]);
+    // No outside orders: a camera outside the box draws clipped octant passes, still exact.
+    expect(r.views[0].pluginMode).not.toBe('outside');
+    const a = image(r.views[0].plugin), b = image(r.views[0].adapter);
+    expect(shareOver(a, b, coverageMask([a, b], [0, 0, 0]), 1)).toBe(0);
+  });
+});
+
