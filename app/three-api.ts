@@ -61,6 +61,8 @@ export interface ShadowCheckResult {
 export interface GltfCheckRequest {
   /** Damage before writing: 'octant' makes octant order 1 not a permutation, 'outside' outside order 2. */
   corrupt: 'none' | 'octant' | 'outside';
+  /** The bake's --compress (meshopt: GLTFLoader gets meshoptimizer's decoder). */
+  compress?: 'none' | 'meshopt';
   views: ViewSpec[];
   size: number;
   alpha: number;

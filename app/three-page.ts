@@ -368,6 +368,7 @@ async function gltfCheck(req: GltfCheckRequest): Promise<GltfCheckResult> {
   const m = o.model.mesh;
   const { documentFromGeometry, writeBakedGlb } = await import('../src/io/baked/write');
   const { OCTOSORT_FIXED_ORDERS } = await import('../src/io/baked/extension');
+  const { getMeshoptDecoder } = await import('../src/io/baked/meshopt');
   const { KHRMaterialsUnlit } = await import('@gltf-transform/extensions');
   const { document } = documentFromGeometry('teapot.obj', { positions: m.positions, indices: m.indices, normals: m.normals });
   const primitive = document.getRoot().listMeshes()[0].listPrimitives()[0];
@@ -381,7 +382,7 @@ async function gltfCheck(req: GltfCheckRequest): Promise<GltfCheckResult> {
     // Triangle order[7] drawn twice, order[6] never: not a permutation.
     order[6] = order[7];
   }
-  const glb = await writeBakedGlb(document, 'none');
+  const glb = await writeBakedGlb(document, req.compress ?? 'none');
   const bytes = glb.buffer.slice(glb.byteOffset, glb.byteOffset + glb.byteLength) as ArrayBuffer;
 
   const worker = new OctosortWorker(createDefaultWorker());
@@ -389,10 +390,15 @@ async function gltfCheck(req: GltfCheckRequest): Promise<GltfCheckResult> {
   const build = worker.build.bind(worker);
   worker.build = (...args: Parameters<typeof build>) => { builds++; return build(...args); };
   const notices: string[] = [];
-  const withPlugin = new GLTFLoader().register(octosortGLTFPlugin({ worker, onNotice: (n) => notices.push(n) }));
+  const loader = async () => {
+    const l = new GLTFLoader();
+    if (req.compress === 'meshopt') l.setMeshoptDecoder(await getMeshoptDecoder());
+    return l;
+  };
+  const withPlugin = (await loader()).register(octosortGLTFPlugin({ worker, onNotice: (n) => notices.push(n) }));
   const baked = await withPlugin.parseAsync(bytes, '');
   const buildsByPlugin = builds;
-  const plain = await new GLTFLoader().parseAsync(bytes, '');
+  const plain = await (await loader()).parseAsync(bytes, '');
   const place = (g: THREE.Group): THREE.Scene => {
     const scene = new THREE.Scene();
     g.matrixAutoUpdate = false;

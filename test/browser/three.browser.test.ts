@@ -288,6 +288,7 @@ describe("octosort/three's GLTFLoader plugin (a file baked by octosort bake's co
     const views: ViewSpec[] = [await insideTeapot()];
     const good = await gltf({ corrupt: 'none', views, size: SIZE, alpha: ALPHA });
     const r = await gltf({ corrupt: 'octant', views, size: SIZE, alpha: ALPHA });
+    console.log(`three GLTF plugin, corrupted octant order: ${r.notices[0]}`);
     expect(r.notices).toHaveLength(1);
     expect(r.notices[0]).toMatch(/accessor \d+ \(octant 1\) is not a permutation/);
     expect(r.notices[0]).toMatch(/building the orders instead/);
@@ -308,5 +309,12 @@ describe("octosort/three's GLTFLoader plugin (a file baked by octosort bake's co
     const a = image(r.views[0].plugin), b = image(r.views[0].adapter);
     expect(shareOver(a, b, coverageMask([a, b], [0, 0, 0]), 1)).toBe(0);
   });
-});
 
+  it('a meshopt-compressed bake (GLTFLoader decodes it): the stored orders, the same image', async () => {
+    const views: ViewSpec[] = [await insideTeapot()];
+    const r = await gltf({ corrupt: 'none', compress: 'meshopt', views, size: SIZE, alpha: ALPHA });
+    expect(r.notices).toEqual([]);
+    expect([r.octosortMeshes, r.fromFile, r.buildsByPlugin]).toEqual([1, 1, 0]);
+    expect(r.views[0].plugin).toBe(r.views[0].adapter);
+  });
+});
