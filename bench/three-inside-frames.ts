@@ -1,14 +1,18 @@
 // Where octosort/three's cost inside a mesh's box goes (issue 12), on this device:
-//   npx tsx bench/three-inside-frames.ts [FRAMES]
+//   npx tsx bench/three-inside-frames.ts [FRAMES] [ROUNDS]
 // The teapot from inside its box and from outside, at 512x512 and at 24x24 (almost no pixels:
 // what is left is the vertex side and the draw path), drawn by three in file order (DoubleSide,
 // one pass) and through octosort: clip distances + ray test (the default), fragment discard
 // without the ray test, and a draw per pass (multiDraw off). Median ms per frame, each frame
-// waited for with a 1-pixel read (three.html's timeFrames). A measurement, not a test.
+// waited for with a 1-pixel read (three.html's timeFrames), the median over ROUNDS
+// interleaved rounds (every variant once per round, so a shared machine's drift spreads over
+// all of them). A measurement, not a test.
 import type { ThreePageApi, ThreeRenderRequest } from '../app/three-api';
 import { HeadlessSession } from '../cli/headless';
 
 const frames = Number(process.argv[2] ?? 9);
+const rounds = Number(process.argv[3] ?? 3);
+const median = (xs: number[]) => [...xs].sort((a, b) => a - b)[xs.length >> 1];
 const s = await HeadlessSession.start();
 try {
   await s.openRenderPage();
@@ -26,11 +30,17 @@ try {
   ];
   for (const size of [512, 24]) {
     for (const [where, view] of [['inside', inside], ['outside', outside]] as const) {
-      const row: string[] = [];
-      for (const [label, extra] of variants) {
-        const r = await time({ scene: 'teapot', view, material: 'position', width: size, height: size, alpha: 0.5, mode: 'plain', ...extra });
-        row.push(`${label} ${r.medianMs.toFixed(1)} ms (calls ${r.calls}, triangles ${r.triangles})`);
+      const ms: number[][] = variants.map(() => []);
+      const info: string[] = [];
+      for (let round = 0; round < rounds; round++) {
+        for (let i = 0; i < variants.length; i++) {
+          const r = await time({ scene: 'teapot', view, material: 'position', width: size, height: size, alpha: 0.5, mode: 'plain', ...variants[i][1] });
+          ms[i].push(r.medianMs);
+          info[i] = `calls ${r.calls}, triangles ${r.triangles}`;
+        }
       }
+      const base = median(ms[0]);
+      const row = variants.map(([label], i) => `${label} ${median(ms[i]).toFixed(1)} ms = ${(median(ms[i]) / base).toFixed(2)}x (${info[i]})`);
       console.log(`${size}x${size} ${where}: ${row.join(' | ')}`);
     }
   }
