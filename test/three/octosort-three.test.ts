@@ -99,6 +99,30 @@ describe('octosort/three on a mesh', () => {
     o.dispose();
   });
 
+  it('keeps the bounding volumes, so frustum culling and three\'s centre sort see the same mesh', async () => {
+    const mesh = knot();
+    mesh.position.set(3, -1, 2);
+    mesh.scale.setScalar(2);
+    mesh.updateMatrixWorld(true);
+    mesh.geometry.computeBoundingBox();
+    mesh.geometry.computeBoundingSphere();
+    const box = mesh.geometry.boundingBox!.clone(), sphere = mesh.geometry.boundingSphere!.clone();
+    const o = await octosort(mesh, { worker: false });
+    expect(mesh.geometry.boundingBox!.equals(box)).toBe(true);
+    expect(mesh.geometry.boundingSphere!.equals(sphere)).toBe(true);
+    // A camera looking at the mesh keeps it in its frustum, one looking away culls it, as before.
+    const camera = new THREE.PerspectiveCamera(50, 1, 0.1, 100);
+    const frustum = (target: THREE.Vector3) => {
+      camera.position.set(3, -1, 12);
+      camera.lookAt(target);
+      camera.updateMatrixWorld(true);
+      return new THREE.Frustum().setFromProjectionMatrix(new THREE.Matrix4().multiplyMatrices(camera.projectionMatrix, camera.matrixWorldInverse));
+    };
+    expect(frustum(new THREE.Vector3(3, -1, 2)).intersectsObject(mesh)).toBe(true);
+    expect(frustum(new THREE.Vector3(3, -1, 30)).intersectsObject(mesh)).toBe(false);
+    o.dispose();
+  });
+
   it('refuses bad meshes before changing anything', () => {
     const m = new THREE.MeshBasicMaterial({ transparent: true });
     const box = () => new THREE.BoxGeometry();
