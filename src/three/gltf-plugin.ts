@@ -54,6 +54,9 @@ export interface OctosortGLTFResult {
  * refuses (see octosort()) stays a plain mesh, with a notice.
  * A baked file's geometry is already prepared (`octosort bake --prepare`), so `prepare` is
  * not an option here. Without this plugin GLTFLoader loads the file as plain meshes.
+ * Meshes are found through GLTFLoader's `parser.associations`, which after a load holds the
+ * nodes of the scene it loaded last: in a file with several scenes, only that scene's meshes
+ * (usually `gltf.scene`) are made octosort meshes.
  */
 export class OctosortGLTFPlugin implements GLTFLoaderPlugin {
   readonly name = EXTENSION;
