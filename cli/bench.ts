@@ -13,8 +13,8 @@ export const BENCH_USAGE = `octosort bench [--methods none,sort,wboit,mcfo,octos
                [--backend webgl|three] --out DIR
   Drives bench.html in headless Chromium; writes DIR/bench.json, DIR/bench.md and SVG charts.
   --backend three measures three.js r187 instead (bench-three.html: three:single, the unit,
-  three:double, three:octosort), each row with its image error against peel; --scene may
-  then also be a model file.
+  three:unsorted, three:double, three:octosort), each row with its ratio to three:single and
+  its image error against peel; --scene may then also be a model file.
   --scaling measures each method at load 1 on scenes of growing triangle count and writes
   DIR/scaling.json and DIR/scaling-wall.svg, DIR/scaling-cpu.svg.`;
 
