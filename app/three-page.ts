@@ -2,14 +2,18 @@
 // project's scenes, with octosort or with three's own transparency, driven by the browser
 // tests through `window.octosortThree` (app/three-api.ts).
 import * as THREE from 'three';
-import { mat4 } from 'gl-matrix';
 import { flipRows } from '../src/core/image';
 import type { Scene } from '../src/core/scene';
 import { cameraForView, type ViewSpec } from '../src/core/view';
 import { loadScene } from '../src/io/scenes';
-import { octosort, type OctosortMesh } from '../src/three/index';
+import { octosort, octosortGLTFPlugin, type OctosortGLTFResult, type OctosortMesh } from '../src/three/index';
 import { bytesToBase64 } from './base64';
-import type { ThreePageApi, ThreeRenderRequest, ThreeRenderResult } from './three-api';
+import type { BakedOrders } from '../src/io/baked/extension';
+import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
+import { createDefaultWorker } from '../src/three/default-worker';
+import { OctosortWorker } from '../src/worker/client';
+import { positionColours, positionMaterial, setCameraMatrices, threeMeshOf } from './three-scene';
+import type { GltfCheckRequest, GltfCheckResult, ShadowCheckResult, ThreePageApi, ThreeRenderRequest, ThreeRenderResult } from './three-api';
 
 const canvas = document.createElement('canvas');
 canvas.width = canvas.height = 1;
@@ -35,16 +39,8 @@ function projectScene(name: string, prepare: ThreeRenderRequest['prepare']): Pro
   return s;
 }
 
-/**
- * The material of the project's `position` shading: colour clamp(p * 0.5 + 0.5) per vertex
- * (a vertex colour here), premultiplied by alpha, blended ONE, ONE_MINUS_SRC_ALPHA (three's
- * NormalBlending with premultipliedAlpha), no depth test, both faces.
- */
-function positionMaterial(alpha: number, mode: ThreeRenderRequest['mode']): THREE.Material {
-  return new THREE.MeshBasicMaterial({
-    vertexColors: true, transparent: true, opacity: alpha, premultipliedAlpha: true, blending: THREE.NormalBlending,
-    depthTest: false, depthWrite: false, side: THREE.DoubleSide, forceSinglePass: mode === 'plain',
-  });
+function positionMaterialFor(alpha: number, mode: ThreeRenderRequest['mode']): THREE.Material {
+  return positionMaterial(alpha, THREE.DoubleSide, mode === 'plain');
 }
 
 function standardMaterial(alpha: number, mode: ThreeRenderRequest['mode']): THREE.Material {
@@ -74,19 +70,8 @@ async function build(req: ThreeRenderRequest): Promise<Built> {
   }
   const meshes: THREE.Mesh[] = [];
   for (const o of ps.objects) {
-    const m = o.model.mesh;
-    const g = new THREE.BufferGeometry();
-    g.setAttribute('position', new THREE.BufferAttribute(m.positions, 3));
-    g.setAttribute('normal', new THREE.BufferAttribute(m.normals, 3));
-    const colours = new Float32Array(m.positions.length);
-    for (let i = 0; i < colours.length; i++) colours[i] = Math.min(1, Math.max(0, m.positions[i] * 0.5 + 0.5));
-    g.setAttribute('color', new THREE.BufferAttribute(colours, 3));
-    g.setIndex(new THREE.BufferAttribute(m.indices, 1));
-    const material = req.material === 'standard' ? standardMaterial(req.alpha, req.mode) : req.material === 'count' ? countMaterial() : positionMaterial(req.alpha, req.mode);
-    const mesh = new THREE.Mesh(g, material);
-    mesh.name = o.name;
-    mesh.matrixAutoUpdate = false;
-    mesh.matrix.fromArray(o.modelMatrix);
+    const material = req.material === 'standard' ? standardMaterial(req.alpha, req.mode) : req.material === 'count' ? countMaterial() : positionMaterialFor(req.alpha, req.mode);
+    const mesh = threeMeshOf(o, material);
     scene.add(mesh);
     meshes.push(mesh);
   }
@@ -108,16 +93,10 @@ function builtFor(req: ThreeRenderRequest): Promise<Built> {
 }
 
 const camera = new THREE.PerspectiveCamera();
-camera.matrixAutoUpdate = false;
-camera.matrixWorldAutoUpdate = false;
 
 /** The project's camera for a view (core/view.ts), set on three's camera as matrices. */
 function setCamera(view: ViewSpec, radius: number, width: number, height: number): void {
-  const cam = cameraForView(view, radius, width / height);
-  camera.matrixWorldInverse.fromArray(cam.view);
-  camera.matrixWorld.fromArray(mat4.invert(mat4.create(), cam.view)!);
-  camera.projectionMatrix.fromArray(cam.projection);
-  camera.projectionMatrixInverse.copy(camera.projectionMatrix).invert();
+  setCameraMatrices(camera, cameraForView(view, radius, width / height));
 }
 
 async function renderFrame(req: ThreeRenderRequest, view: ViewSpec): Promise<Built> {
@@ -310,6 +289,167 @@ async function materialsCheck(size: number): Promise<Array<{ kind: string; modes
   return out;
 }
 
-const api: ThreePageApi = { render, programsOver, badInput, loseAndRestoreContext, timeFrames, materialsCheck };
+/**
+ * The teapot (MeshStandardMaterial, transparent, DoubleSide, castShadow) above an opaque
+ * receiver, lit by a DirectionalLight with a shadow map, from a camera outside the teapot's
+ * box: three's own mesh, the same mesh through octosort, the scene with castShadow off, and
+ * the teapot alone (its screen footprint, which the comparisons leave out).
+ */
+async function shadowCheck(size: number): Promise<ShadowCheckResult> {
+  const ps = await projectScene('teapot', 'none');
+  const o = ps.objects[0];
+  const scene = new THREE.Scene();
+  scene.add(new THREE.AmbientLight(0xffffff, 0.3));
+  const sun = new THREE.DirectionalLight(0xffffff, 2.5);
+  // From the side and above: the shadow falls beside the teapot, mostly off its footprint.
+  sun.position.set(o.modelMatrix[12] + 3, o.modelMatrix[13] + 4, o.modelMatrix[14] + 0.5);
+  sun.target.position.set(o.modelMatrix[12], o.modelMatrix[13], o.modelMatrix[14]);
+  sun.castShadow = true;
+  sun.shadow.mapSize.set(512, 512);
+  Object.assign(sun.shadow.camera, { left: -4, right: 4, top: 4, bottom: -4, near: 0.1, far: 20 });
+  sun.shadow.camera.updateProjectionMatrix();
+  scene.add(sun, sun.target);
+  const floor = new THREE.Mesh(new THREE.PlaneGeometry(10, 10), new THREE.MeshLambertMaterial({ color: 0xbbbbbb }));
+  floor.rotation.x = -Math.PI / 2;
+  // The model's box is [-1, 1]^3 in model space: the floor a little below it.
+  floor.position.set(o.modelMatrix[12], o.modelMatrix[13] - 1.2 * Math.abs(o.modelMatrix[5]), o.modelMatrix[14]);
+  floor.receiveShadow = true;
+  scene.add(floor);
+  const material = new THREE.MeshStandardMaterial({ color: 0x66aaff, roughness: 0.4, metalness: 0.1, transparent: true, opacity: 0.6, depthWrite: false, side: THREE.DoubleSide });
+  const teapot = threeMeshOf(o, material);
+  teapot.castShadow = true;
+  scene.add(teapot);
+  renderer.setSize(size, size, false);
+  const wasEnabled = renderer.shadowMap.enabled;
+  renderer.shadowMap.enabled = true;
+  const view: ViewSpec = { kind: 'look', eye: [o.modelMatrix[12] - 1.5, o.modelMatrix[13] + 4, o.modelMatrix[14] + 4], target: [o.modelMatrix[12] - 1, o.modelMatrix[13] - 1, o.modelMatrix[14]] };
+  setCamera(view, ps.radius * 3, size, size);
+  const shot = (): string => {
+    renderer.render(scene, camera);
+    const pixels = new Uint8Array(size * size * 4);
+    gl.readPixels(0, 0, size, size, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
+    return bytesToBase64(pixels);
+  };
+  try {
+    const three = shot();
+    const handle = await octosort(teapot);
+    const withOctosort = shot();
+    const mode = handle.frame.mode;
+    const calls = renderer.info.render.calls;
+    teapot.castShadow = false;
+    const noShadow = shot();
+    teapot.castShadow = true;
+    floor.visible = false;
+    const footprint = shot();
+    floor.visible = true;
+    handle.dispose();
+    return { three, octosort: withOctosort, noShadow, footprint, mode, calls, glError: gl.getError() };
+  } finally {
+    renderer.shadowMap.enabled = wasEnabled;
+    teapot.geometry.dispose();
+    material.dispose();
+    floor.geometry.dispose();
+    (floor.material as THREE.Material).dispose();
+    sun.shadow.dispose();
+  }
+}
+
+/**
+ * A GLB baked in the page (octosort bake's code, src/io/baked/write.ts) from the teapot, with
+ * position colours (COLOR_0) and an unlit blended double-sided material, so that three's
+ * GLTFLoader gives it the project's `position` shading. `corrupt` damages one stored order
+ * before writing. The same bytes are loaded with the plugin and without; the plain mesh is
+ * drawn, then octosort()-ed from its own geometry (the adapter's reference). Every build of
+ * orders goes through one counted worker.
+ */
+async function gltfCheck(req: GltfCheckRequest): Promise<GltfCheckResult> {
+  const ps = await projectScene('teapot', 'none');
+  const o = ps.objects[0];
+  const m = o.model.mesh;
+  const { documentFromGeometry, writeBakedGlb } = await import('../src/io/baked/write');
+  const { OCTOSORT_FIXED_ORDERS } = await import('../src/io/baked/extension');
+  const { getMeshoptDecoder } = await import('../src/io/baked/meshopt');
+  const { KHRMaterialsUnlit } = await import('@gltf-transform/extensions');
+  const { document } = documentFromGeometry('teapot.obj', { positions: m.positions, indices: m.indices, normals: m.normals });
+  const primitive = document.getRoot().listMeshes()[0].listPrimitives()[0];
+  const positions = primitive.getAttribute('POSITION')!.getArray() as Float32Array;
+  primitive.setAttribute('COLOR_0', document.createAccessor().setType('VEC3').setArray(positionColours(positions) as Float32Array<ArrayBuffer>).setBuffer(document.getRoot().listBuffers()[0]));
+  const unlit = document.createExtension(KHRMaterialsUnlit).createUnlit();
+  primitive.setMaterial(document.createMaterial('glass').setAlphaMode('BLEND').setBaseColorFactor([1, 1, 1, req.alpha]).setDoubleSided(true).setExtension('KHR_materials_unlit', unlit));
+  const stored = primitive.getExtension<BakedOrders>(OCTOSORT_FIXED_ORDERS)!;
+  if (req.corrupt !== 'none') {
+    const order = (req.corrupt === 'octant' ? stored.listOctants()[1] : stored.listOutside()[2]).getArray() as Uint16Array | Uint32Array;
+    // Triangle order[7] drawn twice, order[6] never: not a permutation.
+    order[6] = order[7];
+  }
+  const glb = await writeBakedGlb(document, req.compress ?? 'none');
+  const bytes = glb.buffer.slice(glb.byteOffset, glb.byteOffset + glb.byteLength) as ArrayBuffer;
+
+  const worker = new OctosortWorker(createDefaultWorker());
+  let builds = 0;
+  const build = worker.build.bind(worker);
+  worker.build = (...args: Parameters<typeof build>) => { builds++; return build(...args); };
+  const notices: string[] = [];
+  const loader = async () => {
+    const l = new GLTFLoader();
+    if (req.compress === 'meshopt') l.setMeshoptDecoder(await getMeshoptDecoder());
+    return l;
+  };
+  const withPlugin = (await loader()).register(octosortGLTFPlugin({ worker, onNotice: (n) => notices.push(n) }));
+  const baked = await withPlugin.parseAsync(bytes, '');
+  const buildsByPlugin = builds;
+  const plain = await (await loader()).parseAsync(bytes, '');
+  const place = (g: THREE.Group): THREE.Scene => {
+    const scene = new THREE.Scene();
+    g.matrixAutoUpdate = false;
+    g.matrix.fromArray(o.modelMatrix);
+    scene.add(g);
+    scene.updateMatrixWorld(true);
+    return scene;
+  };
+  const bakedScene = place(baked.scene), plainScene = place(plain.scene);
+  const meshOf = (g: THREE.Object3D): THREE.Mesh => {
+    let found: THREE.Mesh | null = null;
+    g.traverse((x) => { if ((x as THREE.Mesh).isMesh) found = x as THREE.Mesh; });
+    if (!found) throw new Error('no mesh in the loaded file');
+    return found;
+  };
+  const plainMesh = meshOf(plain.scene);
+  const result = (baked.userData.octosort ?? null) as OctosortGLTFResult | null;
+  const out: GltfCheckResult = {
+    notices, buildsByPlugin, buildsByAdapter: 0,
+    fromFile: result ? result.fromFile : -1, octosortMeshes: result ? result.meshes.length : -1,
+    plainHasOctosort: plain.userData.octosort !== undefined,
+    plainIndexCount: plainMesh.geometry.index?.count ?? -1,
+    plainTriangles: m.indices.length / 3,
+    plainMaterial: (plainMesh.material as THREE.Material).type,
+    views: [], glError: 0,
+  };
+  renderer.setSize(req.size, req.size, false);
+  const shot = (scene: THREE.Scene, view: ViewSpec) => {
+    setCamera(view, ps.radius, req.size, req.size);
+    renderer.render(scene, camera);
+    const pixels = new Uint8Array(req.size * req.size * 4);
+    gl.readPixels(0, 0, req.size, req.size, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
+    flipRows(pixels, req.size, req.size);
+    return { pixels: bytesToBase64(pixels), calls: renderer.info.render.calls };
+  };
+  const plainShots = req.views.map((v) => shot(plainScene, v).pixels);
+  const before = builds;
+  const adapter = await octosort(plainMesh, { worker });
+  out.buildsByAdapter = builds - before;
+  req.views.forEach((v, i) => {
+    const p = shot(bakedScene, v);
+    const a = shot(plainScene, v);
+    out.views.push({ plugin: p.pixels, pluginCalls: p.calls, pluginMode: result?.meshes[0]?.frame.mode ?? 'none', adapter: a.pixels, plain: plainShots[i] });
+  });
+  out.glError = gl.getError();
+  adapter.dispose();
+  for (const h of result?.meshes ?? []) h.dispose();
+  worker.terminate();
+  return out;
+}
+
+const api: ThreePageApi = { render, programsOver, badInput, loseAndRestoreContext, timeFrames, materialsCheck, shadowCheck, gltfCheck };
 (window as unknown as { octosortThree: ThreePageApi }).octosortThree = api;
 document.title = 'octosort three: ready';

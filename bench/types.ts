@@ -14,6 +14,10 @@ export interface BenchEnv {
   timerQuery: boolean;
   /** How each frame was waited for: the figure is the work, not the display rate. */
   sync: 'readPixels';
+  /** Which renderer drew the rows: absent for the project's WebGL2 methods; 'three' for three.js (bench/three-harness.ts). */
+  backend?: string;
+  /** three.REVISION, for three.js rows. */
+  threeRevision?: string;
 }
 
 export interface BenchResult {
@@ -46,6 +50,11 @@ export interface BenchResult {
    * uses no orders, such as none, still says where they would have come from).
    */
   orders: 'baked' | 'built';
+  /** Median wall ms over `unit`'s at the same scene and load, same run (three.js rows: the unit is three's single draw). */
+  ratioToUnit?: number | null;
+  unit?: string;
+  /** Image error against the project's `peel` of the same geometry and cameras (position shading, load 1): % of covered pixels whose largest channel difference exceeds 1/255 and 2/255, mean over `views` views. */
+  imageError?: { reference: string; views: number; pctOver1: number; pctOver2: number };
 }
 
 export interface BenchReport {

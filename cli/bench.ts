@@ -5,13 +5,19 @@ import { DEFAULT_BENCH, type BenchConfig, type BenchReport } from '../bench/type
 import { parseFlags, parseList, parseSize, UsageError } from './args';
 import { HeadlessSession } from './headless';
 import { sceneFields } from './scene-arg';
+import { THREE_METHODS } from '../bench/three-methods';
+import { benchThreeCommand } from './bench-three';
 
 export const BENCH_USAGE = `octosort bench [--methods none,sort,wboit,mcfo,octosort,dualpeel] [--scene default|NAME|FILE]
                [--load 1,10,50] [--frames 300] [--warmup 10] [--rounds 3] [--size 1280x720]
-               [--alpha 0.5] [--scaling [--scaling-scenes sphere,sphere@100k,sphere@1m]] --out DIR
+               [--alpha 0.5] [--scaling [--scaling-scenes sphere,sphere@100k,sphere@1m]]
+               [--backend webgl|three] --out DIR
   Drives bench.html in headless Chromium; writes DIR/bench.json, DIR/bench.md and SVG charts.
   A baked FILE.glb (octosort bake) is drawn with its stored orders: each result's 'orders' is
   'baked' and its prepareMs only the upload.
+  --backend three measures three.js r187 instead (bench-three.html: three:single, the unit,
+  three:unsorted, three:double, three:octosort), each row with its ratio to three:single and
+  its image error against peel.
   --scaling measures each method at load 1 on scenes of growing triangle count and writes
   DIR/scaling.json and DIR/scaling-wall.svg, DIR/scaling-cpu.svg.`;
 
@@ -32,7 +38,10 @@ export function parseBenchFlags(argv: string[]) {
     scaling: { type: 'boolean' },
     'scaling-scenes': { type: 'string' },
     out: { type: 'string' },
+    backend: { type: 'string' },
   });
+  const backend = String(f.backend ?? 'webgl');
+  if (backend !== 'webgl' && backend !== 'three') throw new UsageError(`--backend '${backend}' must be webgl or three`);
   if (!f.out) throw new UsageError('bench needs --out DIR');
   const int = (name: string, v: unknown, d: number, min: number) => {
     const n = v === undefined ? d : Number(v);
@@ -40,8 +49,8 @@ export function parseBenchFlags(argv: string[]) {
     return n;
   };
   const [width, height] = parseSize(String(f.size ?? `${DEFAULT_BENCH.width}x${DEFAULT_BENCH.height}`));
-  const methods = parseList(String(f.methods ?? DEFAULT_BENCH.methods.join(',')));
-  if (!methods.includes('none')) methods.unshift('none'); // every ratio is to none, in the same run
+  const methods = parseList(String(f.methods ?? (backend === 'three' ? THREE_METHODS : DEFAULT_BENCH.methods).join(',')));
+  if (backend === 'webgl' && !methods.includes('none')) methods.unshift('none'); // every ratio is to none, in the same run
   const config: BenchConfig = {
     methods,
     // A path is read here and shipped to the page (a baked .glb brings its orders).
@@ -55,7 +64,7 @@ export function parseBenchFlags(argv: string[]) {
     alpha: Number(f.alpha ?? DEFAULT_BENCH.alpha),
   };
   const scalingScenes = parseList(String(f['scaling-scenes'] ?? 'sphere,sphere@100k,sphere@1m'));
-  return { config, scaling: !!f.scaling, scalingScenes, out: String(f.out) };
+  return { config, scaling: !!f.scaling, scalingScenes, out: String(f.out), backend };
 }
 
 export async function runBenchInPage(session: HeadlessSession, config: BenchConfig, log: (s: string) => void): Promise<BenchReport> {
@@ -64,7 +73,8 @@ export async function runBenchInPage(session: HeadlessSession, config: BenchConf
 }
 
 export async function benchCommand(argv: string[]): Promise<number> {
-  const { config, scaling, scalingScenes, out } = parseBenchFlags(argv);
+  const { config, scaling, scalingScenes, out, backend } = parseBenchFlags(argv);
+  if (backend === 'three') return benchThreeCommand(config, out);
   mkdirSync(out, { recursive: true });
   const session = await HeadlessSession.start();
   const log = (s: string) => process.stderr.write(`${s}\n`);

@@ -4,7 +4,7 @@
 // one program over 100 frames, clip distances off after a frame, no GL error, context loss).
 import type { Page } from 'playwright-core';
 import { beforeAll, describe, expect, it } from 'vitest';
-import type { ThreePageApi, ThreeRenderRequest, ThreeRenderResult } from '../../app/three-api';
+import type { GltfCheckRequest, GltfCheckResult, ShadowCheckResult, ThreePageApi, ThreeRenderRequest, ThreeRenderResult } from '../../app/three-api';
 import type { RenderResult } from '../../app/render-api';
 import { coverageMask } from '../../src/core/metrics';
 import type { RgbaImage } from '../../src/core/image';
@@ -220,5 +220,101 @@ describe('octosort/three', () => {
     expect(after.clipEnabled).toEqual([false, false, false]);
     expect(after.pixels).toBe(before.pixels);
     expect(session().errors).toEqual([]);
+  });
+
+  it("casts the same shadow as three's own mesh (the shadow pass sees every triangle once), and a real one", async () => {
+    const r = await call<ShadowCheckResult>((api, size: number) => api.shadowCheck(size), SIZE);
+    expect(r.glError).toBe(0);
+    expect(['outside', 'single']).toContain(r.mode); // one draw of a whole order range, no clipped passes
+    const [three, ours, bare, caster] = [r.three, r.octosort, r.noShadow, r.footprint].map(image);
+    // The receiver's pixels: every pixel the teapot does not cover (grown by one pixel).
+    const foot = coverageMask([caster], [0, 0, 0]);
+    const receiver = new Uint8Array(foot.length);
+    for (let y = 0; y < SIZE; y++) {
+      for (let x = 0; x < SIZE; x++) {
+        let near = 0;
+        for (let dy = -1; dy <= 1; dy++) for (let dx = -1; dx <= 1; dx++) near |= foot[Math.min(SIZE - 1, Math.max(0, y + dy)) * SIZE + Math.min(SIZE - 1, Math.max(0, x + dx))];
+        receiver[y * SIZE + x] = near ? 0 : 1;
+      }
+    }
+    const floor = coverageMask([bare], [0, 0, 0]);
+    for (let p = 0; p < receiver.length; p++) receiver[p] &= floor[p];
+    const shadowed = shareOver(three, bare, receiver, 8);
+    const differs = shareOver(ours, three, receiver, 0);
+    console.log(`three shadow: ${(100 * shadowed).toFixed(2)}% of the receiver's visible pixels in shadow; octosort's shadow differs from three's on ${(100 * differs).toFixed(4)}%`);
+    expect(shadowed).toBeGreaterThan(0.01); // a shadow at all (2.5% of the visible receiver measured)
+    expect(differs).toBe(0);
+    expect(session().errors).toEqual([]);
+  });
+});
+
+describe("octosort/three's GLTFLoader plugin (a file baked by octosort bake's code)", () => {
+  const insideTeapot = async (): Promise<ViewSpec> => {
+    const d = await session().describeScene({ scene: 'teapot' });
+    const m = d.objects[0].modelMatrix;
+    return { kind: 'look', eye: [m[12] + 0.1 * m[0], m[13] + 0.05 * m[5], m[14] + 0.1 * m[10]], target: [m[12] + m[0], m[13] + 0.2 * m[5], m[14] + 0.3 * m[10]] };
+  };
+  const gltf = (req: GltfCheckRequest) => call<GltfCheckResult>((api, r: GltfCheckRequest) => api.gltfCheck(r), req);
+
+  it('uses the stored orders (no worker build), equals the adapter on the same geometry and peel; the file without the plugin is a plain mesh', async () => {
+    const views: ViewSpec[] = [{ kind: 'test', frame: 90 }, await insideTeapot()];
+    const r = await gltf({ corrupt: 'none', views, size: SIZE, alpha: ALPHA });
+    expect(r.glError).toBe(0);
+    expect(r.notices).toEqual([]);
+    expect([r.octosortMeshes, r.fromFile, r.buildsByPlugin]).toEqual([1, 1, 0]);
+    expect(r.buildsByAdapter).toBe(1); // the counter counts
+    // Without the plugin: three's plain mesh, its own index (3 per triangle), the material GLTFLoader made.
+    expect(r.plainHasOctosort).toBe(false);
+    expect(r.plainIndexCount).toBe(3 * r.plainTriangles);
+    expect(r.plainMaterial).toBe('MeshBasicMaterial');
+    for (let i = 0; i < views.length; i++) {
+      const v = r.views[i];
+      const peel = await project('peel', 'teapot', views[i]);
+      const a = image(v.plugin), b = image(v.adapter), p = image(v.plain);
+      const mask = coverageMask([a, b, peel], [0, 0, 0]);
+      expect(v.pluginMode).toBe(i === 0 ? 'outside' : 'clipped');
+      if (i === 0) expect(v.pluginCalls).toBe(1);
+      expect(shareOver(a, b, mask, 0)).toBe(0);
+      const vsPeel = shareOver(a, peel, mask, 1);
+      const plainVsPeel = shareOver(p, peel, mask, 1);
+      console.log(`three GLTF plugin view ${i}: >1/255 vs peel ${(100 * vsPeel).toFixed(3)}%, the plain mesh (three's DoubleSide) ${(100 * plainVsPeel).toFixed(3)}%`);
+      expect(vsPeel).toBeLessThanOrEqual(0.001);
+      expect(plainVsPeel).toBeGreaterThan(vsPeel + 0.005);
+    }
+    expect(session().errors).toEqual([]);
+  });
+
+  it('a corrupted octant order: a notice naming the accessor, the orders built in the worker, the same image', async () => {
+    const views: ViewSpec[] = [await insideTeapot()];
+    const good = await gltf({ corrupt: 'none', views, size: SIZE, alpha: ALPHA });
+    const r = await gltf({ corrupt: 'octant', views, size: SIZE, alpha: ALPHA });
+    console.log(`three GLTF plugin, corrupted octant order: ${r.notices[0]}`);
+    expect(r.notices).toHaveLength(1);
+    expect(r.notices[0]).toMatch(/accessor \d+ \(octant 1\) is not a permutation/);
+    expect(r.notices[0]).toMatch(/building the orders instead/);
+    expect([r.octosortMeshes, r.fromFile, r.buildsByPlugin]).toEqual([1, 0, 1]);
+    expect(r.views[0].pluginMode).toBe('clipped');
+    expect(r.views[0].plugin).toBe(good.views[0].plugin);
+    expect(r.views[0].plugin).toBe(r.views[0].adapter);
+  });
+
+  it('a corrupted outside order: a notice, the octant orders still from the file (no build), the same image', async () => {
+    const views: ViewSpec[] = [{ kind: 'test', frame: 90 }];
+    const r = await gltf({ corrupt: 'outside', views, size: SIZE, alpha: ALPHA });
+    expect(r.notices).toHaveLength(1);
+    expect(r.notices[0]).toMatch(/outside orders not used.*accessor \d+ \(outside 2\)/);
+    expect([r.octosortMeshes, r.fromFile, r.buildsByPlugin]).toEqual([1, 1, 0]);
+    // No outside orders: a camera outside the box draws clipped octant passes, still exact.
+    expect(r.views[0].pluginMode).not.toBe('outside');
+    const a = image(r.views[0].plugin), b = image(r.views[0].adapter);
+    expect(shareOver(a, b, coverageMask([a, b], [0, 0, 0]), 1)).toBe(0);
+  });
+
+  it('a meshopt-compressed bake (GLTFLoader decodes it): the stored orders, the same image', async () => {
+    const views: ViewSpec[] = [await insideTeapot()];
+    const r = await gltf({ corrupt: 'none', compress: 'meshopt', views, size: SIZE, alpha: ALPHA });
+    expect(r.notices).toEqual([]);
+    expect([r.octosortMeshes, r.fromFile, r.buildsByPlugin]).toEqual([1, 1, 0]);
+    expect(r.views[0].plugin).toBe(r.views[0].adapter);
   });
 });
