@@ -92,7 +92,7 @@ export class Demo {
 
   /** Which orders each shown model arrived with, built in the loading worker (for tests). */
   prebuiltOrders(): Array<{ name: string; fixed: boolean; outside: boolean }> {
-    return (this.pipeline.scene?.scene.objects ?? []).map((o) => ({ name: o.name, fixed: !!o.model.fixedOrders, outside: !!o.model.outsideOrders }));
+    return (this.pipeline.scene?.scene.objects ?? []).map((o) => ({ name: o.name, fixed: !!(o.model.fixedOrders ?? o.model.orderRanks), outside: !!(o.model.outsideOrders ?? o.model.outsideRanks) }));
   }
 
   /** The budget's estimate for the scene and methods shown, beside the bytes they hold (tests). */

@@ -28,12 +28,14 @@ export function transferList(scene: Scene): Transferable[] {
   for (const o of scene.objects) {
     const m = o.model.mesh;
     buffers.add(m.positions.buffer).add(m.normals.buffer).add(m.indices.buffer);
-    const f = o.model.fixedOrders;
+    const f = o.model.fixedOrders ?? o.model.orderRanks;
     if (f) {
-      buffers.add(f.indices.buffer).add(f.reach.buffer);
+      buffers.add(f.reach.buffer);
+      if (f.indices) buffers.add(f.indices.buffer);
       for (const t of f.triangleOrder) buffers.add(t.buffer);
     }
     if (o.model.outsideOrders) buffers.add(o.model.outsideOrders.indices.buffer);
+    if (o.model.outsideRanks) buffers.add(o.model.outsideRanks.triangleOrder.buffer);
   }
   return [...buffers] as Transferable[];
 }

@@ -3,8 +3,10 @@
 // parses; then, as octosort/worker, it splits and builds the orders of each model through
 // the library's own client (OctosortWorker), as any app would.
 import type { Model } from '../src/core/mesh';
+import type { FixedOrders, OutsideOrders, OutsideRanks } from '../src/core/orders';
 import type { SplitMode } from '../src/core/prepared-model';
 import type { Scene } from '../src/core/scene';
+import { DEFAULT_MEMORY_BUDGET } from '../src/io/budget';
 import { OctosortWorker } from '../src/worker/client';
 import { receivedScene, type LoadJob, type LoadReply, type LoadStage } from './load-protocol';
 
@@ -65,19 +67,20 @@ async function withOrders(scene: Scene, orders: OctosortWorker, prepare: SplitMo
     let model = done.get(o.model);
     // A baked file (docs/OCTOSORT_fixed_orders) arrives with its orders, checked by the
     // reader: without preprocessing there is nothing to build.
-    if (!model && prepare === 'none' && o.model.fixedOrders) model = o.model;
+    if (!model && prepare === 'none' && (o.model.fixedOrders ?? o.model.orderRanks)) model = o.model;
     if (!model) {
       loaderStats.orderBuilds++;
       const r = await orders
-        .build(o.model.mesh, { prepare, outside: 'auto', transferInput: true, onProgress: (stage) => onProgress({ stage: stage === 'prepare' ? 'split' : 'orders', fraction: null }) })
+        .build(o.model.mesh, { prepare, outside: 'auto', memoryBudget: DEFAULT_MEMORY_BUDGET, transferInput: true, onProgress: (stage) => onProgress({ stage: stage === 'prepare' ? 'split' : 'orders', fraction: null }) })
         .catch((e: unknown) => {
           throw new Error(`${what}: ${e instanceof Error ? e.message : String(e)}`);
         });
       model = {
         ...o.model,
         mesh: { positions: r.positions, normals: r.normals ?? o.model.mesh.normals, indices: r.indices, bounds: r.orders.bounds },
-        fixedOrders: r.orders.orders,
-        ...(r.orders.outside ? { outsideOrders: r.orders.outside } : {}),
+        // Rank tables (MeshOrders' default form): the index data is made while it is uploaded.
+        ...(r.orders.orders.indices ? { fixedOrders: r.orders.orders as FixedOrders } : { orderRanks: r.orders.orders }),
+        ...(r.orders.outside ? (r.orders.outside.indices ? { outsideOrders: r.orders.outside as OutsideOrders } : { outsideRanks: r.orders.outside as OutsideRanks }) : {}),
         ...(r.split ? { split: r.split } : {}),
       };
       done.set(o.model, model);

@@ -16,8 +16,17 @@ export type { Bounds, Mesh } from './core/mesh';
 export { computeBounds, computeVertexNormals, indexBytesFor } from './core/mesh';
 export type { Vec3, Mat4 } from './core/vec';
 export type { MeshOrders, OrderInput, BuildMeshOrdersOptions } from './core/mesh-orders';
-export { buildMeshOrders, meshOrdersTransferables } from './core/mesh-orders';
-export type { FixedOrders, OutsideOrders, BuildOrdersOptions } from './core/orders';
+export {
+  buildMeshOrders,
+  meshOrdersTransferables,
+  orderIndexData,
+  forEachOrderIndexChunk,
+  ORDER_CHUNK_TRIANGLES,
+  meshOrdersBytes,
+  meshOrdersBuildBytes,
+  MeshOrdersBudgetError,
+} from './core/mesh-orders';
+export type { FixedOrders, OrderRanks, OutsideOrders, OutsideRanks, BuildOrdersOptions } from './core/orders';
 export {
   OCTANTS,
   OUTSIDE_ORDER_COUNT,
@@ -26,6 +35,7 @@ export {
   OUTSIDE_MIN_RAY_COSINE,
   allOutsideOrdersFit,
   buildFixedOrders,
+  buildOrderRanks,
   buildOutsideOrder,
   buildOutsideOrders,
   octantOf,

@@ -1,4 +1,4 @@
-import type { FixedOrders, OutsideOrders } from './orders';
+import type { FixedOrders, OrderRanks, OutsideOrders, OutsideRanks } from './orders';
 import type { Vec3 } from './vec';
 
 /** Axis-aligned bounds, inclusive. */
@@ -53,10 +53,17 @@ export interface Model {
   readonly mesh: Mesh;
   readonly normalisation: Normalisation;
   readonly report: MeshReport;
-  /** The 8 fixed orders, when built ahead of time (e.g. in a worker); see `fixedOrdersFor`. */
+  /** The 8 fixed orders with their index data, when built ahead of time (a baked file's); see `fixedOrdersFor`. */
   readonly fixedOrders?: FixedOrders;
-  /** The 18 outside orders, when built ahead of time (the app's worker); see `outsideOrdersFor`. */
+  /** The 18 outside orders with their index data, when built ahead of time; see `outsideOrdersFor`. */
   readonly outsideOrders?: OutsideOrders;
+  /**
+   * The 8 fixed orders as rank tables (MeshOrders' default form, e.g. from the loading
+   * worker): what `orderRanksFor` returns when there are no `fixedOrders`.
+   */
+  readonly orderRanks?: OrderRanks;
+  /** The 18 outside orders as rank tables (from the loading worker); see `outsideRanksFor`. */
+  readonly outsideRanks?: OutsideRanks;
 }
 
 export class MeshError extends Error {

@@ -1,5 +1,5 @@
 import type { Bounds } from './mesh';
-import { OCTANTS, OUTSIDE_MIN_RAY_COSINE, outsideDirection, outsideRayCosine, type FixedOrders } from './orders';
+import { OCTANTS, OUTSIDE_MIN_RAY_COSINE, outsideDirection, outsideRayCosine, type OrderRanks } from './orders';
 import { PassPlan, planPasses, type PlanOptions } from './plan';
 
 /**
@@ -18,7 +18,7 @@ export interface OctosortPlanInput {
   readonly cameraModel: ArrayLike<number>;
   /** Model -> clip (projection * view * model), column-major. */
   readonly mvp: ArrayLike<number>;
-  readonly orders: FixedOrders;
+  readonly orders: OrderRanks;
   readonly options: PlanOptions;
   /** true: all 18 outside orders follow the octant orders; a lookup; or null/false: none. */
   readonly outside?: boolean | OutsideLookup | null;
@@ -67,7 +67,7 @@ export function isPlainPlan(plan: PassPlan, plainSinglePass: boolean): boolean {
 export function planObject(
   u: { readonly cameraModel: ArrayLike<number>; readonly mvp: ArrayLike<number> },
   bounds: Bounds,
-  orders: FixedOrders,
+  orders: OrderRanks,
   options: PlanOptions,
   out: PassPlan = new PassPlan(),
   outside: boolean | OutsideLookup | null = false,

@@ -43,24 +43,37 @@ import type { Vec3 } from './vec';
  * Values are rounded UP to float32 (never down), so storing them in float32 keeps the test
  * conservative.
  *
- * Memory, per triangle T: indices 8 x 3 x 4 = 96 B, triangleOrder 8 x 4 = 32 B, reach
- * 8 x 4 = 32 B (the range data costs a third of the index data; about 32 MB per 1M
- * triangles), keys (optional) 8 x 4 = 32 B. The GPU holds only the index buffers (narrowed
- * to 16 bits when the vertices allow); reach stays on the CPU for the per-frame plan.
+ * Memory, per triangle T: triangleOrder 8 x 4 = 32 B, reach 8 x 4 = 32 B, keys (optional)
+ * 8 x 4 = 32 B; the expanded index data (FixedOrders.indices) 8 x 3 x 4 = 96 B more. The GPU
+ * holds only the index buffers (narrowed to 16 bits when the vertices allow), which can be
+ * gathered from the rank tables and the mesh's triangles while they are uploaded, so the
+ * CPU need not keep them (OrderRanks, MeshOrders); reach stays on the CPU for the plan.
  */
 
 export const OCTANTS = 8;
 
-export interface FixedOrders {
+/**
+ * The 8 octant orders as rank tables and range data: everything the per-frame plan reads
+ * (`reach`) and what the index data is made of (`triangleOrder`, gathered from the mesh's
+ * triangles on upload). 64 B per triangle, against 160 B with the expanded index data
+ * (FixedOrders); see MeshOrders for the layout a GPU draws.
+ */
+export interface OrderRanks {
   readonly triangleCount: number;
-  /** 8 index buffers back to back: order o is [o*3T, (o+1)*3T), 3 vertex ids per triangle. */
-  readonly indices: Uint32Array;
   /** Per order, rank -> triangle id (views into one 8T buffer). */
   readonly triangleOrder: readonly Uint32Array[];
   /** Suffix maximum of m_o along each order, 8T floats, order o at [o*T, (o+1)*T). */
   readonly reach: Float32Array;
   /** Only with `keepKeys`: keys[o*T + r] = s_o·centroid of the triangle at rank r. */
   readonly keys?: Float32Array;
+  /** The expanded index data, when present (FixedOrders); absent in rank-table form. */
+  readonly indices?: Uint32Array;
+}
+
+/** OrderRanks with the expanded index data of all 8 orders (96 B per triangle more). */
+export interface FixedOrders extends OrderRanks {
+  /** 8 index buffers back to back: order o is [o*3T, (o+1)*3T), 3 vertex ids per triangle. */
+  readonly indices: Uint32Array;
 }
 
 export interface BuildOrdersOptions {
@@ -97,6 +110,11 @@ export function roundUpToFloat32(x: number): number {
 
 /** Builds the 8 orders with the radix sorter: 8 key passes, 8 sorts, typed arrays only. */
 export function buildFixedOrders(mesh: Mesh, options: BuildOrdersOptions = {}): FixedOrders {
+  return expandFixedOrders(mesh.indices, buildOrderRanks(mesh, options));
+}
+
+/** The 8 orders as rank tables and range data only (buildFixedOrders without the index data). */
+export function buildOrderRanks(mesh: Mesh, options: BuildOrdersOptions = {}): OrderRanks {
   const T = mesh.indices.length / 3;
   const centroids = triangleCentroids(mesh);
   const sorter = new RadixSorter(T);
@@ -112,7 +130,16 @@ export function buildFixedOrders(mesh: Mesh, options: BuildOrdersOptions = {}): 
     sorter.sort(key, 'descending', order);
     if (keys) for (let r = 0; r < T; r++) keys[o * T + r] = key[order[r]];
   }
-  return { ...fixedOrdersFromTriangleOrders(mesh, orderAll), keys };
+  const ranks = orderRanksFromTriangleOrders(mesh, orderAll);
+  return keys ? { ...ranks, keys } : ranks;
+}
+
+/** FixedOrders from rank tables: the index data of the 8 orders, one gather each from `meshIndices`. */
+export function expandFixedOrders(meshIndices: Uint32Array, ranks: OrderRanks): FixedOrders {
+  const T = ranks.triangleCount;
+  const indices = new Uint32Array(OCTANTS * 3 * T);
+  for (let o = 0; o < OCTANTS; o++) writeSortedIndices(meshIndices, ranks.triangleOrder[o], indices.subarray(o * 3 * T, (o + 1) * 3 * T));
+  return { ...ranks, indices };
 }
 
 /**
@@ -123,10 +150,14 @@ export function buildFixedOrders(mesh: Mesh, options: BuildOrdersOptions = {}): 
  * (the caller checks that).
  */
 export function fixedOrdersFromTriangleOrders(mesh: Mesh, orderAll: Uint32Array): FixedOrders {
+  return expandFixedOrders(mesh.indices, orderRanksFromTriangleOrders(mesh, orderAll));
+}
+
+/** As fixedOrdersFromTriangleOrders without the index data: the reach data of the 8 orders. */
+export function orderRanksFromTriangleOrders(mesh: Mesh, orderAll: Uint32Array): OrderRanks {
   const { positions: p, indices: ix } = mesh;
   const T = ix.length / 3;
   if (orderAll.length !== OCTANTS * T) throw new RangeError(`fixed orders: ${orderAll.length} ranks for ${T} triangles, need ${OCTANTS * T}`);
-  const indices = new Uint32Array(OCTANTS * 3 * T);
   const reach = new Float32Array(OCTANTS * T);
   const triangleOrder: Uint32Array[] = [];
 
@@ -155,7 +186,6 @@ export function fixedOrdersFromTriangleOrders(mesh: Mesh, orderAll: Uint32Array)
   for (let o = 0; o < OCTANTS; o++) {
     const order = orderAll.subarray(o * T, (o + 1) * T);
     triangleOrder.push(order);
-    writeSortedIndices(ix, order, indices.subarray(o * 3 * T, (o + 1) * 3 * T));
 
     // Replace m_o by triangle id with its suffix maximum by rank. The max of float32 values
     // is one of them, so no further rounding is needed.
@@ -168,7 +198,7 @@ export function fixedOrdersFromTriangleOrders(mesh: Mesh, orderAll: Uint32Array)
       seg[r] = running;
     }
   }
-  return { triangleCount: T, indices, triangleOrder, reach };
+  return { triangleCount: T, triangleOrder, reach };
 }
 
 /**
@@ -179,7 +209,7 @@ export function fixedOrdersFromTriangleOrders(mesh: Mesh, orderAll: Uint32Array)
  * to absorb GPU rounding of interpolated positions (see `reachSlack`).
  */
 export function reachCount(
-  orders: FixedOrders,
+  orders: OrderRanks,
   o: number,
   camera: ArrayLike<number>,
   slack = 0,
@@ -224,22 +254,34 @@ export function largestCoordinate(bounds: { min: ArrayLike<number>; max: ArrayLi
   return m;
 }
 
+const builtRanks = new WeakMap<Mesh, OrderRanks>();
 const builtOrders = new WeakMap<Mesh, FixedOrders>();
 
 /**
- * The 8 orders of a model's mesh, built once and shared: `mcfo` and `octosort` (and a switch
- * between them) reuse one build. A model that arrives with `fixedOrders` (built in the app's
- * loading worker, so a 1M-triangle mesh does not stall the page for a second) uses those.
+ * The 8 orders of a model's mesh as rank tables and range data, built once and shared: what
+ * octosort's drawer needs (it makes the index data while uploading). A model that arrives with
+ * `fixedOrders` (built in the app's loading worker, so a 1M-triangle mesh does not stall the
+ * page for a second) uses those.
  */
-export function fixedOrdersFor(model: { readonly mesh: Mesh; readonly fixedOrders?: FixedOrders }): FixedOrders {
-  const given = model.fixedOrders;
+export function orderRanksFor(model: { readonly mesh: Mesh; readonly fixedOrders?: OrderRanks; readonly orderRanks?: OrderRanks }): OrderRanks {
+  const given = model.fixedOrders ?? model.orderRanks;
   if (given) {
     if (given.triangleCount * 3 !== model.mesh.indices.length) {
       throw new Error(`fixed orders for ${given.triangleCount} triangles do not fit a mesh of ${model.mesh.indices.length / 3}`);
     }
     return given;
   }
-  return builtOnce(builtOrders, model.mesh, buildFixedOrders);
+  return builtOrders.get(model.mesh) ?? builtOnce(builtRanks, model.mesh, buildOrderRanks);
+}
+
+/**
+ * The 8 orders of a model's mesh with their index data on the CPU (`mcfo` and the WebGPU
+ * renderer upload it as one array), built or expanded once per mesh and shared.
+ */
+export function fixedOrdersFor(model: { readonly mesh: Mesh; readonly fixedOrders?: OrderRanks; readonly orderRanks?: OrderRanks }): FixedOrders {
+  const ranks = orderRanksFor(model);
+  if (ranks.indices) return ranks as FixedOrders;
+  return builtOnce(builtOrders, model.mesh, (mesh) => expandFixedOrders(mesh.indices, ranks));
 }
 
 /** What `build` makes of a mesh, made once per mesh object and kept as long as the mesh lives. */
@@ -348,6 +390,17 @@ export interface OutsideOrders {
 }
 
 /**
+ * The 18 outside orders as rank tables (72 B per triangle against 216 B of index data): order
+ * k's triangle at rank r is triangleOrder[k*T + r] (what buildOutsideTriangleOrders returns).
+ */
+export interface OutsideRanks {
+  readonly triangleCount: number;
+  readonly triangleOrder: Uint32Array;
+  /** Never present: lets `outside.indices` be read (as undefined) on either form. */
+  readonly indices?: undefined;
+}
+
+/**
  * Outside order k of a mesh into `out` (3T indices): key s·centroid with s =
  * OUTSIDE_DIRECTIONS[k], stable descending radix sort. `centroids` (triangleCentroids) and
  * the sorter are the caller's, so building several orders computes them once.
@@ -409,19 +462,32 @@ export function allOutsideOrdersFit(triangleCount: number, indexBytes: number): 
 }
 
 const builtOutsideOrders = new WeakMap<Mesh, OutsideOrders>();
+const builtOutsideRanks = new WeakMap<Mesh, OutsideRanks>();
 
 /**
- * The 18 outside orders of a model's mesh, built once per mesh and shared (like
- * fixedOrdersFor); a model that arrives with `outsideOrders` (built in the app's loading
- * worker) uses those.
+ * The 18 outside orders of a model's mesh as given (rank tables or expanded) or built as rank
+ * tables, once per mesh and shared (like orderRanksFor); a model that arrives with
+ * `outsideOrders` (built in the app's loading worker) uses those.
  */
-export function outsideOrdersFor(model: { readonly mesh: Mesh; readonly outsideOrders?: OutsideOrders }): OutsideOrders {
-  const given = model.outsideOrders;
+export function outsideRanksFor(model: { readonly mesh: Mesh; readonly outsideOrders?: OutsideOrders; readonly outsideRanks?: OutsideRanks }): OutsideRanks | OutsideOrders {
+  const given = model.outsideOrders ?? model.outsideRanks;
   if (given) {
-    if (given.triangleCount * 3 !== model.mesh.indices.length || given.indices.length !== OUTSIDE_ORDER_COUNT * given.triangleCount * 3) {
-      throw new Error(`outside orders for ${given.triangleCount} triangles do not fit a mesh of ${model.mesh.indices.length / 3}`);
+    const T = given.triangleCount;
+    const length = given.indices ? given.indices.length / 3 : (given as OutsideRanks).triangleOrder.length;
+    if (T * 3 !== model.mesh.indices.length || length !== OUTSIDE_ORDER_COUNT * T) {
+      throw new Error(`outside orders for ${T} triangles do not fit a mesh of ${model.mesh.indices.length / 3}`);
     }
     return given;
   }
-  return builtOnce(builtOutsideOrders, model.mesh, buildOutsideOrders);
+  return builtOutsideOrders.get(model.mesh) ?? builtOnce(builtOutsideRanks, model.mesh, (mesh) => ({ triangleCount: mesh.indices.length / 3, triangleOrder: buildOutsideTriangleOrders(mesh) }));
+}
+
+/**
+ * The 18 outside orders of a model's mesh with their index data on the CPU, built (or
+ * expanded from given rank tables) once per mesh and shared (like fixedOrdersFor).
+ */
+export function outsideOrdersFor(model: { readonly mesh: Mesh; readonly outsideOrders?: OutsideOrders; readonly outsideRanks?: OutsideRanks }): OutsideOrders {
+  const given = model.outsideOrders || model.outsideRanks ? outsideRanksFor(model) : undefined;
+  if (given?.indices) return given as OutsideOrders;
+  return builtOnce(builtOutsideOrders, model.mesh, (mesh) => (given ? outsideOrdersFromTriangleOrders(mesh, (given as OutsideRanks).triangleOrder) : buildOutsideOrders(mesh)));
 }

@@ -1,6 +1,6 @@
 import { Frustum, type DepthRange } from './frustum';
 import type { Bounds } from './mesh';
-import { largestCoordinate, OCTANTS, reachCount, reachSlack, type FixedOrders } from './orders';
+import { largestCoordinate, OCTANTS, reachCount, reachSlack, type OrderRanks } from './orders';
 import type { Mat4 } from './vec';
 
 /**
@@ -52,7 +52,7 @@ export interface PlanInput {
   cameraModel: ArrayLike<number>;
   /** Model -> clip matrix (projection * view * model), column-major. */
   mvp: Mat4 | ArrayLike<number>;
-  orders: FixedOrders;
+  orders: OrderRanks;
   options: PlanOptions;
 }
 

@@ -28,6 +28,6 @@ export function prepareForOrdering(model: Model, mode: SplitMode, longEdgeFactor
   const { mesh, report } = prepareMesh(model.mesh, { mode, longEdgeFactor });
   if (mesh === model.mesh) return { ...model, split: report };
   // Orders that came with the model (a baked file, a worker) belong to the old mesh.
-  const { fixedOrders: _f, outsideOrders: _o, ...rest } = model;
+  const { fixedOrders: _f, outsideOrders: _o, orderRanks: _r, outsideRanks: _s, ...rest } = model;
   return { ...rest, mesh, split: report };
 }

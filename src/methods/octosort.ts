@@ -2,7 +2,7 @@ import { emptyCounters, type FrameCounters } from '../core/counters';
 import type { MeshOrders } from '../core/mesh-orders';
 import { ALL_OUTSIDE_RESIDENT, planObject, type OutsideLookup } from '../core/octosort-plan';
 import { octosortOptions, outsideResidency, type OctosortOptions, type OutsideResidency } from '../core/octosort-options';
-import { allOutsideOrdersFit, fixedOrdersFor, OCTANTS, OUTSIDE_ORDER_COUNT, outsideOrdersFor, type FixedOrders } from '../core/orders';
+import { allOutsideOrdersFit, OCTANTS, orderRanksFor, OUTSIDE_ORDER_COUNT, outsideRanksFor, type FixedOrders } from '../core/orders';
 import { PassPlan, type PlanOptions } from '../core/plan';
 import { windowToRayMatrix } from '../core/ray-matrix';
 import { indexBytesFor, type Bounds } from '../core/mesh';
@@ -73,7 +73,9 @@ export class OctosortMethod implements TransparencyMethod {
 
   prepare(mesh: GpuMesh): void {
     if (this.meshes.has(mesh)) return;
-    const orders = fixedOrdersFor(mesh.model);
+    // Rank tables: the drawer gathers the index data from the mesh's triangles while it
+    // uploads, so no copy of the GPU's index buffer stays on the CPU.
+    const orders = orderRanksFor(mesh.model);
     const T = orders.triangleCount;
     const residency = outsideResidency(this.options.outside, T, mesh.indexBytes);
     const m = mesh.model.mesh;
@@ -82,7 +84,8 @@ export class OctosortMethod implements TransparencyMethod {
       triangleCount: T,
       bounds: m.bounds,
       orders,
-      ...(residency === 'all' ? { outside: outsideOrdersFor(mesh.model) } : {}),
+      triangles: m.indices,
+      ...(residency === 'all' ? { outside: outsideRanksFor(mesh.model) } : {}),
     };
     const label = `octosort:${mesh.model.name}#${mesh.id}`;
     let outsideSlots: OutsideSlotsOption | undefined;

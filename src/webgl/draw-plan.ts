@@ -1,7 +1,7 @@
 import type { Bounds } from '../core/mesh';
 import { ObjectView } from '../core/object-view';
 import { isPlainPlan, planOctosort, type OutsideLookup } from '../core/octosort-plan';
-import type { FixedOrders } from '../core/orders';
+import type { OrderRanks } from '../core/orders';
 import { PassPlan, type PlanOptions } from '../core/plan';
 import { windowToRayMatrix } from '../core/ray-matrix';
 
@@ -32,7 +32,7 @@ export class DrawPlan {
 /** What a mesh's planner holds: the mesh's bounds and orders, and how to plan. */
 export interface DrawPlannerSettings {
   readonly bounds: Bounds;
-  readonly orders: FixedOrders;
+  readonly orders: OrderRanks;
   readonly planOptions: PlanOptions;
   /** Where the outside orders are (null: none). */
   readonly outside: OutsideLookup | null;

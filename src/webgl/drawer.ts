@@ -1,11 +1,11 @@
-import type { MeshOrders } from '../core/mesh-orders';
+import { checkMeshOrders, forEachOrderIndexChunk, meshOrdersByteLength, type MeshOrders } from '../core/mesh-orders';
 import { indexTypeFor } from '../core/mesh';
 import { ALL_OUTSIDE_RESIDENT, type OutsideLookup } from '../core/octosort-plan';
 import { OCTANTS, OUTSIDE_ORDER_COUNT } from '../core/orders';
 import { OutsideOrderCache } from '../core/outside-order-cache';
 import { ALL_CULLING, type PlanOptions } from '../core/plan';
 import { DrawPlan, planDraws, type DrawPlannerSettings, type DrawView } from './draw-plan';
-import { LocationCache, PassDraws } from './pass-draws';
+import { LocationCache, PassDraws, type IndexLayout } from './pass-draws';
 import { octosortFeatures, type OctosortFeatureOptions, type OctosortFeatures } from './features';
 
 /**
@@ -56,8 +56,14 @@ export interface DrawOptions {
  * program in use (program state, which only octosort's uniforms touch). It never changes the
  * program, the vertex array, blending, depth or the framebuffer: those are the app's.
  *
- * Context loss: the drawer keeps a reference to its index data; after `webglcontextrestored`
- * call `restore()` (the app's own programs are new objects then; locations are looked up again).
+ * Upload: the index data is made from the MeshOrders a chunk at a time (forEachOrderIndexChunk:
+ * rank tables gathered from the mesh's triangles, or copied from expanded index data) and
+ * written with bufferSubData, so the CPU never holds the whole buffer; nothing expanded is
+ * kept afterwards (`cpuByteLength` says what is).
+ *
+ * Context loss: the drawer keeps the MeshOrders (and the filled slots' orders); after
+ * `webglcontextrestored` call `restore()`, which uploads them again the same way (the app's
+ * own programs are new objects then; locations are looked up again).
  */
 export class OctosortDrawer {
   readonly triangleCount: number;
@@ -67,9 +73,11 @@ export class OctosortDrawer {
   readonly indexBytes: 2 | 4;
   features: OctosortFeatures;
   private buffer: WebGLBuffer | null = null;
-  /** Index data by position in the buffer (in indices), what restore() uploads again. */
-  private readonly parts: Array<{ at: number; data: Uint16Array | Uint32Array }>;
+  /** Filled outside slots' index data by position in the buffer (in indices), what restore() uploads again after the stored orders. */
+  private readonly slotParts: Array<{ at: number; data: Uint16Array | Uint32Array }> = [];
   private readonly bytes: number;
+  /** Where draw() finds the orders in the buffer (one object, not one per draw). */
+  private readonly layout: IndexLayout;
   private readonly planOptions: PlanOptions;
   private readonly plainSinglePass: boolean;
   private readonly clipMarginPx: number;
@@ -88,12 +96,7 @@ export class OctosortDrawer {
   ) {
     const T = (this.triangleCount = mesh.triangleCount);
     this.vertexCount = mesh.vertexCount;
-    if (mesh.orders.triangleCount !== T || mesh.orders.indices.length !== OCTANTS * 3 * T) {
-      throw new RangeError(`${this.label}: the orders hold ${mesh.orders.indices.length} indices, expected ${OCTANTS * 3 * T} for ${T} triangles`);
-    }
-    if (mesh.outside && mesh.outside.indices.length !== OUTSIDE_ORDER_COUNT * 3 * T) {
-      throw new RangeError(`${this.label}: the outside orders hold ${mesh.outside.indices.length} indices, expected ${OUTSIDE_ORDER_COUNT * 3 * T}`);
-    }
+    checkMeshOrders(mesh, this.label);
     const margin = options.clipMarginPx ?? 0.25;
     if (!(margin >= 0) || !Number.isFinite(margin)) throw new RangeError(`${this.label}: clipMarginPx=${margin} is not a number >= 0`);
     this.clipMarginPx = margin;
@@ -103,16 +106,10 @@ export class OctosortDrawer {
     const wide = indexTypeFor(mesh.vertexCount) === 'uint32';
     this.indexBytes = wide ? 4 : 2;
     this.indexType = wide ? gl.UNSIGNED_INT : gl.UNSIGNED_SHORT;
+    this.layout = { triangleCount: T, indexBytes: this.indexBytes, indexType: this.indexType, baseBytes: 0 };
 
     const slots = mesh.outside ? 0 : options.outsideSlots ? options.outsideSlots.count : 0;
     const orderCount = OCTANTS + (mesh.outside ? OUTSIDE_ORDER_COUNT : slots);
-    // The buffer's parts, kept (not copied into one array) for restore(): at 32 bits the
-    // orders are uploaded from the caller's own arrays, so a 5M-triangle mesh does not hold its
-    // 480 MB of octant orders twice. 16-bit indices are a narrowed copy (half the size).
-    // (octosort/three needs the one array of orderIndexData: a three.js attribute is one array.)
-    const narrow = (a: Uint32Array) => (wide ? a : Uint16Array.from(a));
-    this.parts = [{ at: 0, data: narrow(mesh.orders.indices) }];
-    if (mesh.outside) this.parts.push({ at: OCTANTS * 3 * T, data: narrow(mesh.outside.indices) });
     // Free slots are not uploaded (the buffer starts zeroed: degenerate triangles); a slot is
     // never drawn before it is filled.
     this.bytes = orderCount * 3 * T * this.indexBytes;
@@ -151,6 +148,16 @@ export class OctosortDrawer {
     return this.bytes;
   }
 
+  /**
+   * CPU bytes this drawer keeps alive in typed arrays: the MeshOrders' own arrays (rank
+   * tables and range data, or the expanded index data; not `triangles`, the app's mesh) and
+   * the filled outside slots' orders, each needed for the plan or for restore(). The upload's
+   * chunk scratch is not kept.
+   */
+  get cpuByteLength(): number {
+    return meshOrdersByteLength(this.mesh) + this.slotParts.reduce((n, p) => n + p.data.byteLength, 0);
+  }
+
   /** The vertex shader prelude for this drawer's features (see octosortFeatures). */
   get vertexPrelude(): string {
     return this.features.vertexPrelude;
@@ -183,7 +190,7 @@ export class OctosortDrawer {
     if (!program) throw new Error(`${this.label}: draw needs the app's program in use (gl.useProgram)`);
     const loc = this.locations.of(gl, program);
     const d = this.draws;
-    d.layOut(plan, { triangleCount: this.triangleCount, indexBytes: this.indexBytes, indexType: this.indexType, baseBytes: 0 });
+    d.layOut(plan, this.layout);
     const previousElements = gl.getParameter(gl.ELEMENT_ARRAY_BUFFER_BINDING) as WebGLBuffer | null;
     gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, this.buffer);
     let calls: number;
@@ -220,7 +227,8 @@ export class OctosortDrawer {
     this.buffer = b;
     this.withElementBuffer(() => {
       gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, this.bytes, gl.STATIC_DRAW);
-      for (const part of this.parts) gl.bufferSubData(gl.ELEMENT_ARRAY_BUFFER, part.at * this.indexBytes, part.data);
+      forEachOrderIndexChunk(this.mesh, (at, data) => gl.bufferSubData(gl.ELEMENT_ARRAY_BUFFER, at * this.indexBytes, data));
+      for (const part of this.slotParts) gl.bufferSubData(gl.ELEMENT_ARRAY_BUFFER, part.at * this.indexBytes, part.data);
     });
   }
 
@@ -237,9 +245,9 @@ export class OctosortDrawer {
   private upload(indexOffset: number, indices: Uint32Array): void {
     if (this.disposed) return;
     const data = this.indexBytes === 4 ? indices : Uint16Array.from(indices);
-    const i = this.parts.findIndex((p) => p.at === indexOffset);
-    if (i >= 0) this.parts[i] = { at: indexOffset, data };
-    else this.parts.push({ at: indexOffset, data });
+    const i = this.slotParts.findIndex((p) => p.at === indexOffset);
+    if (i >= 0) this.slotParts[i] = { at: indexOffset, data };
+    else this.slotParts.push({ at: indexOffset, data });
     if (!this.buffer || this.gl.isContextLost()) return; // restore() uploads the parts
     this.withElementBuffer(() => this.gl.bufferSubData(this.gl.ELEMENT_ARRAY_BUFFER, indexOffset * this.indexBytes, data));
   }

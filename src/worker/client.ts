@@ -15,6 +15,10 @@ export interface WorkerBuildOptions {
   readonly prepare?: SplitMode;
   /** Outside orders: 'auto' (default), 'all' or 'off' (see buildMeshOrders). */
   readonly outside?: 'auto' | 'all' | 'off';
+  /** Rank tables ('ranks', default) or the expanded index data too ('expanded'); see BuildMeshOrdersOptions.indexData. */
+  readonly indexData?: 'ranks' | 'expanded';
+  /** Refuse a build whose peak would exceed this many bytes (see BuildMeshOrdersOptions.memoryBudget); the promise rejects with the message. */
+  readonly memoryBudget?: number;
   readonly onProgress?: (stage: 'prepare' | 'orders', fraction: number) => void;
   /**
    * Transfer the input arrays to the worker instead of copying them (they are detached here
@@ -70,6 +74,8 @@ export class OctosortWorker {
       ...(normals ? { normals } : {}),
       prepare: options.prepare ?? 'none',
       outside: options.outside ?? 'auto',
+      indexData: options.indexData ?? 'ranks',
+      ...(options.memoryBudget !== undefined ? { memoryBudget: options.memoryBudget } : {}),
     };
     const transfer = new Set<ArrayBufferLike>([positions.buffer, indices.buffer]);
     if (normals) transfer.add(normals.buffer);

@@ -1,7 +1,7 @@
 // Messages between a page and octosort/worker. Only plain data and typed arrays cross; the
 // large arrays are transferred (moved, not copied) both ways, so the sender's arrays are
 // detached afterwards (the client copies first unless told it may give them away).
-import type { MeshOrders } from '../core/mesh-orders';
+import { addMeshOrdersBuffers } from '../core/mesh-orders';
 import type { PreparedOrders } from '../core/prepare-orders';
 import type { SplitMode } from '../core/split/index';
 
@@ -13,6 +13,9 @@ export interface BuildRequest {
   readonly normals?: Float32Array;
   readonly prepare: SplitMode;
   readonly outside: 'auto' | 'all' | 'off';
+  /** Absent from requests of clients before 0.3: the server's default ('ranks') applies. */
+  readonly indexData?: 'ranks' | 'expanded';
+  readonly memoryBudget?: number;
 }
 
 export type WorkerReply =
@@ -25,13 +28,6 @@ export function resultTransferables(r: PreparedOrders): ArrayBuffer[] {
   const set = new Set<ArrayBufferLike>([r.positions.buffer, r.indices.buffer]);
   if (r.normals) set.add(r.normals.buffer);
   if (r.sourceTriangles) set.add(r.sourceTriangles.buffer);
-  addOrders(set, r.orders);
+  addMeshOrdersBuffers(set, r.orders);
   return [...set] as ArrayBuffer[];
-}
-
-function addOrders(set: Set<ArrayBufferLike>, m: MeshOrders): void {
-  set.add(m.orders.indices.buffer).add(m.orders.reach.buffer);
-  for (const t of m.orders.triangleOrder) set.add(t.buffer);
-  if (m.orders.keys) set.add(m.orders.keys.buffer);
-  if (m.outside) set.add(m.outside.indices.buffer);
 }

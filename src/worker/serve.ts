@@ -26,6 +26,8 @@ export function serveOrderRequests(scope: WorkerScopeLike): void {
         {
           prepare: request.prepare,
           outside: request.outside,
+          ...(request.indexData ? { indexData: request.indexData } : {}),
+          ...(request.memoryBudget !== undefined ? { memoryBudget: request.memoryBudget } : {}),
           onProgress: (stage, fraction) => {
             const now = Date.now();
             if (fraction > 0 && fraction < 1 && now - last < PROGRESS_INTERVAL_MS) return;

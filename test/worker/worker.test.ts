@@ -3,7 +3,7 @@
 // fake endpoints that structured-clone each message with its transfer list, asynchronously,
 // as postMessage does.
 import { describe, expect, it } from 'vitest';
-import { buildMeshOrders } from '../../src/core/mesh-orders';
+import { buildMeshOrders, MeshOrdersBudgetError, meshOrdersBuildBytes, orderIndexData } from '../../src/core/mesh-orders';
 import { OctosortWorker, OctosortWorkerError, type WorkerLike } from '../../src/worker/client';
 import { serveOrderRequests, type WorkerScopeLike } from '../../src/worker/serve';
 
@@ -59,9 +59,13 @@ describe('octosort/worker', () => {
     const r = await client.build(mesh, { onProgress: (stage, f) => stages.push(`${stage}:${f}`) });
     const direct = buildMeshOrders(mesh);
     expect(r.orders.triangleCount).toBe(64);
-    expect(Buffer.from(r.orders.orders.indices.buffer).equals(Buffer.from(direct.orders.indices.buffer))).toBe(true);
+    // Rank tables by default: no index data crosses, the page makes it from the mesh's triangles.
+    expect(r.orders.orders.indices).toBeUndefined();
+    expect(r.orders.triangles).toBe(r.indices);
+    expect(Buffer.from(r.orders.orders.triangleOrder[0].buffer).equals(Buffer.from(direct.orders.triangleOrder[0].buffer))).toBe(true);
     expect(Buffer.from(r.orders.orders.reach.buffer).equals(Buffer.from(direct.orders.reach.buffer))).toBe(true);
-    expect(r.orders.outside?.indices).toEqual(direct.outside?.indices);
+    expect(orderIndexData(r.orders)).toEqual(orderIndexData(direct));
+    expect(orderIndexData(r.orders)).toEqual(orderIndexData(buildMeshOrders(mesh, { indexData: 'expanded' })));
     expect(r.orders.orders.triangleOrder[3]).toEqual(direct.orders.triangleOrder[3]);
     expect(stages).toEqual(['orders:0', 'orders:1']);
     // Copied by default: the caller's arrays are still usable.
@@ -115,5 +119,19 @@ describe('octosort/worker', () => {
     await expect(client.build(crossingGrids())).rejects.toThrow(/SyntaxError/);
     client.terminate();
     expect(page.terminated).toBe(true);
+  });
+
+  it('builds the expanded form when asked, and refuses a build over its memory budget before allocating', async () => {
+    const { client } = connected();
+    const mesh = crossingGrids();
+    const expanded = await client.build(mesh, { indexData: 'expanded' });
+    expect(expanded.orders.orders.indices).toEqual(buildMeshOrders(mesh, { indexData: 'expanded' }).orders.indices);
+    expect(orderIndexData(expanded.orders)).toEqual(orderIndexData(buildMeshOrders(mesh)));
+    const need = meshOrdersBuildBytes(64, 50, {});
+    const refused = await client.build(mesh, { memoryBudget: need - 1 }).catch((e: Error) => e);
+    expect(refused).toBeInstanceOf(OctosortWorkerError);
+    expect((refused as Error).message).toMatch(/the orders of 64 triangles need about 0 MB to build \(0 MB kept\), over the 0 MB memory budget; try outside: 'off'/);
+    expect((await client.build(mesh, { memoryBudget: need })).orders.triangleCount).toBe(64);
+    expect(() => buildMeshOrders(mesh, { memoryBudget: need - 1 })).toThrow(MeshOrdersBudgetError);
   });
 });
