@@ -15,6 +15,7 @@
 // ArrayBuffers use after a full GC, i.e. what the step's results keep alive.
 import { readFileSync } from 'node:fs';
 import { Worker } from 'node:worker_threads';
+import { meshOrdersBuildBytes, meshOrdersBytes } from '../src/core/mesh-orders';
 import { prepareOrders } from '../src/core/prepare-orders';
 import { generateBuiltin } from '../src/core/scenes/builtins';
 import { loadModelFile } from '../src/io/load';
@@ -67,6 +68,9 @@ for (const source of sources.length ? sources : ['sphere@1m', 'sphere@5m']) {
   model = null;
   const built = await step(`${source}: worker: orders (${T.toLocaleString('en-US')} triangles, ${mode})`, () =>
     prepareOrders(input, { outside: 'auto', indexData: mode }));
+  const V = input.positions.length / 3;
+  const options = { outside: 'auto', indexData: mode } as const;
+  rows.push(`| ${source}: the accounting (meshOrdersBuildBytes, meshOrdersBytes) | — | build ${mb(meshOrdersBuildBytes(T, V, options))} more | ${mb(meshOrdersBytes(T, V, options))} kept |`);
   const received = await step(`${source}: transfer to the page`, () => structuredClone(built, { transfer: resultTransferables(built) }));
   const gl = new MockGl({ keepContents: false });
   const drawer = await step(`${source}: page: upload (OctosortDrawer)`, () => new OctosortDrawer(gl.asWebGl, received.orders, { label: source }));

@@ -19,12 +19,12 @@ import {
  * `meshOrdersTransferables`).
  *
  * Two forms of the same orders (`BuildMeshOrdersOptions.indexData`):
- * - rank tables (the default since 0.3): each order is a permutation of the triangles
+ * - rank tables (the default after 0.2.0): each order is a permutation of the triangles
  *   (`orders.triangleOrder`, `outside.triangleOrder`) and the GPU's index data is gathered
  *   from `triangles` while it is uploaded, a chunk at a time (`forEachOrderIndexChunk`). The
  *   CPU keeps 64 B per triangle (rank tables 32, range data 32) plus 72 B with all 18
  *   outside orders, and no copy of what the GPU holds.
- * - expanded (as before 0.3): `orders.indices` and `outside.indices` hold every order's
+ * - expanded (as in 0.2.0): `orders.indices` and `outside.indices` hold every order's
  *   vertex ids, 96 B (and 216 B) per triangle more on the CPU.
  * Both give byte-identical index buffers (`orderIndexData`).
  */
@@ -61,7 +61,7 @@ export interface BuildMeshOrdersOptions {
   /**
    * 'ranks' (default): the orders as rank tables, the index data made at upload (see
    * MeshOrders); 'expanded': also every order's index data on the CPU (`orders.indices`,
-   * `outside.indices`), as before 0.3, for code that reads those arrays itself.
+   * `outside.indices`), as in 0.2.0, for code that reads those arrays itself.
    */
   readonly indexData?: 'ranks' | 'expanded';
   /**

@@ -13,7 +13,7 @@ export interface BuildRequest {
   readonly normals?: Float32Array;
   readonly prepare: SplitMode;
   readonly outside: 'auto' | 'all' | 'off';
-  /** Absent from requests of clients before 0.3: the server's default ('ranks') applies. */
+  /** Absent from requests of 0.2.0 clients: the server's default ('ranks') applies. */
   readonly indexData?: 'ranks' | 'expanded';
   readonly memoryBudget?: number;
 }

@@ -112,10 +112,13 @@ describe('the installed package', () => {
 
   it('runs in plain Node: builds the orders of a small mesh and loads an OBJ', () => {
     const out = execFileSync(process.execPath, ['--input-type=module', '-e', NODE_SCRIPT], { cwd: project, encoding: 'utf8' });
-    const r = JSON.parse(out) as { version: string; triangles: number; indices: number; firstOfOrder7: number; firstOfOrder0: number; outside: number; objTriangles: number; webgl: string[]; three: string[]; webgpu: string[] };
+    const r = JSON.parse(out) as { version: string; triangles: number; indices: number; layout: number; rankForm: boolean; firstOfOrder7: number; firstOfOrder0: number; outside: number; objTriangles: number; webgl: string[]; three: string[]; webgpu: string[] };
     expect(r.version).toBe(libraryManifest.version);
     expect(r.triangles).toBe(2);
     expect(r.indices).toBe(8 * 3 * 2);
+    // Rank tables by default; the index data of all 26 orders comes from orderIndexData.
+    expect(r.rankForm).toBe(true);
+    expect(r.layout).toBe(26 * 3 * 2);
     // Farthest first along s = (+,+,+): the triangle at z = 1 leads order 7, the one at z = 0 order 0.
     expect(r.firstOfOrder7).toBe(1);
     expect(r.firstOfOrder0).toBe(0);
@@ -276,7 +279,7 @@ export async function withThree(): Promise<boolean> {
 
 /** Plain Node, ES modules, no bundler: the core, the loaders and the WebGL2 module's exports. */
 const NODE_SCRIPT = `
-import { buildMeshOrders, VERSION } from 'octosort';
+import { buildMeshOrders, orderIndexData, VERSION } from 'octosort';
 import { loadModelFile } from 'octosort/io';
 import * as webgl from 'octosort/webgl';
 import * as three from 'octosort/three';
@@ -285,8 +288,9 @@ import * as webgpu from 'octosort/webgpu';
 const positions = new Float32Array([0,0,0, 1,0,0, 0,1,0, 0,0,1, 1,0,1, 0,1,1]);
 const indices = new Uint32Array([0,1,2, 3,4,5]);
 const m = buildMeshOrders({ positions, indices }, { outside: 'all' });
+const e = buildMeshOrders({ positions, indices }, { outside: 'all', indexData: 'expanded' });
 const obj = await loadModelFile('two.obj', new TextEncoder().encode('v 0 0 0\\nv 1 0 0\\nv 0 1 0\\nv 0 0 1\\nf 1 2 3\\nf 1 3 4\\n'));
-console.log(JSON.stringify({ version: VERSION, triangles: m.triangleCount, indices: m.orders.indices.length,
-  firstOfOrder7: m.orders.triangleOrder[7][0], firstOfOrder0: m.orders.triangleOrder[0][0], outside: m.outside.indices.length,
+console.log(JSON.stringify({ version: VERSION, triangles: m.triangleCount, indices: e.orders.indices.length, layout: orderIndexData(m).length, rankForm: m.orders.indices === undefined && m.triangles === indices,
+  firstOfOrder7: m.orders.triangleOrder[7][0], firstOfOrder0: m.orders.triangleOrder[0][0], outside: e.outside.indices.length,
   objTriangles: obj.mesh.indices.length / 3, webgl: Object.keys(webgl), three: Object.keys(three), webgpu: Object.keys(webgpu) }));
 `;

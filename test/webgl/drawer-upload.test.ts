@@ -1,6 +1,6 @@
 // OctosortDrawer's upload from rank tables (MeshOrders' default form), in Node on a mock WebGL2
 // context that keeps what it is given: the index buffer holds exactly the bytes the drawer
-// uploaded before rank tables existed (every order's index data gathered up front and
+// uploaded in 0.2.0 (every order's index data gathered up front and
 // narrowed to 16 bits where the vertices allow), the upload is written in bounded chunks, a
 // context loss restores the same bytes, and what the drawer keeps on the CPU afterwards is
 // what its accounting (cpuByteLength, meshOrdersBytes) says, counted by walking its typed arrays.
@@ -39,7 +39,7 @@ const wide: Mesh = (() => {
   return { ...small, positions };
 })();
 
-/** The buffer the drawer uploaded before 0.3: the expanded orders (built by the sorts alone), narrowed like the old drawer did. */
+/** The buffer the drawer uploaded in 0.2.0: the expanded orders (built by the sorts alone), narrowed like the old drawer did. */
 function legacyBuffer(mesh: Mesh, outside: boolean, slots = 0): Uint8Array {
   const T = mesh.indices.length / 3, V = mesh.positions.length / 3;
   const parts = [buildFixedOrders(mesh).indices, ...(outside ? [buildOutsideOrders(mesh).indices] : [])];

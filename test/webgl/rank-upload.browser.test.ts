@@ -1,6 +1,6 @@
 // In Chromium (SwiftShader): an OctosortDrawer made from rank tables (MeshOrders' default form)
 // holds, read back with getBufferSubData, the very bytes of the expanded index data
-// (orderIndexData of the expanded form, what the drawer uploaded before rank tables), and draws
+// (orderIndexData of the expanded form, what the drawer uploaded in 0.2.0), and draws
 // the same pixels as one made from the expanded form, with clipped octant passes (camera inside)
 // and one plain pass (camera outside), at 16- and 32-bit indices.
 import { describe, expect, it } from 'vitest';
