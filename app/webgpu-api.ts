@@ -36,16 +36,6 @@ export interface RadixCheckResult {
   distinctKeys: number;
 }
 
-/** Frame times of one request, uncapped: submit, then wait for the queue (DESIGN.md, Measuring). */
-export interface FrameTiming {
-  frames: number;
-  /** Median wall time per frame, ms, submit to queue idle (CPU and GPU together). */
-  medianMs: number;
-  /** Median JS time per frame, ms, to the last submit. */
-  medianCpuMs: number;
-  counters: import('../src/core/counters').FrameCounters;
-}
-
 export interface OctosortWebGpuApi {
   status(): WebGpuStatus;
   /** Makes a fresh context, e.g. with optional features turned off; drops every cached resource. */
@@ -54,6 +44,4 @@ export interface OctosortWebGpuApi {
   /** Destroys the device, waits for the loss report, restores and rebuilds on the next render. */
   destroyDevice(): Promise<WebGpuStatus>;
   radixCheck(request: RadixCheckRequest): Promise<RadixCheckResult>;
-  /** Renders the request `frames` times after `warmup` untimed frames. */
-  timeFrames(request: RenderRequest, frames: number, warmup: number): Promise<FrameTiming>;
 }

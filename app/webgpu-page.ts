@@ -14,7 +14,7 @@ import { radixCheck } from './webgpu-radix-check';
 import { base64ToBytes, bytesToBase64 } from './base64';
 import { inlineScene } from './inline-scene';
 import { BACKGROUNDS, type RenderRequest, type RenderResult, type SceneRequest } from './render-api';
-import type { FrameTiming, OctosortWebGpuApi, WebGpuStatus } from './webgpu-api';
+import type { OctosortWebGpuApi, WebGpuStatus } from './webgpu-api';
 
 let ctx: WebGpuContext | null = null;
 let unavailable: string | null = webGpuUnavailableReason();
@@ -163,35 +163,12 @@ async function destroyDevice(): Promise<WebGpuStatus> {
   return status();
 }
 
-async function timeFrames(req: RenderRequest, frames: number, warmup: number): Promise<FrameTiming> {
-  const { c, device, method, gs, t, frame } = await setup(req);
-  const wall: number[] = [];
-  const cpu: number[] = [];
-  let counters = await renderWebGpuScene(device, method, frame, gs.objects, t, { load: req.load });
-  await c.scoped(`time ${req.method}`, async () => {
-    for (let i = 0; i < warmup + frames; i++) {
-      const start = performance.now();
-      counters = await renderWebGpuScene(device, method, frame, gs.objects, t, { load: req.load });
-      const submitted = performance.now();
-      await device.queue.onSubmittedWorkDone();
-      if (i >= warmup) {
-        wall.push(performance.now() - start);
-        cpu.push(submitted - start);
-      }
-    }
-  });
-  if (req.inline) disposeInline(gs);
-  const median = (a: number[]) => [...a].sort((x, y) => x - y)[Math.floor(a.length / 2)];
-  return { frames, medianMs: median(wall), medianCpuMs: median(cpu), counters };
-}
-
 const api: OctosortWebGpuApi = {
   status,
   restart,
   render,
   destroyDevice,
   radixCheck: async (req) => radixCheck(await context(), req),
-  timeFrames,
 };
 (window as unknown as { octosortWebGpu: OctosortWebGpuApi }).octosortWebGpu = api;
 // Start the device now, so `status` reports the adapter; a failure is reported, not thrown.

@@ -5,9 +5,11 @@ import { GlContext } from '../src/gl/context';
 import { sceneNames } from '../src/io/scenes';
 import '../src/methods/all';
 import { availability } from '../src/methods/registry';
+import { WebGpuContext, webGpuUnavailableReason } from '../src/webgpu/device';
 import { runBenchmark } from './harness';
+import { runWebGpuBenchmark } from './webgpu-harness';
 import { benchMarkdown, fpsChart, ratioChart, timeChart } from './report';
-import { DEFAULT_BENCH, type BenchConfig, type BenchReport } from './types';
+import { DEFAULT_BENCH, DEFAULT_WEBGPU_BENCH_METHODS, type BenchConfig, type BenchReport } from './types';
 
 const $ = <T extends HTMLElement>(id: string) => document.getElementById(id) as T;
 const canvas = $<HTMLCanvasElement>('canvas');
@@ -28,20 +30,53 @@ try {
   setStatus((e as Error).message, true);
 }
 
-function buildForm(): void {
+// WebGPU's device is made on first use (a page that only measures WebGL2 never asks for an
+// adapter), and made again after a loss.
+let gpu: Promise<WebGpuContext> | null = null;
+async function webGpuContext(): Promise<WebGpuContext> {
+  gpu ??= WebGpuContext.create();
+  gpu.catch(() => (gpu = null));
+  const c = await gpu;
+  if (c.lost) await c.restore();
+  return c;
+}
+
+type Backend = NonNullable<BenchConfig['backend']>;
+
+function methodChoices(backend: Backend): Array<{ id: string; label: string; reason: string | null; checked: boolean }> {
+  if (backend === 'webgpu') {
+    const reason = webGpuUnavailableReason();
+    return [...DEFAULT_WEBGPU_BENCH_METHODS, 'gpusort:timing=on'].map((id) => ({
+      id, label: `WebGPU ${id}`, reason, checked: !reason && DEFAULT_WEBGPU_BENCH_METHODS.includes(id),
+    }));
+  }
+  return (ctx ? availability(ctx.caps) : []).map((m) => ({ id: m.id, label: m.label, reason: m.reason, checked: DEFAULT_BENCH.methods.includes(m.id) && !m.reason }));
+}
+
+function backendOf(): Backend {
+  return $<HTMLSelectElement>('backend').value === 'webgpu' ? 'webgpu' : 'webgl';
+}
+
+function buildMethods(): void {
   const box = $<HTMLFieldSetElement>('methods');
-  for (const m of ctx ? availability(ctx.caps) : []) {
+  box.querySelectorAll('label').forEach((l) => l.remove());
+  for (const m of methodChoices(backendOf())) {
     const label = document.createElement('label');
     const input = document.createElement('input');
     input.type = 'checkbox';
     input.value = m.id;
-    input.checked = DEFAULT_BENCH.methods.includes(m.id) && !m.reason;
+    input.checked = m.checked;
     input.disabled = !!m.reason;
     label.append(input, ` ${m.id}`);
     label.title = m.reason ? `unavailable: ${m.reason}` : m.label;
     if (m.reason) label.classList.add('unavailable');
     box.append(label);
   }
+}
+
+function buildForm(): void {
+  buildMethods();
+  $<HTMLSelectElement>('backend').addEventListener('change', buildMethods);
   const select = $<HTMLSelectElement>('scene');
   for (const name of [...sceneNames(), 'sphere@100k', 'sphere@1m', 'sponge@100k', 'sponge@1m']) {
     const o = document.createElement('option');
@@ -61,6 +96,7 @@ function readForm(): BenchConfig {
   if (!methods.includes('none')) methods.unshift('none');
   return {
     ...DEFAULT_BENCH,
+    backend: backendOf(),
     methods,
     scene: $<HTMLSelectElement>('scene').value,
     loads,
@@ -107,11 +143,11 @@ function show(report: BenchReport): void {
 }
 
 async function run(config: BenchConfig, progress?: (s: string) => void): Promise<BenchReport> {
-  if (!ctx) throw new Error('WebGL2 is not available');
+  if (config.backend !== 'webgpu' && !ctx) throw new Error('WebGL2 is not available');
   if (running) throw new Error('a benchmark is already running');
   running = true;
   try {
-    const report = await runBenchmark(ctx, canvas, config, (s) => {
+    const report = await measure(config, (s) => {
       setStatus(s);
       progress?.(s);
     });
@@ -123,6 +159,11 @@ async function run(config: BenchConfig, progress?: (s: string) => void): Promise
   } finally {
     running = false;
   }
+}
+
+async function measure(config: BenchConfig, progress: (s: string) => void): Promise<BenchReport> {
+  if (config.backend === 'webgpu') return runWebGpuBenchmark(await webGpuContext(), config, progress);
+  return runBenchmark(ctx!, canvas, config, progress);
 }
 
 $<HTMLFormElement>('config').addEventListener('submit', (e) => {

@@ -21,7 +21,7 @@ export function benchMarkdown(r: BenchReport): string {
   const lines = [
     `# Benchmark: ${e.scene} (${e.sceneTriangles} triangles), ${e.size[0]}x${e.size[1]}`,
     '',
-    `Renderer: ${e.renderer}. ${e.date}. ${e.frames} frames per method and load on the Test path, ${e.warmup} warm-up frames, ${e.rounds} interleaved rounds; frames uncapped (each waited for with a 1-pixel read).`,
+    `Renderer: ${e.renderer}. ${e.date}. ${e.frames} frames per method and load on the Test path, ${e.warmup} warm-up frames, ${e.rounds} interleaved rounds; frames uncapped (each waited for with ${e.sync === 'onSubmittedWorkDone' ? 'queue.onSubmittedWorkDone()' : 'a 1-pixel read'}).`,
     '',
     '| method | load | wall ms (median) | p95 | fps | × none | CPU ms | GPU ms | passes | draws | triangles | memory MB | prepare ms |',
     '|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|',
@@ -36,6 +36,13 @@ export function benchMarkdown(r: BenchReport): string {
     }
   }
   lines.push('');
+  // WebGPU methods' own figures (gpusort:timing=on's sort time, abuffer's layers), per frame.
+  const extras = r.results.filter((x) => x.extra && Object.keys(x.extra).length);
+  if (extras.length) {
+    lines.push('| method | load | per-frame extra counters (means) |', '|---|---:|---|');
+    for (const x of extras) lines.push(`| ${x.method} | ${x.load} | ${Object.entries(x.extra!).map(([k, v]) => `${k} ${n(v, k.endsWith('Ms') ? 3 : 1)}`).join(', ')} |`);
+    lines.push('');
+  }
   return lines.join('\n');
 }
 

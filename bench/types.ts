@@ -13,7 +13,9 @@ export interface BenchEnv {
   rounds: number;
   timerQuery: boolean;
   /** How each frame was waited for: the figure is the work, not the display rate. */
-  sync: 'readPixels';
+  sync: 'readPixels' | 'onSubmittedWorkDone';
+  /** The graphics API measured ('webgl' when absent: reports from before WebGPU). */
+  backend?: 'webgl' | 'webgpu';
 }
 
 export interface BenchResult {
@@ -30,6 +32,8 @@ export interface BenchResult {
   ratioToNone: number | null;
   /** Means per frame over the measured frames (deterministic for a given path and scene). */
   counters: { passes: number; drawCalls: number; triangles: number };
+  /** WebGPU: means per frame of the method's numeric extra counters (e.g. gpusort:timing=on's sortMs). */
+  extra?: Record<string, number>;
   /** GPU bytes: the method's own (orders, targets, dynamic buffers) plus the scene's meshes. */
   memoryBytes: number;
   methodBytes: number;
@@ -58,6 +62,8 @@ export interface BenchConfig {
   width: number;
   height: number;
   alpha: number;
+  /** 'webgpu' measures the WebGPU methods (octosort/webgpu) instead of the WebGL2 ones. */
+  backend?: 'webgl' | 'webgpu';
 }
 
 export const DEFAULT_BENCH: BenchConfig = {
@@ -71,3 +77,6 @@ export const DEFAULT_BENCH: BenchConfig = {
   height: 720,
   alpha: 0.5,
 };
+
+/** The WebGPU methods a bench measures when none are named: gpusort per object and batched. */
+export const DEFAULT_WEBGPU_BENCH_METHODS = ['none', 'octosort', 'gpusort', 'gpusort:batch=on', 'abuffer'];

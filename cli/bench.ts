@@ -1,14 +1,17 @@
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { benchMarkdown, fpsChart, ratioChart, scalingChart, timeChart } from '../bench/report';
-import { DEFAULT_BENCH, type BenchConfig, type BenchReport } from '../bench/types';
-import { parseFlags, parseList, parseSize, UsageError } from './args';
+import { DEFAULT_BENCH, DEFAULT_WEBGPU_BENCH_METHODS, type BenchConfig, type BenchReport } from '../bench/types';
+import { oneOf, parseFlags, parseList, parseSize, UsageError } from './args';
 import { HeadlessSession } from './headless';
 
 export const BENCH_USAGE = `octosort bench [--methods none,sort,wboit,mcfo,octosort,dualpeel] [--scene default|NAME]
                [--load 1,10,50] [--frames 300] [--warmup 10] [--rounds 3] [--size 1280x720]
-               [--alpha 0.5] [--scaling [--scaling-scenes sphere,sphere@100k,sphere@1m]] --out DIR
+               [--alpha 0.5] [--scaling [--scaling-scenes sphere,sphere@100k,sphere@1m]]
+               [--backend webgl|webgpu] --out DIR
   Drives bench.html in headless Chromium; writes DIR/bench.json, DIR/bench.md and SVG charts.
+  --backend webgpu measures the WebGPU methods (default none,octosort,gpusort,gpusort:batch=on,
+  abuffer; gpusort:timing=on adds the sort's GPU time), ratios to WebGPU none in the same run.
   --scaling measures each method at load 1 on scenes of growing triangle count and writes
   DIR/scaling.json and DIR/scaling-wall.svg, DIR/scaling-cpu.svg.`;
 
@@ -28,18 +31,21 @@ export function parseBenchFlags(argv: string[]) {
     alpha: { type: 'string' },
     scaling: { type: 'boolean' },
     'scaling-scenes': { type: 'string' },
+    backend: { type: 'string' },
     out: { type: 'string' },
   });
   if (!f.out) throw new UsageError('bench needs --out DIR');
+  const backend = oneOf('backend', String(f.backend ?? 'webgl'), ['webgl', 'webgpu'] as const);
   const int = (name: string, v: unknown, d: number, min: number) => {
     const n = v === undefined ? d : Number(v);
     if (!Number.isInteger(n) || n < min) throw new UsageError(`--${name} '${v}' must be an integer >= ${min}`);
     return n;
   };
   const [width, height] = parseSize(String(f.size ?? `${DEFAULT_BENCH.width}x${DEFAULT_BENCH.height}`));
-  const methods = parseList(String(f.methods ?? DEFAULT_BENCH.methods.join(',')));
+  const methods = parseList(String(f.methods ?? (backend === 'webgpu' ? DEFAULT_WEBGPU_BENCH_METHODS : DEFAULT_BENCH.methods).join(',')));
   if (!methods.includes('none')) methods.unshift('none'); // every ratio is to none, in the same run
   const config: BenchConfig = {
+    ...(backend === 'webgpu' ? { backend } : {}),
     methods,
     scene: String(f.scene ?? 'default'),
     loads: parseList(String(f.load ?? '1,10,50')).map((v) => int('load', v, 1, 1)),

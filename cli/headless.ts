@@ -18,6 +18,7 @@ export class HeadlessSession {
     private readonly closeServer: () => Promise<void>,
     private readonly launched: LaunchedBrowser,
     readonly page: Page,
+    private readonly initScript?: string,
   ) {
     this.listen(page);
   }
@@ -36,19 +37,25 @@ export class HeadlessSession {
    */
   async openExtraPage(path: string, readyTitle = /ready/): Promise<Page> {
     const page = await this.launched.browser.newPage();
+    if (this.initScript) await page.addInitScript(this.initScript);
     this.listen(page);
     await page.goto(this.url + path);
     await page.waitForFunction((re) => new RegExp(re).test(document.title), readyTitle.source, { timeout: 120_000 });
     return page;
   }
 
-  static async start(): Promise<HeadlessSession> {
+  /**
+   * `initScript` runs in every page of the session before the page's own scripts (tests use
+   * it to take navigator.gpu away and see how the project reports a browser without WebGPU).
+   */
+  static async start(options: { initScript?: string } = {}): Promise<HeadlessSession> {
     const { url, server } = await startServer();
     let launched: LaunchedBrowser | null = null;
     try {
       launched = await launchChromium();
       const page = await launched.browser.newPage();
-      return new HeadlessSession(url, () => server.close(), launched, page);
+      if (options.initScript) await page.addInitScript(options.initScript);
+      return new HeadlessSession(url, () => server.close(), launched, page, options.initScript);
     } catch (e) {
       await launched?.close();
       await server.close();

@@ -14,6 +14,9 @@ import { sceneFields } from './scene-arg';
 import { loadScene } from '../src/io/scenes';
 import { renderReference } from '../src/core/reference/render';
 import type { Scene } from '../src/core/scene';
+import type { Page } from 'playwright-core';
+import type { RenderResult } from '../app/render-api';
+import type { OctosortWebGpuApi } from '../app/webgpu-api';
 
 function parseMethodSpec(text: string): MethodSpec {
   try {
@@ -26,7 +29,7 @@ function parseMethodSpec(text: string): MethodSpec {
 export const QUALITY_USAGE = `octosort quality [--methods none,sort,wboit,mcfo,dualpeel] [--scene default|NAME|FILE]
                  [--views N|inside:N] [--size WxH] [--alpha A] [--background dark|light]
                  [--shading position|lit] [--prepare none|long|intersections|all] [--truth peel]
-                 [--strips K] [--cpu-check] --out DIR
+                 [--strips K] [--cpu-check] [--backend webgl|webgpu] --out DIR
   Renders every method and the ground truth (peel) from the same views and writes
   DIR/quality.json, DIR/quality.md and image strips (truth | method | error) of the worst views.
   Methods take options as ID:KEY=VALUE/KEY=VALUE (e.g. dualpeel:passes=5); prepare=MODE per
@@ -34,7 +37,14 @@ export const QUALITY_USAGE = `octosort quality [--methods none,sort,wboit,mcfo,d
   --cpu-check also renders every view with the CPU reference (float64 depths, 4-bit vertex
   snapping like SwiftShader; position shading only) and counts, per method, the pixels off by
   more than 2 (8) from both peel and the CPU reference: errors that are not peel's own (peel
-  merges fragments at equal float32 depth into one layer).`;
+  merges fragments at equal float32 depth into one layer).
+  --backend webgpu renders the methods with WebGPU (default none,octosort,gpusort,abuffer) and the
+  truth still with WebGL2 peel in the same browser; --truth webgpu:ID puts the truth on WebGPU too
+  (e.g. webgpu:abuffer), --truth webgl:ID names WebGL2 explicitly (e.g. --truth octosort to compare
+  WebGPU octosort with WebGL2's). The report then adds % of covered pixels within 1/255 and, per
+  method, the views whose passes and triangles equal the truth's.`;
+
+export type QualityBackend = 'webgl' | 'webgpu';
 
 export interface QualityOptions {
   methods: MethodSpec[];
@@ -51,6 +61,10 @@ export interface QualityOptions {
   prepare: SplitMode;
   /** Cross-check every view against the CPU reference renderer (see QUALITY_USAGE). */
   cpuCheck: boolean;
+  /** Where the methods render (default webgl). */
+  backend?: QualityBackend;
+  /** Where the truth renders (default webgl, whatever the methods' backend). */
+  truthBackend?: QualityBackend;
 }
 
 export interface QualityRow extends ImageError {
@@ -58,6 +72,11 @@ export interface QualityRow extends ImageError {
   view: string;
   /** With --cpu-check: percentages of the same counted pixels. */
   cpu?: CpuCheck;
+  /** Percentage of counted pixels whose largest channel error exceeds 1 (the WebGPU targets' 1/255). */
+  pctOver1?: number;
+  /** The work submitted, the method's and the truth's (WebGPU octosort must match WebGL2's). */
+  counters?: { passes: number; triangles: number };
+  truthCounters?: { passes: number; triangles: number };
 }
 
 export interface CpuCheck {
@@ -81,11 +100,19 @@ export interface QualityReport {
   truth: string;
   views: string[];
   renderer: string;
+  /** The methods' renderer where it is not the truth's (--backend webgpu). */
+  methodRenderer?: string;
+  backend?: QualityBackend;
   date: string;
   results: QualityRow[];
   /** Per method label: per object, the preprocessing's triangle growth and time (if any). */
   prepared: Record<string, Array<{ name: string; trianglesIn?: number; trianglesOut?: number; ms?: number; intersectingPairs?: number }>>;
-  summary: Array<{ method: string; mae: number; psnr: number; pctOver2: number; pctOver8: number; maxError: number; worstView: string; cpu?: CpuCheck }>;
+  summary: Array<{
+    method: string; mae: number; psnr: number; pctOver2: number; pctOver8: number; maxError: number; worstView: string; cpu?: CpuCheck;
+    /** --backend webgpu: pixel-weighted % over 1/255, and the views with the truth's passes and triangles. */
+    pctOver1?: number;
+    sameWorkViews?: number;
+  }>;
 }
 
 export function parseQualityFlags(argv: string[]): QualityOptions {
@@ -101,8 +128,11 @@ export function parseQualityFlags(argv: string[]): QualityOptions {
     strips: { type: 'string' },
     prepare: { type: 'string' },
     'cpu-check': { type: 'boolean' },
+    backend: { type: 'string' },
     out: { type: 'string' },
   });
+  const backend = oneOf<QualityBackend>('backend', String(f.backend ?? 'webgl'), ['webgl', 'webgpu']);
+  const truth = splitBackend(String(f.truth ?? 'peel'));
   if (!f.out) throw new UsageError('quality needs --out DIR');
   const [width, height] = parseSize(String(f.size ?? '512x512'));
   const views = String(f.views ?? '24');
@@ -110,8 +140,10 @@ export function parseQualityFlags(argv: string[]): QualityOptions {
     throw new UsageError(`--views '${views}' is not N or inside:N`);
   }
   return {
-    methods: parseList(String(f.methods ?? 'none,sort,wboit,mcfo,dualpeel')).map(parseMethodSpec),
-    truth: parseMethodSpec(String(f.truth ?? 'peel')),
+    methods: parseList(String(f.methods ?? (backend === 'webgpu' ? 'none,octosort,gpusort,abuffer' : 'none,sort,wboit,mcfo,dualpeel'))).map(parseMethodSpec),
+    truth: parseMethodSpec(truth.spec),
+    backend,
+    truthBackend: truth.backend,
     scene: sceneFields(String(f.scene ?? 'default')),
     views,
     width,
@@ -124,6 +156,59 @@ export function parseQualityFlags(argv: string[]): QualityOptions {
     prepare: oneOf('prepare', String(f.prepare ?? 'none'), SPLIT_MODES),
     cpuCheck: f['cpu-check'] === true,
   };
+}
+
+/** `--truth [webgl:|webgpu:]SPEC`: the truth's backend is WebGL2 unless named. */
+function splitBackend(text: string): { backend: QualityBackend; spec: string } {
+  const m = /^(webgl|webgpu):(.+)$/.exec(text);
+  return m ? { backend: m[1] as QualityBackend, spec: m[2] } : { backend: 'webgl', spec: text };
+}
+
+type Render = (req: RenderRequest) => Promise<RenderResult>;
+
+/**
+ * The renderers a quality run needs: render.html (the session's page) for WebGL2, and
+ * webgpu.html opened beside it in the same browser when a backend is WebGPU. Checks every
+ * method exists and can run there, with a clear message when WebGPU has no adapter.
+ */
+async function qualityRenderers(o: QualityOptions, session: HeadlessSession): Promise<{ method: Render; truth: Render; close(): Promise<void> }> {
+  let gpuPage: Page | null = null;
+  const renderOn = (backend: QualityBackend): Render =>
+    backend === 'webgpu'
+      ? (req) => gpuPage!.evaluate((r) => (window as unknown as { octosortWebGpu: OctosortWebGpuApi }).octosortWebGpu.render(r), req)
+      : (req) => session.render(req);
+  const wanted: Array<[MethodSpec, QualityBackend]> = [[o.truth, o.truthBackend ?? 'webgl'], ...o.methods.map((m): [MethodSpec, QualityBackend] => [m, o.backend ?? 'webgl'])];
+  if (wanted.some(([, b]) => b === 'webgl')) {
+    const ids = await session.evaluate((api) => api.methods());
+    for (const [m] of wanted.filter(([, b]) => b === 'webgl')) {
+      const d = ids.find((x) => x.id === m.id);
+      if (!d) throw new UsageError(`unknown method '${m.id}' (known: ${ids.map((x) => x.id).join(', ')})`);
+      if (d.reason) throw new Error(`method '${m.id}' cannot run in this browser: ${d.reason}`);
+    }
+  }
+  if (wanted.some(([, b]) => b === 'webgpu')) {
+    gpuPage = await session.openExtraPage('/webgpu.html');
+    const st = await gpuPage.evaluate(() => (window as unknown as { octosortWebGpu: OctosortWebGpuApi }).octosortWebGpu.status());
+    if (st.unavailable) {
+      await gpuPage.close();
+      throw new Error(`--backend webgpu: ${st.unavailable}`);
+    }
+    for (const [m] of wanted.filter(([, b]) => b === 'webgpu')) {
+      if (!st.methods.includes(m.id)) throw new UsageError(`unknown WebGPU method '${m.id}' (known: ${st.methods.join(', ')})`);
+    }
+  }
+  return { method: renderOn(o.backend ?? 'webgl'), truth: renderOn(o.truthBackend ?? 'webgl'), close: async () => void (await gpuPage?.close()) };
+}
+
+/** Percentage of masked pixels whose largest channel |difference| exceeds `threshold`. */
+function pctOver(a: RgbaImage, b: RgbaImage, mask: Uint8Array, threshold: number): number {
+  let n = 0, over = 0;
+  for (let p = 0; p < mask.length; p++) {
+    if (!mask[p]) continue;
+    n++;
+    if (channelError(a.data, b.data, p * 4) > threshold) over++;
+  }
+  return n ? (100 * over) / n : 0;
 }
 
 /** The scene as the page loads it (unsplit, like the truth), for the CPU reference. */
@@ -168,12 +253,16 @@ function meanOf(values: number[]): number {
 }
 
 export async function runQuality(o: QualityOptions, session: HeadlessSession, log: (s: string) => void = () => {}): Promise<QualityReport> {
-  const ids = await session.evaluate((api) => api.methods());
-  for (const m of [o.truth, ...o.methods]) {
-    const d = ids.find((x) => x.id === m.id);
-    if (!d) throw new UsageError(`unknown method '${m.id}' (known: ${ids.map((x) => x.id).join(', ')})`);
-    if (d.reason) throw new Error(`method '${m.id}' cannot run in this browser: ${d.reason}`);
+  const renderers = await qualityRenderers(o, session);
+  try {
+    return await measureQuality(o, session, renderers, log);
+  } finally {
+    await renderers.close();
   }
+}
+
+async function measureQuality(o: QualityOptions, session: HeadlessSession, renderers: { method: Render; truth: Render }, log: (s: string) => void): Promise<QualityReport> {
+  const webgpu = o.backend === 'webgpu' || o.truthBackend === 'webgpu';
   const desc = await session.describeScene(o.scene);
   const n = Number(o.views.replace('inside:', ''));
   const views: ViewSpec[] = o.views.startsWith('inside:')
@@ -184,10 +273,11 @@ export async function runQuality(o: QualityOptions, session: HeadlessSession, lo
   const results: QualityRow[] = [];
   const worst = new Map<string, { row: QualityRow; truth: RgbaImage; image: RgbaImage }>();
   let renderer = '';
+  let methodRenderer = '';
   const splits = new Map<string, QualityReport['prepared'][string]>();
   const scene = o.cpuCheck ? await cpuScene(o) : null;
   for (const [vi, view] of views.entries()) {
-    const truthResult = await session.render({ ...base, method: o.truth.id, methodOptions: o.truth.options, prepare: o.truth.prepare, view });
+    const truthResult = await renderers.truth({ ...base, method: o.truth.id, methodOptions: o.truth.options, prepare: o.truth.prepare, view });
     renderer = truthResult.info.renderer;
     const truth = toImage(o.width, o.height, truthResult.pixels);
     // SwiftShader snaps window coordinates to 1/16 pixel (SUBPIXEL_BITS 4): so does the reference.
@@ -196,16 +286,21 @@ export async function runQuality(o: QualityOptions, session: HeadlessSession, lo
       width: o.width, height: o.height, alpha: o.alpha, background: [bg[0] / 255, bg[1] / 255, bg[2] / 255], subpixelBits: 4,
     });
     const images: RgbaImage[] = [];
+    const work: Array<{ passes: number; triangles: number }> = [];
     for (const m of o.methods) {
-      const r = await session.render({ ...base, method: m.id, methodOptions: m.options, prepare: m.prepare ?? o.prepare, view });
+      const r = await renderers.method({ ...base, method: m.id, methodOptions: m.options, prepare: m.prepare ?? o.prepare, view });
       if (vi === 0) splits.set(m.label, r.info.objects.map((x) => ({ name: x.name, ...x.split })));
       images.push(toImage(o.width, o.height, r.pixels));
+      work.push({ passes: r.info.counters.passes, triangles: r.info.counters.triangles });
+      methodRenderer = r.info.renderer;
     }
+    const truthWork = { passes: truthResult.info.counters.passes, triangles: truthResult.info.counters.triangles };
     // Count the pixels any method (or the truth) covers, so empty screen doesn't dilute errors.
     const mask = coverageMask([truth, ...images], bg);
     for (const [mi, m] of o.methods.entries()) {
       const row: QualityRow = { method: m.label, view: formatViewSpec(view), ...compareImages(truth, images[mi], mask) };
       if (cpu) row.cpu = cpuCheck(truth, cpu, images[mi], mask);
+      if (webgpu) Object.assign(row, { pctOver1: pctOver(truth, images[mi], mask, 1), counters: work[mi], truthCounters: truthWork });
       results.push(row);
       const w = worst.get(m.label);
       if (!w || row.mae > w.row.mae) worst.set(m.label, { row, truth, image: images[mi] });
@@ -231,6 +326,10 @@ export async function runQuality(o: QualityOptions, session: HeadlessSession, lo
       maxError: Math.max(0, ...rows.map((r) => r.maxError)),
       worstView: worst.get(m.label)?.row.view ?? '',
       ...(cpu ? { cpu } : {}),
+      ...(webgpu ? {
+        pctOver1: rows.reduce((s, r) => s + (r.pctOver1 ?? 0) * r.pixels, 0) / pixels,
+        sameWorkViews: rows.filter((r) => r.counters && r.truthCounters && r.counters.passes === r.truthCounters.passes && r.counters.triangles === r.truthCounters.triangles).length,
+      } : {}),
     };
   });
   mkdirSync(o.out, { recursive: true });
@@ -245,9 +344,11 @@ export async function runQuality(o: QualityOptions, session: HeadlessSession, lo
     alpha: o.alpha,
     shading: o.shading,
     background: o.background,
-    truth: o.truth.label,
+    truth: o.truthBackend === 'webgpu' || o.backend === 'webgpu' ? `${o.truthBackend ?? 'webgl'}:${o.truth.label}` : o.truth.label,
     views: views.map(formatViewSpec),
     renderer,
+    ...(methodRenderer && methodRenderer !== renderer ? { methodRenderer } : {}),
+    ...(o.backend === 'webgpu' ? { backend: o.backend } : {}),
     date: new Date().toISOString(),
     results,
     prepared: Object.fromEntries(splits),
@@ -261,7 +362,7 @@ export function qualityMarkdown(r: QualityReport): string {
   const lines = [
     `# Image quality: ${r.scene}, ${r.size[0]}x${r.size[1]}, alpha ${r.alpha}, ${r.shading} shading`,
     '',
-    `Ground truth: \`${r.truth}\`. ${r.views.length} views (${r.views[0]} …). Renderer: ${r.renderer}. ${r.date}.`,
+    `Ground truth: \`${r.truth}\`. ${r.views.length} views (${r.views[0]} …). Renderer: ${r.renderer}${r.methodRenderer ? ` (methods: ${r.methodRenderer})` : ''}. ${r.date}.`,
     'Errors on the 0-255 scale over the pixels any method covers; "> 2" and "> 8" are the percentages of',
     'pixels whose largest channel error exceeds 2/255 and 8/255.',
     '',
@@ -270,6 +371,17 @@ export function qualityMarkdown(r: QualityReport): string {
     ...r.summary.map((s) => `| ${s.method} | ${fmt(s.mae)} | ${fmt(s.psnr, 1)} | ${fmt(s.pctOver2)} | ${fmt(s.pctOver8)} | ${s.maxError} | ${s.worstView} |`),
     '',
   ];
+  if (r.summary.some((s) => s.pctOver1 !== undefined)) {
+    lines.push(
+      `Backends: methods on ${r.backend ?? 'webgl'}, truth \`${r.truth}\`. "within 1/255" = % of covered pixels whose largest`,
+      'channel error is at most 1; "same work" = views whose passes and triangles equal the truth\'s.',
+      '',
+      '| method | % covered px within 1/255 | same work (views) |',
+      '|---|---:|---:|',
+      ...r.summary.map((s) => `| ${s.method} | ${fmt(100 - (s.pctOver1 ?? 0), 3)} | ${s.sameWorkViews ?? 0}/${r.views.length} |`),
+      '',
+    );
+  }
   if (r.summary.some((s) => s.cpu)) {
     lines.push(
       'CPU cross-check (--cpu-check): "peel off" = pixels where peel itself is more than 2 (8) off the CPU',

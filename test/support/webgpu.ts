@@ -57,3 +57,6 @@ export function useWebGpuPages(): { session: () => HeadlessSession; gpu: () => W
     },
   };
 }
+
+/** An init script that takes navigator.gpu away before any page script runs: a browser without WebGPU. */
+export const NO_WEBGPU = "Object.defineProperty(Navigator.prototype, 'gpu', { get: () => undefined, configurable: true });";
