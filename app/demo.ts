@@ -20,6 +20,14 @@ import { affectsPerformance, defaultSettings, SPLIT_LABELS, type SettingKey, typ
 import { StatsAccumulator } from './stats';
 import { StatsView } from './stats-view';
 import { settingsFromQuery, writeSettingsToUrl } from './url-state';
+import { isWebGpuMethod, webGlTwin, webGpuChoices, type WebGpuView } from './webgpu-view';
+
+/** WebGPU as the page found it: a view over the canvas, or why there is none. */
+export interface DemoWebGpu {
+  view: WebGpuView | null;
+  /** Why the WebGPU methods are unavailable (no navigator.gpu, no adapter), else null. */
+  reason: string | null;
+}
 
 export class Demo {
   readonly settings: Settings;
@@ -35,12 +43,27 @@ export class Demo {
   private shownScene: string | null = null;
   private loads = 0;
 
-  constructor(private readonly ctx: GlContext, canvas: HTMLCanvasElement, private readonly notices: Notices, menuContainer: HTMLElement) {
-    this.methods = availability(ctx.caps).map((a) => ({ ...a, description: getMethod(a.id).description }));
+  constructor(
+    private readonly ctx: GlContext,
+    canvas: HTMLCanvasElement,
+    private readonly notices: Notices,
+    menuContainer: HTMLElement,
+    private readonly webgpu: DemoWebGpu = { view: null, reason: 'WebGPU was not probed' },
+  ) {
+    this.methods = [
+      ...availability(ctx.caps).map((a) => ({ ...a, description: getMethod(a.id).description })),
+      ...webGpuChoices(webgpu.view ? null : webgpu.reason ?? 'WebGPU is not available'),
+    ];
     const runnable = this.methods.filter((m) => !m.reason).map((m) => m.id);
     this.settings = settingsFromQuery(location.search, { methods: runnable, scenes: this.library.names() });
     if (!runnable.includes(this.settings.method)) this.settings.method = runnable[0] ?? defaultSettings().method;
-    this.pipeline = new Pipeline(ctx, this.settings.method, gpuBudgetFromUrl(notices));
+    // A WebGPU method from the URL: WebGL2 keeps the scene (and its twin) ready to fall back to.
+    if (isWebGpuMethod(this.settings.method)) {
+      if (this.settings.compare) this.settings.compare = false;
+      webgpu.view!.setMethod(this.settings.method);
+    }
+    const glMethod = isWebGpuMethod(this.settings.method) ? webGlTwin(this.settings.method) : this.settings.method;
+    this.pipeline = new Pipeline(ctx, glMethod, gpuBudgetFromUrl(notices));
     this.rig.setMode(this.settings.camera);
     const files = attachFileInput((list) => void this.loadFiles(list));
     this.menu = new Menu(menuContainer, this.settings, this.methods, this.library.names(), {
@@ -62,7 +85,11 @@ export class Demo {
         overlay: this.overlay,
         settings: () => this.settings,
         onResize: () => this.resetStats(),
-        onFailure: (e) => notices.showError(`Rendering with ${this.settings.method} failed: ${e.message}`),
+        onFailure: (e) => {
+          if (isWebGpuMethod(this.settings.method)) this.fallBackToWebGl(`Rendering with ${this.settings.method} failed: ${e.message}`);
+          else notices.showError(`Rendering with ${this.settings.method} failed: ${e.message}`);
+        },
+        webgpu: webgpu.view,
       },
       () => (document.title = 'octosort: ready'),
     );
@@ -77,7 +104,27 @@ export class Demo {
       this.stats.gpuAvailable = timer.available;
       this.resetStats();
     });
+    webgpu.view?.ctx.onLost((loss) => {
+      webgpu.view?.drop();
+      if (isWebGpuMethod(this.settings.method)) this.fallBackToWebGl(`The WebGPU device was lost (${loss.reason}): ${loss.message || 'no message'}`);
+    });
     writeSettingsToUrl(this.settings);
+  }
+
+  /**
+   * WebGPU failed or went away: say so and show the WebGL2 twin of the method (the WebGPU
+   * entries stay: choosing one again restores the device and rebuilds from the CPU scene).
+   */
+  private fallBackToWebGl(why: string): void {
+    const twin = webGlTwin(this.settings.method);
+    this.change('method', twin);
+    this.notices.showError(`${why}. Showing WebGL2 ${twin} instead.`);
+    this.loop.resume();
+  }
+
+  /** The WebGPU view, for the test hook (null without WebGPU). */
+  get webGpuView(): WebGpuView | null {
+    return this.webgpu.view;
   }
 
   async start(): Promise<void> {
@@ -119,6 +166,10 @@ export class Demo {
       return true; // the settings follow once the scene is showing
     }
     if (key === 'camera') this.rig.setMode(value as Settings['camera']);
+    if (key === 'compare' && value && isWebGpuMethod(this.settings.method)) {
+      this.notices.showError('The compare view runs on WebGL2: choose a WebGL2 method to compare with the ground truth');
+      return false;
+    }
     if (key === 'compare' && value && !this.startCompare()) return false;
     if (key === 'compare' && !value) {
       this.overlay.hide();
@@ -157,6 +208,19 @@ export class Demo {
     if (!choice || choice.reason) {
       this.notices.showError(`Method ${id} is not available in this browser: ${choice?.reason ?? 'unknown method'}`);
       return false;
+    }
+    if (isWebGpuMethod(id)) {
+      if (this.settings.compare) {
+        this.notices.showError('The compare view runs on WebGL2: turn it off to show a WebGPU method');
+        return false;
+      }
+      try {
+        this.webgpu.view!.setMethod(id);
+      } catch (e) {
+        this.notices.showError(`Could not switch to ${id}: ${(e as Error).message}`);
+        return false;
+      }
+      return true;
     }
     try {
       this.pipeline.setMethod(id);

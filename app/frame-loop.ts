@@ -16,6 +16,8 @@ import type { CompareOverlay } from './compare-overlay';
 import { GROUND_TRUTH, type Pipeline } from './pipeline';
 import type { Settings } from './settings';
 import type { StatsAccumulator } from './stats';
+import { isWebGpuMethod, type WebGpuView } from './webgpu-view';
+import type { Scene } from '../src/core/scene';
 
 type Mutable<T> = { -readonly [K in keyof T]: T[K] };
 
@@ -36,6 +38,8 @@ export interface FrameLoopParts {
   onResize: () => void;
   /** A method threw while rendering: shown once, and the loop holds until `resume()`. */
   onFailure: (error: Error) => void;
+  /** Draws the WebGPU methods (`webgpu:` ids) over the WebGL2 canvas; null without WebGPU. */
+  webgpu?: WebGpuView | null;
 }
 
 export class FrameLoop {
@@ -49,6 +53,8 @@ export class FrameLoop {
   private compare: CompareView | null = null;
   private last = -1;
   private held = false;
+  /** A WebGPU frame is still on its way: the next ticks wait for it (its camera is `frame`'s). */
+  private gpuBusy = false;
   private firstFrame: (() => void) | null;
 
   constructor(private readonly p: FrameLoopParts, onFirstFrame: () => void) {
@@ -78,6 +84,7 @@ export class FrameLoop {
   }
 
   private tick(now: number): void {
+    if (this.gpuBusy) return;
     const { ctx, canvas, pipeline, rig, input, stats, timer } = this.p;
     const dt = this.last < 0 ? 0 : Math.min(MAX_DT_S, (now - this.last) / 1000);
     this.last = now;
@@ -99,6 +106,13 @@ export class FrameLoop {
     f.background = bg;
     this.canvasTarget.width = w;
     this.canvasTarget.height = h;
+    const gpu = this.p.webgpu ?? null;
+    const onGpu = !!gpu && isWebGpuMethod(s.method);
+    gpu?.show(onGpu);
+    if (onGpu) {
+      this.tickWebGpu(gpu, f, scene.scene, w, h, s.load);
+      return;
+    }
     try {
       const truth = s.compare ? pipeline.groundTruth() : null;
       if (truth && !this.compare) this.compare = new CompareView(ctx, w, h);
@@ -117,11 +131,37 @@ export class FrameLoop {
       this.p.onFailure(e instanceof Error ? e : new Error(String(e)));
       return;
     }
+    this.countFrame();
+  }
+
+  private countFrame(): void {
     this.frames++;
     if (this.firstFrame) {
       this.firstFrame();
       this.firstFrame = null;
     }
+  }
+
+  /** A WebGPU frame: asynchronous (submit, and for abuffer a node-count read back). */
+  private tickWebGpu(gpu: WebGpuView, f: Frame, scene: Scene, w: number, h: number, load: number): void {
+    const { stats } = this.p;
+    this.gpuBusy = true;
+    const t0 = performance.now();
+    gpu
+      .render(f, scene, w, h, load)
+      .then(
+        (counters) => {
+          // No GPU timer on this path: the CPU figure is submit to resolve (abuffer's includes its read back).
+          stats.addFrame(performance.now() - t0, counters, false);
+          stats.bytes = gpu.byteLength;
+          this.countFrame();
+        },
+        (e) => {
+          this.held = true;
+          this.p.onFailure(e instanceof Error ? e : new Error(String(e)));
+        },
+      )
+      .finally(() => (this.gpuBusy = false));
   }
 
   private renderTruth(now: number, f: Frame, truth: TransparencyMethod, bg: readonly number[], heatmap: boolean, methodId: string): void {

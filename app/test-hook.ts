@@ -1,6 +1,7 @@
 // window.octosortDemo: what the browser tests read (and the settings they change) without
 // scraping the menu. Plain JSON values only, so they cross page.evaluate unchanged.
 import type { Demo } from './demo';
+import { bytesToBase64 } from './base64';
 import { loaderStats } from './model-loader';
 import type { Notices } from './notices';
 import { CAMERA_MODES, type CameraMode } from './settings';
@@ -27,6 +28,11 @@ export interface DemoTestHook {
   /** The budget's estimate for what is shown, and what the scene and methods hold. */
   gpuEstimate(): { estimate: number; held: number } | null;
   prebuiltOrders(): ReturnType<Demo['prebuiltOrders']>;
+  /** The menu's method entries as shown: value, text, and whether disabled. */
+  menuMethods(): Array<{ id: string; text: string; disabled: boolean; title: string }>;
+  /** WebGPU: the last frame's pixels (rows top down, base64) or null; destroying the device (a loss). */
+  webGpuPixels(): Promise<{ width: number; height: number; base64: string } | null>;
+  loseWebGpu(): boolean;
 }
 
 export function installTestHook(demo: Demo, notices: Notices): void {
@@ -48,6 +54,19 @@ export function installTestHook(demo: Demo, notices: Notices): void {
     gpuBytes: () => demo.gpuBytes,
     orderBuilds: () => loaderStats.orderBuilds,
     gpuEstimate: () => demo.gpuEstimate(),
+    menuMethods: () => {
+      const select = document.querySelector<HTMLSelectElement>('#menu-gui select');
+      return [...(select?.options ?? [])].map((o) => ({ id: o.value, text: o.text, disabled: o.disabled, title: o.title }));
+    },
+    webGpuPixels: async () => {
+      const p = await demo.webGpuView?.pixels();
+      return p ? { width: p.width, height: p.height, base64: bytesToBase64(p.data) } : null;
+    },
+    loseWebGpu: () => {
+      if (!demo.webGpuView) return false;
+      demo.webGpuView.ctx.destroy();
+      return true;
+    },
   };
   (window as unknown as { octosortDemo: DemoTestHook }).octosortDemo = hook;
 }

@@ -36,6 +36,13 @@ export const CHROMIUM_FLAGS = [
   '--disable-quic',
 ];
 
+/**
+ * For pages that present a WebGPU canvas (the demo): without a Vulkan compositor, headless
+ * Chromium's GPU process resets after a few presented WebGPU frames (every device is then
+ * "destroyed"). Offscreen WebGPU (webgpu.html, bench.html) does not need it.
+ */
+export const WEBGPU_CANVAS_FLAGS = ['--use-vulkan=swiftshader'];
+
 export interface LaunchedBrowser {
   browser: Browser;
   close(): Promise<void>;

@@ -47,12 +47,13 @@ export class HeadlessSession {
   /**
    * `initScript` runs in every page of the session before the page's own scripts (tests use
    * it to take navigator.gpu away and see how the project reports a browser without WebGPU).
+   * `extraArgs` are Chromium flags beyond CHROMIUM_FLAGS (e.g. WEBGPU_CANVAS_FLAGS).
    */
-  static async start(options: { initScript?: string } = {}): Promise<HeadlessSession> {
+  static async start(options: { initScript?: string; extraArgs?: string[] } = {}): Promise<HeadlessSession> {
     const { url, server } = await startServer();
     let launched: LaunchedBrowser | null = null;
     try {
-      launched = await launchChromium();
+      launched = await launchChromium(options.extraArgs);
       const page = await launched.browser.newPage();
       if (options.initScript) await page.addInitScript(options.initScript);
       return new HeadlessSession(url, () => server.close(), launched, page, options.initScript);
