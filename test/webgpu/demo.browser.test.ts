@@ -1,7 +1,7 @@
 // The demo with the WebGPU methods: listed where navigator.gpu gives an adapter, drawn on the
 // WebGPU canvas with the same scene and camera as WebGL2 (same pixels as WebGL2 octosort),
 // falling back to WebGL2 when the device is lost, and listed disabled with the reason where
-// there is no WebGPU. Small viewport: SwiftShader renders every frame on the CPU.
+// there is no WebGPU (where the bench and quality commands say why, too). Small viewport: SwiftShader renders every frame on the CPU.
 import { writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
@@ -10,10 +10,12 @@ import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import type { DemoTestHook } from '../../app/test-hook';
 import { WEBGPU_DEMO_METHODS } from '../../app/webgpu-view';
 import { WEBGPU_CANVAS_FLAGS } from '../../cli/chromium';
+import { parseBenchFlags, runBenchInPage } from '../../cli/bench';
 import { HeadlessSession } from '../../cli/headless';
+import { parseQualityFlags, runQuality } from '../../cli/quality';
 import { NO_WEBGPU } from '../support/webgpu';
 
-const VIEW = { width: 512, height: 384 };
+const VIEW = { width: 400, height: 300 };
 type State = ReturnType<DemoTestHook['state']>;
 
 function demoOf(s: HeadlessSession) {
@@ -139,8 +141,8 @@ describe('demo with WebGPU (SwiftShader adapter)', () => {
   });
 });
 
-describe('demo without WebGPU', () => {
-  it('lists the WebGPU methods disabled, with the reason, and refuses them', async () => {
+describe('without WebGPU', () => {
+  it('the demo lists the WebGPU methods disabled with the reason; bench and quality say why', async () => {
     const s = await HeadlessSession.start({ initScript: NO_WEBGPU });
     try {
       const d = demoOf(s);
@@ -156,6 +158,13 @@ describe('demo without WebGPU', () => {
       }
       expect(await d.call<boolean>(`change('method', 'webgpu:octosort')`)).toBe(false);
       expect((await d.state()).error).toMatch(/not available in this browser: WebGPU is not available/);
+      // The commands on the same browser: bench and quality --backend webgpu say why, not hang.
+      await s.open('/bench.html');
+      const { config } = parseBenchFlags(['--backend', 'webgpu', '--scene', 'sphere', '--load', '1', '--frames', '1', '--size', '64x64', '--out', tmpdir()]);
+      await expect(runBenchInPage(s, config, () => {})).rejects.toThrow(/WebGPU is not available: navigator\.gpu is missing/);
+      await s.openRenderPage();
+      const o = parseQualityFlags(['--backend', 'webgpu', '--views', '1', '--size', '64x64', '--out', tmpdir()]);
+      await expect(runQuality(o, s)).rejects.toThrow(/--backend webgpu: WebGPU is not available: navigator\.gpu is missing/);
     } finally {
       await s.close();
     }

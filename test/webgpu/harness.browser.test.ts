@@ -1,7 +1,7 @@
 // `octosort quality --backend webgpu` and `octosort bench --backend webgpu` on SwiftShader's
 // WebGPU, tiny runs (64x64, 2 views or frames): every WebGPU method gets rows with errors
-// against WebGL2 peel and ratios to WebGPU none, and a browser without WebGPU gets a clear
-// message instead of a hang or an empty report.
+// against WebGL2 peel and ratios to WebGPU none. (A browser without WebGPU: demo.browser.test.ts,
+// which checks the commands' message in the same session as the demo's.)
 import { mkdtempSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
@@ -10,7 +10,6 @@ import { benchMarkdown } from '../../bench/report';
 import { parseBenchFlags, runBenchInPage } from '../../cli/bench';
 import { HeadlessSession } from '../../cli/headless';
 import { parseQualityFlags, qualityMarkdown, runQuality } from '../../cli/quality';
-import { NO_WEBGPU } from '../support/webgpu';
 
 
 const out = () => mkdtempSync(join(tmpdir(), 'octosort-webgpu-harness-'));
@@ -96,22 +95,10 @@ describe('octosort bench --backend webgpu', () => {
     expect(at('gpusort:timing=on', 1).extra?.sortMs).toBeGreaterThan(0);
     expect(at('abuffer', 1).extra?.layers).toBeGreaterThanOrEqual(2);
     expect(benchMarkdown(r)).toMatch(/queue\.onSubmittedWorkDone/);
+    // The page's own form: choosing WebGPU lists the WebGPU methods (the same run() measures them).
+    await s.page.selectOption('#backend', 'webgpu');
+    const boxes = await s.page.locator('#methods input').evaluateAll((xs) => xs.map((x) => [(x as HTMLInputElement).value, (x as HTMLInputElement).checked]));
+    expect(boxes).toEqual([['none', true], ['octosort', true], ['gpusort', true], ['gpusort:batch=on', true], ['abuffer', true], ['gpusort:timing=on', false]]);
     expect(s.errors).toEqual([]);
-  });
-});
-
-describe('without WebGPU', () => {
-  it('bench and quality --backend webgpu say why, not hang', async () => {
-    const none = await HeadlessSession.start({ initScript: NO_WEBGPU });
-    try {
-      await none.open('/bench.html');
-      const { config } = parseBenchFlags(['--backend', 'webgpu', '--scene', 'sphere', '--load', '1', '--frames', '1', '--size', '64x64', '--out', out()]);
-      await expect(runBenchInPage(none, config, () => {})).rejects.toThrow(/WebGPU is not available: navigator\.gpu is missing/);
-      await none.openRenderPage();
-      const o = parseQualityFlags(['--backend', 'webgpu', '--views', '1', '--size', '64x64', '--out', out()]);
-      await expect(runQuality(o, none)).rejects.toThrow(/--backend webgpu: WebGPU is not available: navigator\.gpu is missing/);
-    } finally {
-      await none.close();
-    }
   });
 });
