@@ -151,7 +151,8 @@ export class FrameLoop {
       .render(f, scene, w, h, load)
       .then(
         (counters) => {
-          // No GPU timer on this path: the CPU figure is submit to resolve (abuffer's includes its read back).
+          // No GPU timer on this path. The "CPU" figure is the call until its error scope
+          // resolves, which waits for the GPU timeline: on WebGPU it is CPU and GPU together.
           stats.addFrame(performance.now() - t0, counters, false);
           stats.bytes = gpu.byteLength;
           this.countFrame();
