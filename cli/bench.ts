@@ -1,8 +1,8 @@
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { benchMarkdown, fpsChart, ratioChart, scalingChart, timeChart } from '../bench/report';
-import { DEFAULT_BENCH, type BenchConfig, type BenchReport } from '../bench/types';
-import { parseFlags, parseList, parseSize, UsageError } from './args';
+import { DEFAULT_BENCH, DEFAULT_WEBGPU_BENCH_METHODS, type BenchConfig, type BenchReport } from '../bench/types';
+import { oneOf, parseFlags, parseList, parseSize, UsageError } from './args';
 import { HeadlessSession } from './headless';
 import { sceneFields } from './scene-arg';
 import { THREE_METHODS } from '../bench/three-methods';
@@ -11,10 +11,12 @@ import { benchThreeCommand } from './bench-three';
 export const BENCH_USAGE = `octosort bench [--methods none,sort,wboit,mcfo,octosort,dualpeel] [--scene default|NAME|FILE]
                [--load 1,10,50] [--frames 300] [--warmup 10] [--rounds 3] [--size 1280x720]
                [--alpha 0.5] [--scaling [--scaling-scenes sphere,sphere@100k,sphere@1m]]
-               [--backend webgl|three] --out DIR
+               [--backend webgl|webgpu|three] --out DIR
   Drives bench.html in headless Chromium; writes DIR/bench.json, DIR/bench.md and SVG charts.
   A baked FILE.glb (octosort bake) is drawn with its stored orders: each result's 'orders' is
   'baked' and its prepareMs only the upload.
+  --backend webgpu measures the WebGPU methods (default none,octosort,gpusort,gpusort:batch=on,
+  abuffer; gpusort:timing=on adds the sort's GPU time), ratios to WebGPU none in the same run.
   --backend three measures three.js r187 instead (bench-three.html: three:single, the unit,
   three:unsorted, three:double, three:octosort), each row with its ratio to three:single and
   its image error against peel.
@@ -37,21 +39,23 @@ export function parseBenchFlags(argv: string[]) {
     alpha: { type: 'string' },
     scaling: { type: 'boolean' },
     'scaling-scenes': { type: 'string' },
-    out: { type: 'string' },
     backend: { type: 'string' },
+    out: { type: 'string' },
   });
-  const backend = String(f.backend ?? 'webgl');
-  if (backend !== 'webgl' && backend !== 'three') throw new UsageError(`--backend '${backend}' must be webgl or three`);
   if (!f.out) throw new UsageError('bench needs --out DIR');
+  const backend = oneOf('backend', String(f.backend ?? 'webgl'), ['webgl', 'webgpu', 'three'] as const);
   const int = (name: string, v: unknown, d: number, min: number) => {
     const n = v === undefined ? d : Number(v);
     if (!Number.isInteger(n) || n < min) throw new UsageError(`--${name} '${v}' must be an integer >= ${min}`);
     return n;
   };
   const [width, height] = parseSize(String(f.size ?? `${DEFAULT_BENCH.width}x${DEFAULT_BENCH.height}`));
-  const methods = parseList(String(f.methods ?? (backend === 'three' ? THREE_METHODS : DEFAULT_BENCH.methods).join(',')));
-  if (backend === 'webgl' && !methods.includes('none')) methods.unshift('none'); // every ratio is to none, in the same run
+  const defaults = backend === 'three' ? THREE_METHODS : backend === 'webgpu' ? DEFAULT_WEBGPU_BENCH_METHODS : DEFAULT_BENCH.methods;
+  const methods = parseList(String(f.methods ?? defaults.join(',')));
+  // Every ratio is to none (three.js rows: to three:single), in the same run.
+  if (backend !== 'three' && !methods.includes('none')) methods.unshift('none');
   const config: BenchConfig = {
+    ...(backend === 'webgpu' ? { backend } : {}),
     methods,
     // A path is read here and shipped to the page (a baked .glb brings its orders).
     ...sceneFields(String(f.scene ?? 'default')),
