@@ -45,6 +45,17 @@ export interface OctosortOptions {
   outside: 'auto' | 'on' | 'slots' | 'off';
   /** Resident outside orders per mesh in 'slots' mode (1..18; default 2). */
   outsideSlots: number;
+  /**
+   * How a mesh split by preprocessing (PreparedModel.pieces) is drawn (WebGL2 only):
+   *   'neutral' each piece as its source triangle with a fragment test that keeps the piece's
+   *             part (core/split/piece-clip.ts, the piece chunks of octosort/webgl): coverage
+   *             is the unsplit mesh's exactly, only the order changes; costs fragments (a
+   *             source cut in k pieces is rasterised k times) and 216 bytes per piece.
+   *   'retess'  the re-tessellated mesh as it is: every new vertex snaps to the rasteriser's
+   *             grid on its own, so split contour edges move by up to 1/32 pixel.
+   * Unsplit meshes are drawn the same either way.
+   */
+  raster: 'neutral' | 'retess';
 }
 
 /** How a mesh keeps its outside orders (see OctosortOptions.outside). */
@@ -87,5 +98,6 @@ export function octosortOptions(o: OptionValues = {}): OctosortOptions {
     countKeepsRayTest: flag('countKeepsRayTest', false),
     outside: pick('outside', ['auto', 'on', 'slots', 'off'] as const, 'auto'),
     outsideSlots: slots,
+    raster: pick('raster', ['neutral', 'retess'] as const, 'neutral'),
   };
 }

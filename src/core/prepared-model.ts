@@ -1,4 +1,4 @@
-import type { Model } from './mesh';
+import type { Mesh, Model } from './mesh';
 import { DEFAULT_LONG_EDGE_FACTOR, prepareMesh, type SplitMode, type SplitReport } from './split/index';
 
 export type { SplitMode } from './split/index';
@@ -9,6 +9,12 @@ export const SPLIT_MODES: readonly SplitMode[] = ['none', 'long', 'intersections
 export interface PreparedModel extends Model {
   /** What the preprocessing did (absent for mode 'none'). */
   readonly split?: SplitReport;
+  /**
+   * Where the mesh was split: the unsplit mesh and, per output triangle, its source triangle
+   * in it (PreparedMesh.source). What a raster-neutral draw needs (core/split/piece-clip.ts):
+   * each piece is drawn as its source triangle. Absent when nothing was split.
+   */
+  readonly pieces?: { readonly original: Mesh; readonly source: Uint32Array };
 }
 
 export function parseSplitMode(text: string): SplitMode {
@@ -25,9 +31,9 @@ export function parseSplitMode(text: string): SplitMode {
  */
 export function prepareForOrdering(model: Model, mode: SplitMode, longEdgeFactor = DEFAULT_LONG_EDGE_FACTOR): PreparedModel {
   if (mode === 'none') return model;
-  const { mesh, report } = prepareMesh(model.mesh, { mode, longEdgeFactor });
+  const { mesh, report, source } = prepareMesh(model.mesh, { mode, longEdgeFactor });
   if (mesh === model.mesh) return { ...model, split: report };
   // Orders that came with the model (a baked file, a worker) belong to the old mesh.
   const { fixedOrders: _f, outsideOrders: _o, ...rest } = model;
-  return { ...rest, mesh, split: report };
+  return { ...rest, mesh, split: report, pieces: { original: model.mesh, source } };
 }

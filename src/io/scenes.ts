@@ -3,6 +3,7 @@ import { prepareForOrdering, type SplitMode } from '../core/prepared-model';
 import type { Scene } from '../core/scene';
 import { BUILTIN_MODELS, generateBuiltin, parseBuiltinName } from '../core/scenes/builtins';
 import { defaultScene, singleModelScene } from '../core/scenes/default-scene';
+import { STRESS_KINDS, stressModel, type StressKind } from '../core/scenes/stress';
 import { subdivideModel } from '../core/subdivide';
 import { loadModelFile } from './load';
 import { loadSuzanne } from './suzanne';
@@ -61,5 +62,20 @@ export async function loadScene(name: string, file?: SceneFile, options: SceneOp
     ).map(prepare);
     return defaultScene({ sphere, sponge, teapot, suzanne });
   }
+  if (name.startsWith(STRESS_PREFIX)) return singleModelScene(prepare(stressSceneModel(name)));
   return singleModelScene(prepare(await loadBuiltinModel(name)));
+}
+
+/** Scene names of the seeded stress meshes (core/scenes/stress.ts): 'stress:KIND' or 'stress:KIND:SEED'. */
+export const STRESS_PREFIX = 'stress:';
+
+/** The stress mesh a 'stress:KIND[:SEED]' scene name stands for (seed 1 by default). */
+export function stressSceneModel(name: string): Model {
+  const [kind, seedText] = name.slice(STRESS_PREFIX.length).split(':');
+  if (!(STRESS_KINDS as readonly string[]).includes(kind)) {
+    throw new Error(`scene '${name}': stress kind '${kind}' is not one of ${STRESS_KINDS.join(', ')}`);
+  }
+  const seed = seedText === undefined ? 1 : Number(seedText);
+  if (!Number.isInteger(seed) || seed < 0) throw new Error(`scene '${name}': seed '${seedText}' is not an integer >= 0`);
+  return stressModel(kind as StressKind, seed);
 }

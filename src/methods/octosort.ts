@@ -5,7 +5,7 @@ import { octosortOptions, outsideResidency, type OctosortOptions, type OutsideRe
 import { allOutsideOrdersFit, fixedOrdersFor, OCTANTS, OUTSIDE_ORDER_COUNT, outsideOrdersFor, type FixedOrders } from '../core/orders';
 import { PassPlan, type PlanOptions } from '../core/plan';
 import { windowToRayMatrix } from '../core/ray-matrix';
-import { indexBytesFor, type Bounds } from '../core/mesh';
+import { indexBytesFor, type Bounds, type Mesh } from '../core/mesh';
 import type { Capabilities, GlContext, Restorable } from '../gl/context';
 import type { GpuMesh } from '../gl/gpu-mesh';
 import { Program } from '../gl/program';
@@ -21,6 +21,7 @@ import { UNSORTED_PROGRAM } from './none';
 import { bindTarget } from './mesh-indices';
 import { setShadingUniforms } from './object-uniforms';
 import { createOutsideOrderSource, type OutsideOrderSource } from './outside-order-source';
+import { pieceMeshOrders, pieceProgramSource, piecesOf, PieceVertices } from './piece-mesh';
 import type { Frame, MethodDescriptor, MethodOptions, RenderObject, RenderTarget, TransparencyMethod } from './types';
 
 // The options are parsed in core (src/core/octosort-options.ts), once for both backends.
@@ -42,6 +43,9 @@ export { octosortOptions, outsideResidency, type OctosortOptions, type OutsideRe
  * - With WEBGL_multi_draw, all passes of an object are one call; gl_DrawID picks the octant.
  * - A camera outside the box in a face or edge region (option `outside`) draws one outside
  *   order in full, plainly: exactly one plain draw's triangles and fragments.
+ * - A mesh split by preprocessing is drawn raster-neutrally by default (option `raster`,
+ *   piece-mesh.ts): each piece as its source triangle, with the piece test; plain plans use
+ *   the same program then (the piece test is needed in every draw).
  */
 export class OctosortMethod implements TransparencyMethod {
   readonly id = 'octosort';
@@ -50,6 +54,9 @@ export class OctosortMethod implements TransparencyMethod {
   private readonly program: Program;
   /** Method none's program: a plan drawn plainly needs no clip planes and no ray test. */
   private readonly plainProgram: Program;
+  /** The program with the piece test (raster-neutral split meshes); made on first need. */
+  private pieceProgram: Program | null = null;
+  private readonly vertexPrelude: string;
   private readonly meshes = new Map<GpuMesh, OctosortMeshEntry>();
   private readonly viewport = new Int32Array(4);
   /** Builds outside orders for meshes in 'slots' residency; made on first need. */
@@ -59,6 +66,7 @@ export class OctosortMethod implements TransparencyMethod {
     const features = octosortFeatures(ctx.gl, { clip: options.clip, multiDraw: options.multiDraw });
     this.useClipDistance = features.clipDistance;
     this.useMultiDraw = features.multiDraw;
+    this.vertexPrelude = features.vertexPrelude;
     const vertex = `${features.vertexPrelude}\n${shadeGlsl}\n${OCTOSORT_VERTEX_CHUNK}\n${octosortVert}`;
     const fragment = `${shadeFragmentGlsl}\nprecision highp int;\n${OCTOSORT_FRAGMENT_CHUNK}\n${octosortFrag}`;
     this.program = new Program(ctx, 'octosort', { vertex, fragment });
@@ -67,24 +75,37 @@ export class OctosortMethod implements TransparencyMethod {
 
   get byteLength(): number {
     let n = 0;
-    for (const e of this.meshes.values()) n += e.drawer.byteLength;
+    for (const e of this.meshes.values()) n += e.drawer.byteLength + (e.pieces?.vertices.byteLength ?? 0);
     return n;
   }
 
   prepare(mesh: GpuMesh): void {
     if (this.meshes.has(mesh)) return;
-    const orders = fixedOrdersFor(mesh.model);
-    const T = orders.triangleCount;
-    const residency = outsideResidency(this.options.outside, T, mesh.indexBytes);
-    const m = mesh.model.mesh;
-    const meshOrders: MeshOrders = {
-      vertexCount: mesh.vertexCount,
-      triangleCount: T,
-      bounds: m.bounds,
-      orders,
-      ...(residency === 'all' ? { outside: outsideOrdersFor(mesh.model) } : {}),
-    };
     const label = `octosort:${mesh.model.name}#${mesh.id}`;
+    const split = this.options.raster === 'neutral' ? piecesOf(mesh.model) : null;
+    let meshOrders: MeshOrders, residency: OutsideResidency, m: Mesh, pieces: PieceVertices | undefined;
+    if (split) {
+      // Orders over the piece vertex stream (3 vertices per piece), not over the split mesh's.
+      const T = mesh.model.mesh.indices.length / 3;
+      residency = outsideResidency(this.options.outside, T, indexBytesFor(3 * T));
+      const built = pieceMeshOrders(mesh.model.mesh, residency === 'all');
+      meshOrders = built.orders;
+      m = built.soup;
+      pieces = new PieceVertices(this.ctx, `${label}:pieces`, split.original, mesh.model.mesh, split.source);
+      this.pieceProgram ??= new Program(this.ctx, 'octosort:pieces', pieceProgramSource(this.vertexPrelude));
+    } else {
+      const orders = fixedOrdersFor(mesh.model);
+      const T = orders.triangleCount;
+      residency = outsideResidency(this.options.outside, T, mesh.indexBytes);
+      m = mesh.model.mesh;
+      meshOrders = {
+        vertexCount: mesh.vertexCount,
+        triangleCount: T,
+        bounds: m.bounds,
+        orders,
+        ...(residency === 'all' ? { outside: outsideOrdersFor(mesh.model) } : {}),
+      };
+    }
     let outsideSlots: OutsideSlotsOption | undefined;
     if (residency === 'slots') {
       const source = (this.outsideSource ??= createOutsideOrderSource());
@@ -105,7 +126,7 @@ export class OctosortMethod implements TransparencyMethod {
     });
     // The context's registry restores resources in creation order after context loss.
     const restorable = this.ctx.track({ label: `${label}:indices`, get byteLength() { return drawer.byteLength; }, restore: () => drawer.restore() });
-    this.meshes.set(mesh, { drawer, restorable });
+    this.meshes.set(mesh, pieces ? { drawer, restorable, pieces } : { drawer, restorable });
   }
 
   release(mesh: GpuMesh): void {
@@ -114,6 +135,7 @@ export class OctosortMethod implements TransparencyMethod {
     this.meshes.delete(mesh);
     e.drawer.dispose();
     this.ctx.untrack(e.restorable);
+    e.pieces?.dispose();
     this.outsideSource?.forget(mesh.id);
   }
 
@@ -142,14 +164,15 @@ export class OctosortMethod implements TransparencyMethod {
       if (n === 0) continue;
       if (passes.outsideOrder >= 0) outsideObjects++;
       if (!plan.clipped) singlePassObjects++;
-      const p = plan.clipped ? this.program : this.plainProgram;
+      const p = entry.pieces && this.pieceProgram ? this.pieceProgram : plan.clipped ? this.program : this.plainProgram;
       if (p !== current) {
         p.use();
         current = p;
       }
       // The plan's matrices are the object's for this frame: no second model-view per object.
       setShadingUniforms(p, frame, plan.view);
-      o.mesh.vertexArray.bind();
+      if (entry.pieces) entry.pieces.bind();
+      else o.mesh.vertexArray.bind();
       counters.drawCalls += entry.drawer.draw(plan, { rayTest });
       counters.triangles += plan.triangles;
       octantPasses += n;
@@ -181,12 +204,16 @@ export class OctosortMethod implements TransparencyMethod {
     this.outsideSource = null;
     this.program.dispose();
     this.plainProgram.dispose();
+    this.pieceProgram?.dispose();
+    this.pieceProgram = null;
   }
 }
 
 interface OctosortMeshEntry {
   readonly drawer: OctosortDrawer;
   readonly restorable: Restorable;
+  /** The piece vertex stream of a split mesh drawn raster-neutrally. */
+  readonly pieces?: PieceVertices;
 }
 
 /** The outside lookup of core/octosort-plan.ts (re-exported for the tests). */

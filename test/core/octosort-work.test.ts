@@ -247,12 +247,15 @@ describe('octosortOptions', () => {
       countKeepsRayTest: false,
       outside: 'auto',
       outsideSlots: 2,
+      raster: 'neutral',
     });
   });
 
   it('parses the values front ends pass and names bad ones', () => {
     const o = octosortOptions({ clip: 'discard', multiDraw: false, cullByBounds: 'off', rangeLimit: false, clipMarginPx: '0.5', countKeepsRayTest: true });
     expect(o).toMatchObject({ clip: 'discard', multiDraw: 'off', cullByBounds: false, cullByFrustum: true, rangeLimit: false, clipMarginPx: 0.5, countKeepsRayTest: true });
+    expect(octosortOptions({ raster: 'retess' }).raster).toBe('retess');
+    expect(() => octosortOptions({ raster: 'exact' })).toThrow(/raster=exact is not one of neutral, retess/);
     expect(() => octosortOptions({ clip: 'maybe' })).toThrow(/clip=maybe is not one of auto, distance, discard/);
     expect(() => octosortOptions({ rangeLimit: 'sometimes' })).toThrow(/rangeLimit=sometimes is not true or false/);
     expect(() => octosortOptions({ clipMarginPx: -1 })).toThrow(/clipMarginPx/);

@@ -135,6 +135,7 @@ export interface RasterNeutralGeometry {
   readonly planes: Float32Array;
 }
 
+/** The raster-neutral vertex stream and fragment tests of a split mesh (see RasterNeutralGeometry). */
 export function rasterNeutralGeometry(original: Mesh, split: Mesh, source: Uint32Array): RasterNeutralGeometry {
   const np = source.length;
   const positions = new Float32Array(np * 9), normals = new Float32Array(np * 9);
@@ -146,4 +147,25 @@ export function rasterNeutralGeometry(original: Mesh, split: Mesh, source: Uint3
     }
   }
   return { positions, normals, planes: pieceClipPlanes(original, split, source) };
+}
+
+/**
+ * The geometry the fixed orders of a raster-neutral draw are built from: the split mesh
+ * unwelded, piece t as vertices 3t, 3t + 1, 3t + 2 (its own corners). Orders built from it
+ * (buildMeshOrders, buildFixedOrders) sort pieces by the piece's centroid, as for the split
+ * mesh itself, and their indices are then directly the vertex ids of the
+ * `rasterNeutralGeometry` stream, whose vertex 3t + k is corner k of piece t's source. The
+ * range data (reach) is the piece's, which is right: a piece keeps fragments only inside
+ * itself, though its source is rasterised.
+ */
+export function pieceOrderInput(split: Mesh): { positions: Float32Array; indices: Uint32Array; bounds: Mesh['bounds'] } {
+  const si = split.indices, sp = split.positions;
+  const positions = new Float32Array(si.length * 3);
+  const indices = new Uint32Array(si.length);
+  for (let i = 0; i < si.length; i++) {
+    const v = si[i] * 3;
+    positions[i * 3] = sp[v]; positions[i * 3 + 1] = sp[v + 1]; positions[i * 3 + 2] = sp[v + 2];
+    indices[i] = i;
+  }
+  return { positions, indices, bounds: split.bounds };
 }

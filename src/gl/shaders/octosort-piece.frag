@@ -1,0 +1,11 @@
+// Fragment stage of method `octosort` drawing a split mesh raster-neutrally: the piece test
+// (src/webgl/shaders/octosort-piece-fragment.glsl) keeps the piece's part of its source
+// triangle, the octant ray test (octosort-fragment.glsl) one pass per pixel.
+in vec4 vColor;
+layout(location = 0) out vec4 outColor;
+
+void main(void) {
+    if (!octosortPieceKeepsFragment()) discard;
+    if (!octosortKeepFragment()) discard;
+    outColor = shadedFragment(vColor);
+}

@@ -1,0 +1,88 @@
+// Raster-neutral drawing of a split mesh on the GPU path (headless Chromium, SwiftShader):
+// method octosort with prepare=all draws each piece as its source triangle with the piece
+// test of octosort/webgl (raster=neutral, the default), so every pixel is covered exactly as
+// often as by the unsplit mesh. Count shading (each fragment adds 1/255 to red) shows it pixel
+// by pixel; the re-tessellated drawing (raster=retess) must differ somewhere at the same
+// views, or the test would not be able to fail.
+import { describe, expect, it } from 'vitest';
+import type { RenderRequest } from '../../app/render-api';
+import type { RgbaImage } from '../../src/core/image';
+import { compareImages, coverageMask } from '../../src/core/metrics';
+import type { ViewSpec } from '../../src/core/view';
+import type { MethodOptions } from '../../src/methods/types';
+import { decodePixels, useRenderPage } from '../support/browser';
+
+const { session } = useRenderPage();
+const SIZE = 256;
+
+// Outside views (contours of the whole mesh, where the split's new edge vertices bend the
+// silhouette) and one from inside the box (octant passes, clipped).
+const VIEWS: ViewSpec[] = [
+  { kind: 'orbit', yaw: 30, pitch: 20, distance: 2.6 },
+  { kind: 'orbit', yaw: 200, pitch: -35, distance: 2.4 },
+  { kind: 'look', eye: [0.1, 0.05, 0.12], target: [1, 0.4, 0.3] },
+];
+
+async function counts(scene: string, view: ViewSpec, method: string, methodOptions: MethodOptions, prepare?: 'all'): Promise<Uint8Array> {
+  const r = await session().render({ scene, view, width: SIZE, height: SIZE, alpha: 1, background: 'dark', shading: 'count', method, methodOptions, prepare });
+  const p = decodePixels(r.pixels);
+  const red = new Uint8Array(SIZE * SIZE);
+  for (let i = 0; i < red.length; i++) red[i] = p[i * 4];
+  return red;
+}
+
+function differing(a: Uint8Array, b: Uint8Array): number {
+  let n = 0;
+  for (let i = 0; i < a.length; i++) if (a[i] !== b[i]) n++;
+  return n;
+}
+
+describe('raster-neutral split drawing: fragment counts equal the unsplit mesh\'s', () => {
+  for (const scene of ['stress:boxes', 'stress:thin-shell', 'teapot']) {
+    it(`${scene}, prepare=all`, async () => {
+      let retessDiffers = 0, covered = 0;
+      for (const view of VIEWS) {
+        // The ray test applied in count mode too: each pixel then counts none's fragments exactly.
+        const opts = { countKeepsRayTest: true };
+        const plain = await counts(scene, view, 'none', {});
+        const neutral = await counts(scene, view, 'octosort', opts, 'all');
+        const retess = await counts(scene, view, 'octosort', { ...opts, raster: 'retess' }, 'all');
+        for (const c of plain) if (c) covered++;
+        expect(Math.max(...plain)).toBeLessThan(255);
+        expect(differing(plain, neutral), `${scene} ${JSON.stringify(view)}`).toBe(0);
+        retessDiffers += differing(plain, retess);
+      }
+      expect(covered).toBeGreaterThan(1000);
+      // The re-tessellated mesh's new vertices snap on their own: some pixel counts change.
+      expect(retessDiffers).toBeGreaterThan(0);
+      expect(session().errors).toEqual([]);
+    });
+  }
+});
+
+describe('raster-neutral split drawing: the teapot seen through the spout', () => {
+  const base: Omit<RenderRequest, 'method'> = {
+    scene: 'teapot', view: { kind: 'look', eye: [0.35, -0.2, -0.05], target: [0.53, -0.16, 0] },
+    width: SIZE, height: SIZE, alpha: 1, background: 'dark', shading: 'position',
+  };
+  const image = async (method: string, methodOptions: MethodOptions = {}, prepare?: 'all'): Promise<RgbaImage> => {
+    const r = await session().render({ ...base, method, methodOptions, prepare });
+    return { width: SIZE, height: SIZE, data: decodePixels(r.pixels) };
+  };
+  const over2 = (truth: RgbaImage, test: RgbaImage) => {
+    const e = compareImages(truth, test, coverageMask([truth, test], [0, 0, 0]));
+    return Math.round((e.pctOver2 * e.pixels) / 100);
+  };
+
+  it('is exact against peel of the unsplit mesh, at least as good as the re-tessellated drawing', async () => {
+    const truth = await image('peel');
+    const before = over2(truth, await image('octosort'));
+    const retess = over2(truth, await image('octosort', { raster: 'retess' }, 'all'));
+    const neutral = over2(truth, await image('octosort', {}, 'all'));
+    // Measured (SwiftShader): 59 pixels before the split; see the README for the others.
+    expect(before).toBeGreaterThanOrEqual(30);
+    expect(neutral).toBeLessThanOrEqual(retess);
+    expect(neutral).toBeLessThanOrEqual(2);
+    expect(session().errors).toEqual([]);
+  });
+});
