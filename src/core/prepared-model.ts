@@ -12,9 +12,10 @@ export interface PreparedModel extends Model {
   /**
    * Where the mesh was split: the unsplit mesh and, per output triangle, its source triangle
    * in it (PreparedMesh.source). What a raster-neutral draw needs (core/split/piece-clip.ts):
-   * each piece is drawn as its source triangle. Absent when nothing was split.
+   * each piece is drawn as its source triangle; `reference` its corners in the source
+   * (PreparedMesh.reference). Absent when nothing was split.
    */
-  readonly pieces?: { readonly original: Mesh; readonly source: Uint32Array };
+  readonly pieces?: { readonly original: Mesh; readonly source: Uint32Array; readonly reference: Float64Array };
 }
 
 export function parseSplitMode(text: string): SplitMode {
@@ -31,9 +32,9 @@ export function parseSplitMode(text: string): SplitMode {
  */
 export function prepareForOrdering(model: Model, mode: SplitMode, longEdgeFactor = DEFAULT_LONG_EDGE_FACTOR): PreparedModel {
   if (mode === 'none') return model;
-  const { mesh, report, source } = prepareMesh(model.mesh, { mode, longEdgeFactor });
+  const { mesh, report, source, reference } = prepareMesh(model.mesh, { mode, longEdgeFactor });
   if (mesh === model.mesh) return { ...model, split: report };
   // Orders that came with the model (a baked file, a worker) belong to the old mesh.
   const { fixedOrders: _f, outsideOrders: _o, ...rest } = model;
-  return { ...rest, mesh, split: report, pieces: { original: model.mesh, source } };
+  return { ...rest, mesh, split: report, pieces: { original: model.mesh, source, reference } };
 }

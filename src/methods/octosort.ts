@@ -91,7 +91,7 @@ export class OctosortMethod implements TransparencyMethod {
       const built = pieceMeshOrders(mesh.model.mesh, residency === 'all');
       meshOrders = built.orders;
       m = built.soup;
-      pieces = new PieceVertices(this.ctx, `${label}:pieces`, split.original, mesh.model.mesh, split.source);
+      pieces = new PieceVertices(this.ctx, `${label}:pieces`, split.original, mesh.model.mesh, split.source, split.reference);
       this.pieceProgram ??= new Program(this.ctx, 'octosort:pieces', pieceProgramSource(this.vertexPrelude));
     } else {
       const orders = fixedOrdersFor(mesh.model);

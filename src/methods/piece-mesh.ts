@@ -56,8 +56,8 @@ export class PieceVertices implements Restorable {
   private vao: WebGLVertexArrayObject | null = null;
   readonly byteLength = 0;
 
-  constructor(private readonly ctx: GlContext, readonly label: string, original: Mesh, split: Mesh, source: Uint32Array) {
-    this.vertices = new GpuBuffer(ctx, `${label}:vertices`, 'vertex', interleavePieceVertices(rasterNeutralGeometry(original, split, source)));
+  constructor(private readonly ctx: GlContext, readonly label: string, original: Mesh, split: Mesh, source: Uint32Array, reference?: Float64Array) {
+    this.vertices = new GpuBuffer(ctx, `${label}:vertices`, 'vertex', interleavePieceVertices(rasterNeutralGeometry(original, split, source, reference)));
     this.restore();
     ctx.track(this);
   }

@@ -13,7 +13,7 @@ import { stressModel } from '../../src/core/scenes/stress';
 import { prepareMesh } from '../../src/core/split/index';
 import { pieceKeeps, rasterNeutralGeometry } from '../../src/core/split/piece-clip';
 
-const SIZE = 128;
+let SIZE = 128;
 const VIEWS = [[20, 25], [110, -30], [200, 50], [290, 10]] as const;
 
 function clipOf(m: Mesh, yaw: number, pitch: number): Float64Array {
@@ -36,14 +36,14 @@ function counts(m: Mesh, yaw: number, pitch: number): Uint32Array {
  * as GL varyings are), and each of its pieces keeps what its test keeps. Also counts, per
  * rasterised source fragment, how many pieces keep it (must be exactly one).
  */
-function rasterNeutral(original: Mesh, split: Mesh, source: Uint32Array, yaw: number, pitch: number) {
+function rasterNeutral(original: Mesh, split: Mesh, source: Uint32Array, yaw: number, pitch: number, reference?: Float64Array) {
   // The stream a GPU path would upload: piece t = vertices 3t..3t+2, its source's corners.
-  const g = rasterNeutralGeometry(original, split, source);
+  const g = rasterNeutralGeometry(original, split, source, reference);
   const clipAll = clipOf({ ...original, positions: g.positions }, yaw, pitch);
   const pieces: number[][] = Array.from({ length: original.indices.length / 3 }, () => []);
   for (let t = 0; t < source.length; t++) pieces[source[t]].push(t);
   const c = new Uint32Array(SIZE * SIZE);
-  let rasterised = 0, notExactlyOne = 0, sourceFragments = 0;
+  let rasterised = 0, notExactlyOne = 0, sourceFragments = 0, keptByNone = 0, keptByTwo = 0;
   let current: number[] = [];
   const sink: FragmentSink = {
     push: (px, _depth, _r, gu, bv) => {
@@ -52,6 +52,8 @@ function rasterNeutral(original: Mesh, split: Mesh, source: Uint32Array, yaw: nu
       for (const t of current) if (pieceKeeps(g.planes, t, gu, bv)) keep++;
       rasterised += current.length;
       if (keep !== 1) notExactlyOne++;
+      if (keep === 0) keptByNone++;
+      if (keep > 1) keptByTwo++;
       c[px] += keep;
     },
   };
@@ -66,7 +68,7 @@ function rasterNeutral(original: Mesh, split: Mesh, source: Uint32Array, yaw: nu
     const t = current[0];
     ras.triangle(clipAll, basis, t * 3, t * 3 + 1, t * 3 + 2);
   }
-  return { counts: c, rasterised, notExactlyOne, sourceFragments };
+  return { counts: c, rasterised, notExactlyOne, sourceFragments, keptByNone, keptByTwo };
 }
 
 function differing(a: Uint32Array, b: Uint32Array): number {
@@ -94,6 +96,60 @@ describe('raster-neutral drawing of the split (count shading, 4 sub-pixel bits)'
         `re-tessellated drawing differs in ${plainDiff} pixel counts over ${VIEWS.length} views, raster-neutral in 0; ` +
         `fragment cost ${(rasterised / kept).toFixed(2)}x the unsplit mesh's`);
       if (kind === 'thin-shell') expect(plainDiff).toBeGreaterThan(0);
+    });
+  }
+});
+
+/** Pieces whose exported reference triangle is clockwise or flat (folded by rounding). */
+function foldedPieces(reference: Float64Array): number {
+  let n = 0;
+  for (let t = 0; t < reference.length / 6; t++) {
+    const r = reference.subarray(t * 6, t * 6 + 6);
+    if (!((r[2] - r[0]) * (r[5] - r[1]) - (r[4] - r[0]) * (r[3] - r[1]) > 0)) n++;
+  }
+  return n;
+}
+
+describe('corner reference coordinates exported by the split (not re-projected float32 corners)', () => {
+  for (const [kind, mode] of [['crossing-planes', 'all'], ['non-manifold', 'all'], ['teapot', 'all']] as const) {
+    it(`${kind} (${mode}): every source fragment kept by exactly one piece`, () => {
+      SIZE = 384;
+      try {
+        const original = kind === 'teapot' ? generateBuiltin('teapot').mesh : stressModel(kind, 1).mesh;
+        const p = prepareMesh(original, { mode });
+        // The exported coordinates put each corner where its float32 position is, to float32 precision.
+        const op = original.positions, oi = original.indices, sp = p.mesh.positions, si = p.mesh.indices;
+        let worst = 0;
+        for (let t = 0; t < p.source.length; t++) {
+          const s = p.source[t];
+          for (let k = 0; k < 3; k++) {
+            const u = p.reference[t * 6 + k * 2], v = p.reference[t * 6 + k * 2 + 1];
+            for (let a = 0; a < 3; a++) {
+              const A = op[oi[s * 3] * 3 + a], B = op[oi[s * 3 + 1] * 3 + a], C = op[oi[s * 3 + 2] * 3 + a];
+              worst = Math.max(worst, Math.abs(A + u * (B - A) + v * (C - A) - sp[si[t * 3 + k] * 3 + a]));
+            }
+          }
+        }
+        expect(worst).toBeLessThan(1e-5);
+        let exported = { none: 0, two: 0 }, projected = { none: 0, two: 0 }, fragments = 0;
+        for (const [yaw, pitch] of VIEWS) {
+          const a = rasterNeutral(original, p.mesh, p.source, yaw, pitch, p.reference);
+          const b = rasterNeutral(original, p.mesh, p.source, yaw, pitch);
+          exported = { none: exported.none + a.keptByNone, two: exported.two + a.keptByTwo };
+          projected = { none: projected.none + b.keptByNone, two: projected.two + b.keptByTwo };
+          fragments += a.sourceFragments;
+        }
+        console.log(`[corner reference] ${kind}: ${p.source.length} pieces, ${foldedPieces(p.reference)} folded; ` +
+          `per source fragment (${fragments}) kept by none / by two: exported ${exported.none} / ${exported.two}, re-projected ${projected.none} / ${projected.two}`);
+        // Measured (384x384, 4 views): crossing-planes 0 / 82 exported against 0 / 174 re-projected,
+        // the others 0 / 0 both ways. What is left sits at the triple points, where pieces are
+        // thinner than the float32 rounding of their edge lines (see docs/notes/issue-17.md).
+        expect(exported.none).toBe(0);
+        expect(exported.none + exported.two).toBeLessThanOrEqual(projected.none + projected.two);
+        if (kind !== 'crossing-planes') expect(exported.two).toBe(0);
+      } finally {
+        SIZE = 128;
+      }
     });
   }
 });

@@ -46,6 +46,8 @@ export interface CloseLayerResult {
   readonly indices: Uint32Array;
   /** Output triangle -> input triangle. */
   readonly origin: Uint32Array;
+  /** With `ref` given: the output's corner reference coordinates (see CornerReference). */
+  readonly ref?: Float64Array;
   /** Input triangles that were subdivided. */
   readonly split: number;
   readonly rounds: number;
@@ -285,7 +287,8 @@ function touches(canon: Uint32Array, ix: Uint32Array, t: number, u: number): boo
   return false;
 }
 
-export function splitCloseLayers(positions: Float32Array, normals: Float32Array, indices: Uint32Array, options: CloseLayerOptions): CloseLayerResult {
+export function splitCloseLayers(positions: Float32Array, normals: Float32Array, indices: Uint32Array, options: CloseLayerOptions, ref?: Float64Array): CloseLayerResult {
+  let R = ref;
   let pos = positions, nrm = normals, idx = indices;
   let origin: Uint32Array = new Uint32Array(indices.length / 3);
   for (let t = 0; t < origin.length; t++) origin[t] = t;
@@ -296,13 +299,13 @@ export function splitCloseLayers(positions: Float32Array, normals: Float32Array,
     pairsMeasured += f.pairsMeasured;
     safePairs += f.safePairs;
     if (f.flagged === 0) break;
-    const r = bisectTriangles(pos, nrm, idx, origin, f.flags, splitFlag);
-    pos = r.positions; nrm = r.normals; idx = r.indices; origin = r.origin;
+    const r = bisectTriangles(pos, nrm, idx, origin, f.flags, splitFlag, R);
+    pos = r.positions; nrm = r.normals; idx = r.indices; origin = r.origin; R = r.ref;
     rounds++;
   }
   let split = 0;
   for (let t = 0; t < splitFlag.length; t++) split += splitFlag[t];
-  return { positions: pos, normals: nrm, indices: idx, origin, split, rounds, pairsMeasured, safePairs };
+  return { positions: pos, normals: nrm, indices: idx, origin, split, rounds, pairsMeasured, safePairs, ...(R ? { ref: R } : {}) };
 }
 
 /**

@@ -142,6 +142,15 @@ export interface PreparedMesh {
   readonly report: SplitReport;
   /** For each output triangle, the input triangle it came from. */
   readonly source: Uint32Array;
+  /**
+   * CornerReference: for each output triangle, its 3 corners' reference coordinates (u, v) in
+   * its source triangle (A + u (B - A) + v (C - A)), 6 float64 per triangle. Made by the
+   * stages themselves (midpoints as means, cut points from the triangulation's own
+   * coordinates), never by projecting a float32 position back, so a piece thinner than
+   * float32 rounding keeps its true shape; one value per (vertex, source), so the pieces of a
+   * source share their corners exactly. What piece-clip.ts builds the fragment tests from.
+   */
+  readonly reference: Float64Array;
 }
 
 export function prepareMesh(mesh: Mesh, options: PrepareMeshOptions): PreparedMesh {
@@ -151,29 +160,33 @@ export function prepareMesh(mesh: Mesh, options: PrepareMeshOptions): PreparedMe
   const doCut = options.mode === 'intersections' || options.mode === 'all';
   let positions = mesh.positions, normals = mesh.normals, indices = mesh.indices;
   let source: Uint32Array | null = null;
+  let ref = identityReference(trianglesIn);
   let longSplit = 0, longRounds = 0, longRemaining = 0, medianEdge = 0, longLimit = 0;
   const atRisk = options.splitOnlyAtRisk ?? true;
   let longKeptWhole = 0;
   if (doLong && atRisk) {
     medianEdge = medianEdgeLength(positions, indices);
     longLimit = (options.longEdgeFactor ?? DEFAULT_LONG_EDGE_FACTOR) * medianEdge;
-    const r = splitLongAtRisk(positions, normals, indices, longLimit, options.maxLongRounds ?? 32);
+    const r = splitLongAtRisk(positions, normals, indices, longLimit, options.maxLongRounds ?? 32, ref);
     if (r.indices !== indices) source = r.origin;
+    ref = r.ref ?? ref;
     ({ positions, normals, indices } = r);
     longSplit = r.split; longRounds = r.rounds; longRemaining = r.remaining; longKeptWhole = r.keptWhole;
   } else if (doLong) {
-    const r = splitLongEdges(positions, normals, indices, options.longEdgeFactor ?? DEFAULT_LONG_EDGE_FACTOR, options.maxLongRounds ?? 32);
+    const r = splitLongEdges(positions, normals, indices, options.longEdgeFactor ?? DEFAULT_LONG_EDGE_FACTOR, options.maxLongRounds ?? 32, ref);
     if (r.indices !== indices) source = r.origin;
+    ref = r.ref ?? ref;
     ({ positions, normals, indices } = r);
     longSplit = r.split; longRounds = r.rounds; longRemaining = r.remaining; medianEdge = r.median; longLimit = r.limit;
   }
   const t1 = clock.now();
   let cut: CutStats = { intersectingPairs: 0, coplanarPairs: 0, degenerate: 0, trianglesCut: 0, slivers: 0, droppedArea: 0, failed: 0, candidates: 0 };
   if (doCut) {
-    const r = splitIntersections(positions, normals, indices, options.cutAlong ?? 'chord');
+    const r = splitIntersections(positions, normals, indices, options.cutAlong ?? 'chord', ref);
     if (r.indices !== indices) {
       const prev = source;
       source = prev ? r.source.map((t) => prev[t]) : r.source;
+      ref = r.ref ?? ref;
     }
     ({ positions, normals, indices } = r);
     cut = r.stats;
@@ -185,11 +198,12 @@ export function prepareMesh(mesh: Mesh, options: PrepareMeshOptions): PreparedMe
     const r = splitCloseLayers(positions, normals, indices, {
       factor: close.factor, maxRounds: close.rounds, minFacing: close.minFacing,
       minEdge: close.minEdgeOfMedian * defaultCloseMinEdge(positions, indices), onlyAtRisk: atRisk,
-    });
+    }, ref);
     closeSafePairs = r.safePairs;
     if (r.indices !== indices && r.rounds > 0) {
       const prev = source;
       source = prev ? r.origin.map((t) => prev[t]) : r.origin;
+      ref = r.ref ?? ref;
       ({ positions, normals, indices } = r);
     }
     closeSplit = r.split; closeRounds = r.rounds;
@@ -202,6 +216,7 @@ export function prepareMesh(mesh: Mesh, options: PrepareMeshOptions): PreparedMe
   return {
     mesh: out,
     source,
+    reference: ref,
     report: {
       trianglesIn, trianglesOut: out.indices.length / 3, longSplit,
       intersectingPairs: cut.intersectingPairs, coplanarPairs: cut.coplanarPairs, degenerateSkipped: cut.degenerate,
@@ -298,12 +313,14 @@ export interface CutResult {
   readonly indices: Uint32Array;
   /** Output triangle -> input triangle. */
   readonly source: Uint32Array;
+  /** With `ref` given: the output's corner reference coordinates (see CornerReference). */
+  readonly ref?: Float64Array;
   readonly stats: CutStats;
 }
 
 /** Cuts every triangle along its intersection segments with the others. */
 export function splitIntersections(positions: Float32Array, normals: Float32Array, indices: Uint32Array,
-  cutAlong: CutAlong = 'chord'): CutResult {
+  cutAlong: CutAlong = 'chord', ref?: Float64Array): CutResult {
   const chain = cutAlong === 'chord' ? CHAIN : SEGMENT_CHAIN;
   const search = findIntersections(positions, indices);
   const { cuts, canon } = search;
@@ -312,7 +329,7 @@ export function splitIntersections(positions: Float32Array, normals: Float32Arra
     trianglesCut: 0, slivers: 0, droppedArea: 0, failed: 0, candidates: search.candidatePairs,
   };
   const nt = indices.length / 3;
-  if (cuts.count === 0) return { positions, normals, indices, source: identity(nt), stats };
+  if (cuts.count === 0) return { positions, normals, indices, source: identity(nt), stats, ...(ref ? { ref } : {}) };
 
   // Segments per triangle (CSR over the pair records; entry = record * 2 + side).
   const segStart = new Uint32Array(nt + 1);
@@ -351,7 +368,8 @@ export function splitIntersections(positions: Float32Array, normals: Float32Arra
   const out: number[] = [];
   const src: number[] = [];
   const cdt = new ConstrainedTriangulation();
-  const ctx: TriangleContext = { positions, normals, indices, canon, cuts, chain, edgeSlots, edgePts, fresh, cdt, out, stats };
+  const outRef: number[] | null = ref ? [] : null;
+  const ctx: TriangleContext = { positions, normals, indices, canon, cuts, chain, edgeSlots, edgePts, fresh, cdt, out, stats, ref: ref ?? null, outRef };
   for (let t = 0; t < nt; t++) {
     const a = indices[t * 3], b = indices[t * 3 + 1], c = indices[t * 3 + 2];
     let touched = segStart[t + 1] > segStart[t];
@@ -359,7 +377,11 @@ export function splitIntersections(positions: Float32Array, normals: Float32Arra
       const u = canon[indices[t * 3 + k]], v = canon[indices[t * 3 + (k + 1) % 3]];
       touched = onEdge[u] === 1 && onEdge[v] === 1 && edgeSlots.get(u, v) >= 0;
     }
-    if (!touched || isDegenerate(positions, a, b, c)) { out.push(a, b, c); src.push(t); continue; }
+    if (!touched || isDegenerate(positions, a, b, c)) {
+      out.push(a, b, c); src.push(t);
+      if (ref && outRef) for (let k = 0; k < 6; k++) outRef.push(ref[t * 6 + k]);
+      continue;
+    }
     stats.trianglesCut++;
     const before = out.length;
     cutTriangle(ctx, t, segs.subarray(segStart[t], segStart[t + 1]));
@@ -369,7 +391,14 @@ export function splitIntersections(positions: Float32Array, normals: Float32Arra
   const N = new Float32Array(normals.length + fresh.count * 3);
   P.set(positions); P.set(fresh.pos.subarray(0, fresh.count * 3), positions.length);
   N.set(normals); N.set(fresh.nrm.subarray(0, fresh.count * 3), normals.length);
-  return { positions: P, normals: N, indices: Uint32Array.from(out), source: Uint32Array.from(src), stats };
+  return { positions: P, normals: N, indices: Uint32Array.from(out), source: Uint32Array.from(src), stats, ...(outRef ? { ref: Float64Array.from(outRef) } : {}) };
+}
+
+/** Each triangle its own source: corners (0,0), (1,0), (0,1). */
+function identityReference(n: number): Float64Array {
+  const r = new Float64Array(n * 6);
+  for (let t = 0; t < n; t++) { r[t * 6 + 2] = 1; r[t * 6 + 5] = 1; }
+  return r;
 }
 
 function identity(n: number): Uint32Array {
@@ -398,6 +427,9 @@ interface TriangleContext {
   cdt: ConstrainedTriangulation;
   out: number[];
   stats: CutStats;
+  /** Input corner reference coordinates (6 per triangle) and the output's, when tracked. */
+  ref: Float64Array | null;
+  outRef: number[] | null;
 }
 
 // Points closer than this (reference coordinates, i.e. fraction of the triangle) to its
@@ -422,6 +454,12 @@ function cutTriangle(ctx: TriangleContext, t: number, segIds: Uint32Array): void
     vx[v * 3] = x; vx[v * 3 + 1] = y; vx[v * 3 + 2] = z;
     vn[v * 3] = nx; vn[v * 3 + 1] = ny; vn[v * 3 + 2] = nz;
   };
+  // Per CDT vertex, its reference coordinates in the triangle's SOURCE (when tracked; NaN:
+  // compose from the triangulation's own (u, v) in this triangle). Points on an edge get them
+  // from the edge's canonical ends and parameter, the same operations on every triangle of
+  // that source using the edge, so they are one value per (vertex, source).
+  const tr = ctx.ref;
+  const vr: number[] = tr ? [tr[t * 6], tr[t * 6 + 1], tr[t * 6 + 2], tr[t * 6 + 3], tr[t * 6 + 4], tr[t * 6 + 5]] : [];
   const pointVertex = new Map<number, number>();
   for (let k = 0; k < 3; k++) {
     const ia = vi[k], ib = vi[(k + 1) % 3];
@@ -444,6 +482,12 @@ function cutTriangle(ctx: TriangleContext, t: number, segIds: Uint32Array): void
       const nx = (1 - tc) * n[lo * 3] + tc * n[hi * 3], ny = (1 - tc) * n[lo * 3 + 1] + tc * n[hi * 3 + 1], nz = (1 - tc) * n[lo * 3 + 2] + tc * n[hi * 3 + 2];
       const o = pid * 3;
       known(v, cuts.points[o], cuts.points[o + 1], cuts.points[o + 2], nx, ny, nz);
+      if (tr && v >= 3) {
+        const cl = lo === ia ? k : (k + 1) % 3, ch = lo === ia ? (k + 1) % 3 : k;
+        while (vr.length <= v * 2 + 1) vr.push(NaN);
+        vr[v * 2] = (1 - tc) * vr[cl * 2] + tc * vr[ch * 2];
+        vr[v * 2 + 1] = (1 - tc) * vr[cl * 2 + 1] + tc * vr[ch * 2 + 1];
+      }
     }
   }
   const vertexOf = (rec: number, side: number, slot: number): number => {
@@ -481,11 +525,22 @@ function cutTriangle(ctx: TriangleContext, t: number, segIds: Uint32Array): void
   }
   stats.failed += cdt.failed;
   cdt.legalize();
-  emitPieces(ctx, vi, c0, e1, e2, vx, vn);
+  emitPieces(ctx, vi, c0, e1, e2, vx, vn, vr);
 }
 
-function emitPieces(ctx: TriangleContext, vi: number[], c0: number[], e1: number[], e2: number[], vx: number[], vn: number[]): void {
-  const { positions: p, normals: n, cdt, fresh, out, stats } = ctx;
+function emitPieces(ctx: TriangleContext, vi: number[], c0: number[], e1: number[], e2: number[], vx: number[], vn: number[], vr: number[]): void {
+  const { positions: p, normals: n, cdt, fresh, out, stats, outRef } = ctx;
+  if (outRef) {
+    // Vertices inside this triangle (cut points, crossings): composed from the triangulation's
+    // exact (u, v), which are float64 and never rounded to float32 as the 3D position is.
+    for (let v = 3; v < cdt.vertexCount; v++) {
+      while (vr.length <= v * 2 + 1) vr.push(NaN);
+      if (!Number.isNaN(vr[v * 2])) continue;
+      const u = cdt.x[v], w = cdt.y[v];
+      vr[v * 2] = vr[0] + u * (vr[2] - vr[0]) + w * (vr[4] - vr[0]);
+      vr[v * 2 + 1] = vr[1] + u * (vr[3] - vr[1]) + w * (vr[5] - vr[1]);
+    }
+  }
   const map: number[] = [vi[0], vi[1], vi[2]];
   for (let v = 3; v < cdt.vertexCount; v++) {
     const u = cdt.x[v], w = cdt.y[v];
@@ -516,6 +571,7 @@ function emitPieces(ctx: TriangleContext, vi: number[], c0: number[], e1: number
       continue;
     }
     out.push(ia, ib, ic);
+    if (outRef) outRef.push(vr[a * 2], vr[a * 2 + 1], vr[b * 2], vr[b * 2 + 1], vr[c * 2], vr[c * 2 + 1]);
   }
 }
 

@@ -19,6 +19,8 @@ export interface LongAtRiskResult {
   readonly normals: Float32Array;
   readonly indices: Uint32Array;
   readonly origin: Uint32Array;
+  /** With `ref` given: the output's corner reference coordinates (see CornerReference). */
+  readonly ref?: Float64Array;
   /** Input triangles subdivided. */
   readonly split: number;
   readonly rounds: number;
@@ -97,23 +99,24 @@ export function flagLongAtRisk(p: Float32Array, ix: Uint32Array, limit: number):
 }
 
 export function splitLongAtRisk(positions: Float32Array, normals: Float32Array, indices: Uint32Array,
-  limit: number, maxRounds: number): LongAtRiskResult {
+  limit: number, maxRounds: number, ref?: Float64Array): LongAtRiskResult {
   let pos = positions, nrm = normals, idx = indices;
   let origin: Uint32Array = new Uint32Array(indices.length / 3);
   for (let t = 0; t < origin.length; t++) origin[t] = t;
   const splitFlag = new Uint8Array(indices.length / 3);
   let rounds = 0, keptWhole = 0, remaining = 0;
-  if (!(limit > 0)) return { positions, normals, indices, origin, split: 0, rounds, keptWhole, remaining };
+  if (!(limit > 0)) return { positions, normals, indices, origin, split: 0, rounds, keptWhole, remaining, ...(ref ? { ref } : {}) };
+  let R = ref;
   for (;;) {
     const f = flagLongAtRisk(pos, idx, limit);
     if (rounds === 0) keptWhole = f.long - f.flagged;
     if (f.flagged === 0) break;
     if (rounds >= maxRounds) { remaining = f.flagged; break; }
-    const r = bisectTriangles(pos, nrm, idx, origin, f.flags, splitFlag);
-    pos = r.positions; nrm = r.normals; idx = r.indices; origin = r.origin;
+    const r = bisectTriangles(pos, nrm, idx, origin, f.flags, splitFlag, R);
+    pos = r.positions; nrm = r.normals; idx = r.indices; origin = r.origin; R = r.ref;
     rounds++;
   }
   let split = 0;
   for (let t = 0; t < splitFlag.length; t++) split += splitFlag[t];
-  return { positions: pos, normals: nrm, indices: idx, origin, split, rounds, keptWhole, remaining };
+  return { positions: pos, normals: nrm, indices: idx, origin, split, rounds, keptWhole, remaining, ...(R ? { ref: R } : {}) };
 }

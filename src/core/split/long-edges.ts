@@ -114,6 +114,8 @@ export interface LongEdgeResult {
   readonly indices: Uint32Array;
   /** Output triangle -> input triangle. */
   readonly origin: Uint32Array;
+  /** With `ref` given: the output's corner reference coordinates (see CornerReference). */
+  readonly ref?: Float64Array;
   /** Input triangles that were subdivided. */
   readonly split: number;
   readonly rounds: number;
@@ -128,7 +130,7 @@ export interface LongEdgeResult {
  * rounds have run. Returns the input arrays themselves when nothing is long.
  */
 export function splitLongEdges(positions: Float32Array, normals: Float32Array, indices: Uint32Array,
-  factor: number, maxRounds = 32): LongEdgeResult {
+  factor: number, maxRounds = 32, ref?: Float64Array): LongEdgeResult {
   const median = medianEdgeLength(positions, indices);
   const limit = factor * median;
   let pos = positions, nrm = normals, idx = indices;
@@ -136,17 +138,18 @@ export function splitLongEdges(positions: Float32Array, normals: Float32Array, i
   for (let t = 0; t < origin.length; t++) origin[t] = t;
   const splitFlag = new Uint8Array(indices.length / 3);
   let rounds = 0, remaining = 0;
-  if (!(limit > 0)) return { positions, normals, indices, origin, split: 0, rounds, remaining, median, limit };
+  if (!(limit > 0)) return { positions, normals, indices, origin, split: 0, rounds, remaining, median, limit, ...(ref ? { ref } : {}) };
+  let R = ref;
   for (;;) {
-    const r = refineOnce(pos, nrm, idx, origin, limit, rounds < maxRounds, splitFlag);
+    const r = refineOnce(pos, nrm, idx, origin, limit, rounds < maxRounds, splitFlag, R);
     if (r === null) break;
     if (rounds >= maxRounds) { remaining = r.marked; break; }
-    pos = r.positions; nrm = r.normals; idx = r.indices; origin = r.origin;
+    pos = r.positions; nrm = r.normals; idx = r.indices; origin = r.origin; R = r.ref;
     rounds++;
   }
   let split = 0;
   for (let t = 0; t < splitFlag.length; t++) split += splitFlag[t];
-  return { positions: pos, normals: nrm, indices: idx, origin, split, rounds, remaining, median, limit };
+  return { positions: pos, normals: nrm, indices: idx, origin, split, rounds, remaining, median, limit, ...(R ? { ref: R } : {}) };
 }
 
 interface Round {
@@ -154,12 +157,13 @@ interface Round {
   normals: Float32Array;
   indices: Uint32Array;
   origin: Uint32Array;
+  ref?: Float64Array;
   marked: number;
 }
 
 /** One round: null when no edge is long; with `apply` false only counts the long edges. */
 function refineOnce(pos: Float32Array, nrm: Float32Array, idx: Uint32Array, origin: Uint32Array,
-  limit: number, apply: boolean, splitFlag: Uint8Array): Round | null {
+  limit: number, apply: boolean, splitFlag: Uint8Array, ref?: Float64Array): Round | null {
   // Cheap scan first: the common case (a well-shaped mesh) has no long edge at all.
   let any = false;
   for (let i = 0; i < idx.length && !any; i += 3) {
@@ -170,8 +174,8 @@ function refineOnce(pos: Float32Array, nrm: Float32Array, idx: Uint32Array, orig
   const mark = new Uint8Array(table.count);
   let marked = 0;
   for (let e = 0; e < table.count; e++) if (table.len[e] > limit) { mark[e] = 1; marked++; }
-  if (!apply) return { positions: pos, normals: nrm, indices: idx, origin, marked };
-  return { ...bisectMarkedEdges(pos, nrm, idx, origin, table, mark, splitFlag), marked };
+  if (!apply) return { positions: pos, normals: nrm, indices: idx, origin, marked, ...(ref ? { ref } : {}) };
+  return { ...bisectMarkedEdges(pos, nrm, idx, origin, table, mark, splitFlag, ref), marked };
 }
 
 /** Geometric edges of a mesh: triEdge[3t + i] = id of edge i (corner i to i + 1) of triangle t, len[id] its length. */
@@ -216,7 +220,7 @@ function longestEdges(table: EdgeTable, nt: number): Uint8Array {
  * its longest edge marked. The spread is short (paths of increasing length) on any mesh.
  */
 export function bisectTriangles(pos: Float32Array, nrm: Float32Array, idx: Uint32Array, origin: Uint32Array,
-  flags: Uint8Array, splitFlag: Uint8Array): { positions: Float32Array; normals: Float32Array; indices: Uint32Array; origin: Uint32Array; marked: number } {
+  flags: Uint8Array, splitFlag: Uint8Array, ref?: Float64Array): Bisected & { marked: number } {
   const nt = idx.length / 3;
   const table = edgeTable(pos, idx);
   const longest = longestEdges(table, nt);
@@ -244,12 +248,27 @@ export function bisectTriangles(pos: Float32Array, nrm: Float32Array, idx: Uint3
       if (u !== t && !mark[triEdge[u * 3 + longest[u]]]) queue.push(u);
     }
   }
-  return { ...bisectMarkedEdges(pos, nrm, idx, origin, table, mark, splitFlag), marked };
+  return { ...bisectMarkedEdges(pos, nrm, idx, origin, table, mark, splitFlag, ref), marked };
+}
+
+/**
+ * What a bisection returns. `ref` (only when the input's was given) holds, per output
+ * triangle, its 3 corners' reference coordinates (u, v) in the triangle's SOURCE (6 float64
+ * per triangle, see CornerReference in split/index.ts): a midpoint's are the mean of its two
+ * ends', which is symmetric in IEEE arithmetic, so every triangle of one source that uses a
+ * midpoint gets the same bits for it.
+ */
+export interface Bisected {
+  positions: Float32Array;
+  normals: Float32Array;
+  indices: Uint32Array;
+  origin: Uint32Array;
+  ref?: Float64Array;
 }
 
 /** Applies edge marks: every triangle whose longest edge is marked splits into 2-4 (see refineOnce's callers). */
 function bisectMarkedEdges(pos: Float32Array, nrm: Float32Array, idx: Uint32Array, origin: Uint32Array,
-  table: EdgeTable, mark: Uint8Array, splitFlag: Uint8Array): { positions: Float32Array; normals: Float32Array; indices: Uint32Array; origin: Uint32Array } {
+  table: EdgeTable, mark: Uint8Array, splitFlag: Uint8Array, ref?: Float64Array): Bisected {
   const nt = idx.length / 3;
   const { triEdge } = table;
   const longest = longestEdges(table, nt);
@@ -272,8 +291,17 @@ function bisectMarkedEdges(pos: Float32Array, nrm: Float32Array, idx: Uint32Arra
   P.set(pos); N.set(nrm);
   const I = new Uint32Array(outTris * 3);
   const O = new Uint32Array(outTris);
+  const R = ref ? new Float64Array(outTris * 6) : null;
+  // Corner reference coordinates of the triangle being split, by vertex: r[0..5] for v0, v1,
+  // v2 (in its rotated order), then the midpoints m0 (v0 v1), m1 (v1 v2), m2 (v2 v0) at 6..11.
+  const r = new Float64Array(12);
   let w = 0;
-  const emit = (a: number, b: number, c: number, o: number): void => {
+  const emit = (a: number, b: number, c: number, o: number, ra = 0, rb = 0, rc = 0): void => {
+    if (R) {
+      R[w * 6] = r[ra * 2]; R[w * 6 + 1] = r[ra * 2 + 1];
+      R[w * 6 + 2] = r[rb * 2]; R[w * 6 + 3] = r[rb * 2 + 1];
+      R[w * 6 + 4] = r[rc * 2]; R[w * 6 + 5] = r[rc * 2 + 1];
+    }
     I[w * 3] = a; I[w * 3 + 1] = b; I[w * 3 + 2] = c; O[w] = o; w++;
   };
   const made = new Uint8Array(extra);
@@ -295,12 +323,20 @@ function bisectMarkedEdges(pos: Float32Array, nrm: Float32Array, idx: Uint32Arra
     const l = longest[t];
     const v0 = idx[t * 3 + l], v1 = idx[t * 3 + (l + 1) % 3], v2 = idx[t * 3 + (l + 2) % 3];
     const o = origin[t];
-    if (!mark[triEdge[t * 3 + l]]) { emit(v0, v1, v2, o); continue; }
+    if (ref) {
+      for (let k = 0; k < 3; k++) { r[k * 2] = ref[t * 6 + ((l + k) % 3) * 2]; r[k * 2 + 1] = ref[t * 6 + ((l + k) % 3) * 2 + 1]; }
+      for (let k = 0; k < 3; k++) {
+        const a = k, b = (k + 1) % 3;
+        r[6 + k * 2] = (r[a * 2] + r[b * 2]) / 2; r[6 + k * 2 + 1] = (r[a * 2 + 1] + r[b * 2 + 1]) / 2;
+      }
+    }
+    // Corner slots of `r`: 0, 1, 2 = v0, v1, v2; 3, 4, 5 = m0, m1, m2.
+    if (!mark[triEdge[t * 3 + l]]) { emit(v0, v1, v2, o, 0, 1, 2); continue; }
     splitFlag[o] = 1;
     const m0 = mid(v0, v1);
     const mark1 = mark[triEdge[t * 3 + (l + 1) % 3]], mark2 = mark[triEdge[t * 3 + (l + 2) % 3]];
-    if (mark2) { const m2 = mid(v2, v0); emit(v0, m0, m2, o); emit(m2, m0, v2, o); } else emit(v0, m0, v2, o);
-    if (mark1) { const m1 = mid(v1, v2); emit(m0, v1, m1, o); emit(m0, m1, v2, o); } else emit(m0, v1, v2, o);
+    if (mark2) { const m2 = mid(v2, v0); emit(v0, m0, m2, o, 0, 3, 5); emit(m2, m0, v2, o, 5, 3, 2); } else emit(v0, m0, v2, o, 0, 3, 2);
+    if (mark1) { const m1 = mid(v1, v2); emit(m0, v1, m1, o, 3, 1, 4); emit(m0, m1, v2, o, 3, 4, 2); } else emit(m0, v1, v2, o, 3, 1, 2);
   }
-  return { positions: P, normals: N, indices: I, origin: O };
+  return { positions: P, normals: N, indices: I, origin: O, ...(R ? { ref: R } : {}) };
 }

@@ -29,11 +29,15 @@ export const PIECE_CLIP_FLOATS = 12;
 /**
  * The fragment tests of every piece (see the file comment). `source[t]` is the source triangle
  * of output triangle t in `original` (PreparedMesh.source); every piece must lie in its
- * source's plane, as every piece the split makes does.
+ * source's plane, as every piece the split makes does. `reference` (PreparedMesh.reference,
+ * 6 per piece) gives the corners' reference coordinates as the split made them; without it
+ * they are found by projecting the piece's float32 corners into the source, which can fold a
+ * piece thinner than float32 rounding over its neighbour.
  */
-export function pieceClipPlanes(original: Mesh, split: Mesh, source: Uint32Array): Float32Array {
+export function pieceClipPlanes(original: Mesh, split: Mesh, source: Uint32Array, reference?: Float64Array): Float32Array {
   const np = split.indices.length / 3;
   if (source.length !== np) throw new Error(`piece clip planes: ${source.length} sources for ${np} pieces`);
+  if (reference && reference.length !== np * 6) throw new Error(`piece clip planes: ${reference.length / 6} reference triples for ${np} pieces`);
   const out = new Float32Array(np * PIECE_CLIP_FLOATS);
   const op = original.positions, oi = original.indices, sp = split.positions, si = split.indices;
   const uv = new Float64Array(6);
@@ -45,7 +49,8 @@ export function pieceClipPlanes(original: Mesh, split: Mesh, source: Uint32Array
     const e2x = op[c] - op[a], e2y = op[c + 1] - op[a + 1], e2z = op[c + 2] - op[a + 2];
     const g11 = e1x * e1x + e1y * e1y + e1z * e1z, g12 = e1x * e2x + e1y * e2y + e1z * e2z, g22 = e2x * e2x + e2y * e2y + e2z * e2z;
     const det = g11 * g22 - g12 * g12;
-    for (let k = 0; k < 3; k++) {
+    for (let k = 0; k < 3 && reference; k++) { uv[k * 2] = reference[t * 6 + k * 2]; uv[k * 2 + 1] = reference[t * 6 + k * 2 + 1]; }
+    for (let k = 0; k < 3 && !reference; k++) {
       const v = si[t * 3 + k] * 3;
       const x = sp[v], y = sp[v + 1], z = sp[v + 2];
       // The source's own corners exactly (same bits), other points by projection on the plane.
@@ -136,7 +141,7 @@ export interface RasterNeutralGeometry {
 }
 
 /** The raster-neutral vertex stream and fragment tests of a split mesh (see RasterNeutralGeometry). */
-export function rasterNeutralGeometry(original: Mesh, split: Mesh, source: Uint32Array): RasterNeutralGeometry {
+export function rasterNeutralGeometry(original: Mesh, split: Mesh, source: Uint32Array, reference?: Float64Array): RasterNeutralGeometry {
   const np = source.length;
   const positions = new Float32Array(np * 9), normals = new Float32Array(np * 9);
   for (let t = 0; t < np; t++) {
@@ -146,7 +151,7 @@ export function rasterNeutralGeometry(original: Mesh, split: Mesh, source: Uint3
       normals[o] = original.normals[v]; normals[o + 1] = original.normals[v + 1]; normals[o + 2] = original.normals[v + 2];
     }
   }
-  return { positions, normals, planes: pieceClipPlanes(original, split, source) };
+  return { positions, normals, planes: pieceClipPlanes(original, split, source, reference) };
 }
 
 /**
