@@ -86,7 +86,7 @@ describe('raster-neutral drawing of the split (count shading, 4 sub-pixel bits)'
       let plainDiff = 0, rasterised = 0, kept = 0;
       for (const [yaw, pitch] of VIEWS) {
         const truth = counts(original, yaw, pitch);
-        const rn = rasterNeutral(original, prepared.mesh, prepared.source, yaw, pitch);
+        const rn = rasterNeutral(original, prepared.mesh, prepared.source, yaw, pitch, prepared.reference);
         expect(rn.notExactlyOne, `${kind} ${yaw}/${pitch}: source fragments not kept by exactly one piece`).toBe(0);
         expect(differing(rn.counts, truth), `${kind} ${yaw}/${pitch}`).toBe(0);
         plainDiff += differing(counts(prepared.mesh, yaw, pitch), truth);
@@ -141,12 +141,11 @@ describe('corner reference coordinates exported by the split (not re-projected f
         }
         console.log(`[corner reference] ${kind}: ${p.source.length} pieces, ${foldedPieces(p.reference)} folded; ` +
           `per source fragment (${fragments}) kept by none / by two: exported ${exported.none} / ${exported.two}, re-projected ${projected.none} / ${projected.two}`);
-        // Measured (384x384, 4 views): crossing-planes 0 / 82 exported against 0 / 174 re-projected,
-        // the others 0 / 0 both ways. What is left sits at the triple points, where pieces are
-        // thinner than the float32 rounding of their edge lines (see docs/notes/issue-17.md).
-        expect(exported.none).toBe(0);
-        expect(exported.none + exported.two).toBeLessThanOrEqual(projected.none + projected.two);
-        if (kind !== 'crossing-planes') expect(exported.two).toBe(0);
+        // Measured (384x384, 4 views): 0 / 0 with the exported coordinates on all three;
+        // re-projected, crossing-planes 0 / 174 (thin pieces folded by float32 rounding, and
+        // piece edges near a source side that topology alone took for the side).
+        expect(exported).toEqual({ none: 0, two: 0 });
+        if (kind === 'crossing-planes') expect(projected.two).toBeGreaterThan(0);
       } finally {
         SIZE = 128;
       }

@@ -42,6 +42,12 @@ export function pieceClipPlanes(original: Mesh, split: Mesh, source: Uint32Array
   const op = original.positions, oi = original.indices, sp = split.positions, si = split.indices;
   const uv = new Float64Array(6);
   const boundary = sourceBoundaryEdges(split, source);
+  // How far from a source side (in reference coordinates, fractions of the triangle) a corner
+  // may be and still count as on it: the split's own coordinates are float64 means and
+  // canonical edge interpolations, exact on u = 0 and v = 0 and within a few ulps on u + v = 1.
+  // Re-projected float32 corners are too coarse for any such bound (measured: 1e-6 loses
+  // fragments on the teapot), so without `reference` topology alone decides, as before.
+  const eps = reference ? 1e-9 : Infinity;
   for (let t = 0; t < np; t++) {
     const s = source[t];
     const a = oi[s * 3] * 3, b = oi[s * 3 + 1] * 3, c = oi[s * 3 + 2] * 3;
@@ -66,7 +72,10 @@ export function pieceClipPlanes(original: Mesh, split: Mesh, source: Uint32Array
       const o = t * PIECE_CLIP_FLOATS + k * 4;
       const p = k, q = (k + 1) % 3;
       const pu = uv[p * 2], pv = uv[p * 2 + 1], qu = uv[q * 2], qv = uv[q * 2 + 1];
-      if (boundary[t * 3 + k]) { out[o] = 0; out[o + 1] = 0; out[o + 2] = 1; out[o + 3] = 1; continue; }
+      // Boundary only where topology AND geometry agree: a piece edge that no other piece of
+      // the source shares but that runs inside the source (a T-junction left by the cut near
+      // a source edge) must still be tested, or its piece would keep the whole source there.
+      if (boundary[t * 3 + k] && onSourceSide(pu, pv, qu, qv, eps)) { out[o] = 0; out[o + 1] = 0; out[o + 2] = 1; out[o + 3] = 1; continue; }
       // Canonical line through the lexicographically smaller endpoint first.
       const swap = pu > qu || (pu === qu && pv > qv);
       const x0 = swap ? qu : pu, y0 = swap ? qv : pv, x1 = swap ? pu : qu, y1 = swap ? pv : qv;
@@ -81,6 +90,12 @@ export function pieceClipPlanes(original: Mesh, split: Mesh, source: Uint32Array
     }
   }
   return out;
+}
+
+/** Whether the segment (pu, pv) - (qu, qv) lies on one side of the reference triangle. */
+function onSourceSide(pu: number, pv: number, qu: number, qv: number, eps: number): boolean {
+  return (Math.abs(pu) <= eps && Math.abs(qu) <= eps) || (Math.abs(pv) <= eps && Math.abs(qv) <= eps)
+    || (Math.abs(pu + pv - 1) <= eps && Math.abs(qu + qv - 1) <= eps);
 }
 
 /**
