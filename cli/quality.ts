@@ -31,6 +31,10 @@ export const QUALITY_USAGE = `octosort quality [--methods none,sort,wboit,mcfo,d
   DIR/quality.json, DIR/quality.md and image strips (truth | method | error) of the worst views.
   Methods take options as ID:KEY=VALUE/KEY=VALUE (e.g. dualpeel:passes=5); prepare=MODE per
   method overrides --prepare (e.g. sort,sort:prepare=all). The truth renders the unsplit mesh.
+  octosort draws a split mesh raster-neutrally (octosort:raster=neutral, the default; =retess
+  draws the re-tessellated mesh). --scene stress:KIND[:SEED] picks a seeded stress mesh
+  (thin-shell, folded-sheet, crossing-planes, stacked-layers, non-manifold, cad-strips,
+  scanned-noise, boxes, blobs).
   --cpu-check also renders every view with the CPU reference (float64 depths, 4-bit vertex
   snapping like SwiftShader; position shading only) and counts, per method, the pixels off by
   more than 2 (8) from both peel and the CPU reference: errors that are not peel's own (peel

@@ -5,8 +5,9 @@ import pieceFragmentChunk from './shaders/octosort-piece-fragment.glsl?raw';
 
 // Raster-neutral drawing of a split mesh with octosort/webgl (the GPU half of
 // core/split/piece-clip.ts). What an app does:
-//   1. prepareMesh(mesh, { mode: 'all' }) -> { mesh: split, source }
-//   2. rasterNeutralGeometry(mesh, split, source) -> the piece vertex stream and edge tests;
+//   1. prepareMesh(mesh, { mode: 'all' }) -> { mesh: split, source, reference }
+//   2. rasterNeutralGeometry(mesh, split, source, reference) -> the piece vertex stream and
+//      edge tests (built from the split's own corner coordinates, `reference`);
 //      upload interleavePieceVertices(it) as the vertex buffer (layout below)
 //   3. buildMeshOrders(pieceOrderInput(split)) -> orders whose indices are the stream's vertex
 //      ids; give them to an OctosortDrawer as for any mesh
