@@ -1,0 +1,37 @@
+// Markdown table of gpu-quality.mts's output: per scene, alpha and view set, % of covered
+// pixels over 2/255 against peel of the unsplit mesh for prepare=none, prepare=all drawn
+// raster-neutrally and re-tessellated; triangle growth and raster-neutral fragment cost.
+//   npx tsx docs/results/split/scripts/gpu-quality-table.mts OUT
+import { readFileSync } from 'node:fs';
+import { basename, join } from 'node:path';
+
+const out = process.argv[2];
+const lines = (f: string) => readFileSync(join(out, f), 'utf8').trim().split('\n').filter(Boolean).map((l) => JSON.parse(l));
+const growth = new Map(lines('growth.jsonl').map((g) => [g.scene, g]));
+const rows = lines('quality.jsonl');
+const name = (s: string) => basename(s).replace(/\.obj$/, '');
+const pct = (v: number) => v.toFixed(4);
+console.log('| mesh | triangles | growth | fragment cost | view set | alpha | none | all (neutral) | all (retess) | never worse | <= 0.01% |');
+console.log('|---|---:|---:|---:|---|---:|---:|---:|---:|---|---|');
+for (const r of rows) {
+  const g = growth.get(r.scene);
+  const [none, neutral, retess] = r.summary.map((x: { pctOver2: number }) => x.pctOver2);
+  const views = String(r.views).startsWith('inside') ? 'inside' : 'Test path';
+  console.log(`| ${name(r.scene)} | ${g.tin} | x${(g.tout / g.tin).toFixed(4)} | ${g.cost.toFixed(2)}x | ${views} | ${r.alpha} | ${pct(none)} | ${pct(neutral)} | ${pct(retess)} | ${neutral <= none ? 'yes' : '**no**'} | ${neutral <= 0.01 ? 'yes' : '**no**'} |`);
+}
+
+// One row per mesh (the README's form): each cell "none / all (neutral)", bold where all is worse.
+console.log('\n| mesh | triangles | growth | fragment cost | Test path, alpha 1 | inside, alpha 1 | Test path, alpha 0.5 | inside, alpha 0.5 |');
+console.log('|---|---:|---:|---:|---|---|---|---|');
+const scenes = [...new Set(rows.map((r) => r.scene))];
+for (const sc of scenes) {
+  const g = growth.get(sc);
+  const cell = (alpha: number, inside: boolean) => {
+    const r = rows.find((x) => x.scene === sc && x.alpha === alpha && String(x.views).startsWith('inside') === inside);
+    if (!r) return '-';
+    const [none, neutral] = r.summary.map((x: { pctOver2: number }) => x.pctOver2);
+    const t = `${pct(none)} / ${pct(neutral)}`;
+    return neutral > none ? `**${t}**` : t;
+  };
+  console.log(`| ${name(sc)} | ${g.tin} | x${(g.tout / g.tin).toFixed(3)} | ${g.cost.toFixed(2)}x | ${cell(1, false)} | ${cell(1, true)} | ${cell(0.5, false)} | ${cell(0.5, true)} |`);
+}
