@@ -38,7 +38,7 @@ function differing(a: Uint8Array, b: Uint8Array): number {
 }
 
 describe('raster-neutral split drawing: fragment counts equal the unsplit mesh\'s', () => {
-  for (const scene of ['stress:boxes', 'stress:thin-shell', 'teapot']) {
+  for (const scene of ['stress:boxes', 'stress:thin-shell', 'stress:crossing-planes', 'teapot']) {
     it(`${scene}, prepare=all`, async () => {
       let retessDiffers = 0, covered = 0;
       for (const view of VIEWS) {
@@ -48,7 +48,7 @@ describe('raster-neutral split drawing: fragment counts equal the unsplit mesh\'
         const neutral = await counts(scene, view, 'octosort', opts, 'all');
         const retess = await counts(scene, view, 'octosort', { ...opts, raster: 'retess' }, 'all');
         for (const c of plain) if (c) covered++;
-        expect(Math.max(...plain)).toBeLessThan(255);
+        expect(plain.reduce((m, c) => Math.max(m, c), 0)).toBeLessThan(255);
         expect(differing(plain, neutral), `${scene} ${JSON.stringify(view)}`).toBe(0);
         retessDiffers += differing(plain, retess);
       }
