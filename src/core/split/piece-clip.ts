@@ -29,15 +29,25 @@ export const PIECE_CLIP_FLOATS = 12;
 /**
  * The fragment tests of every piece (see the file comment). `source[t]` is the source triangle
  * of output triangle t in `original` (PreparedMesh.source); every piece must lie in its
- * source's plane, as every piece the split makes does.
+ * source's plane, as every piece the split makes does. `reference` (PreparedMesh.reference,
+ * 6 per piece) gives the corners' reference coordinates as the split made them; without it
+ * they are found by projecting the piece's float32 corners into the source, which can fold a
+ * piece thinner than float32 rounding over its neighbour.
  */
-export function pieceClipPlanes(original: Mesh, split: Mesh, source: Uint32Array): Float32Array {
+export function pieceClipPlanes(original: Mesh, split: Mesh, source: Uint32Array, reference?: Float64Array): Float32Array {
   const np = split.indices.length / 3;
   if (source.length !== np) throw new Error(`piece clip planes: ${source.length} sources for ${np} pieces`);
+  if (reference && reference.length !== np * 6) throw new Error(`piece clip planes: ${reference.length / 6} reference triples for ${np} pieces`);
   const out = new Float32Array(np * PIECE_CLIP_FLOATS);
   const op = original.positions, oi = original.indices, sp = split.positions, si = split.indices;
   const uv = new Float64Array(6);
   const boundary = sourceBoundaryEdges(split, source);
+  // How far from a source side (in reference coordinates, fractions of the triangle) a corner
+  // may be and still count as on it: the split's own coordinates are float64 means and
+  // canonical edge interpolations, exact on u = 0 and v = 0 and within a few ulps on u + v = 1.
+  // Re-projected float32 corners are too coarse for any such bound (measured: 1e-6 loses
+  // fragments on the teapot), so without `reference` topology alone decides, as before.
+  const eps = reference ? 1e-9 : Infinity;
   for (let t = 0; t < np; t++) {
     const s = source[t];
     const a = oi[s * 3] * 3, b = oi[s * 3 + 1] * 3, c = oi[s * 3 + 2] * 3;
@@ -45,7 +55,8 @@ export function pieceClipPlanes(original: Mesh, split: Mesh, source: Uint32Array
     const e2x = op[c] - op[a], e2y = op[c + 1] - op[a + 1], e2z = op[c + 2] - op[a + 2];
     const g11 = e1x * e1x + e1y * e1y + e1z * e1z, g12 = e1x * e2x + e1y * e2y + e1z * e2z, g22 = e2x * e2x + e2y * e2y + e2z * e2z;
     const det = g11 * g22 - g12 * g12;
-    for (let k = 0; k < 3; k++) {
+    for (let k = 0; k < 3 && reference; k++) { uv[k * 2] = reference[t * 6 + k * 2]; uv[k * 2 + 1] = reference[t * 6 + k * 2 + 1]; }
+    for (let k = 0; k < 3 && !reference; k++) {
       const v = si[t * 3 + k] * 3;
       const x = sp[v], y = sp[v + 1], z = sp[v + 2];
       // The source's own corners exactly (same bits), other points by projection on the plane.
@@ -61,7 +72,10 @@ export function pieceClipPlanes(original: Mesh, split: Mesh, source: Uint32Array
       const o = t * PIECE_CLIP_FLOATS + k * 4;
       const p = k, q = (k + 1) % 3;
       const pu = uv[p * 2], pv = uv[p * 2 + 1], qu = uv[q * 2], qv = uv[q * 2 + 1];
-      if (boundary[t * 3 + k]) { out[o] = 0; out[o + 1] = 0; out[o + 2] = 1; out[o + 3] = 1; continue; }
+      // Boundary only where topology AND geometry agree: a piece edge that no other piece of
+      // the source shares but that runs inside the source (a T-junction left by the cut near
+      // a source edge) must still be tested, or its piece would keep the whole source there.
+      if (boundary[t * 3 + k] && onSourceSide(pu, pv, qu, qv, eps)) { out[o] = 0; out[o + 1] = 0; out[o + 2] = 1; out[o + 3] = 1; continue; }
       // Canonical line through the lexicographically smaller endpoint first.
       const swap = pu > qu || (pu === qu && pv > qv);
       const x0 = swap ? qu : pu, y0 = swap ? qv : pv, x1 = swap ? pu : qu, y1 = swap ? pv : qv;
@@ -76,6 +90,12 @@ export function pieceClipPlanes(original: Mesh, split: Mesh, source: Uint32Array
     }
   }
   return out;
+}
+
+/** Whether the segment (pu, pv) - (qu, qv) lies on one side of the reference triangle. */
+function onSourceSide(pu: number, pv: number, qu: number, qv: number, eps: number): boolean {
+  return (Math.abs(pu) <= eps && Math.abs(qu) <= eps) || (Math.abs(pv) <= eps && Math.abs(qv) <= eps)
+    || (Math.abs(pu + pv - 1) <= eps && Math.abs(qu + qv - 1) <= eps);
 }
 
 /**
@@ -135,7 +155,8 @@ export interface RasterNeutralGeometry {
   readonly planes: Float32Array;
 }
 
-export function rasterNeutralGeometry(original: Mesh, split: Mesh, source: Uint32Array): RasterNeutralGeometry {
+/** The raster-neutral vertex stream and fragment tests of a split mesh (see RasterNeutralGeometry). */
+export function rasterNeutralGeometry(original: Mesh, split: Mesh, source: Uint32Array, reference?: Float64Array): RasterNeutralGeometry {
   const np = source.length;
   const positions = new Float32Array(np * 9), normals = new Float32Array(np * 9);
   for (let t = 0; t < np; t++) {
@@ -145,5 +166,26 @@ export function rasterNeutralGeometry(original: Mesh, split: Mesh, source: Uint3
       normals[o] = original.normals[v]; normals[o + 1] = original.normals[v + 1]; normals[o + 2] = original.normals[v + 2];
     }
   }
-  return { positions, normals, planes: pieceClipPlanes(original, split, source) };
+  return { positions, normals, planes: pieceClipPlanes(original, split, source, reference) };
+}
+
+/**
+ * The geometry the fixed orders of a raster-neutral draw are built from: the split mesh
+ * unwelded, piece t as vertices 3t, 3t + 1, 3t + 2 (its own corners). Orders built from it
+ * (buildMeshOrders, buildFixedOrders) sort pieces by the piece's centroid, as for the split
+ * mesh itself, and their indices are then directly the vertex ids of the
+ * `rasterNeutralGeometry` stream, whose vertex 3t + k is corner k of piece t's source. The
+ * range data (reach) is the piece's, which is right: a piece keeps fragments only inside
+ * itself, though its source is rasterised.
+ */
+export function pieceOrderInput(split: Mesh): { positions: Float32Array; indices: Uint32Array; bounds: Mesh['bounds'] } {
+  const si = split.indices, sp = split.positions;
+  const positions = new Float32Array(si.length * 3);
+  const indices = new Uint32Array(si.length);
+  for (let i = 0; i < si.length; i++) {
+    const v = si[i] * 3;
+    positions[i * 3] = sp[v]; positions[i * 3 + 1] = sp[v + 1]; positions[i * 3 + 2] = sp[v + 2];
+    indices[i] = i;
+  }
+  return { positions, indices, bounds: split.bounds };
 }
