@@ -67,3 +67,7 @@ export { compareImages, coverageMask, errorHeatmap } from './core/metrics';
 // The page's side of octosort/worker
 export type { WorkerBuildOptions, WorkerLike } from './worker/client';
 export { OctosortWorker, OctosortWorkerError } from './worker/client';
+
+// Scene-scale octosort: one partition of a whole static scene (exact order across objects)
+export type { SceneCell, SceneTree, SceneTreeNodes, SceneTreeObject, SceneTreeOptions, SceneTreeReport, ScenePlanInput, SplitRule } from './core/scene-tree/index';
+export { buildSceneTree, DEFAULT_LEAF_TRIANGLES, planScene, ScenePlan, SCENE_CELL_ORDERS, sceneOrderIndices, scenePassOffset } from './core/scene-tree/index';

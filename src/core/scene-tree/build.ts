@@ -1,0 +1,311 @@
+import { computeBounds, type Bounds } from '../mesh';
+import { buildFixedOrders, buildOutsideOrders, OCTANTS, OUTSIDE_ORDER_COUNT, type FixedOrders, type OutsideOrders } from '../orders';
+import { cutByPlane, triangleSide, type CutGeometry } from '../split/plane-cut';
+import type { Vec3 } from '../vec';
+import { ATTRIBUTES, MODEL_NORMAL, MODEL_POSITION, worldGeometry, type SceneTreeObject, type WorldGeometryReport } from './world-geometry';
+
+/**
+ * Scene-scale octosort, the build (done once per static scene): a kd-tree over all objects in
+ * world space, each triangle crossing a splitting plane cut along it (split/plane-cut.ts), so
+ * every triangle lies in exactly one leaf cell, and per cell the 8 octant orders and the 18
+ * outside orders of its own triangles.
+ *
+ * Why a kd-tree: two cells on either side of a plane never need their triangles interleaved
+ * (every ray from the camera crosses the plane once, from the camera's side to the other), so
+ * a walk of the tree, far side first, orders the cells back to front for any camera, with no
+ * per-frame sort (scene-tree/plan.ts). Axis-aligned planes keep the cut points exact (the
+ * cut coordinate is the float32 plane value itself) and the cells' boxes are what the outside
+ * orders are defined on.
+ *
+ * Order layout (SceneTree.orderIndices): cell c owns 26 x 3 T_c indices from 26 x 3 first_c
+ * (first_c: its first triangle in `indices`): its 8 octant orders, order o at
+ * 3 (26 first_c + o T_c), then its 18 outside orders, order 8 + k likewise. The indices are
+ * scene vertex ids (one vertex buffer for the whole scene).
+ */
+
+export type SplitRule = 'median' | 'fewest-cuts';
+
+export interface SceneTreeOptions {
+  /** A cell is not split further at or below this many triangles. Default DEFAULT_LEAF_TRIANGLES. */
+  readonly leafTriangles?: number;
+  /**
+   * How the plane is chosen: 'median': the centroid median along the node's longest
+   * axis; 'fewest-cuts' (default): centroid quantiles 0.3-0.7 on every axis, the one that cuts the fewest
+   * triangles (measured, see the README section).
+   */
+  readonly rule?: SplitRule;
+  /** Cut crossing triangles along their intersections first (default true). */
+  readonly cutIntersections?: boolean;
+  /** Depth bound (default 24). */
+  readonly maxDepth?: number;
+}
+
+/** Chosen by measurement (docs/notes/issue-15.md: triangle growth from cutting against the camera cell's passes). */
+export const DEFAULT_LEAF_TRIANGLES = 4096;
+
+export interface SceneCell {
+  /** First triangle in SceneTree.indices; the cell's triangles are [first, first + count). */
+  readonly first: number;
+  readonly count: number;
+  /** Tight box of the cell's vertices (what its orders' range data and outside regions use). */
+  readonly bounds: Bounds;
+  readonly orders: FixedOrders;
+  readonly outside: OutsideOrders;
+}
+
+/**
+ * The tree, flat. Node 0 is the root. An inner node n splits at x_axis[n] = split[n] into
+ * low[n] (x <= split) and high[n] (x >= split); a leaf has axis -1 and low = its cell. min/max
+ * hold each node's tight box (3 floats per node), for frustum culling of whole subtrees.
+ */
+export interface SceneTreeNodes {
+  readonly axis: Int8Array;
+  readonly split: Float32Array;
+  readonly low: Int32Array;
+  readonly high: Int32Array;
+  readonly min: Float32Array;
+  readonly max: Float32Array;
+}
+
+export interface SceneTreeReport extends WorldGeometryReport {
+  /** Triangles after the plane cuts (what the cells hold). */
+  readonly triangles: number;
+  readonly trianglesCut: number;
+  readonly piecesCollapsed: number;
+  readonly cells: number;
+  readonly depth: number;
+  readonly ms: number;
+}
+
+export interface SceneTree {
+  readonly objectCount: number;
+  readonly vertexCount: number;
+  readonly triangleCount: number;
+  /** World-space positions (the space of the planes, the orders and the camera). */
+  readonly positions: Float32Array;
+  /** Model-space positions and normals of each vertex's object (see world-geometry.ts). */
+  readonly modelPositions: Float32Array;
+  readonly normals: Float32Array;
+  /** The object (index into the input objects) of each vertex. */
+  readonly objectIds: Uint32Array;
+  /** The cells' triangles back to back, cell by cell (scene vertex ids). */
+  readonly indices: Uint32Array;
+  readonly cells: readonly SceneCell[];
+  readonly nodes: SceneTreeNodes;
+  readonly bounds: Bounds;
+  readonly report: SceneTreeReport;
+}
+
+/** Orders per cell in the index layout: 8 octant orders, then 18 outside orders. */
+export const SCENE_CELL_ORDERS = OCTANTS + OUTSIDE_ORDER_COUNT;
+
+const clock: { now(): number } = (globalThis as { performance?: { now(): number } }).performance ?? Date;
+
+interface BuildNode {
+  axis: number;
+  split: number;
+  low: number;
+  high: number;
+  ids: Uint32Array | null;
+}
+
+/** Builds the partition and every cell's orders (about the cost of the orders of the whole scene, plus the cuts). */
+export function buildSceneTree(objects: readonly SceneTreeObject[], options: SceneTreeOptions = {}): SceneTree {
+  const t0 = clock.now();
+  const leaf = options.leafTriangles ?? DEFAULT_LEAF_TRIANGLES;
+  if (!(Number.isInteger(leaf) && leaf >= 1)) throw new RangeError(`scene tree: leafTriangles=${leaf} must be an integer >= 1`);
+  const rule = options.rule ?? 'fewest-cuts';
+  if (rule !== 'median' && rule !== 'fewest-cuts') throw new RangeError(`scene tree: rule '${String(rule)}' must be median or fewest-cuts`);
+  const maxDepth = options.maxDepth ?? 24;
+  // planScene's walk keeps at most depth + 1 nodes on its 64-entry stack.
+  if (!(Number.isInteger(maxDepth) && maxDepth >= 0 && maxDepth <= 48)) throw new RangeError(`scene tree: maxDepth=${maxDepth} must be an integer in 0..48`);
+  const { geometry: g, report: worldReport } = worldGeometry(objects, options.cutIntersections ?? true);
+
+  const nodes: BuildNode[] = [];
+  let trianglesCut = 0, collapsed = 0, depthReached = 0;
+  const all = new Uint32Array(g.triangleCount);
+  for (let t = 0; t < all.length; t++) all[t] = t;
+  // Depth-first with an explicit stack: [node, ids, depth].
+  const stack: Array<[number, Uint32Array, number]> = [[newNode(nodes), all, 0]];
+  while (stack.length) {
+    const [n, ids, depth] = stack.pop()!;
+    depthReached = Math.max(depthReached, depth);
+    const plane = ids.length > leaf && depth < maxDepth ? choosePlane(g, ids, rule) : null;
+    if (!plane) { nodes[n].ids = ids; continue; }
+    const r = cutByPlane(g, ids, plane.axis, plane.k);
+    trianglesCut += r.cut;
+    collapsed += r.collapsed;
+    const node = nodes[n];
+    node.axis = plane.axis;
+    node.split = plane.k;
+    node.low = newNode(nodes);
+    node.high = newNode(nodes);
+    stack.push([node.high, r.high, depth + 1], [node.low, r.low, depth + 1]);
+  }
+  return assemble(g, nodes, objects.length, worldReport, { trianglesCut, collapsed, depth: depthReached, t0 });
+}
+
+function newNode(nodes: BuildNode[]): number {
+  nodes.push({ axis: -1, split: 0, low: -1, high: -1, ids: null });
+  return nodes.length - 1;
+}
+
+/**
+ * The plane for a node, or null when no plane separates anything (every candidate leaves one
+ * side empty: a node whose triangles all straddle the median, say). k is a float32.
+ */
+function choosePlane(g: CutGeometry, ids: Uint32Array, rule: SplitRule): { axis: number; k: number } | null {
+  const centroids = new Float64Array(ids.length * 3);
+  const min = [Infinity, Infinity, Infinity], max = [-Infinity, -Infinity, -Infinity];
+  for (let n = 0; n < ids.length; n++) {
+    const t = ids[n];
+    for (let i = 0; i < 3; i++) {
+      const v = g.indices[t * 3 + i] * 3;
+      for (let a = 0; a < 3; a++) {
+        const x = g.positions[v + a];
+        centroids[n * 3 + a] += x / 3;
+        if (x < min[a]) min[a] = x;
+        if (x > max[a]) max[a] = x;
+      }
+    }
+  }
+  const axes = [0, 1, 2].sort((a, b) => max[b] - min[b] - (max[a] - min[a]));
+  // 'median': the centroid median of the longest axis that separates anything. 'fewest-cuts':
+  // the centroid quantiles 0.3 .. 0.7 of every axis (a plane in a gap between parts cuts
+  // nothing), the one that cuts fewest, ties to the more balanced.
+  const quantiles = rule === 'median' ? [0.5] : [0.3, 0.4, 0.5, 0.6, 0.7];
+  let best: { axis: number; k: number } | null = null, bestCost = Infinity;
+  const keys = new Float64Array(ids.length);
+  for (const axis of axes) {
+    if (!(max[axis] > min[axis])) continue;
+    for (let n = 0; n < ids.length; n++) keys[n] = centroids[n * 3 + axis];
+    keys.sort();
+    for (const q of quantiles) {
+      let k = Math.fround(keys[Math.min(keys.length - 1, Math.floor(keys.length * q))]);
+      // A plane on the box's face separates nothing: move it inside.
+      if (!(k > min[axis] && k < max[axis])) k = Math.fround((min[axis] + max[axis]) / 2);
+      if (!(k > min[axis] && k < max[axis])) continue;
+      let lo = 0, hi = 0, cut = 0;
+      for (let n = 0; n < ids.length; n++) {
+        const s = triangleSide(g, ids[n], axis, k);
+        if (s < 0) lo++;
+        else if (s > 0) hi++;
+        else cut++;
+      }
+      // A plane that leaves one side with nothing but cut pieces makes no progress.
+      if (lo === 0 || hi === 0) continue;
+      if (rule === 'median') return { axis, k };
+      const cost = cut + Math.abs(lo - hi) / ids.length;
+      if (cost < bestCost) { bestCost = cost; best = { axis, k }; }
+    }
+  }
+  return best;
+}
+
+function assemble(
+  g: CutGeometry, nodes: BuildNode[], objectCount: number, worldReport: WorldGeometryReport,
+  s: { trianglesCut: number; collapsed: number; depth: number; t0: number },
+): SceneTree {
+  const N = nodes.length;
+  const flat: SceneTreeNodes = {
+    axis: new Int8Array(N), split: new Float32Array(N), low: new Int32Array(N), high: new Int32Array(N),
+    min: new Float32Array(N * 3), max: new Float32Array(N * 3),
+  };
+  let total = 0;
+  for (const n of nodes) if (n.ids) total += n.ids.length;
+  const indices = new Uint32Array(total * 3);
+  // Vertices in use, renumbered in order of first use (the cut tables left unreferenced ones:
+  // the corners of the triangles that were cut and are gone).
+  const remap = new Int32Array(g.vertexCount).fill(-1);
+  let vertexCount = 0, at = 0;
+  const cellRanges: Array<{ first: number; count: number }> = [];
+  for (let n = 0; n < N; n++) {
+    const node = nodes[n];
+    flat.axis[n] = node.axis;
+    flat.split[n] = node.split;
+    flat.low[n] = node.low;
+    flat.high[n] = node.high;
+    if (!node.ids) continue;
+    flat.low[n] = cellRanges.length;
+    cellRanges.push({ first: at, count: node.ids.length });
+    for (const t of node.ids) {
+      for (let i = 0; i < 3; i++) {
+        const v = g.indices[t * 3 + i];
+        if (remap[v] < 0) remap[v] = vertexCount++;
+        indices[at * 3 + i] = remap[v];
+      }
+      at++;
+    }
+  }
+  const positions = new Float32Array(vertexCount * 3);
+  const modelPositions = new Float32Array(vertexCount * 3);
+  const normals = new Float32Array(vertexCount * 3);
+  const objectIds = new Uint32Array(vertexCount);
+  for (let v = 0; v < g.vertexCount; v++) {
+    const w = remap[v];
+    if (w < 0) continue;
+    objectIds[w] = g.tags[v];
+    let l = 0;
+    for (let i = 0; i < 3; i++) {
+      positions[w * 3 + i] = g.positions[v * 3 + i];
+      modelPositions[w * 3 + i] = g.attributes[v * ATTRIBUTES + MODEL_POSITION + i];
+      const c = g.attributes[v * ATTRIBUTES + MODEL_NORMAL + i];
+      normals[w * 3 + i] = c;
+      l += c * c;
+    }
+    // Interpolated normals are shorter than 1 (the shading assumes unit normals).
+    l = Math.sqrt(l);
+    if (l > 0) for (let i = 0; i < 3; i++) normals[w * 3 + i] /= l;
+    else normals[w * 3 + 2] = 1;
+  }
+  const cells: SceneCell[] = cellRanges.map(({ first, count }) => {
+    const cellIndices = indices.subarray(first * 3, (first + count) * 3);
+    const bounds = boundsOf(positions, cellIndices);
+    const mesh = { positions, normals: new Float32Array(0), indices: cellIndices, bounds };
+    return { first, count, bounds, orders: buildFixedOrders(mesh), outside: buildOutsideOrders(mesh) };
+  });
+  // Tight node boxes, bottom up (children have larger ids than their parent).
+  for (let n = N - 1; n >= 0; n--) {
+    const b = flat.axis[n] < 0 ? cells[flat.low[n]].bounds : null;
+    for (let i = 0; i < 3; i++) {
+      flat.min[n * 3 + i] = b ? b.min[i] : Math.min(flat.min[flat.low[n] * 3 + i], flat.min[flat.high[n] * 3 + i]);
+      flat.max[n * 3 + i] = b ? b.max[i] : Math.max(flat.max[flat.low[n] * 3 + i], flat.max[flat.high[n] * 3 + i]);
+    }
+  }
+  return {
+    objectCount, vertexCount, triangleCount: total, positions, modelPositions, normals, objectIds, indices, cells, nodes: flat,
+    bounds: computeBounds(positions),
+    report: {
+      ...worldReport, triangles: total, trianglesCut: s.trianglesCut, piecesCollapsed: s.collapsed,
+      cells: cells.length, depth: s.depth, ms: clock.now() - s.t0,
+    },
+  };
+}
+
+/** Box of the vertices the indices use. An empty cell (possible only for a degenerate split) gets a point box. */
+function boundsOf(p: Float32Array, ix: Uint32Array): Bounds {
+  const min: Vec3 = [Infinity, Infinity, Infinity], max: Vec3 = [-Infinity, -Infinity, -Infinity];
+  for (let i = 0; i < ix.length; i++) {
+    const v = ix[i] * 3;
+    for (let a = 0; a < 3; a++) {
+      if (p[v + a] < min[a]) min[a] = p[v + a];
+      if (p[v + a] > max[a]) max[a] = p[v + a];
+    }
+  }
+  return ix.length ? { min, max } : { min: [0, 0, 0], max: [0, 0, 0] };
+}
+
+/**
+ * The index data the GPU draws from (layout in the file comment): every cell's 26 orders. 16-bit
+ * when the scene has at most 65,536 vertices.
+ */
+export function sceneOrderIndices(tree: SceneTree): Uint16Array | Uint32Array {
+  const n = SCENE_CELL_ORDERS * 3 * tree.triangleCount;
+  const out = tree.vertexCount <= 65536 ? new Uint16Array(n) : new Uint32Array(n);
+  for (const c of tree.cells) {
+    const base = SCENE_CELL_ORDERS * 3 * c.first;
+    out.set(c.orders.indices, base);
+    out.set(c.outside.indices, base + OCTANTS * 3 * c.count);
+  }
+  return out;
+}

@@ -1,0 +1,194 @@
+// Conforming cuts of a triangle set along an axis-aligned plane x_axis = k: the scene
+// partition's cutting step (core/scene-tree). Every triangle that has corners strictly on
+// both sides is replaced by pieces that each lie on one side (closed), and the pieces of
+// neighbouring triangles share their cut points, so the cut adds no crack and no T-junction.
+//
+// Exactness. k is a float32, and a cut point gets coordinate `axis` set to k itself, so every
+// piece's corners satisfy x_axis <= k or x_axis >= k exactly in the float32 positions the GPU
+// draws (the other two coordinates are rounded once). The point on an edge is computed from
+// its two ends in a canonical order (lower canonical id first, the ids of weldByPosition), so
+// the two triangles on either side of an edge, and a seam twin of the edge (same positions,
+// other normals), compute it with the same float operations: same bits, shared point.
+//
+// Attributes. Each vertex carries `attributeCount` floats (a model-space position and a
+// normal, say) interpolated with the same parameter along the edge, and one integer tag (the
+// object it belongs to) that a cut point inherits from its edge (both ends share it: an edge
+// never joins two objects).
+//
+// The same geometric-id and pair-table machinery as the long-edge split (long-edges.ts);
+// unlike the intersection split, a plane cut needs no triangulation: a triangle crossing a
+// plane falls into one triangle and one quadrilateral (or two triangles through a corner).
+
+import { PairTable } from './long-edges';
+
+/** Growable vertex and triangle store the cuts append to (typed arrays, doubled on demand). */
+export class CutGeometry {
+  positions: Float32Array;
+  attributes: Float32Array;
+  tags: Uint32Array;
+  /** Geometric id: equal for vertices with bit-identical positions that the cuts must treat as one point. */
+  canon: Uint32Array;
+  indices: Uint32Array;
+  vertexCount: number;
+  triangleCount: number;
+
+  constructor(
+    readonly attributeCount: number,
+    positions: Float32Array,
+    attributes: Float32Array,
+    tags: Uint32Array,
+    canon: Uint32Array,
+    indices: Uint32Array,
+  ) {
+    this.vertexCount = positions.length / 3;
+    this.triangleCount = indices.length / 3;
+    if (attributes.length !== this.vertexCount * attributeCount || tags.length !== this.vertexCount || canon.length !== this.vertexCount) {
+      throw new RangeError(`cut geometry: ${this.vertexCount} vertices but ${attributes.length / attributeCount} attribute rows, ${tags.length} tags, ${canon.length} ids`);
+    }
+    this.positions = positions;
+    this.attributes = attributes;
+    this.tags = tags;
+    this.canon = canon;
+    this.indices = indices;
+  }
+
+  addVertex(): number {
+    const v = this.vertexCount++;
+    if (v * 3 + 3 > this.positions.length) {
+      const n = Math.max(16, v * 2);
+      this.positions = grow(this.positions, n * 3);
+      this.attributes = grow(this.attributes, n * this.attributeCount);
+      this.tags = grow(this.tags, n);
+      this.canon = grow(this.canon, n);
+    }
+    return v;
+  }
+
+  addTriangle(a: number, b: number, c: number): number {
+    const t = this.triangleCount++;
+    if (t * 3 + 3 > this.indices.length) this.indices = grow(this.indices, Math.max(48, t * 6));
+    this.indices[t * 3] = a;
+    this.indices[t * 3 + 1] = b;
+    this.indices[t * 3 + 2] = c;
+    return t;
+  }
+}
+
+function grow<T extends Float32Array | Uint32Array>(a: T, size: number): T {
+  const b = new (a.constructor as { new (n: number): T })(size);
+  b.set(a);
+  return b;
+}
+
+/** Which side of the plane triangle t lies on: -1 (all corners <= k), 1 (all >= k), 0 (it crosses). */
+export function triangleSide(g: CutGeometry, t: number, axis: number, k: number): -1 | 0 | 1 {
+  let lo = false, hi = false;
+  for (let i = 0; i < 3; i++) {
+    const x = g.positions[g.indices[t * 3 + i] * 3 + axis];
+    if (x < k) lo = true;
+    else if (x > k) hi = true;
+  }
+  // A triangle in the plane itself (all corners = k) goes to the low side.
+  return lo && hi ? 0 : hi ? 1 : -1;
+}
+
+export interface PlaneCutResult {
+  /** Triangle ids (in g) on the low side, the high side. */
+  readonly low: Uint32Array;
+  readonly high: Uint32Array;
+  /** Input triangles that were cut. */
+  readonly cut: number;
+  /** Pieces dropped because two corners came out as one point (zero area). */
+  readonly collapsed: number;
+}
+
+/**
+ * Splits the triangles `ids` of g by the plane x_axis = k (k must be a float32): those on one
+ * side go to that side's list as they are, those crossing it are replaced by their pieces
+ * (appended to g; the crossing triangle's own id is dropped from both lists).
+ */
+export function cutByPlane(g: CutGeometry, ids: ArrayLike<number>, axis: number, k: number): PlaneCutResult {
+  if (Math.fround(k) !== k) throw new RangeError(`plane cut: k = ${k} is not a float32`);
+  const low: number[] = [], high: number[] = [];
+  // Per plane: an edge crossing this plane is present only in triangles crossing it, all in
+  // this call, so the tables need not outlive it (and must not: a later plane would find a
+  // point of this one under the same edge).
+  const byVertices = new PairTable(64);
+  const byPoint = new PairTable(64);
+  let cut = 0, collapsed = 0;
+  const s = [0, 0, 0], v = [0, 0, 0];
+  const emit = (a: number, b: number, c: number, side: number): void => {
+    if (samePoint(g, a, b) || samePoint(g, b, c) || samePoint(g, a, c)) { collapsed++; return; }
+    (side < 0 ? low : high).push(g.addTriangle(a, b, c));
+  };
+  for (let n = 0; n < ids.length; n++) {
+    const t = ids[n];
+    const side = triangleSide(g, t, axis, k);
+    if (side !== 0) { (side < 0 ? low : high).push(t); continue; }
+    cut++;
+    for (let i = 0; i < 3; i++) {
+      v[i] = g.indices[t * 3 + i];
+      const x = g.positions[v[i] * 3 + axis];
+      s[i] = x < k ? -1 : x > k ? 1 : 0;
+    }
+    const zero = s.indexOf(0);
+    if (zero >= 0) {
+      // One corner on the plane, the other two on opposite sides: cut the opposite edge.
+      const z = v[zero], p = v[(zero + 1) % 3], q = v[(zero + 2) % 3];
+      const m = cutPoint(g, byVertices, byPoint, p, q, axis, k);
+      emit(z, p, m, s[(zero + 1) % 3]);
+      emit(z, m, q, s[(zero + 2) % 3]);
+      continue;
+    }
+    // The lone corner (its side differs from the other two) first, orientation kept.
+    const lone = s[0] === s[1] ? 2 : s[0] === s[2] ? 1 : 0;
+    const a = v[lone], b = v[(lone + 1) % 3], c = v[(lone + 2) % 3];
+    const mab = cutPoint(g, byVertices, byPoint, a, b, axis, k);
+    const mca = cutPoint(g, byVertices, byPoint, c, a, axis, k);
+    emit(a, mab, mca, s[lone]);
+    // The quadrilateral mab b c mca, by its shorter diagonal (better shaped pieces).
+    const other = s[(lone + 1) % 3];
+    if (distanceSq(g, mab, c) <= distanceSq(g, b, mca)) {
+      emit(mab, b, c, other);
+      emit(mab, c, mca, other);
+    } else {
+      emit(mab, b, mca, other);
+      emit(b, c, mca, other);
+    }
+  }
+  return { low: Uint32Array.from(low), high: Uint32Array.from(high), cut, collapsed };
+}
+
+/**
+ * The vertex where edge (a, b) crosses the plane: one per vertex pair (a seam's two sides
+ * each get their own, with their own attributes), one geometric id per canonical pair.
+ */
+function cutPoint(g: CutGeometry, byVertices: PairTable, byPoint: PairTable, a: number, b: number, axis: number, k: number): number {
+  const known = byVertices.get(a, b);
+  if (known >= 0) return known;
+  // Canonical order: from the lower geometric id (ties cannot happen: the ends are on opposite sides).
+  let lo = a, hi = b;
+  if (g.canon[b] < g.canon[a]) { lo = b; hi = a; }
+  const m = g.addVertex();
+  byVertices.getOrAdd(a, b, m);
+  const P = g.positions;
+  const t = (k - P[lo * 3 + axis]) / (P[hi * 3 + axis] - P[lo * 3 + axis]);
+  for (let i = 0; i < 3; i++) P[m * 3 + i] = i === axis ? k : P[lo * 3 + i] + t * (P[hi * 3 + i] - P[lo * 3 + i]);
+  const A = g.attributes, n = g.attributeCount;
+  for (let i = 0; i < n; i++) A[m * n + i] = A[lo * n + i] + t * (A[hi * n + i] - A[lo * n + i]);
+  g.tags[m] = g.tags[lo];
+  g.canon[m] = byPoint.getOrAdd(g.canon[lo], g.canon[hi], m);
+  return m;
+}
+
+function samePoint(g: CutGeometry, a: number, b: number): boolean {
+  if (a === b) return true;
+  const P = g.positions;
+  return P[a * 3] === P[b * 3] && P[a * 3 + 1] === P[b * 3 + 1] && P[a * 3 + 2] === P[b * 3 + 2];
+}
+
+function distanceSq(g: CutGeometry, a: number, b: number): number {
+  const P = g.positions;
+  const dx = P[a * 3] - P[b * 3], dy = P[a * 3 + 1] - P[b * 3 + 1], dz = P[a * 3 + 2] - P[b * 3 + 2];
+  return dx * dx + dy * dy + dz * dz;
+}

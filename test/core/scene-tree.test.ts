@@ -1,0 +1,278 @@
+// Scene-scale octosort, core (issue 15): the partition's invariants, the back-to-front walk, and
+// the CPU reference image of the assembly scene drawn in the tree's order.
+import { mat4 } from 'gl-matrix';
+import { describe, expect, it } from 'vitest';
+import { cameraForView, seededRandom, testPathViews } from '../../src/core/view';
+import { generateBuiltin } from '../../src/core/scenes/builtins';
+import { assemblyScene } from '../../src/core/scenes/assembly-scene';
+import { buildSceneTree, planScene, scenePassOffset, sceneOrderIndices, type SceneTree } from '../../src/core/scene-tree/index';
+import { weldByPosition } from '../../src/core/split/bvh';
+import { totalArea } from '../../src/core/split/index';
+import { compareImages, coverageMask } from '../../src/core/metrics';
+import { renderInOrder, renderReference, type ReferenceInput } from '../../src/core/reference/render';
+import type { Mat4, Vec3 } from '../../src/core/vec';
+
+const sphere = generateBuiltin('sphere');
+const bunny = generateBuiltin('bunny');
+const place = (t: Vec3, s: number, rx = 0): Mat4 => {
+  const m = mat4.fromTranslation(mat4.create(), t);
+  mat4.rotateX(m, m, rx);
+  return mat4.scale(m, m, [s, s, s]) as Mat4;
+};
+// A sphere with a bunny sunk into it and a second, smaller sphere through both.
+const objects = [
+  { mesh: sphere.mesh, modelMatrix: place([0, 0, 0], 1, 0.3) },
+  { mesh: bunny.mesh, modelMatrix: place([0.6, 0.2, 0.1], 0.6) },
+  { mesh: sphere.mesh, modelMatrix: place([-0.5, -0.4, 0.3], 0.5, 1.1) },
+];
+const tree = buildSceneTree(objects, { leafTriangles: 1500 });
+
+/** Per cell: the planes on its path, as [axis, k, side] (side -1: x <= k, +1: x >= k). */
+function cellPaths(t: SceneTree): Array<Array<[number, number, number]>> {
+  const out: Array<Array<[number, number, number]>> = [];
+  const walk = (n: number, path: Array<[number, number, number]>): void => {
+    const a = t.nodes.axis[n];
+    if (a < 0) { out[t.nodes.low[n]] = path; return; }
+    walk(t.nodes.low[n], [...path, [a, t.nodes.split[n], -1]]);
+    walk(t.nodes.high[n], [...path, [a, t.nodes.split[n], 1]]);
+  };
+  walk(0, []);
+  return out;
+}
+
+function worldArea(objs: typeof objects): number {
+  let sum = 0;
+  for (const o of objs) {
+    const p = o.mesh.positions, w = new Float32Array(p.length), m = o.modelMatrix;
+    for (let v = 0; v < p.length; v += 3) {
+      for (let r = 0; r < 3; r++) w[v + r] = m[r] * p[v] + m[4 + r] * p[v + 1] + m[8 + r] * p[v + 2] + m[12 + r];
+    }
+    sum += totalArea(w, o.mesh.indices);
+  }
+  return sum;
+}
+
+/**
+ * Pairs drawn in the wrong order: cell a drawn before cell b although a lies on the camera's
+ * side of the plane that separates them (the first plane where their paths part).
+ */
+function orderViolations(paths: Array<Array<[number, number, number]>>, order: ArrayLike<number>, count: number, eye: ArrayLike<number>): number {
+  let bad = 0;
+  for (let i = 0; i < count; i++) {
+    for (let j = i + 1; j < count; j++) {
+      const pa = paths[order[i]], pb = paths[order[j]];
+      let d = 0;
+      while (pa[d][2] === pb[d][2]) d++;
+      const [axis, k, sideA] = pa[d];
+      const cameraSide = eye[axis] > k ? 1 : eye[axis] < k ? -1 : 0;
+      if (cameraSide !== 0 && sideA === cameraSide) bad++;
+    }
+  }
+  return bad;
+}
+
+describe('scene tree: the partition', () => {
+  it('splits into several cells, and the cells hold every triangle exactly once', () => {
+    expect(tree.cells.length).toBeGreaterThan(4);
+    let next = 0;
+    for (const c of tree.cells) {
+      expect(c.first).toBe(next);
+      next += c.count;
+    }
+    expect(next).toBe(tree.triangleCount);
+    expect(tree.report.trianglesCut).toBeGreaterThan(0);
+  });
+
+  it('no triangle crosses a plane of its cell (exactly, in the float32 positions drawn)', () => {
+    const paths = cellPaths(tree);
+    let crossings = 0;
+    tree.cells.forEach((c, ci) => {
+      for (let t = c.first; t < c.first + c.count; t++) {
+        for (let i = 0; i < 3; i++) {
+          const v = tree.indices[t * 3 + i];
+          for (const [axis, k, side] of paths[ci]) if (side * (tree.positions[v * 3 + axis] - k) < 0) crossings++;
+        }
+      }
+    });
+    expect(crossings).toBe(0);
+  });
+
+  it('keeps the surface: total area to 1e-6', () => {
+    const before = worldArea(objects);
+    const after = totalArea(tree.positions, tree.indices);
+    expect(Math.abs(after - before) / before).toBeLessThan(1e-6);
+  });
+
+  it('cuts conformingly: a closed mesh stays closed, except along edges in a splitting plane', () => {
+    const closed = buildSceneTree([objects[0]], { leafTriangles: 800, cutIntersections: false });
+    expect(closed.report.trianglesCut).toBeGreaterThan(0);
+    const planes: Array<[number, number]> = [];
+    for (let n = 0; n < closed.nodes.axis.length; n++) if (closed.nodes.axis[n] >= 0) planes.push([closed.nodes.axis[n], closed.nodes.split[n]]);
+    const edgeUse = (p: Float32Array, ix: Uint32Array): Map<string, { n: number; inPlane: boolean }> => {
+      const canon = weldByPosition(p);
+      const m = new Map<string, { n: number; inPlane: boolean }>();
+      for (let t = 0; t < ix.length; t += 3) {
+        for (let k = 0; k < 3; k++) {
+          const va = ix[t + k], vb = ix[t + (k + 1) % 3];
+          const a = canon[va], b = canon[vb];
+          const key = a < b ? `${a},${b}` : `${b},${a}`;
+          const inPlane = planes.some(([axis, s]) => p[va * 3 + axis] === s && p[vb * 3 + axis] === s);
+          const e = m.get(key) ?? { n: 0, inPlane };
+          e.n++;
+          m.set(key, e);
+        }
+      }
+      return m;
+    };
+    const open = (m: Map<string, { n: number; inPlane: boolean }>, inPlane: boolean) => [...m.values()].filter((e) => e.n !== 2 && e.inPlane === inPlane).length;
+    // The input sphere is closed by position; so is the cut one wherever an edge does not lie
+    // in a splitting plane. An edge in a plane (a cut of an earlier plane, or an input edge
+    // there) is shared by cells on both sides, and a later plane on one side only cuts it
+    // there: a T-junction (docs/notes/issue-15.md, not fixed yet). Counted so a change shows.
+    const input = edgeUse(sphere.mesh.positions, sphere.mesh.indices);
+    expect(open(input, false) + open(input, true)).toBe(0);
+    const cut = edgeUse(closed.positions, closed.indices);
+    expect(open(cut, false)).toBe(0);
+    expect(open(cut, true)).toBeLessThan(0.01 * cut.size);
+  });
+
+  it('tags every vertex with its object and keeps the object space positions of uncut vertices', () => {
+    const objectsSeen = new Set(tree.objectIds);
+    expect([...objectsSeen].sort()).toEqual([0, 1, 2]);
+    // A vertex's model-space position maps to its world position by its object's matrix.
+    let worst = 0;
+    for (let v = 0; v < tree.vertexCount; v += 7) {
+      const m = objects[tree.objectIds[v]].modelMatrix;
+      const x = tree.modelPositions[v * 3], y = tree.modelPositions[v * 3 + 1], z = tree.modelPositions[v * 3 + 2];
+      for (let r = 0; r < 3; r++) worst = Math.max(worst, Math.abs(m[r] * x + m[4 + r] * y + m[8 + r] * z + m[12 + r] - tree.positions[v * 3 + r]));
+    }
+    expect(worst).toBeLessThan(1e-5);
+  });
+
+  it('lays every cell out as 26 orders, each a permutation of the cell\'s triangles', () => {
+    const data = sceneOrderIndices(tree);
+    expect(data.length).toBe(26 * 3 * tree.triangleCount);
+    const c = tree.cells[1];
+    const own = new Set<string>();
+    for (let t = c.first; t < c.first + c.count; t++) own.add(Array.from(tree.indices.subarray(t * 3, t * 3 + 3)).join(','));
+    for (const order of [0, 7, 8, 25]) {
+      const at = scenePassOffset(c, { octant: order, first: 0, count: c.count });
+      const seen = new Set<string>();
+      for (let r = 0; r < c.count; r++) seen.add(Array.from(data.subarray(at + r * 3, at + r * 3 + 3)).join(','));
+      expect(seen).toEqual(own);
+    }
+  });
+
+  it('rejects a bad leaf size', () => {
+    expect(() => buildSceneTree(objects, { leafTriangles: 0 })).toThrow(/leafTriangles/);
+  });
+});
+
+describe('scene tree: the frame plan', () => {
+  const paths = cellPaths(tree);
+  const vp = (eye: Vec3, target: Vec3): Float32Array => {
+    const view = mat4.lookAt(mat4.create(), eye, target, [0, 1, 0]);
+    const proj = mat4.perspective(mat4.create(), Math.PI / 3, 1, 0.01, 100);
+    return mat4.multiply(mat4.create(), proj, view) as Float32Array;
+  };
+
+  it('orders the cells back to front for random cameras, inside and outside (checked against the planes)', () => {
+    const rand = seededRandom(7);
+    let drawn = 0, inside = 0;
+    for (let k = 0; k < 60; k++) {
+      const r = k % 2 ? 0.8 : 4;
+      const eye: Vec3 = [(rand() * 2 - 1) * r, (rand() * 2 - 1) * r, (rand() * 2 - 1) * r];
+      const plan = planScene(tree, { camera: eye, viewProjection: vp(eye, [0, 0, 0]), options: { cullByBounds: true, cullByFrustum: false, rangeLimit: true } });
+      expect(plan.count).toBe(tree.cells.length);
+      expect(orderViolations(paths, plan.cells, plan.count, eye)).toBe(0);
+      // The camera's own cell comes last.
+      expect(plan.cells[plan.count - 1]).toBe(plan.cameraCell);
+      if (plan.clippedCells > 0) inside++;
+      drawn += plan.count;
+    }
+    expect(drawn).toBeGreaterThan(0);
+    expect(inside).toBeGreaterThan(0);
+  });
+
+  it('the check fails when one plane\'s side is reversed in the walk', () => {
+    // The root's children swapped: the walk then draws the camera's half first at the root.
+    const low = tree.nodes.low.slice(), high = tree.nodes.high.slice();
+    low[0] = tree.nodes.high[0];
+    high[0] = tree.nodes.low[0];
+    const reversed: SceneTree = { ...tree, nodes: { ...tree.nodes, low, high } };
+    const eye: Vec3 = [3, 2.5, 3.5];
+    const plan = planScene(reversed, { camera: eye, viewProjection: vp(eye, [0, 0, 0]) });
+    expect(orderViolations(paths, plan.cells, plan.count, eye)).toBeGreaterThan(0);
+  });
+
+  it('culls cells outside the frustum and gives only the camera\'s cell octant passes from inside', () => {
+    const eye: Vec3 = [0.05, 0.1, 0.02];
+    const plan = planScene(tree, { camera: eye, viewProjection: vp(eye, [1, 0.2, 0]) });
+    expect(plan.culledCells).toBeGreaterThan(0);
+    expect(plan.count + plan.culledCells).toBe(tree.cells.length);
+    const clipped = Array.from(plan.cells.subarray(0, plan.count)).filter((c) => plan.clipped[c]);
+    expect(clipped).toContain(plan.cameraCell);
+    for (let i = 0; i < plan.count; i++) {
+      const c = plan.cells[i];
+      if (!plan.clipped[c]) expect(plan.plans[c].passes.length).toBe(1);
+    }
+  });
+});
+
+describe('scene tree: the assembly scene against the exact reference (CPU)', () => {
+  const scene = assemblyScene({ sponge: generateBuiltin('sponge'), sphere, teapot: generateBuiltin('teapot'), bunny });
+  const assembly = buildSceneTree(scene.objects.map((o) => ({ mesh: o.model.mesh, modelMatrix: o.modelMatrix })));
+  const size = 96;
+  const identity = mat4.create() as Mat4;
+  const mesh = { positions: assembly.positions, normals: assembly.normals, indices: assembly.indices, bounds: assembly.bounds };
+
+  it('drawn cell by cell in tree order it matches the exact image; by object centres it does not', () => {
+    const view = testPathViews(24)[5];
+    const cam = cameraForView(view, scene.radius, 1);
+    const vpm = mat4.multiply(mat4.create(), cam.projection, cam.view);
+    const plan = planScene(assembly, { camera: cam.eye, viewProjection: vpm });
+    // An outside view: every cell one plain range (what the CPU can draw in order as the GPU does).
+    expect(plan.clippedCells).toBe(0);
+    const data = sceneOrderIndices(assembly);
+    const drawn: number[] = [];
+    for (let i = 0; i < plan.count; i++) {
+      const c = assembly.cells[plan.cells[i]];
+      for (const pass of plan.plans[plan.cells[i]].passes) {
+        const at = scenePassOffset(c, pass);
+        for (let j = 0; j < pass.count * 3; j++) drawn.push(data[at + j]);
+      }
+    }
+    // Object order: objects by centre distance, far first, each with its triangles sorted by
+    // centroid distance (the best any per-object order can do).
+    const byObject: number[][] = scene.objects.map(() => []);
+    for (let t = 0; t < assembly.triangleCount; t++) byObject[assembly.objectIds[assembly.indices[t * 3]]].push(t);
+    const dist = (t: number): number => {
+      let d = 0;
+      for (let a = 0; a < 3; a++) {
+        let s = 0;
+        for (let i = 0; i < 3; i++) s += assembly.positions[assembly.indices[t * 3 + i] * 3 + a] / 3;
+        d += (s - cam.eye[a]) ** 2;
+      }
+      return d;
+    };
+    const centre = (k: number): number => Math.hypot(...[12, 13, 14].map((i, a) => scene.objects[k].modelMatrix[i] - cam.eye[a]));
+    const objectOrder: number[] = [];
+    for (const k of scene.objects.map((_, k) => k).sort((a, b) => centre(b) - centre(a) || a - b)) {
+      for (const t of byObject[k].sort((a, b) => dist(b) - dist(a))) objectOrder.push(...assembly.indices.subarray(t * 3, t * 3 + 3));
+    }
+    const input = (indices: number[] | Uint32Array): ReferenceInput => ({
+      objects: [{ model: { mesh }, modelMatrix: identity }], view: cam.view, projection: cam.projection,
+      width: size, height: size, alpha: 0.5, background: [0, 0, 0], order: { indices: [indices] }, subpixelBits: 4,
+    });
+    const exact = renderReference(input(assembly.indices));
+    const sceneImage = renderInOrder(input(drawn));
+    const objectImage = renderInOrder(input(objectOrder));
+    const mask = coverageMask([exact], [0, 0, 0]);
+    const sceneError = compareImages(exact, sceneImage, mask);
+    const objectError = compareImages(exact, objectImage, mask);
+    expect(drawn.length).toBe(assembly.indices.length);
+    // Within 1/255 on at least 99.9% of the covered pixels; the object order visibly wrong.
+    expect(sceneError.pctOver2).toBeLessThan(0.1);
+    expect(objectError.pctOver8).toBeGreaterThan(1);
+  });
+});
