@@ -45,6 +45,14 @@ export interface OctosortOptions {
   outside: 'auto' | 'on' | 'slots' | 'off';
   /** Resident outside orders per mesh in 'slots' mode (1..18; default 2). */
   outsideSlots: number;
+  /**
+   * 'object' (default): each object's own orders, objects by their centres. 'scene': one
+   * kd-tree partition of the whole static scene (core/scene-tree), exact across objects
+   * (WebGL2 only so far).
+   */
+  scope: 'object' | 'scene';
+  /** scope=scene: the partition's leaf size in triangles (default DEFAULT_LEAF_TRIANGLES). */
+  leafTriangles: number | undefined;
 }
 
 /** How a mesh keeps its outside orders (see OctosortOptions.outside). */
@@ -76,6 +84,8 @@ export function octosortOptions(o: OptionValues = {}): OctosortOptions {
   if (!Number.isInteger(slots) || slots < 1 || slots > OUTSIDE_ORDER_COUNT) throw new Error(`octosort: option outsideSlots=${o.outsideSlots} is not an integer in 1..${OUTSIDE_ORDER_COUNT}`);
   const margin = o.clipMarginPx === undefined ? 0.25 : Number(o.clipMarginPx);
   if (!Number.isFinite(margin) || margin < 0) throw new Error(`octosort: option clipMarginPx=${o.clipMarginPx} is not a number >= 0`);
+  const leaf = o.leafTriangles === undefined ? undefined : Number(o.leafTriangles);
+  if (leaf !== undefined && !(Number.isInteger(leaf) && leaf >= 1)) throw new Error(`octosort: option leafTriangles=${o.leafTriangles} is not an integer >= 1`);
   return {
     clip: pick('clip', ['auto', 'distance', 'discard'] as const, 'auto'),
     multiDraw: pick('multiDraw', ['auto', 'on', 'off'] as const, 'auto'),
@@ -87,5 +97,7 @@ export function octosortOptions(o: OptionValues = {}): OctosortOptions {
     countKeepsRayTest: flag('countKeepsRayTest', false),
     outside: pick('outside', ['auto', 'on', 'slots', 'off'] as const, 'auto'),
     outsideSlots: slots,
+    scope: pick('scope', ['object', 'scene'] as const, 'object'),
+    leafTriangles: leaf,
   };
 }

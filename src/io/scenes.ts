@@ -3,6 +3,7 @@ import { prepareForOrdering, type SplitMode } from '../core/prepared-model';
 import type { Scene } from '../core/scene';
 import { BUILTIN_MODELS, generateBuiltin, parseBuiltinName } from '../core/scenes/builtins';
 import { defaultScene, singleModelScene } from '../core/scenes/default-scene';
+import { assemblyScene } from '../core/scenes/assembly-scene';
 import { subdivideModel } from '../core/subdivide';
 import { loadModelFile } from './load';
 import { loadSuzanne } from './suzanne';
@@ -16,8 +17,11 @@ import './draco-vite';
  */
 export const DEFAULT_SCENE = 'default';
 
+/** Nested, touching and interpenetrating parts (core/scenes/assembly-scene.ts): where only octosort:scope=scene is exact. */
+export const ASSEMBLY_SCENE = 'assembly';
+
 export function sceneNames(): string[] {
-  return [DEFAULT_SCENE, ...Object.keys(BUILTIN_MODELS)];
+  return [DEFAULT_SCENE, ASSEMBLY_SCENE, ...Object.keys(BUILTIN_MODELS)];
 }
 
 const cache = new Map<string, Promise<Model>>();
@@ -60,6 +64,12 @@ export async function loadScene(name: string, file?: SceneFile, options: SceneOp
       await Promise.all(['sphere', 'sponge', 'teapot', 'suzanne'].map((n) => loadBuiltinModel(n)))
     ).map(prepare);
     return defaultScene({ sphere, sponge, teapot, suzanne });
+  }
+  if (name === ASSEMBLY_SCENE) {
+    const [sponge, sphere, teapot, bunny] = (
+      await Promise.all(['sponge', 'sphere', 'teapot', 'bunny'].map((n) => loadBuiltinModel(n)))
+    ).map(prepare);
+    return assemblyScene({ sponge, sphere, teapot, bunny });
   }
   return singleModelScene(prepare(await loadBuiltinModel(name)));
 }

@@ -18,6 +18,7 @@ import { OCTOSORT_FRAGMENT_CHUNK, OCTOSORT_VERTEX_CHUNK } from '../webgl/chunks'
 import { OctosortDrawer, type OutsideSlotsOption } from '../webgl/drawer';
 import { octosortFeatures } from '../webgl/features';
 import { UNSORTED_PROGRAM } from './none';
+import { SceneOctosortMethod } from './octosort-scene';
 import { bindTarget } from './mesh-indices';
 import { setShadingUniforms } from './object-uniforms';
 import { createOutsideOrderSource, type OutsideOrderSource } from './outside-order-source';
@@ -199,7 +200,10 @@ export const octosortMethod: MethodDescriptor = {
   description:
     'Eight precomputed orders; per frame only the octant passes and order ranges that can show geometry, clipped geometrically, in one multi-draw per object.',
   unavailableReason: (_caps: Capabilities) => null,
-  create: (ctx, options) => new OctosortMethod(ctx, octosortOptions(options)),
+  create: (ctx, options) => {
+    const o = octosortOptions(options);
+    return o.scope === 'scene' ? new SceneOctosortMethod(ctx, o) : new OctosortMethod(ctx, o);
+  },
   // The drawer's one index buffer: 8 octant orders, then all 18 outside orders or the slots.
   meshBytes: ({ triangles, vertices }, options) => {
     const o = octosortOptions(options);

@@ -12,3 +12,5 @@ export type { DrawOptions, DrawView, OctosortDrawerOptions, OutsideSlotsOption }
 export { DrawPlan, OctosortDrawer } from './drawer';
 export type { MultiDrawExtension, OctosortFeatureOptions, OctosortFeatures } from './features';
 export { OctosortFeatureError, octosortFeatures } from './features';
+export type { SceneDrawOptions, SceneDrawerOptions, SceneDrawView } from './scene-drawer';
+export { SCENE_VERTEX_FLOATS, SceneDrawPlan, SceneDrawer, sceneVertexData } from './scene-drawer';

@@ -17,7 +17,9 @@ uniform mat4 uProjection;
 uniform float uAlpha;
 uniform int uShading;
 
-vec4 shadeVertexPremult(void) {
+// The shading for a given model-view matrix (scene-scale octosort picks each vertex's object's
+// matrix per vertex: src/gl/shaders/scene.vert); aPosition and aNormal are model space.
+vec4 shadeVertexPremultWith(mat4 modelView) {
     vec3 baseColor = clamp(aPosition * 0.5 + 0.5, 0.0, 1.0);
     if (uShading == 2) {
         return vec4(1.0 / 255.0, 0.0, 0.0, 0.0);
@@ -27,12 +29,16 @@ vec4 shadeVertexPremult(void) {
     }
     const vec4 lightVector = normalize(vec4(-1, 3, 1, 0));
     vec4 normVector = vec4(aNormal, 0);
-    vec4 normView = normalize(uModelView * normVector);
+    vec4 normView = normalize(modelView * normVector);
     float edgeShade = 1.0 - pow(1.0 - abs(normView.z), 2.0) * 0.7 + 0.3;
     vec4 reflectionVector = reflect(lightVector, normVector);
-    vec4 reflectionView = normalize(uModelView * reflectionVector);
+    vec4 reflectionView = normalize(modelView * reflectionVector);
     float specularLight = pow(max(0.0, -reflectionView.z), 30.0) * 0.5;
     return vec4(min(baseColor * edgeShade, 1.0) * uAlpha + specularLight, uAlpha);
+}
+
+vec4 shadeVertexPremult(void) {
+    return shadeVertexPremultWith(uModelView);
 }
 
 vec4 transformVertex(void) {

@@ -1,0 +1,77 @@
+// Work of octosort:scope=scene from the pure plan (deterministic, what the method submits):
+// mean triangles submitted over the Test path (24 views) and 50 inside views, over the scene's
+// unsplit triangles, beside scope=object's plan; and the partition's growth and index bytes.
+// Run: npx tsx docs/results/scene-tree/scripts/work.mts SCENE [leaf...]
+//   SCENE: default | assembly | assembly-1m
+import { mat4 } from 'gl-matrix';
+import { generateBuiltin } from '../../../../src/core/scenes/builtins';
+import { defaultScene } from '../../../../src/core/scenes/default-scene';
+import { assemblyScene } from '../../../../src/core/scenes/assembly-scene';
+import { buildSceneTree, planScene } from '../../../../src/core/scene-tree/index';
+import { buildFixedOrders, OCTANTS, OUTSIDE_ORDER_COUNT } from '../../../../src/core/orders';
+import { planObject } from '../../../../src/core/octosort-plan';
+import { ObjectMatrices } from '../../../../src/core/object-matrices';
+import { ALL_CULLING, PassPlan } from '../../../../src/core/plan';
+import { cameraForView, insideViews, testPathViews } from '../../../../src/core/view';
+import { indexBytesFor } from '../../../../src/core/mesh';
+import { loadSuzanne } from '../../../../src/io/suzanne';
+import type { Scene } from '../../../../src/core/scene';
+
+const [name = 'assembly', ...leafArgs] = process.argv.slice(2);
+const leaves = leafArgs.length ? leafArgs.map(Number) : [4096];
+async function sceneFor(n: string): Promise<Scene> {
+  if (n === 'default') return defaultScene({ sphere: generateBuiltin('sphere'), sponge: generateBuiltin('sponge'), teapot: generateBuiltin('teapot'), suzanne: await loadSuzanne() });
+  if (n === 'assembly') return assemblyScene({ sponge: generateBuiltin('sponge'), sphere: generateBuiltin('sphere'), teapot: generateBuiltin('teapot'), bunny: generateBuiltin('bunny') });
+  if (n === 'assembly-1m') return assemblyScene({ sponge: generateBuiltin('sponge@1m'), sphere: generateBuiltin('sphere@100k'), teapot: generateBuiltin('teapot@100k'), bunny: generateBuiltin('bunny@100k') });
+  throw new Error(`unknown scene ${n}`);
+}
+const scene = await sceneFor(name);
+const source = scene.objects.reduce((n, o) => n + o.model.mesh.indices.length / 3, 0);
+const views = { test: testPathViews(24), inside: insideViews(scene, 50) };
+
+// scope=object: every object's own plan with all 18 outside orders (the default at these sizes).
+const orders = new Map(scene.objects.map((o) => [o.model, buildFixedOrders(o.model.mesh)]));
+const u = new ObjectMatrices(), plan = new PassPlan();
+const objectMean: Record<string, number> = {};
+for (const [kind, list] of Object.entries(views)) {
+  let sum = 0;
+  for (const v of list) {
+    const cam = cameraForView(v, scene.radius, 16 / 9);
+    for (const o of scene.objects) {
+      u.updateFor({ view: cam.view, projection: cam.projection }, o);
+      sum += planObject(u, o.model.mesh.bounds, orders.get(o.model)!, ALL_CULLING, plan, true).trianglesSubmitted;
+    }
+  }
+  objectMean[kind] = sum / list.length / source;
+}
+const objectBytes = scene.objects.reduce((n, o) => {
+  const T = o.model.mesh.indices.length / 3;
+  return n + (OCTANTS + OUTSIDE_ORDER_COUNT) * 3 * T * indexBytesFor(o.model.mesh.positions.length / 3);
+}, 0);
+
+for (const leaf of leaves) {
+  const tree = buildSceneTree(scene.objects.map((o) => ({ mesh: o.model.mesh, modelMatrix: o.modelMatrix })), { leafTriangles: leaf });
+  const mean: Record<string, number> = {};
+  const clipped: Record<string, number> = {};
+  for (const [kind, list] of Object.entries(views)) {
+    let sum = 0, c = 0;
+    for (const v of list) {
+      const cam = cameraForView(v, scene.radius, 16 / 9);
+      const vp = mat4.multiply(mat4.create(), cam.projection, cam.view);
+      const p = planScene(tree, { camera: cam.eye, viewProjection: vp });
+      sum += p.trianglesSubmitted;
+      c += p.clippedCells;
+    }
+    mean[kind] = sum / list.length / source;
+    clipped[kind] = c / list.length;
+  }
+  const sceneBytes = (OCTANTS + OUTSIDE_ORDER_COUNT) * 3 * tree.triangleCount * indexBytesFor(tree.vertexCount);
+  console.log(JSON.stringify({
+    scene: name, leaf, sourceTriangles: source, afterIntersections: tree.report.afterIntersections, cutTriangles: tree.triangleCount,
+    growth: +(tree.triangleCount / source).toFixed(3), cells: tree.cells.length, buildMs: Math.round(tree.report.ms),
+    submittedTest: +mean.test.toFixed(3), submittedInside: +mean.inside.toFixed(3), clippedCellsTest: clipped.test, clippedCellsInside: clipped.inside,
+    objectSubmittedTest: +objectMean.test.toFixed(3), objectSubmittedInside: +objectMean.inside.toFixed(3),
+    indexBytesPerSourceTriangle: +(sceneBytes / source).toFixed(1), objectIndexBytesPerTriangle: +(objectBytes / source).toFixed(1),
+    vertexCount: tree.vertexCount,
+  }));
+}
