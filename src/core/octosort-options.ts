@@ -53,6 +53,8 @@ export interface OctosortOptions {
   scope: 'object' | 'scene';
   /** scope=scene: the partition's leaf size in triangles (default DEFAULT_LEAF_TRIANGLES). */
   leafTriangles: number | undefined;
+  /** scope=scene: the preprocessing of the whole scene before partitioning (SceneTreeOptions.prepare). */
+  scenePrepare: 'none' | 'long' | 'intersections' | 'all';
 }
 
 /** How a mesh keeps its outside orders (see OctosortOptions.outside). */
@@ -99,5 +101,6 @@ export function octosortOptions(o: OptionValues = {}): OctosortOptions {
     outsideSlots: slots,
     scope: pick('scope', ['object', 'scene'] as const, 'object'),
     leafTriangles: leaf,
+    scenePrepare: pick('scenePrepare', ['none', 'long', 'intersections', 'all'] as const, 'intersections'),
   };
 }

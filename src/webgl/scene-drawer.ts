@@ -19,6 +19,8 @@ export interface SceneDrawerOptions extends OctosortFeatureOptions {
   readonly clipMarginPx?: number;
   /** A cell planned as one octant pass is drawn plainly. Default true. */
   readonly plainSinglePass?: boolean;
+  /** Draw cells the camera is outside of with their outside orders (default true). */
+  readonly outside?: boolean;
   readonly label?: string;
 }
 
@@ -119,7 +121,7 @@ export class SceneDrawer {
   plan(view: SceneDrawView): SceneDrawPlan {
     const out = this.current;
     const v: ObjectView = out.clip.view.update(IDENTITY, view.viewMatrix, view.projectionMatrix);
-    planScene(this.tree, { camera: v.cameraModel, viewProjection: v.mvp, options: this.planOptions, plainSinglePass: this.plainSinglePass }, out.scene);
+    planScene(this.tree, { camera: v.cameraModel, viewProjection: v.mvp, options: this.planOptions, plainSinglePass: this.plainSinglePass, outside: this.options.outside ?? true }, out.scene);
     out.clip.clipped = out.scene.clippedCells > 0;
     if (out.clip.clipped) {
       const vp = view.viewport;

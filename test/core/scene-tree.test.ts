@@ -104,7 +104,7 @@ describe('scene tree: the partition', () => {
   });
 
   it('cuts conformingly: a closed mesh stays closed, except along edges in a splitting plane', () => {
-    const closed = buildSceneTree([objects[0]], { leafTriangles: 800, cutIntersections: false });
+    const closed = buildSceneTree([objects[0]], { leafTriangles: 800, prepare: 'none' });
     expect(closed.report.trianglesCut).toBeGreaterThan(0);
     const planes: Array<[number, number]> = [];
     for (let n = 0; n < closed.nodes.axis.length; n++) if (closed.nodes.axis[n] >= 0) planes.push([closed.nodes.axis[n], closed.nodes.split[n]]);

@@ -1,6 +1,7 @@
 import { computeBounds, type Bounds } from '../mesh';
 import { buildFixedOrders, buildOutsideOrders, OCTANTS, OUTSIDE_ORDER_COUNT, type FixedOrders, type OutsideOrders } from '../orders';
 import { cutByPlane, triangleSide, type CutGeometry } from '../split/plane-cut';
+import type { SplitMode } from '../split/index';
 import type { Vec3 } from '../vec';
 import { ATTRIBUTES, MODEL_NORMAL, MODEL_POSITION, worldGeometry, type SceneTreeObject, type WorldGeometryReport } from './world-geometry';
 
@@ -34,8 +35,12 @@ export interface SceneTreeOptions {
    * triangles (measured, see the README section).
    */
   readonly rule?: SplitRule;
-  /** Cut crossing triangles along their intersections first (default true). */
-  readonly cutIntersections?: boolean;
+  /**
+   * The preprocessing of the whole scene before partitioning (split/index.ts, across objects):
+   * 'intersections' (default) cuts crossing triangles along their intersections; 'all' also
+   * splits long triangles and close layers; 'none' leaves the triangles as they are.
+   */
+  readonly prepare?: SplitMode;
   /** Depth bound (default 24). */
   readonly maxDepth?: number;
 }
@@ -119,7 +124,7 @@ export function buildSceneTree(objects: readonly SceneTreeObject[], options: Sce
   const maxDepth = options.maxDepth ?? 24;
   // planScene's walk keeps at most depth + 1 nodes on its 64-entry stack.
   if (!(Number.isInteger(maxDepth) && maxDepth >= 0 && maxDepth <= 48)) throw new RangeError(`scene tree: maxDepth=${maxDepth} must be an integer in 0..48`);
-  const { geometry: g, report: worldReport } = worldGeometry(objects, options.cutIntersections ?? true);
+  const { geometry: g, report: worldReport } = worldGeometry(objects, options.prepare ?? 'intersections');
 
   const nodes: BuildNode[] = [];
   let trianglesCut = 0, collapsed = 0, depthReached = 0;

@@ -31,6 +31,8 @@ export interface ScenePlanInput {
   readonly options?: PlanOptions;
   /** A one-pass plan is drawn plainly (default true, as for objects). */
   readonly plainSinglePass?: boolean;
+  /** Use the cells' outside orders (default true); false: octant passes for every cell, for comparison. */
+  readonly outside?: boolean;
 }
 
 /** A frame's plan for a scene (reused: plan again overwrites it; read it before the next frame). */
@@ -96,7 +98,7 @@ export function planScene(tree: SceneTree, input: ScenePlanInput, out: ScenePlan
     }
     const cellIndex = nodes.low[node];
     const cell = cells[cellIndex];
-    const plan = planOctosort({ bounds: cell.bounds, cameraModel: c, mvp: input.viewProjection, orders: cell.orders, options, outside: true }, out.plans[cellIndex]);
+    const plan = planOctosort({ bounds: cell.bounds, cameraModel: c, mvp: input.viewProjection, orders: cell.orders, options, outside: input.outside ?? true }, out.plans[cellIndex]);
     if (plan.passes.length === 0) { out.culledCells++; continue; }
     const clipped = !isPlainPlan(plan, plainSingle);
     out.clipped[cellIndex] = clipped ? 1 : 0;

@@ -1,6 +1,7 @@
 import { mat4 } from 'gl-matrix';
 import { weldByPosition } from '../split/bvh';
-import { splitIntersections } from '../split/index';
+import { computeBounds } from '../mesh';
+import { prepareMesh, type SplitMode } from '../split/index';
 import { CutGeometry } from '../split/plane-cut';
 
 /** One static object of a scene as the partition takes it: model-space geometry and its placement. */
@@ -30,12 +31,12 @@ export interface WorldGeometryReport {
 /**
  * All objects in one world-space triangle set (the space the partition's planes live in):
  * positions are model -> world in float64, rounded once to float32; the tag of a vertex is its
- * object's index. With `cutIntersections`, triangles that cross (within an object or between
- * two: the interpenetrating parts of an assembly) are first cut along their intersections by
- * the intersection split, so no two triangles of one cell cross and the cell's fixed orders
- * can order them.
+ * object's index. With `prepare` 'intersections' (or 'all'), triangles that cross (within an
+ * object or between two: the interpenetrating parts of an assembly) are first cut along their
+ * intersections, so no two triangles of one cell cross and the cell's fixed orders can order
+ * them.
  */
-export function worldGeometry(objects: readonly SceneTreeObject[], cutIntersections: boolean): { geometry: CutGeometry; report: WorldGeometryReport } {
+export function worldGeometry(objects: readonly SceneTreeObject[], prepare: SplitMode): { geometry: CutGeometry; report: WorldGeometryReport } {
   if (objects.length === 0) throw new Error('scene tree: the scene has no objects');
   let vertices = 0, triangles = 0;
   for (const o of objects) {
@@ -72,14 +73,19 @@ export function worldGeometry(objects: readonly SceneTreeObject[], cutIntersecti
   });
 
   let intersectingPairs = 0;
-  if (cutIntersections) {
+  if (prepare !== 'none') {
     const normals = new Float32Array(vertices * 3);
     for (let v = 0; v < vertices; v++) for (let i = 0; i < 3; i++) normals[v * 3 + i] = attributes[v * ATTRIBUTES + MODEL_NORMAL + i];
-    // 'segment': pieces that no longer cross, with fewer of them than whole-chord cuts (the
-    // BSP property of 'chord' is not needed: the cell's orders sort by centroid).
-    const r = splitIntersections(world, normals, indices, 'segment');
-    intersectingPairs = r.stats.intersectingPairs;
-    if (r.indices !== indices) ({ world, attributes, tags, indices } = adoptIntersectionSplit(objects, vertices, tags, attributes, indices, r));
+    // The project's preprocessing (split/index.ts) on the whole scene at once, so it sees the
+    // pairs of different objects: their intersections (cut along the whole chord, so every
+    // piece lies on one side of the other's plane) and, in mode 'all', the long triangles and
+    // close layers that a cell's centroid orders can misorder.
+    const r = prepareMesh({ positions: world, normals, indices, bounds: computeBounds(world) }, { mode: prepare });
+    intersectingPairs = r.report.intersectingPairs;
+    if (r.mesh.indices !== indices) {
+      ({ world, attributes, tags, indices } = adoptIntersectionSplit(objects, vertices, tags, attributes, indices,
+        { positions: r.mesh.positions, normals: r.mesh.normals, indices: r.mesh.indices, source: r.source }));
+    }
   }
   const geometry = new CutGeometry(ATTRIBUTES, world, attributes, tags, weldByPosition(world), indices);
   return { geometry, report: { sourceTriangles: triangles, intersectingPairs, afterIntersections: indices.length / 3 } };
