@@ -46,7 +46,7 @@ export interface SceneTreeOptions {
 }
 
 /** Chosen by measurement (docs/notes/issue-15.md: triangle growth from cutting against the camera cell's passes). */
-export const DEFAULT_LEAF_TRIANGLES = 4096;
+export const DEFAULT_LEAF_TRIANGLES = 8192;
 
 export interface SceneCell {
   /** First triangle in SceneTree.indices; the cell's triangles are [first, first + count). */

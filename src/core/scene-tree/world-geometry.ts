@@ -77,10 +77,11 @@ export function worldGeometry(objects: readonly SceneTreeObject[], prepare: Spli
     const normals = new Float32Array(vertices * 3);
     for (let v = 0; v < vertices; v++) for (let i = 0; i < 3; i++) normals[v * 3 + i] = attributes[v * ATTRIBUTES + MODEL_NORMAL + i];
     // The project's preprocessing (split/index.ts) on the whole scene at once, so it sees the
-    // pairs of different objects: their intersections (cut along the whole chord, so every
-    // piece lies on one side of the other's plane) and, in mode 'all', the long triangles and
-    // close layers that a cell's centroid orders can misorder.
-    const r = prepareMesh({ positions: world, normals, indices, bounds: computeBounds(world) }, { mode: prepare });
+    // pairs of different objects: their intersections and, in mode 'all', the long triangles
+    // and close layers that a cell's centroid orders can misorder. Cut along the intersection
+    // segments only: on the assembly the whole chord costs +32% triangles against +12% for
+    // the segments, for an image gain on some inside views only (docs/notes/issue-15.md).
+    const r = prepareMesh({ positions: world, normals, indices, bounds: computeBounds(world) }, { mode: prepare, cutAlong: 'segment' });
     intersectingPairs = r.report.intersectingPairs;
     if (r.mesh.indices !== indices) {
       ({ world, attributes, tags, indices } = adoptIntersectionSplit(objects, vertices, tags, attributes, indices,
