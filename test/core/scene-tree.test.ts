@@ -103,7 +103,7 @@ describe('scene tree: the partition', () => {
     expect(Math.abs(after - before) / before).toBeLessThan(1e-6);
   });
 
-  it('cuts conformingly: a closed mesh stays closed, except along edges in a splitting plane', () => {
+  it('cuts conformingly: a closed mesh stays closed, along edges in a splitting plane too', () => {
     const closed = buildSceneTree([objects[0]], { leafTriangles: 800, prepare: 'none' });
     expect(closed.report.trianglesCut).toBeGreaterThan(0);
     const planes: Array<[number, number]> = [];
@@ -125,15 +125,14 @@ describe('scene tree: the partition', () => {
       return m;
     };
     const open = (m: Map<string, { n: number; inPlane: boolean }>, inPlane: boolean) => [...m.values()].filter((e) => e.n !== 2 && e.inPlane === inPlane).length;
-    // The input sphere is closed by position; so is the cut one wherever an edge does not lie
-    // in a splitting plane. An edge in a plane (a cut of an earlier plane, or an input edge
-    // there) is shared by cells on both sides, and a later plane on one side only cuts it
-    // there: a T-junction (docs/notes/issue-15.md, not fixed yet). Counted so a change shows.
+    // The input sphere is closed by position; so must the cut one be, both for edges off the
+    // planes and for edges in a plane (shared by cells on both sides, cut by a later plane on
+    // one side only: conformCuts gives the other side the points).
     const input = edgeUse(sphere.mesh.positions, sphere.mesh.indices);
     expect(open(input, false) + open(input, true)).toBe(0);
     const cut = edgeUse(closed.positions, closed.indices);
     expect(open(cut, false)).toBe(0);
-    expect(open(cut, true)).toBeLessThan(0.01 * cut.size);
+    expect(open(cut, true)).toBe(0);
   });
 
   it('tags every vertex with its object and keeps the object space positions of uncut vertices', () => {

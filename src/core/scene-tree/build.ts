@@ -1,6 +1,6 @@
 import { computeBounds, type Bounds } from '../mesh';
 import { buildFixedOrders, buildOutsideOrders, OCTANTS, OUTSIDE_ORDER_COUNT, type FixedOrders, type OutsideOrders } from '../orders';
-import { cutByPlane, triangleSide, type CutGeometry } from '../split/plane-cut';
+import { conformCuts, cutByPlane, CutRoots, triangleSide, type CutGeometry } from '../split/plane-cut';
 import type { SplitMode } from '../split/index';
 import type { Vec3 } from '../vec';
 import { ATTRIBUTES, MODEL_NORMAL, MODEL_POSITION, worldGeometry, type SceneTreeObject, type WorldGeometryReport } from './world-geometry';
@@ -130,6 +130,7 @@ export function buildSceneTree(objects: readonly SceneTreeObject[], options: Sce
   let trianglesCut = 0, collapsed = 0, depthReached = 0;
   const all = new Uint32Array(g.triangleCount);
   for (let t = 0; t < all.length; t++) all[t] = t;
+  const roots = new CutRoots();
   // Depth-first with an explicit stack: [node, ids, depth].
   const stack: Array<[number, Uint32Array, number]> = [[newNode(nodes), all, 0]];
   while (stack.length) {
@@ -137,7 +138,7 @@ export function buildSceneTree(objects: readonly SceneTreeObject[], options: Sce
     depthReached = Math.max(depthReached, depth);
     const plane = ids.length > leaf && depth < maxDepth ? choosePlane(g, ids, rule) : null;
     if (!plane) { nodes[n].ids = ids; continue; }
-    const r = cutByPlane(g, ids, plane.axis, plane.k);
+    const r = cutByPlane(g, ids, plane.axis, plane.k, roots);
     trianglesCut += r.cut;
     collapsed += r.collapsed;
     const node = nodes[n];
@@ -147,6 +148,8 @@ export function buildSceneTree(objects: readonly SceneTreeObject[], options: Sce
     node.high = newNode(nodes);
     stack.push([node.high, r.high, depth + 1], [node.low, r.low, depth + 1]);
   }
+  // Edges in a splitting plane, cut on one side only: give the other side the points too.
+  for (const node of nodes) if (node.ids) node.ids = conformCuts(g, node.ids, roots);
   return assemble(g, nodes, objects.length, worldReport, { trianglesCut, collapsed, depth: depthReached, t0 });
 }
 

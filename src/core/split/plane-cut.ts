@@ -107,7 +107,7 @@ export interface PlaneCutResult {
  * side go to that side's list as they are, those crossing it are replaced by their pieces
  * (appended to g; the crossing triangle's own id is dropped from both lists).
  */
-export function cutByPlane(g: CutGeometry, ids: ArrayLike<number>, axis: number, k: number): PlaneCutResult {
+export function cutByPlane(g: CutGeometry, ids: ArrayLike<number>, axis: number, k: number, roots?: CutRoots): PlaneCutResult {
   if (Math.fround(k) !== k) throw new RangeError(`plane cut: k = ${k} is not a float32`);
   const low: number[] = [], high: number[] = [];
   // Per plane: an edge crossing this plane is present only in triangles crossing it, all in
@@ -135,7 +135,7 @@ export function cutByPlane(g: CutGeometry, ids: ArrayLike<number>, axis: number,
     if (zero >= 0) {
       // One corner on the plane, the other two on opposite sides: cut the opposite edge.
       const z = v[zero], p = v[(zero + 1) % 3], q = v[(zero + 2) % 3];
-      const m = cutPoint(g, byVertices, byPoint, p, q, axis, k);
+      const m = cutPoint(g, byVertices, byPoint, p, q, axis, k, roots);
       emit(z, p, m, s[(zero + 1) % 3]);
       emit(z, m, q, s[(zero + 2) % 3]);
       continue;
@@ -143,8 +143,8 @@ export function cutByPlane(g: CutGeometry, ids: ArrayLike<number>, axis: number,
     // The lone corner (its side differs from the other two) first, orientation kept.
     const lone = s[0] === s[1] ? 2 : s[0] === s[2] ? 1 : 0;
     const a = v[lone], b = v[(lone + 1) % 3], c = v[(lone + 2) % 3];
-    const mab = cutPoint(g, byVertices, byPoint, a, b, axis, k);
-    const mca = cutPoint(g, byVertices, byPoint, c, a, axis, k);
+    const mab = cutPoint(g, byVertices, byPoint, a, b, axis, k, roots);
+    const mca = cutPoint(g, byVertices, byPoint, c, a, axis, k, roots);
     emit(a, mab, mca, s[lone]);
     // The quadrilateral mab b c mca, by its shorter diagonal (better shaped pieces).
     const other = s[(lone + 1) % 3];
@@ -163,7 +163,7 @@ export function cutByPlane(g: CutGeometry, ids: ArrayLike<number>, axis: number,
  * The vertex where edge (a, b) crosses the plane: one per vertex pair (a seam's two sides
  * each get their own, with their own attributes), one geometric id per canonical pair.
  */
-function cutPoint(g: CutGeometry, byVertices: PairTable, byPoint: PairTable, a: number, b: number, axis: number, k: number): number {
+function cutPoint(g: CutGeometry, byVertices: PairTable, byPoint: PairTable, a: number, b: number, axis: number, k: number, roots?: CutRoots): number {
   const known = byVertices.get(a, b);
   if (known >= 0) return known;
   // Canonical order: from the lower geometric id (ties cannot happen: the ends are on opposite sides).
@@ -178,6 +178,7 @@ function cutPoint(g: CutGeometry, byVertices: PairTable, byPoint: PairTable, a: 
   for (let i = 0; i < n; i++) A[m * n + i] = A[lo * n + i] + t * (A[hi * n + i] - A[lo * n + i]);
   g.tags[m] = g.tags[lo];
   g.canon[m] = byPoint.getOrAdd(g.canon[lo], g.canon[hi], m);
+  if (roots && g.canon[m] === m) roots.record(g.canon[lo], g.canon[hi], m, t);
   return m;
 }
 
@@ -191,4 +192,134 @@ function distanceSq(g: CutGeometry, a: number, b: number): number {
   const P = g.positions;
   const dx = P[a * 3] - P[b * 3], dy = P[a * 3 + 1] - P[b * 3 + 1], dz = P[a * 3 + 2] - P[b * 3 + 2];
   return dx * dx + dy * dy + dz * dz;
+}
+
+/**
+ * Where the cut points went, by the edge of the input they lie on ("root" edge), so that the
+ * edges that lie IN a splitting plane can be made conforming afterwards (`conformCuts`). Such an
+ * edge (a cut of an earlier plane, or an input edge there) is shared by triangles in the cells
+ * on both sides of that plane, and a later plane on one side cuts it there only: without the
+ * fix-up the other side keeps the whole edge against the pieces (a T-junction, which the
+ * rasteriser may open into a crack). Keyed by geometric ids; a sub-edge maps to its root.
+ */
+export class CutRoots {
+  private readonly rootOf = new PairTable(256);
+  private readonly points: Array<Array<{ t: number; v: number }>> = [];
+  /** Per root: geometric id -> parameter along the root (its ends 0 and 1 from the lower id). */
+  private readonly params: Array<Map<number, number>> = [];
+  private readonly lows: number[] = [];
+
+  /** Cut point m (a new geometric point, vertex m) at parameter t from `lo` on edge (lo, hi). */
+  record(lo: number, hi: number, m: number, t: number): void {
+    let r = this.rootOf.get(lo, hi);
+    let tRoot: number;
+    if (r < 0) {
+      r = this.points.length;
+      this.rootOf.getOrAdd(lo, hi, r);
+      this.points.push([]);
+      this.params.push(new Map([[lo, 0], [hi, 1]]));
+      this.lows.push(lo);
+      tRoot = t;
+    } else {
+      const p = this.params[r];
+      const tl = p.get(lo)!, th = p.get(hi)!;
+      tRoot = tl + t * (th - tl);
+    }
+    this.points[r].push({ t: tRoot, v: m });
+    this.params[r].set(m, tRoot);
+    this.rootOf.getOrAdd(lo, m, r);
+    this.rootOf.getOrAdd(m, hi, r);
+  }
+
+  /**
+   * The cut points strictly inside edge (u, v) (geometric ids) that are not on it yet, in order
+   * from u to v (vertex ids of the points), or null.
+   */
+  missing(u: number, v: number): number[] | null {
+    const r = this.rootOf.get(u, v);
+    if (r < 0) return null;
+    const p = this.params[r];
+    const tu = p.get(u), tv = p.get(v);
+    if (tu === undefined || tv === undefined) return null;
+    const lo = Math.min(tu, tv), hi = Math.max(tu, tv);
+    const inside = this.points[r].filter((q) => q.t > lo && q.t < hi).sort((a, b) => (tu < tv ? a.t - b.t : b.t - a.t));
+    const out: number[] = [];
+    let last = NaN;
+    for (const q of inside) if (q.t !== last) { out.push(q.v); last = q.t; }
+    return out.length ? out : null;
+  }
+}
+
+/**
+ * Makes the cut conforming along edges that lie in a splitting plane (see CutRoots): each
+ * triangle of `ids` with cut points inside its edges is replaced by pieces through them (a fan
+ * from the opposite corner when one edge has points, else from a new point at its centroid),
+ * with its own attributes interpolated at the shared positions. The pieces lie in the triangle,
+ * so they stay in its cell. Returns the new id list.
+ */
+export function conformCuts(g: CutGeometry, ids: Uint32Array, roots: CutRoots): Uint32Array {
+  const out: number[] = [];
+  const made = new Map<string, number>();
+  for (const t of ids) {
+    const v = [g.indices[t * 3], g.indices[t * 3 + 1], g.indices[t * 3 + 2]];
+    const extra = [0, 1, 2].map((k) => roots.missing(g.canon[v[k]], g.canon[v[(k + 1) % 3]]));
+    const withPoints = extra.filter((e) => e !== null).length;
+    if (withPoints === 0) { out.push(t); continue; }
+    // The boundary polygon, corner k followed by the points on edge (k, k+1).
+    const ring: number[] = [];
+    const corner: number[] = [];
+    for (let k = 0; k < 3; k++) {
+      corner.push(ring.length);
+      ring.push(v[k]);
+      const a = v[k], b = v[(k + 1) % 3];
+      for (const q of extra[k] ?? []) ring.push(pointOnEdge(g, made, a, b, q));
+    }
+    const emit = (a: number, b: number, c: number): void => {
+      if (samePoint(g, a, b) || samePoint(g, b, c) || samePoint(g, a, c)) return;
+      out.push(g.addTriangle(a, b, c));
+    };
+    const n = ring.length;
+    if (withPoints === 1) {
+      const k = extra.findIndex((e) => e !== null);
+      // Fan from the corner opposite edge k: ring positions from corner k to corner k+1.
+      const apex = v[(k + 2) % 3];
+      const from = corner[k], to = k === 2 ? n : corner[k + 1];
+      for (let i = from; i < to; i++) emit(apex, ring[i], ring[(i + 1) % n]);
+    } else {
+      const c = g.addVertex();
+      const A = g.attributes, m = g.attributeCount;
+      for (let i = 0; i < 3; i++) g.positions[c * 3 + i] = (g.positions[v[0] * 3 + i] + g.positions[v[1] * 3 + i] + g.positions[v[2] * 3 + i]) / 3;
+      for (let i = 0; i < m; i++) A[c * m + i] = (A[v[0] * m + i] + A[v[1] * m + i] + A[v[2] * m + i]) / 3;
+      g.tags[c] = g.tags[v[0]];
+      g.canon[c] = c;
+      for (let i = 0; i < n; i++) emit(c, ring[i], ring[(i + 1) % n]);
+    }
+  }
+  return Uint32Array.from(out);
+}
+
+/**
+ * A vertex at cut point q's exact position on edge (a, b) of this triangle, with this side's
+ * attributes (always a new one: a seam twin or the other object must not borrow q's normal).
+ */
+function pointOnEdge(g: CutGeometry, made: Map<string, number>, a: number, b: number, q: number): number {
+  const key = a < b ? `${a},${b},${q}` : `${b},${a},${q}`;
+  const known = made.get(key);
+  if (known !== undefined) return known;
+  const m = g.addVertex();
+  const P = g.positions;
+  for (let i = 0; i < 3; i++) P[m * 3 + i] = P[q * 3 + i];
+  // Parameter along (a, b) by the largest coordinate difference (the point is on the edge).
+  let axis = 0, best = -1;
+  for (let i = 0; i < 3; i++) {
+    const d = Math.abs(P[b * 3 + i] - P[a * 3 + i]);
+    if (d > best) { best = d; axis = i; }
+  }
+  const s = (P[q * 3 + axis] - P[a * 3 + axis]) / (P[b * 3 + axis] - P[a * 3 + axis]);
+  const A = g.attributes, n = g.attributeCount;
+  for (let i = 0; i < n; i++) A[m * n + i] = A[a * n + i] + s * (A[b * n + i] - A[a * n + i]);
+  g.tags[m] = g.tags[a];
+  g.canon[m] = g.canon[q];
+  made.set(key, m);
+  return m;
 }
