@@ -247,7 +247,13 @@ describe('octosortOptions', () => {
       countKeepsRayTest: false,
       outside: 'auto',
       outsideSlots: 2,
+      scope: 'object',
+      leafTriangles: undefined,
+      scenePrepare: 'intersections',
     });
+    expect(octosortOptions({ scope: 'scene', leafTriangles: '2048' })).toMatchObject({ scope: 'scene', leafTriangles: 2048 });
+    expect(() => octosortOptions({ scope: 'world' })).toThrow(/scope=world is not one of object, scene/);
+    expect(() => octosortOptions({ leafTriangles: 0 })).toThrow(/leafTriangles/);
   });
 
   it('parses the values front ends pass and names bad ones', () => {
