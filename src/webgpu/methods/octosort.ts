@@ -211,6 +211,9 @@ export const webGpuOctosortMethod: WebGpuMethodDescriptor = {
   description: 'The eight precomputed orders and the outside orders; per frame the planned passes, clipped with clip distances where the device has them.',
   create: (ctx, options: MethodOptions = {}) => {
     const { format, ...rest } = options;
-    return new WebGpuOctosortMethod(ctx, octosortOptions(rest), targetFormat({ format }));
+    const o = octosortOptions(rest);
+    // Scene-scale octosort (core/scene-tree) has a WebGL2 drawer only so far.
+    if (o.scope === 'scene') throw new Error('octosort: scope=scene is not available on WebGPU yet (use the WebGL2 method)');
+    return new WebGpuOctosortMethod(ctx, o, targetFormat({ format }));
   },
 };
