@@ -6,7 +6,7 @@ import { parseViewSpec } from '../src/core/view';
 import { writePng } from '../src/io/png';
 import { oneOf, parseAlpha, parseFlags, parseSize, UsageError } from './args';
 import { HeadlessSession } from './headless';
-import { parseOptionValue } from '../src/methods/method-spec';
+import { parseMethodSpec, parseOptionValue } from '../src/methods/method-spec';
 import { sceneFields } from './scene-arg';
 
 export const RENDER_USAGE = `octosort render [--method ID] [--scene default|NAME|FILE] [--view test:FRAME|orbit:YAW,PITCH,DIST]
@@ -28,8 +28,10 @@ export function methodOptions(values: string[]): Record<string, string | number 
 
 export function renderRequestFromFlags(f: Record<string, unknown>): RenderRequest {
   const [width, height] = parseSize(String(f.size ?? '512x512'));
+  // `--method octosort:scope=scene` as the benchmark takes it; --option adds to (and overrides) its options.
+  const spec = parseMethodSpec(String(f.method ?? 'none'));
   return {
-    method: String(f.method ?? 'none'),
+    method: spec.id,
     ...sceneFields(String(f.scene ?? 'default')),
     view: (() => {
       try {
@@ -44,8 +46,8 @@ export function renderRequestFromFlags(f: Record<string, unknown>): RenderReques
     background: oneOf<BackgroundName>('background', String(f.background ?? 'dark'), ['dark', 'light']),
     shading: oneOf('shading', String(f.shading ?? 'lit'), ['lit', 'position'] as const),
     load: f.load === undefined ? 1 : Math.max(1, Number(f.load)),
-    methodOptions: methodOptions((f.option as string[] | undefined) ?? []),
-    prepare: oneOf('prepare', String(f.prepare ?? 'none'), SPLIT_MODES),
+    methodOptions: { ...spec.options, ...methodOptions((f.option as string[] | undefined) ?? []) },
+    prepare: oneOf('prepare', String(f.prepare ?? spec.prepare ?? 'none'), SPLIT_MODES),
   };
 }
 
