@@ -56,6 +56,16 @@ export interface OctosortOptions {
    * Unsplit meshes are drawn the same either way.
    */
   raster: 'neutral' | 'retess';
+  /**
+   * 'object' (default): each object's own orders, objects by their centres. 'scene': one
+   * kd-tree partition of the whole static scene (core/scene-tree), exact across objects
+   * (WebGL2 only so far).
+   */
+  scope: 'object' | 'scene';
+  /** scope=scene: the partition's leaf size in triangles (default DEFAULT_LEAF_TRIANGLES). */
+  leafTriangles: number | undefined;
+  /** scope=scene: the preprocessing of the whole scene before partitioning (SceneTreeOptions.prepare). */
+  scenePrepare: 'none' | 'long' | 'intersections' | 'all';
 }
 
 /** How a mesh keeps its outside orders (see OctosortOptions.outside). */
@@ -87,6 +97,8 @@ export function octosortOptions(o: OptionValues = {}): OctosortOptions {
   if (!Number.isInteger(slots) || slots < 1 || slots > OUTSIDE_ORDER_COUNT) throw new Error(`octosort: option outsideSlots=${o.outsideSlots} is not an integer in 1..${OUTSIDE_ORDER_COUNT}`);
   const margin = o.clipMarginPx === undefined ? 0.25 : Number(o.clipMarginPx);
   if (!Number.isFinite(margin) || margin < 0) throw new Error(`octosort: option clipMarginPx=${o.clipMarginPx} is not a number >= 0`);
+  const leaf = o.leafTriangles === undefined ? undefined : Number(o.leafTriangles);
+  if (leaf !== undefined && !(Number.isInteger(leaf) && leaf >= 1)) throw new Error(`octosort: option leafTriangles=${o.leafTriangles} is not an integer >= 1`);
   return {
     clip: pick('clip', ['auto', 'distance', 'discard'] as const, 'auto'),
     multiDraw: pick('multiDraw', ['auto', 'on', 'off'] as const, 'auto'),
@@ -99,5 +111,8 @@ export function octosortOptions(o: OptionValues = {}): OctosortOptions {
     outside: pick('outside', ['auto', 'on', 'slots', 'off'] as const, 'auto'),
     outsideSlots: slots,
     raster: pick('raster', ['neutral', 'retess'] as const, 'neutral'),
+    scope: pick('scope', ['object', 'scene'] as const, 'object'),
+    leafTriangles: leaf,
+    scenePrepare: pick('scenePrepare', ['none', 'long', 'intersections', 'all'] as const, 'intersections'),
   };
 }

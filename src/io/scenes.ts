@@ -4,6 +4,7 @@ import type { Scene } from '../core/scene';
 import { BUILTIN_MODELS, generateBuiltin, parseBuiltinName } from '../core/scenes/builtins';
 import { defaultScene, singleModelScene } from '../core/scenes/default-scene';
 import { STRESS_KINDS, stressModel, type StressKind } from '../core/scenes/stress';
+import { assemblyScene } from '../core/scenes/assembly-scene';
 import { subdivideModel } from '../core/subdivide';
 import { loadModelFile } from './load';
 import { loadSuzanne } from './suzanne';
@@ -17,8 +18,11 @@ import './draco-vite';
  */
 export const DEFAULT_SCENE = 'default';
 
+/** Nested, touching and interpenetrating parts (core/scenes/assembly-scene.ts): where only octosort:scope=scene is exact. */
+export const ASSEMBLY_SCENE = 'assembly';
+
 export function sceneNames(): string[] {
-  return [DEFAULT_SCENE, ...Object.keys(BUILTIN_MODELS)];
+  return [DEFAULT_SCENE, ASSEMBLY_SCENE, ...Object.keys(BUILTIN_MODELS)];
 }
 
 const cache = new Map<string, Promise<Model>>();
@@ -63,6 +67,12 @@ export async function loadScene(name: string, file?: SceneFile, options: SceneOp
     return defaultScene({ sphere, sponge, teapot, suzanne });
   }
   if (name.startsWith(STRESS_PREFIX)) return singleModelScene(prepare(stressSceneModel(name)));
+  if (name === ASSEMBLY_SCENE) {
+    const [sponge, sphere, teapot, bunny] = (
+      await Promise.all(['sponge', 'sphere', 'teapot', 'bunny'].map((n) => loadBuiltinModel(n)))
+    ).map(prepare);
+    return assemblyScene({ sponge, sphere, teapot, bunny });
+  }
   return singleModelScene(prepare(await loadBuiltinModel(name)));
 }
 

@@ -14,3 +14,5 @@ export { DrawPlan, OctosortDrawer } from './drawer';
 export { OCTOSORT_PIECE_FRAGMENT_CHUNK, OCTOSORT_PIECE_VERTEX_CHUNK, PIECE_VERTEX_LAYOUT, interleavePieceVertices } from './pieces';
 export type { MultiDrawExtension, OctosortFeatureOptions, OctosortFeatures } from './features';
 export { OctosortFeatureError, octosortFeatures } from './features';
+export type { SceneDrawOptions, SceneDrawerOptions, SceneDrawView } from './scene-drawer';
+export { SCENE_VERTEX_FLOATS, SceneDrawPlan, SceneDrawer, sceneVertexData } from './scene-drawer';

@@ -248,7 +248,13 @@ describe('octosortOptions', () => {
       outside: 'auto',
       outsideSlots: 2,
       raster: 'neutral',
+      scope: 'object',
+      leafTriangles: undefined,
+      scenePrepare: 'intersections',
     });
+    expect(octosortOptions({ scope: 'scene', leafTriangles: '2048' })).toMatchObject({ scope: 'scene', leafTriangles: 2048 });
+    expect(() => octosortOptions({ scope: 'world' })).toThrow(/scope=world is not one of object, scene/);
+    expect(() => octosortOptions({ leafTriangles: 0 })).toThrow(/leafTriangles/);
   });
 
   it('parses the values front ends pass and names bad ones', () => {
