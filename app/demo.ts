@@ -5,6 +5,8 @@ import { DEFAULT_GPU_BUDGET_BYTES } from '../src/methods/gpu-budget';
 import type { GlContext } from '../src/gl/context';
 import { GpuTimer } from '../src/gl/timer';
 import { availability, getMethod } from '../src/methods/registry';
+import { OctosortMethod } from '../src/methods/octosort';
+import { piecesOf } from '../src/methods/piece-mesh';
 import { CameraRig } from './camera/rig';
 import { InputTracker } from './camera/input';
 import { CompareOverlay } from './compare-overlay';
@@ -140,6 +142,19 @@ export class Demo {
   /** Which orders each shown model arrived with, built in the loading worker (for tests). */
   prebuiltOrders(): Array<{ name: string; fixed: boolean; outside: boolean }> {
     return (this.pipeline.scene?.scene.objects ?? []).map((o) => ({ name: o.name, fixed: !!(o.model.fixedOrders ?? o.model.orderRanks), outside: !!(o.model.outsideOrders ?? o.model.outsideRanks) }));
+  }
+
+  /**
+   * Per shown object: whether its model carries its split's pieces (PreparedModel.pieces) and
+   * whether the method draws it from them, raster-neutrally (octosort only; tests).
+   */
+  rasterNeutral(): Array<{ name: string; pieces: boolean; drawnAsPieces: boolean }> {
+    const method = this.pipeline.method;
+    return (this.pipeline.scene?.objects ?? []).map((o) => ({
+      name: o.mesh.model.name,
+      pieces: piecesOf(o.mesh.model) !== null,
+      drawnAsPieces: method instanceof OctosortMethod && method.drawsPieces(o.mesh),
+    }));
   }
 
   /** The budget's estimate for the scene and methods shown, beside the bytes they hold (tests). */

@@ -58,7 +58,8 @@ function parseInWorker(worker: Worker, job: LoadJob, what: string, onProgress: (
 
 /**
  * Each distinct model split (when `prepare` asks) and given its orders by octosort/worker.
- * The parsed arrays are transferred to the worker and come back as the prepared mesh.
+ * The parsed arrays are transferred to the worker and come back as the prepared mesh (and,
+ * when split, as the unsplit mesh of its pieces).
  */
 async function withOrders(scene: Scene, orders: OctosortWorker, prepare: SplitMode, what: string, onProgress: (p: LoadProgress) => void): Promise<Scene> {
   const done = new Map<Model, Model>();
@@ -82,6 +83,9 @@ async function withOrders(scene: Scene, orders: OctosortWorker, prepare: SplitMo
         ...(r.orders.orders.indices ? { fixedOrders: r.orders.orders as FixedOrders } : { orderRanks: r.orders.orders }),
         ...(r.orders.outside ? (r.orders.outside.indices ? { outsideOrders: r.orders.outside as OutsideOrders } : { outsideRanks: r.orders.outside as OutsideRanks }) : {}),
         ...(r.split ? { split: r.split } : {}),
+        // The split's pieces (PreparedModel.pieces): method octosort draws each as its source
+        // triangle (raster-neutral), as it does for a scene split on the page by loadScene.
+        ...(r.pieces && r.sourceTriangles ? { pieces: { original: { ...r.pieces.original, bounds: o.model.mesh.bounds }, source: r.sourceTriangles, reference: r.pieces.reference } } : {}),
       };
       done.set(o.model, model);
     }

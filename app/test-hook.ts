@@ -28,6 +28,8 @@ export interface DemoTestHook {
   /** The budget's estimate for what is shown, and what the scene and methods hold. */
   gpuEstimate(): { estimate: number; held: number } | null;
   prebuiltOrders(): ReturnType<Demo['prebuiltOrders']>;
+  /** Per shown object: split pieces carried, and drawn from them (raster-neutral). */
+  rasterNeutral(): ReturnType<Demo['rasterNeutral']>;
   /** The menu's method entries as shown: value, text, and whether disabled. */
   menuMethods(): Array<{ id: string; text: string; disabled: boolean; title: string }>;
   /** WebGPU: the last frame's pixels (rows top down, base64) or null; destroying the device (a loss). */
@@ -49,6 +51,7 @@ export function installTestHook(demo: Demo, notices: Notices): void {
     frameCount: () => demo.loop.frames,
     stats: () => demo.stats.snapshot(performance.now()),
     prebuiltOrders: () => demo.prebuiltOrders(),
+    rasterNeutral: () => demo.rasterNeutral(),
     setCameraMode: (mode) => (CAMERA_MODES as readonly string[]).includes(mode) && demo.change('camera', mode),
     change: (key, value) => demo.change(key as never, value as never),
     gpuBytes: () => demo.gpuBytes,

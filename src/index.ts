@@ -46,7 +46,7 @@ export {
 } from './core/orders';
 
 // Preprocessing and orders in one step (what the worker runs)
-export type { MeshInput, PrepareOrdersOptions, PreparedOrders } from './core/prepare-orders';
+export type { MeshInput, PrepareOrdersOptions, PreparedOrders, PreparedPieces } from './core/prepare-orders';
 export { prepareOrders } from './core/prepare-orders';
 export type { SplitMode, SplitReport, PrepareMeshOptions, PreparedMesh } from './core/split/index';
 export { prepareMesh } from './core/split/index';

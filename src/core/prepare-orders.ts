@@ -29,9 +29,23 @@ export interface PreparedOrders {
   readonly indices: Uint32Array;
   /** For each triangle drawn, the input triangle it came from (null when nothing was split). */
   readonly sourceTriangles: Uint32Array | null;
+  /**
+   * What drawing the split raster-neutrally needs beside `sourceTriangles` (null when nothing
+   * was split): the unsplit mesh (the input's own arrays, with the normals the split used) and
+   * each drawn triangle's 3 corners in its source triangle's reference coordinates (6 float64
+   * per triangle, PreparedMesh.reference). With them `rasterNeutralGeometry` (octosort) draws
+   * each piece as its source triangle, so coverage stays the unsplit mesh's exactly.
+   */
+  readonly pieces: PreparedPieces | null;
   readonly orders: MeshOrders;
   /** What the preprocessing did (null for 'none'). */
   readonly split: SplitReport | null;
+}
+
+/** The unsplit mesh and the corner reference coordinates of a split (PreparedOrders.pieces). */
+export interface PreparedPieces {
+  readonly original: { readonly positions: Float32Array; readonly normals: Float32Array; readonly indices: Uint32Array };
+  readonly reference: Float64Array;
 }
 
 /**
@@ -53,7 +67,7 @@ export function prepareOrders(input: MeshInput, options: PrepareOrdersOptions = 
     if (!Number.isFinite(input.positions[i])) throw new RangeError(`octosort: position value ${input.positions[i]} at ${i} (vertex ${Math.floor(i / 3)}) is not finite`);
   }
   let positions = input.positions, indices = input.indices, normals = input.normals ?? null;
-  let sourceTriangles: Uint32Array | null = null, split: SplitReport | null = null;
+  let sourceTriangles: Uint32Array | null = null, split: SplitReport | null = null, pieces: PreparedPieces | null = null;
   if (mode !== 'none') {
     progress('prepare', 0);
     const mesh: Mesh = { positions, indices, normals: normals ?? computeVertexNormals(positions, indices), bounds: computeBounds(positions) };
@@ -63,10 +77,11 @@ export function prepareOrders(input: MeshInput, options: PrepareOrdersOptions = 
     normals = prepared.mesh.normals;
     split = prepared.report;
     sourceTriangles = prepared.mesh === mesh ? null : prepared.source;
+    if (prepared.mesh !== mesh) pieces = { original: { positions: mesh.positions, normals: mesh.normals, indices: mesh.indices }, reference: prepared.reference };
     progress('prepare', 1);
   }
   progress('orders', 0);
   const orders = buildMeshOrders({ positions, indices }, options);
   progress('orders', 1);
-  return { positions, normals, indices, sourceTriangles, orders, split };
+  return { positions, normals, indices, sourceTriangles, pieces, orders, split };
 }

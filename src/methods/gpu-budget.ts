@@ -1,6 +1,7 @@
 import { indexBytesFor } from '../core/mesh';
 import type { Scene } from '../core/scene';
 import { VERTEX_STRIDE } from '../gl/vertex-array';
+import { piecesOf } from './piece-mesh';
 import { getMethod } from './registry';
 import type { MeshSize, MethodOptions } from './types';
 
@@ -11,7 +12,8 @@ import type { MeshSize, MethodOptions } from './types';
  *
  * What is counted: each distinct model's shared vertex buffer (24 bytes per vertex, position and
  * normal) and stored-order index buffer (3 indices per triangle, 2 or 4 bytes each), plus what
- * each method allocates per mesh (MethodDescriptor.meshBytes: orders, soups). Size-dependent
+ * each method allocates per mesh (MethodDescriptor.meshBytes: orders, soups, the piece vertex
+ * stream of a split mesh drawn raster-neutrally). Size-dependent
  * render targets are not counted (a few bytes per pixel, independent of the mesh).
  */
 export const DEFAULT_GPU_BUDGET_BYTES = 2 * 1024 ** 3;
@@ -30,7 +32,8 @@ export function sceneMeshSizes(scene: Scene): MeshSize[] {
   for (const o of scene.objects) {
     if (seen.has(o.model)) continue;
     seen.add(o.model);
-    sizes.push({ triangles: o.model.mesh.indices.length / 3, vertices: o.model.mesh.positions.length / 3 });
+    const pieces = piecesOf(o.model);
+    sizes.push({ triangles: o.model.mesh.indices.length / 3, vertices: o.model.mesh.positions.length / 3, ...(pieces ? { pieces: pieces.source.length } : {}) });
   }
   return sizes;
 }

@@ -16,6 +16,7 @@ import octosortFrag from '../gl/shaders/octosort.frag?raw';
 import shadeFragmentGlsl from '../gl/shaders/shade-fragment.glsl?raw';
 import { OCTOSORT_FRAGMENT_CHUNK, OCTOSORT_VERTEX_CHUNK } from '../webgl/chunks';
 import { OctosortDrawer, type OutsideSlotsOption } from '../webgl/drawer';
+import { PIECE_VERTEX_LAYOUT } from '../webgl/pieces';
 import { octosortFeatures } from '../webgl/features';
 import { UNSORTED_PROGRAM } from './none';
 import { bindTarget } from './mesh-indices';
@@ -196,6 +197,11 @@ export class OctosortMethod implements TransparencyMethod {
     return counters;
   }
 
+  /** Whether a prepared mesh is drawn raster-neutrally, from its pieces (tests, the demo's hook). */
+  drawsPieces(mesh: GpuMesh): boolean {
+    return !!this.meshes.get(mesh)?.pieces;
+  }
+
   /** The drawer of a prepared mesh (tests look at its slots). */
   drawerOf(mesh: GpuMesh): OctosortDrawer | undefined {
     return this.meshes.get(mesh)?.drawer;
@@ -231,11 +237,16 @@ export const octosortMethod: MethodDescriptor = {
   unavailableReason: (_caps: Capabilities) => null,
   create: (ctx, options) => new OctosortMethod(ctx, octosortOptions(options)),
   // The drawer's one index buffer: 8 octant orders, then all 18 outside orders or the slots.
-  meshBytes: ({ triangles, vertices }, options) => {
+  // A split mesh drawn raster-neutrally (prepare(): pieceMeshOrders, PieceVertices) indexes
+  // its piece stream of 3 vertices per piece instead, and holds that stream: 3 vertices of
+  // PIECE_VERTEX_LAYOUT per piece (216 bytes).
+  meshBytes: ({ triangles, vertices, pieces }, options) => {
     const o = octosortOptions(options);
-    const bytes = indexBytesFor(vertices);
+    const neutral = o.raster === 'neutral' && (pieces ?? 0) > 0;
+    const bytes = indexBytesFor(neutral ? 3 * triangles : vertices);
     const residency = outsideResidency(o.outside, triangles, bytes);
     const extra = residency === 'all' ? OUTSIDE_ORDER_COUNT : residency === 'slots' ? o.outsideSlots : 0;
-    return (OCTANTS + extra) * 3 * triangles * bytes;
+    const stream = neutral ? triangles * 3 * PIECE_VERTEX_LAYOUT.floats * 4 : 0;
+    return (OCTANTS + extra) * 3 * triangles * bytes + stream;
   },
 };

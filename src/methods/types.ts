@@ -7,6 +7,11 @@ import type { GpuMesh } from '../gl/gpu-mesh';
 export interface MeshSize {
   readonly triangles: number;
   readonly vertices: number;
+  /**
+   * Pieces of the split the model carries (PreparedModel.pieces, one per triangle), which a
+   * raster-neutral draw streams as vertices of their own; absent when it carries none.
+   */
+  readonly pieces?: number;
 }
 
 /**

@@ -178,7 +178,7 @@ function storedBuilder(stored: StoredLists, where: string, fallback: OrderBuilde
     }
     const orders: MeshOrders = { vertexCount: V, triangleCount: T, bounds, orders: fixedOrdersFromTriangleOrders(mesh, octants), ...(outside ? { outside } : {}) };
     used();
-    const prepared: PreparedOrders = { positions: input.positions, normals: input.normals ?? null, indices: input.indices, sourceTriangles: null, orders, split: null };
+    const prepared: PreparedOrders = { positions: input.positions, normals: input.normals ?? null, indices: input.indices, sourceTriangles: null, pieces: null, orders, split: null };
     return prepared;
   };
 }

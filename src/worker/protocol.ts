@@ -28,6 +28,10 @@ export function resultTransferables(r: PreparedOrders): ArrayBuffer[] {
   const set = new Set<ArrayBufferLike>([r.positions.buffer, r.indices.buffer]);
   if (r.normals) set.add(r.normals.buffer);
   if (r.sourceTriangles) set.add(r.sourceTriangles.buffer);
+  if (r.pieces) {
+    const o = r.pieces.original;
+    set.add(o.positions.buffer).add(o.normals.buffer).add(o.indices.buffer).add(r.pieces.reference.buffer);
+  }
   addMeshOrdersBuffers(set, r.orders);
   return [...set] as ArrayBuffer[];
 }

@@ -77,6 +77,7 @@ describe('octosort/worker', () => {
   it('splits when asked (prepare=intersections), maps triangles to their sources, and can take the input arrays', async () => {
     const { client } = connected();
     const mesh = crossingGrids();
+    const input = crossingGrids();
     const stages: string[] = [];
     const r = await client.build(mesh, { prepare: 'intersections', outside: 'off', transferInput: true, onProgress: (s, f) => stages.push(`${s}:${f}`) });
     expect(mesh.positions.byteLength).toBe(0); // transferred
@@ -88,6 +89,24 @@ describe('octosort/worker', () => {
     expect(r.orders.outside).toBeUndefined();
     expect(r.normals?.length).toBe(r.positions.length);
     expect(stages).toEqual(['prepare:0', 'prepare:1', 'orders:0', 'orders:1']);
+    // The pieces of a raster-neutral draw come back too: the unsplit mesh (the transferred
+    // input, with the normals the split used) and 6 reference coordinates per drawn triangle.
+    expect(r.pieces?.original.positions).toEqual(input.positions);
+    expect(r.pieces?.original.indices).toEqual(input.indices);
+    expect(r.pieces?.original.normals.length).toBe(input.positions.length);
+    expect(r.pieces?.reference.length).toBe(2 * r.indices.length);
+    // Every corner of a drawn triangle lies in its source triangle (u, v >= 0, u + v <= 1).
+    const ref = r.pieces!.reference;
+    for (let i = 0; i < ref.length; i += 2) {
+      expect(Math.min(ref[i], ref[i + 1], 1 - ref[i] - ref[i + 1])).toBeGreaterThan(-1e-9);
+    }
+  });
+
+  it('sends no pieces back when nothing was split', async () => {
+    const { client } = connected();
+    const small = { positions: new Float32Array([0, 0, 0, 1, 0, 0, 0, 1, 0]), indices: new Uint32Array([0, 1, 2]) };
+    expect((await client.build(small, { prepare: 'all' })).pieces).toBeNull();
+    expect((await client.build(crossingGrids())).pieces).toBeNull();
   });
 
   it('runs several builds at once, each resolving with its own mesh', async () => {
