@@ -368,6 +368,8 @@ describe('demo page', () => {
     await open('?method=octosort&scene=teapot&prepare=none');
     await settle(2);
     const plain = (await demo<ReturnType<DemoTestHook['stats']>>('stats()')).triangles;
+    // Unsplit: no pieces, drawn as it is.
+    expect(await demo<ReturnType<DemoTestHook['rasterNeutral']>>('rasterNeutral()')).toEqual([{ name: 'teapot', pieces: false, drawnAsPieces: false }]);
     await s.page.evaluate(() => {
       const label = document.querySelector('.load-progress-label')!;
       const seen: string[] = ((window as unknown as { labels: string[] }).labels = []);
@@ -382,6 +384,9 @@ describe('demo page', () => {
     // The worker reports its splitting stage.
     const labels = await s.page.evaluate(() => (window as unknown as { labels: string[] }).labels);
     expect(labels.some((l) => /^Preprocessing teapot \(split both\)/.test(l))).toBe(true);
+    // The split's pieces came back from the worker: octosort draws it raster-neutrally, as
+    // the render page and the CLI do.
+    expect(await demo<ReturnType<DemoTestHook['rasterNeutral']>>('rasterNeutral()')).toEqual([{ name: 'teapot', pieces: true, drawnAsPieces: true }]);
     expect(s.errors).toEqual([]);
   });
 

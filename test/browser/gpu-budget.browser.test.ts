@@ -31,6 +31,18 @@ describe('the GPU memory budget', () => {
     }
   });
 
+  it('counts the piece stream of a split mesh drawn raster-neutrally (prepare=all)', async () => {
+    await s.open('/index.html?scene=teapot&method=octosort&prepare=all');
+    await idle();
+    expect(await demo<Array<{ drawnAsPieces: boolean }>>('rasterNeutral()')).toMatchObject([{ drawnAsPieces: true }]);
+    const split = await demo<{ estimate: number; held: number }>('gpuEstimate()');
+    expect(split.estimate).toBe(split.held);
+    // The other methods draw the split mesh as it is: no piece stream.
+    expect(await change('method', 'sort')).toBe(true);
+    const sorted = await demo<{ estimate: number; held: number }>('gpuEstimate()');
+    expect(sorted.estimate).toBe(sorted.held);
+  });
+
   it('refuses a scene over the budget with what it needs and what to try, and keeps the previous one', async () => {
     await s.open('/index.html?scene=sphere&method=octosort&gpuBudget=64');
     await idle();
