@@ -4,6 +4,8 @@
 // as postMessage does.
 import { describe, expect, it } from 'vitest';
 import { buildMeshOrders, MeshOrdersBudgetError, meshOrdersBuildBytes, orderIndexData } from '../../src/core/mesh-orders';
+import { computeBounds, computeVertexNormals, type Model } from '../../src/core/mesh';
+import { prepareForOrdering } from '../../src/core/prepared-model';
 import { OctosortWorker, OctosortWorkerError, type WorkerLike } from '../../src/worker/client';
 import { serveOrderRequests, type WorkerScopeLike } from '../../src/worker/serve';
 
@@ -100,6 +102,21 @@ describe('octosort/worker', () => {
     for (let i = 0; i < ref.length; i += 2) {
       expect(Math.min(ref[i], ref[i + 1], 1 - ref[i] - ref[i + 1])).toBeGreaterThan(-1e-9);
     }
+  });
+
+  it('returns the pieces that prepareForOrdering (loadScene: the CLI, the render page) gives the same mesh', async () => {
+    const { client } = connected();
+    const grids = crossingGrids();
+    const normals = computeVertexNormals(grids.positions, grids.indices);
+    const model = { name: 'grids', mesh: { ...grids, normals, bounds: computeBounds(grids.positions) } } as unknown as Model;
+    const onPage = prepareForOrdering(model, 'all');
+    const r = await client.build({ ...grids, normals }, { prepare: 'all' });
+    expect(onPage.pieces).toBeDefined();
+    expect(r.indices).toEqual(onPage.mesh.indices);
+    expect(r.positions).toEqual(onPage.mesh.positions);
+    expect(r.sourceTriangles).toEqual(onPage.pieces!.source);
+    expect(r.pieces!.reference).toEqual(onPage.pieces!.reference);
+    expect(r.pieces!.original.normals).toEqual(normals);
   });
 
   it('sends no pieces back when nothing was split', async () => {
