@@ -4,6 +4,7 @@
 import { DEFAULT_GPU_BUDGET_BYTES } from '../src/methods/gpu-budget';
 import type { GlContext } from '../src/gl/context';
 import { GpuTimer } from '../src/gl/timer';
+import { parseMethodSpec } from '../src/methods/method-spec';
 import { availability, getMethod } from '../src/methods/registry';
 import { CameraRig } from './camera/rig';
 import { InputTracker } from './camera/input';
@@ -29,6 +30,20 @@ export interface DemoWebGpu {
   reason: string | null;
 }
 
+/**
+ * Method specs the menu offers beside the plain method ids: the same `ID:KEY=VALUE` text the
+ * CLI's --method and the benchmark take, created through the same parser (Pipeline.build), so
+ * `?method=octosort:scope=scene` in the URL works too.
+ */
+const METHOD_VARIANTS: readonly string[] = ['octosort:scope=scene'];
+
+/** A variant is available where its method is; its description names what the options change. */
+function variantChoice(spec: string, ctx: GlContext): MethodChoice {
+  const { id } = parseMethodSpec(spec);
+  const d = getMethod(id);
+  return { id: spec, label: spec, reason: d.unavailableReason(ctx.caps), description: `${d.description} One kd-tree over the whole static scene: cells ordered back to front, exact across objects.` };
+}
+
 export class Demo {
   readonly settings: Settings;
   readonly rig = new CameraRig();
@@ -52,6 +67,7 @@ export class Demo {
   ) {
     this.methods = [
       ...availability(ctx.caps).map((a) => ({ ...a, description: getMethod(a.id).description })),
+      ...METHOD_VARIANTS.map((spec) => variantChoice(spec, ctx)),
       ...webGpuChoices(webgpu.view ? null : webgpu.reason ?? 'WebGPU is not available'),
     ];
     const runnable = this.methods.filter((m) => !m.reason).map((m) => m.id);

@@ -6,8 +6,9 @@ import type { Scene } from '../src/core/scene';
 import type { GlContext } from '../src/gl/context';
 import { GpuScene } from '../src/methods/gpu-scene';
 import { checkGpuBudget, DEFAULT_GPU_BUDGET_BYTES, estimateGpuBytes, type GpuEstimate } from '../src/methods/gpu-budget';
+import { parseMethodSpec } from '../src/methods/method-spec';
 import { createMethod } from '../src/methods/registry';
-import type { TransparencyMethod } from '../src/methods/types';
+import type { MethodOptions, TransparencyMethod } from '../src/methods/types';
 
 /** The exact per-fragment method: the compare view's reference. */
 export const GROUND_TRUTH = 'peel';
@@ -27,8 +28,11 @@ export class Pipeline {
     return this.gpuScene ? estimateGpuBytes(this.gpuScene.scene, this.methodsFor(this.methodId, !!this.reference)) : null;
   }
 
-  private methodsFor(id: string, withTruth: boolean): Array<{ id: string }> {
-    return withTruth ? [{ id }, { id: GROUND_TRUTH }] : [{ id }];
+  // `id` is a method spec (`octosort:scope=scene`), parsed as the CLI and the benchmark do, so
+  // the budget sees the options the method is built with.
+  private methodsFor(id: string, withTruth: boolean): Array<{ id: string; options?: MethodOptions }> {
+    const { id: base, options } = parseMethodSpec(id);
+    return withTruth ? [{ id: base, options }, { id: GROUND_TRUTH }] : [{ id: base, options }];
   }
 
   get scene(): GpuScene | null {
@@ -114,7 +118,9 @@ export class Pipeline {
   }
 
   private build(id: string, gpu: GpuScene): TransparencyMethod {
-    const m = createMethod(id, this.ctx);
+    const spec = parseMethodSpec(id);
+    if (spec.prepare) throw new Error(`method '${id}': prepare= is the demo's own Prepare setting, not part of the method`);
+    const m = createMethod(spec.id, this.ctx, spec.options);
     try {
       gpu.prepare(m);
       m.resize(this.width, this.height);

@@ -16,6 +16,8 @@ export interface StatsSnapshot {
   passes: number;
   drawCalls: number;
   triangles: number;
+  /** The last frame's method-specific counters (e.g. octosort:scope=scene's cells drawn and clipped), if any. */
+  extra: Record<string, number | string | boolean> | null;
   /** GPU bytes the method and the scene's meshes hold. */
   bytes: number;
 }
@@ -66,6 +68,7 @@ export class StatsAccumulator {
     this.last.passes = counters.passes;
     this.last.drawCalls = counters.drawCalls;
     this.last.triangles = counters.triangles;
+    this.last.extra = counters.extra;
     if (gpuQuerySubmitted) this.submitted++;
   }
 
@@ -93,6 +96,7 @@ export class StatsAccumulator {
       passes: this.last.passes,
       drawCalls: this.last.drawCalls,
       triangles: this.last.triangles,
+      extra: this.last.extra ? { ...this.last.extra } : null,
       bytes: this.bytes,
     };
   }

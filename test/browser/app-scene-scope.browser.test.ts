@@ -1,0 +1,83 @@
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { PNG } from 'pngjs';
+import { HeadlessSession } from '../../cli/headless';
+import type { DemoTestHook } from '../../app/test-hook';
+
+// The demo's menu entry for scene-scale octosort (issue 15): `octosort:scope=scene` is offered
+// beside the method ids, created through the method-spec parser the CLI and the benchmark use,
+// and the built-in `assembly` scene is in the scene list. Small viewport: SwiftShader.
+
+const VIEW = { width: 640, height: 400 };
+let s: HeadlessSession;
+
+beforeAll(async () => {
+  s = await HeadlessSession.start();
+  await s.page.setViewportSize(VIEW);
+});
+
+afterAll(async () => {
+  await s?.close();
+});
+
+type State = ReturnType<DemoTestHook['state']>;
+type Stats = ReturnType<DemoTestHook['stats']>;
+const demo = <T>(expr: string) => s.page.evaluate(`window.octosortDemo.${expr}`) as Promise<T>;
+
+async function settle(n: number): Promise<void> {
+  const start = await demo<number>('frameCount()');
+  // The first scope=scene frame builds the scene's tree on the page's thread (seconds here).
+  await s.page.waitForFunction((t) => (window as unknown as { octosortDemo: DemoTestHook }).octosortDemo.frameCount() >= t, start + n, { timeout: 90_000 });
+}
+
+/** Pixels right of the menu (x >= 310) whose colour differs by more than 6 (sum of RGB). */
+function differingPixels(a: PNG, b: PNG): number {
+  let n = 0;
+  for (let y = 0; y < a.height; y++) {
+    for (let x = 310; x < a.width; x++) {
+      const o = (y * a.width + x) * 4;
+      if (Math.abs(a.data[o] - b.data[o]) + Math.abs(a.data[o + 1] - b.data[o + 1]) + Math.abs(a.data[o + 2] - b.data[o + 2]) > 6) n++;
+    }
+  }
+  return n;
+}
+const screenshot = async (): Promise<PNG> => PNG.sync.read(await s.page.screenshot());
+const menuSelect = (name: string) => s.page.locator('#menu .lil-controller', { has: s.page.locator('.lil-name', { hasText: new RegExp(`^${name}$`) }) }).locator('select');
+
+describe('demo: octosort:scope=scene in the menu', () => {
+  it('lists the assembly scene and the scope=scene entry, renders it from the menu, and reports its counters', async () => {
+    await s.open('/index.html?method=octosort&scene=assembly&camera=orbit&alpha=0.5');
+    await s.page.waitForFunction(() => !(window as unknown as { octosortDemo: DemoTestHook }).octosortDemo.state().loading, null, { timeout: 90_000 });
+    await settle(2);
+    const before = await demo<State>('state()');
+    expect(before.scenes).toContain('assembly');
+    expect(before.settings.scene).toBe('assembly');
+    const entry = (await demo<Array<{ id: string; disabled: boolean }>>('menuMethods()')).find((m) => m.id === 'octosort:scope=scene');
+    expect(entry).toEqual(expect.objectContaining({ disabled: false }));
+    const objectStats = await demo<Stats>('stats()');
+    // scope=object draws the 4 parts one by one: no scene counters.
+    expect(objectStats.extra?.scope).toBeUndefined();
+    const objectImage = await screenshot();
+
+    await menuSelect('Method').selectOption('octosort:scope=scene');
+    await settle(3);
+    const after = await demo<State>('state()');
+    expect(after.settings.method).toBe('octosort:scope=scene');
+    expect(after.error).toBeNull();
+    const st = await demo<Stats>('stats()');
+    const x = st.extra!;
+    expect(x.scope).toBe('scene');
+    expect(x.cells as number).toBeGreaterThan(1);
+    expect(x.cellsDrawn as number).toBeGreaterThan(0);
+    expect(x.cellsDrawn as number).toBeLessThanOrEqual(x.cells as number);
+    // The orbit camera is outside the assembly: every drawn cell is one plain range, and a run
+    // of plain cells is one multi-draw call.
+    expect(x.clippedCells).toBe(0);
+    expect(st.triangles).toBeGreaterThan(0);
+    expect(st.triangles).toBeLessThanOrEqual(x.sceneTriangles as number);
+    expect(st.drawCalls).toBe(x.multiDraw ? 1 : x.cellsDrawn);
+    // The per-object order is visibly wrong on the assembly; the scene's order is not the same image.
+    expect(differingPixels(objectImage, await screenshot())).toBeGreaterThan(200);
+    await expect.poll(() => new URL(s.page.url()).searchParams.get('method')).toBe('octosort:scope=scene');
+    expect(s.errors).toEqual([]);
+  });
+});
