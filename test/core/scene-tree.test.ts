@@ -11,6 +11,8 @@ import { totalArea } from '../../src/core/split/index';
 import { compareImages, coverageMask } from '../../src/core/metrics';
 import { renderInOrder, renderReference, type ReferenceInput } from '../../src/core/reference/render';
 import type { Mat4, Vec3 } from '../../src/core/vec';
+import { insideViews } from '../../src/core/view';
+import { sceneDrawRanks } from '../support/scene-draw-ranks';
 
 const sphere = generateBuiltin('sphere');
 const bunny = generateBuiltin('bunny');
@@ -273,5 +275,25 @@ describe('scene tree: the assembly scene against the exact reference (CPU)', () 
     // Within 1/255 on at least 99.9% of the covered pixels; the object order visibly wrong.
     expect(sceneError.pctOver2).toBeLessThan(0.1);
     expect(objectError.pctOver8).toBeGreaterThan(1);
+  });
+
+  it('from inside, every fragment is drawn once and no two are out of order across cells or across passes of a cell', () => {
+    // An inside view of the bunny where the camera's cell and its neighbours are clipped and
+    // farther cells plain (insideViews(scene, 8, 11)[6], the worst of the 8 against peel).
+    const view = insideViews(scene, 8, 11)[6];
+    const cam = cameraForView(view, scene.radius, 1);
+    const vpm = mat4.multiply(mat4.create(), cam.projection, cam.view);
+    const plan = planScene(assembly, { camera: cam.eye, viewProjection: vpm });
+    expect(plan.clippedCells).toBeGreaterThan(1);
+    expect(plan.clippedCells).toBeLessThan(plan.count);
+    const r = sceneDrawRanks(assembly, plan, cam.eye, vpm, size);
+    expect(r.covered).toBe(size * size);
+    expect(r.notDrawn).toBe(0);
+    // The cell walk and the per-cell passes (octants clipped at the eye, outside orders for the
+    // region the eye is in) are exact: what is left is the fixed orders' centroid key within one
+    // pass (see docs/notes/issue-15.md), which this view does show.
+    expect(r.crossCell).toBe(0);
+    expect(r.crossPass).toBe(0);
+    expect(r.samePass).toBeGreaterThan(0);
   });
 });
