@@ -79,6 +79,7 @@ export function sceneDrawRanks(tree: SceneTree, plan: ScenePlan, eye: ArrayLike<
     fragTri.fill(t, f0, frags.count);
   }
   const inv = mat4.invert(mat4.create(), viewProjection as unknown as mat4);
+  if (!inv) throw new Error("sceneDrawRanks: the view-projection matrix is singular");
   const rank = new Float64Array(frags.count);
   const passOf = new Int32Array(frags.count);
   const world = vec4.create(), ndc = vec4.create();
