@@ -80,4 +80,13 @@ describe('demo: octosort:scope=scene in the menu', () => {
     await expect.poll(() => new URL(s.page.url()).searchParams.get('method')).toBe('octosort:scope=scene');
     expect(s.errors).toEqual([]);
   });
+
+  it('starts from the URL with the spec', async () => {
+    await s.open('/index.html?method=octosort:scope=scene&scene=assembly&camera=orbit');
+    await s.page.waitForFunction(() => !(window as unknown as { octosortDemo: DemoTestHook }).octosortDemo.state().loading, null, { timeout: 90_000 });
+    await settle(2);
+    expect((await demo<State>('state()')).settings.method).toBe('octosort:scope=scene');
+    expect((await demo<Stats>('stats()')).extra?.scope).toBe('scene');
+    expect(s.errors).toEqual([]);
+  });
 });
