@@ -1,7 +1,7 @@
 // Baked files (OCTOSORT_fixed_orders) on the GPU path, headless Chromium (SwiftShader): the
 // benchmark and the render page draw them with the file's orders (no order building), with
 // the same work and the same image as the unbaked file; a split bake (prepare=all) draws the
-// image of the in-memory split.
+// image of the in-memory split drawn re-tessellated.
 import { mkdtempSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
@@ -74,9 +74,9 @@ describe('the render page with a baked file', () => {
     background: 'dark',
     shading: 'lit',
   };
-  const render = (path: string, method: string, prepare?: SplitMode, view = base.view): Promise<RenderResult> => {
+  const render = (path: string, method: string, prepare?: SplitMode, view = base.view, methodOptions?: RenderRequest['methodOptions']): Promise<RenderResult> => {
     const { scene, file } = parseBenchFlags(['--scene', path, '--out', dir]).config;
-    return s.render({ ...base, view, method, scene, ...(file ? { file } : {}), ...(prepare ? { prepare } : {}) });
+    return s.render({ ...base, view, method, scene, ...(file ? { file } : {}), ...(prepare ? { prepare } : {}), ...(methodOptions ? { methodOptions } : {}) });
   };
 
   it('prepare=none: the stored orders are used and the image equals the one of the unbaked file', async () => {
@@ -93,10 +93,12 @@ describe('the render page with a baked file', () => {
     expect(s.errors).toEqual([]);
   });
 
-  it('a split bake (prepare=all) draws the image of the in-memory split', async () => {
+  // A baked file stores the split triangles, not the source triangle of each piece, so it is
+  // drawn re-tessellated; the in-memory split is drawn raster-neutrally by default, hence retess.
+  it('a split bake (prepare=all) draws the image of the in-memory split (re-tessellated)', async () => {
     for (const view of [base.view, { kind: 'orbit' as const, yaw: 120, pitch: 10, distance: 2.4 }]) {
       const b = await render(splitPath, 'octosort', undefined, view);
-      const m = await render(objPath, 'octosort', 'all', view);
+      const m = await render(objPath, 'octosort', 'all', view, { raster: 'retess' });
       expect(b.info.objects.map((o) => o.orders)).toEqual(['baked']);
       expect(m.info.objects[0].split!.trianglesOut).toBeGreaterThan(m.info.objects[0].split!.trianglesIn); // the grids were cut
       // The bake leaves out the split's zero-area pieces (they cover no pixel): a few fewer.
