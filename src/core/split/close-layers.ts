@@ -38,6 +38,8 @@ export interface CloseLayerOptions {
    * (order-risk.ts). Default false here (the rule alone); prepareMesh turns it on.
    */
   readonly onlyAtRisk?: boolean;
+  /** With onlyAtRisk: also count the outside orders' risk (order-risk.ts). Default false. */
+  readonly riskOutside?: boolean;
 }
 
 export interface CloseLayerResult {
@@ -79,7 +81,7 @@ function longestEdgeLengths(p: Float32Array, ix: Uint32Array): Float64Array {
  * be flagged query, so a mesh that is fine everywhere costs one tree and a scan.
  */
 export function flagCloseLayers(p: Float32Array, ix: Uint32Array, factor: number, minEdge: number, minFacing: number,
-  onlyAtRisk = false): { flags: Uint8Array; flagged: number; pairsMeasured: number; safePairs: number } {
+  onlyAtRisk = false, riskOutside = false): { flags: Uint8Array; flagged: number; pairsMeasured: number; safePairs: number } {
   const n = ix.length / 3;
   const L = longestEdgeLengths(p, ix);
   const flags = new Uint8Array(n);
@@ -101,7 +103,7 @@ export function flagCloseLayers(p: Float32Array, ix: Uint32Array, factor: number
   // cheapest lower bound of the distance, and it rejects the ring of triangles just beyond
   // the adjacent ones on a smooth surface, the bulk of the candidates.
   // (The bound holds for any centre whose radius is measured from it, so float32 centroids do.)
-  const risk = onlyAtRisk ? new OrderRisk(p, ix) : null;
+  const risk = onlyAtRisk ? new OrderRisk(p, ix, { outside: riskOutside }) : null;
   const cen = risk ? risk.centroids : triangleCentroids({ positions: p, indices: ix }), rad = new Float64Array(n);
   for (let t = 0; t < n; t++) {
     let r = 0;
@@ -295,7 +297,7 @@ export function splitCloseLayers(positions: Float32Array, normals: Float32Array,
   const splitFlag = new Uint8Array(indices.length / 3);
   let rounds = 0, pairsMeasured = 0, safePairs = 0;
   while (rounds < options.maxRounds) {
-    const f = flagCloseLayers(pos, idx, options.factor, options.minEdge, options.minFacing, options.onlyAtRisk ?? false);
+    const f = flagCloseLayers(pos, idx, options.factor, options.minEdge, options.minFacing, options.onlyAtRisk ?? false, options.riskOutside ?? false);
     pairsMeasured += f.pairsMeasured;
     safePairs += f.safePairs;
     if (f.flagged === 0) break;

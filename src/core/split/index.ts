@@ -46,6 +46,12 @@ export interface PrepareMeshOptions {
    * unconditional rules (every long edge, every close coarse pair), for comparison.
    */
   readonly splitOnlyAtRisk?: boolean;
+  /**
+   * With splitOnlyAtRisk: also split where one of the 18 outside orders (a camera outside the
+   * box in a face or edge region, OctosortOptions.outside) can draw a pair wrong for a camera
+   * in its region (order-risk.ts). Default false: the octant orders only.
+   */
+  readonly riskOutsideOrders?: boolean;
 }
 
 export interface CloseLayerSettings {
@@ -167,7 +173,7 @@ export function prepareMesh(mesh: Mesh, options: PrepareMeshOptions): PreparedMe
   if (doLong && atRisk) {
     medianEdge = medianEdgeLength(positions, indices);
     longLimit = (options.longEdgeFactor ?? DEFAULT_LONG_EDGE_FACTOR) * medianEdge;
-    const r = splitLongAtRisk(positions, normals, indices, longLimit, options.maxLongRounds ?? 32, ref);
+    const r = splitLongAtRisk(positions, normals, indices, longLimit, options.maxLongRounds ?? 32, ref, { outside: options.riskOutsideOrders ?? false });
     if (r.indices !== indices) source = r.origin;
     ref = r.ref ?? ref;
     ({ positions, normals, indices } = r);
@@ -198,6 +204,7 @@ export function prepareMesh(mesh: Mesh, options: PrepareMeshOptions): PreparedMe
     const r = splitCloseLayers(positions, normals, indices, {
       factor: close.factor, maxRounds: close.rounds, minFacing: close.minFacing,
       minEdge: close.minEdgeOfMedian * defaultCloseMinEdge(positions, indices), onlyAtRisk: atRisk,
+      riskOutside: options.riskOutsideOrders ?? false,
     }, ref);
     closeSafePairs = r.safePairs;
     if (r.indices !== indices && r.rounds > 0) {

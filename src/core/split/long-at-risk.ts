@@ -12,7 +12,7 @@
 
 import { buildBvh, queryBox, triangleBoxes, weldByPosition } from './bvh';
 import { bisectTriangles } from './long-edges';
-import { OrderRisk } from './order-risk';
+import { OrderRisk, type OrderRiskOptions } from './order-risk';
 
 export interface LongAtRiskResult {
   readonly positions: Float32Array;
@@ -56,19 +56,20 @@ function sharedCorners(canon: Uint32Array, ix: Uint32Array, t: number, u: number
  * neighbours are skipped (no split separates them), everything else is tested exactly.
  * Returns the flags and how many long triangles there were.
  */
-export function flagLongAtRisk(p: Float32Array, ix: Uint32Array, limit: number): { flags: Uint8Array; flagged: number; long: number } {
+export function flagLongAtRisk(p: Float32Array, ix: Uint32Array, limit: number, riskOptions: OrderRiskOptions = {}): { flags: Uint8Array; flagged: number; long: number } {
   const n = ix.length / 3;
   const flags = new Uint8Array(n);
   const long: number[] = [];
   for (let t = 0; t < n; t++) if (longestEdge(p, ix, t) > limit) long.push(t);
   if (long.length === 0) return { flags, flagged: 0, long: 0 };
-  const risk = new OrderRisk(p, ix);
+  const risk = new OrderRisk(p, ix, riskOptions);
   const canon = weldByPosition(p);
   const boxes = triangleBoxes(p, ix);
-  // Grown by the L1 radius, rounded outward (float32 boxes must never shrink the bound).
+  // Grown by the L1 radius (times the outside orders' reach factor when they are tested), rounded
+  // outward (float32 boxes must never shrink the bound).
   const ids: number[] = [];
   for (let t = 0; t < n; t++) {
-    const r = risk.radius[t] * (1 + 1e-6);
+    const r = risk.radius[t] * risk.reachFactor * (1 + 1e-6);
     if (!(r > 0)) continue;
     ids.push(t);
     for (let k = 0; k < 3; k++) {
@@ -99,7 +100,7 @@ export function flagLongAtRisk(p: Float32Array, ix: Uint32Array, limit: number):
 }
 
 export function splitLongAtRisk(positions: Float32Array, normals: Float32Array, indices: Uint32Array,
-  limit: number, maxRounds: number, ref?: Float64Array): LongAtRiskResult {
+  limit: number, maxRounds: number, ref?: Float64Array, riskOptions: OrderRiskOptions = {}): LongAtRiskResult {
   let pos = positions, nrm = normals, idx = indices;
   let origin: Uint32Array = new Uint32Array(indices.length / 3);
   for (let t = 0; t < origin.length; t++) origin[t] = t;
@@ -108,7 +109,7 @@ export function splitLongAtRisk(positions: Float32Array, normals: Float32Array, 
   if (!(limit > 0)) return { positions, normals, indices, origin, split: 0, rounds, keptWhole, remaining, ...(ref ? { ref } : {}) };
   let R = ref;
   for (;;) {
-    const f = flagLongAtRisk(pos, idx, limit);
+    const f = flagLongAtRisk(pos, idx, limit, riskOptions);
     if (rounds === 0) keptWhole = f.long - f.flagged;
     if (f.flagged === 0) break;
     if (rounds >= maxRounds) { remaining = f.flagged; break; }
