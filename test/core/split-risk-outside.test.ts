@@ -6,6 +6,7 @@
 import { describe, expect, it } from 'vitest';
 import { computeBounds, computeVertexNormals, type Bounds, type Mesh } from '../../src/core/mesh';
 import { OUTSIDE_DIRECTIONS, OUTSIDE_MIN_RAY_COSINE, OUTSIDE_ORDER_COUNT, outsideDirection, outsideRayCosine } from '../../src/core/orders';
+import { generateBuiltin } from '../../src/core/scenes/builtins';
 import { seededRandom } from '../../src/core/scenes/stress';
 import { OrderRisk } from '../../src/core/split/order-risk';
 import { prepareMesh } from '../../src/core/split/index';
@@ -151,5 +152,17 @@ describe('order risk with the outside orders', () => {
     // Pairs that sampling shows an outside order really misorders while the octant test says safe.
     expect(outsideConfirmed).toBeGreaterThan(5);
     console.log(`[split-risk-outside] ${risky} at risk (${outsideOnly} by the outside orders only, ${outsideConfirmed} of them sampled wrong; ${confirmed} confirmed by sampling or the octant test), ${safe} safe`);
+  });
+});
+
+describe('growth with the outside orders counted', () => {
+  it('sphere and bunny: prepare=all still adds under 1%, and never fewer triangles than the octant rule', () => {
+    for (const name of ['sphere', 'bunny']) {
+      const m = generateBuiltin(name).mesh;
+      const octant = prepareMesh(m, { mode: 'all' }).report;
+      const both = prepareMesh(m, { mode: 'all', riskOutsideOrders: true }).report;
+      expect(both.trianglesOut / both.trianglesIn, name).toBeLessThan(1.01);
+      expect(both.trianglesOut, name).toBeGreaterThanOrEqual(octant.trianglesOut);
+    }
   });
 });
