@@ -8,7 +8,7 @@ import { computeBounds, computeVertexNormals, type Bounds, type Mesh } from '../
 import { OUTSIDE_DIRECTIONS, OUTSIDE_MIN_RAY_COSINE, OUTSIDE_ORDER_COUNT, outsideDirection, outsideRayCosine } from '../../src/core/orders';
 import { generateBuiltin } from '../../src/core/scenes/builtins';
 import { seededRandom } from '../../src/core/scenes/stress';
-import { OrderRisk } from '../../src/core/split/order-risk';
+import { OrderRisk, outsideConeContains } from '../../src/core/split/order-risk';
 import { prepareMesh } from '../../src/core/split/index';
 
 function mesh(positions: number[]): Mesh {
@@ -152,6 +152,41 @@ describe('order risk with the outside orders', () => {
     // Pairs that sampling shows an outside order really misorders while the octant test says safe.
     expect(outsideConfirmed).toBeGreaterThan(5);
     console.log(`[split-risk-outside] ${risky} at risk (${outsideOnly} by the outside orders only, ${outsideConfirmed} of them sampled wrong; ${confirmed} confirmed by sampling or the octant test), ${safe} safe`);
+  });
+});
+
+describe('the cone of view directions of each outside region', () => {
+  it('holds every ray the plan draws an outside order for, out to the 60-degree rim', () => {
+    // Rays from cameras the plan would draw order k for (outsideDirection, outsideRayCosine)
+    // to box points, the corners included (they give the flattest rays, on the rim).
+    const b: Bounds = { min: [-1, -1, -1], max: [1, 1, 1] };
+    const rand = seededRandom(5);
+    let rays = 0, nearRim = 0, outsideCircle = 0;
+    for (let k = 0; k < OUTSIDE_ORDER_COUNT; k++) {
+      const s = OUTSIDE_DIRECTIONS[k];
+      for (let tries = 0; tries < 2000; tries++) {
+        const c = [0, 1, 2].map((i) => s[i] === 0 ? -1 + 2 * rand() : -s[i] * (1 + 6 * rand() ** 2)) as V;
+        if (outsideDirection(b, c) !== k || outsideRayCosine(b, c, k) < OUTSIDE_MIN_RAY_COSINE) continue;
+        for (let j = 0; j < 4; j++) {
+          const p = [0, 1, 2].map(() => (rand() < 0.5 ? (rand() < 0.5 ? -1 : 1) : 2 * rand() - 1)) as V;
+          const d = sub(p, c);
+          expect(outsideConeContains(s, d), `region ${k}, ray ${d}`).toBe(true);
+          rays++;
+          if (dot(s, d) / Math.hypot(...d) < OUTSIDE_MIN_RAY_COSINE + 0.02) nearRim++;
+        }
+      }
+      // The cone is larger than the plan's set: directions past 60 degrees of a face are in it
+      // only off the tangent planes; one well past the rim is not.
+      const face = s.filter((x) => x !== 0).length === 1;
+      if (face) {
+        const i = s.findIndex((x) => x !== 0), j = (i + 1) % 3;
+        const d: V = [0, 0, 0]; d[i] = s[i]; d[j] = 2;
+        if (!outsideConeContains(s, d)) outsideCircle++;
+      }
+    }
+    expect(rays).toBeGreaterThan(2500);
+    expect(nearRim).toBeGreaterThan(12);
+    expect(outsideCircle).toBe(6);
   });
 });
 

@@ -106,6 +106,21 @@ const OUTSIDE_RISK_ORDERS: readonly RiskOrder[] = (() => {
 })();
 
 /**
+ * Whether view direction d lies in the cones the risk test uses for the outside order with
+ * sign vector s (OUTSIDE_DIRECTIONS), up to a relative tolerance: for tests that check the
+ * derivation against cameras the plan really draws that order for.
+ */
+export function outsideConeContains(s: readonly number[], d: readonly number[], tolerance = 1e-12): boolean {
+  for (const { key, cones } of OUTSIDE_RISK_ORDERS) {
+    const sign = key[0] === s[0] && key[1] === s[1] && key[2] === s[2] ? 1 : key[0] === -s[0] && key[1] === -s[1] && key[2] === -s[2] ? -1 : 0;
+    if (!sign) continue;
+    const e = -tolerance * Math.hypot(d[0], d[1], d[2]);
+    return cones.some((M) => [0, 1, 2].every((r) => sign * (M[r * 3] * d[0] + M[r * 3 + 1] * d[1] + M[r * 3 + 2] * d[2]) >= e));
+  }
+  throw new RangeError(`outside cone: ${s} is not an outside direction`);
+}
+
+/**
  * How much farther apart (L1) than the sum of their radii an outside-order pair can be and
  * still be misordered: along a cone direction |d|_1 <= (1 + 2a) s·d (face) or (1 + b) s·d
  * (edge), and s·(pN - pF) <= rN + rF as for the octants.
