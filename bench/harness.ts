@@ -3,19 +3,17 @@
 // on a fence: clientWaitSync's timeout is capped at 0), so wall time is the work of the
 // frame, not the display's 60 Hz. CPU time is the JS spent submitting; GPU time comes from
 // timer queries where EXT_disjoint_timer_query_webgl2 exists.
-import { base64ToBytes } from '../app/base64';
 import { addCounters, emptyCounters } from '../src/core/counters';
 import { fitDistance } from '../src/core/view';
 import { orbitCamera, testPathOrbit } from '../src/core/camera';
 import type { GlContext } from '../src/gl/context';
 import { GpuTimer } from '../src/gl/timer';
-import { loadScene } from '../src/io/scenes';
 import { GpuScene } from '../src/methods/gpu-scene';
 import { parseMethodSpec, type MethodSpec } from '../src/methods/method-spec';
-import type { SplitMode } from '../src/core/prepared-model';
 import { createMethod } from '../src/methods/registry';
 import { renderScene } from '../src/methods/render-scene';
 import type { Frame, TransparencyMethod } from '../src/methods/types';
+import { loadBenchScenes } from './bench-scenes';
 import { summarise } from './stats';
 import type { BenchConfig, BenchReport, BenchResult } from './types';
 
@@ -39,17 +37,7 @@ export async function runBenchmark(ctx: GlContext, canvas: HTMLCanvasElement, co
   canvas.height = config.height;
   const timer = new GpuTimer(ctx);
   const specs = config.methods.map(parseMethodSpec);
-  // One upload per preprocessing mode in use: `sort` and `sort:prepare=all` draw different meshes.
-  const scenes = new Map<SplitMode, { scene: GpuScene; splitMs: number }>();
-  // A file (a baked .glb above all) goes through the loader as a dropped file does.
-  const file = config.file ? { name: config.file.name, data: base64ToBytes(config.file.base64).buffer as ArrayBuffer } : undefined;
-  for (const mode of new Set(specs.map((s) => s.prepare ?? 'none'))) {
-    progress(`loading scene ${config.scene}${mode === 'none' ? '' : ` (prepare ${mode})`}`);
-    const t0 = performance.now();
-    const loaded = await loadScene(config.scene, file, { prepare: mode });
-    const splitMs = mode === 'none' ? 0 : performance.now() - t0;
-    scenes.set(mode, { scene: new GpuScene(ctx, loaded), splitMs });
-  }
+  const scenes = await loadBenchScenes(config, specs, (loaded) => new GpuScene(ctx, loaded), progress);
   const sceneOf = (spec: MethodSpec) => scenes.get(spec.prepare ?? 'none')!;
   // The unsplit scene (or the first one) defines the camera path and the reported triangle count.
   const scene = (scenes.get('none') ?? [...scenes.values()][0]).scene;

@@ -9,7 +9,6 @@ import { addCounters, emptyCounters, type FrameCounters } from '../src/core/coun
 import { orbitCamera, testPathOrbit } from '../src/core/camera';
 import type { SplitMode } from '../src/core/prepared-model';
 import { fitDistance } from '../src/core/view';
-import { loadScene } from '../src/io/scenes';
 import { parseMethodSpec, type MethodSpec } from '../src/methods/method-spec';
 import type { WebGpuContext } from '../src/webgpu/device';
 import { createWebGpuMethod } from '../src/webgpu/registry';
@@ -17,7 +16,7 @@ import { createTarget, renderWebGpuScene } from '../src/webgpu/render-scene';
 import { WebGpuScene } from '../src/webgpu/scene';
 import type { Frame, WebGpuMethod } from '../src/webgpu/types';
 import type { Progress } from './harness';
-import { base64ToBytes } from '../app/base64';
+import { loadBenchScenes, type BenchScene } from './bench-scenes';
 import { summarise } from './stats';
 import type { BenchConfig, BenchReport, BenchResult } from './types';
 
@@ -37,19 +36,11 @@ const yieldToBrowser = () => new Promise<void>((r) => setTimeout(r, 0));
 export async function runWebGpuBenchmark(ctx: WebGpuContext, config: BenchConfig, progress: Progress = () => {}): Promise<BenchReport> {
   const device = ctx.device;
   const specs = config.methods.map(parseMethodSpec);
-  const scenes = new Map<SplitMode, { scene: WebGpuScene; splitMs: number }>();
+  let scenes = new Map<SplitMode, BenchScene<WebGpuScene>>();
   const methods = new Map<string, { method: WebGpuMethod; prepare: BenchResult['prepare']; spec: MethodSpec }>();
   const target = createTarget(device, config.width, config.height);
-  // A file (a baked .glb above all) goes through the loader as in the WebGL2 harness.
-  const file = config.file ? { name: config.file.name, data: base64ToBytes(config.file.base64).buffer as ArrayBuffer } : undefined;
   try {
-    for (const mode of new Set(specs.map((s) => s.prepare ?? 'none'))) {
-      progress(`loading scene ${config.scene}${mode === 'none' ? '' : ` (prepare ${mode})`}`);
-      const t0 = performance.now();
-      const loaded = await loadScene(config.scene, file, { prepare: mode });
-      const splitMs = mode === 'none' ? 0 : performance.now() - t0;
-      scenes.set(mode, { scene: new WebGpuScene(device, loaded), splitMs });
-    }
+    scenes = await loadBenchScenes(config, specs, (loaded) => new WebGpuScene(device, loaded), progress);
     const sceneOf = (spec: MethodSpec) => scenes.get(spec.prepare ?? 'none')!;
     const scene = (scenes.get('none') ?? [...scenes.values()][0]).scene;
     for (const spec of specs) {
