@@ -16,7 +16,7 @@ import octosortFrag from '../gl/shaders/octosort.frag?raw';
 import shadeFragmentGlsl from '../gl/shaders/shade-fragment.glsl?raw';
 import { OCTOSORT_FRAGMENT_CHUNK, OCTOSORT_VERTEX_CHUNK } from '../webgl/chunks';
 import { OctosortDrawer, type OutsideSlotsOption } from '../webgl/drawer';
-import { PIECE_VERTEX_LAYOUT } from '../webgl/pieces';
+import { PIECE_STREAM_BYTES_PER_PIECE } from '../core/split/piece-stream';
 import { octosortFeatures } from '../webgl/features';
 import { UNSORTED_PROGRAM } from './none';
 import { SceneOctosortMethod } from './octosort-scene';
@@ -250,7 +250,7 @@ export const octosortMethod: MethodDescriptor = {
     const bytes = indexBytesFor(neutral ? 3 * triangles : vertices);
     const residency = outsideResidency(o.outside, triangles, bytes);
     const extra = residency === 'all' ? OUTSIDE_ORDER_COUNT : residency === 'slots' ? o.outsideSlots : 0;
-    const stream = neutral ? triangles * 3 * PIECE_VERTEX_LAYOUT.floats * 4 : 0;
+    const stream = neutral ? triangles * PIECE_STREAM_BYTES_PER_PIECE : 0;
     return (OCTANTS + extra) * 3 * triangles * bytes + stream;
   },
 };

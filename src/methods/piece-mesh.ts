@@ -1,7 +1,6 @@
 import type { Mesh } from '../core/mesh';
-import { buildMeshOrders, type MeshOrders } from '../core/mesh-orders';
-import type { PreparedModel } from '../core/prepared-model';
-import { pieceOrderInput, rasterNeutralGeometry } from '../core/split/piece-clip';
+import { rasterNeutralGeometry } from '../core/split/piece-clip';
+import { interleavePieceVertices, pieceMeshOrders, piecesOf, PIECE_VERTEX_LAYOUT } from '../core/split/piece-stream';
 import type { GlContext, Restorable } from '../gl/context';
 import { GpuBuffer } from '../gl/buffer';
 import { ATTRIB } from '../gl/program';
@@ -10,7 +9,7 @@ import shadeFragmentGlsl from '../gl/shaders/shade-fragment.glsl?raw';
 import pieceVert from '../gl/shaders/octosort-piece.vert?raw';
 import pieceFrag from '../gl/shaders/octosort-piece.frag?raw';
 import { OCTOSORT_FRAGMENT_CHUNK, OCTOSORT_VERTEX_CHUNK } from '../webgl/chunks';
-import { interleavePieceVertices, OCTOSORT_PIECE_FRAGMENT_CHUNK, OCTOSORT_PIECE_VERTEX_CHUNK, PIECE_VERTEX_LAYOUT } from '../webgl/pieces';
+import { OCTOSORT_PIECE_FRAGMENT_CHUNK, OCTOSORT_PIECE_VERTEX_CHUNK } from '../webgl/pieces';
 
 // Method octosort's raster-neutral drawing of a split mesh (option raster=neutral), as a user
 // of octosort/webgl's piece chunks: its own vertex stream (each piece as its source triangle)
@@ -24,25 +23,7 @@ export function pieceProgramSource(vertexPrelude: string): { vertex: string; fra
   };
 }
 
-/** The split a model carries, or null where it has none (drawn as it is). */
-export function piecesOf(model: PreparedModel): PreparedModel['pieces'] | null {
-  const p = model.pieces;
-  if (!p || p.source.length * 3 !== model.mesh.indices.length) return null;
-  return p;
-}
-
-/**
- * The orders of a raster-neutral draw: built from the split mesh unwelded (pieceOrderInput),
- * so index 3t + k is corner k of piece t, which is the piece vertex stream's numbering.
- * `outside` builds the 18 outside orders too.
- */
-export function pieceMeshOrders(split: Mesh, outside: boolean): { orders: MeshOrders; soup: Mesh } {
-  const input = pieceOrderInput(split);
-  const soup: Mesh = { positions: input.positions, normals: new Float32Array(0), indices: input.indices, bounds: input.bounds };
-  // The library's own builder (rank tables: the drawer gathers the index data at upload).
-  const orders = buildMeshOrders(soup, { outside: outside ? 'all' : 'off' });
-  return { orders, soup };
-}
+export { pieceMeshOrders, piecesOf };
 
 /**
  * The piece vertex stream on the GPU (PIECE_VERTEX_LAYOUT) and a vertex array over it, with

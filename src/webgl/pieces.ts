@@ -1,5 +1,3 @@
-import type { RasterNeutralGeometry } from '../core/split/piece-clip';
-import { PIECE_CLIP_FLOATS } from '../core/split/piece-clip';
 import pieceVertexChunk from './shaders/octosort-piece-vertex.glsl?raw';
 import pieceFragmentChunk from './shaders/octosort-piece-fragment.glsl?raw';
 
@@ -28,30 +26,6 @@ export const OCTOSORT_PIECE_VERTEX_CHUNK: string = pieceVertexChunk;
  */
 export const OCTOSORT_PIECE_FRAGMENT_CHUNK: string = pieceFragmentChunk;
 
-/**
- * Interleaved layout of `interleavePieceVertices`, in floats per vertex (72 bytes): position
- * (xyz) at 0, normal (xyz) at 3, then the piece's three edge tests (vec4 each) at 6, 10, 14,
- * the same on all three vertices of a piece (a flat varying takes the provoking vertex's).
- */
-export const PIECE_VERTEX_LAYOUT = { floats: 18, position: 0, normal: 3, edge0: 6, edge1: 10, edge2: 14 } as const;
-
-/**
- * One vertex buffer for a raster-neutral draw (PIECE_VERTEX_LAYOUT): 3 vertices per piece,
- * 216 bytes per piece.
- */
-export function interleavePieceVertices(g: RasterNeutralGeometry): Float32Array {
-  const n = g.positions.length / 3;
-  const L = PIECE_VERTEX_LAYOUT.floats;
-  if (g.normals.length !== n * 3 || g.planes.length !== (n / 3) * PIECE_CLIP_FLOATS) {
-    throw new RangeError(`raster-neutral geometry: ${n} vertices, ${g.normals.length / 3} normals and ${g.planes.length / PIECE_CLIP_FLOATS} pieces do not match`);
-  }
-  const out = new Float32Array(n * L);
-  for (let v = 0; v < n; v++) {
-    const o = v * L;
-    out.set(g.positions.subarray(v * 3, v * 3 + 3), o);
-    out.set(g.normals.subarray(v * 3, v * 3 + 3), o + 3);
-    const t = (v / 3) | 0;
-    out.set(g.planes.subarray(t * PIECE_CLIP_FLOATS, (t + 1) * PIECE_CLIP_FLOATS), o + 6);
-  }
-  return out;
-}
+// The stream's layout and builder live in core (shared with octosort/webgpu); re-exported here
+// as part of octosort/webgl's piece API.
+export { interleavePieceVertices, PIECE_VERTEX_LAYOUT } from '../core/split/piece-stream';

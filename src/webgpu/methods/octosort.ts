@@ -1,5 +1,5 @@
 import { emptyCounters, type FrameCounters } from '../../core/counters';
-import { narrowIndices } from '../../core/mesh';
+import { indexBytesFor, narrowIndices, type Bounds, type Mesh } from '../../core/mesh';
 import { ObjectMatrices } from '../../core/object-matrices';
 import { ALL_OUTSIDE_RESIDENT as ALL_RESIDENT, planObject, type OutsideLookup } from '../../core/octosort-plan';
 import { windowToRayMatrix } from '../../core/ray-matrix';
@@ -8,15 +8,16 @@ import { createOutsideOrderSource, type OutsideOrderSource } from '../../methods
 import { octosortOptions, outsideResidency, type OctosortOptions } from '../../core/octosort-options';
 import { fixedOrdersFor, OCTANTS, OUTSIDE_ORDER_COUNT, outsideOrdersFor, type FixedOrders } from '../../core/orders';
 import { ALL_CULLING, PassPlan, type PlanOptions } from '../../core/plan';
+import type { PreparedModel } from '../../core/prepared-model';
+import { pieceMeshOrders, piecesOf } from '../../core/split/piece-stream';
 import { createBufferWith } from '../buffers';
 import type { WebGpuContext } from '../device';
 import { DrawUniforms } from '../draw-uniforms';
 import type { WebGpuMesh } from '../mesh';
-import { meshPipeline, overTarget, specialise } from '../pipelines';
-import shadeWgsl from '../shaders/shade.wgsl?raw';
-import octosortWgsl from '../shaders/octosort.wgsl?raw';
+import { meshPipeline, overTarget } from '../pipelines';
 import type { Frame, MethodOptions, WebGpuMethod, WebGpuMethodDescriptor, WebGpuObject, WebGpuTarget } from '../types';
 import { plainPipeline, targetFormat } from './none';
+import { octosortMeshModule, piecePipelines, WebGpuPieceVertices } from './octosort-pieces';
 
 interface OrderedMesh {
   readonly orders: FixedOrders;
@@ -31,6 +32,10 @@ interface OrderedMesh {
   /** Where outside order k is (its order index), -1 when not resident; null: none kept. */
   readonly outside: OutsideLookup | null;
   readonly cache: OutsideOrderCache | null;
+  /** The orders' bounds (the plan's culling). */
+  readonly bounds: Bounds;
+  /** A split mesh drawn raster-neutrally: the piece vertex stream the orders index; else the mesh's own buffers. */
+  readonly pieces: WebGpuPieceVertices | null;
 }
 
 /**
@@ -45,6 +50,10 @@ interface OrderedMesh {
  * `outsideSlots` resident slots filled by the WebGL2 method's worker (outside-order-source.ts)
  * on first need through the same OutsideOrderCache (core/outside-order-cache.ts): the
  * residency rules are WebGL2's (core/octosort-options.ts `outsideResidency`).
+ *
+ * A mesh split by preprocessing (a PreparedModel with `pieces`) is drawn raster-neutrally by
+ * default (option `raster`, as WebGL2: octosort-pieces.ts): orders over the piece vertex stream
+ * (pieceMeshOrders, 3 vertices per piece) and the piece pipelines, for plain plans too.
  *
  * Counters are WebGL2's (passes, drawCalls, triangles, extra.octantPasses, ...): one draw
  * per pass, as WebGL2 without multi-draw.
@@ -61,6 +70,9 @@ export class WebGpuOctosortMethod implements WebGpuMethod {
   private readonly windowToRay = new Float32Array(9);
   private readonly meshes = new Map<WebGpuMesh, OrderedMesh>();
   private outsideSource: OutsideOrderSource | null = null;
+  /** The piece pipelines (raster-neutral split meshes); made on first need. */
+  private pieceDraw: { clipped: GPURenderPipeline; plain: GPURenderPipeline } | null = null;
+  private readonly format: GPUTextureFormat;
 
   constructor(private readonly ctx: WebGpuContext, private readonly options: OctosortOptions, format: GPUTextureFormat) {
     if (options.clip === 'distance' && !ctx.caps.clipDistances) throw new Error('octosort (WebGPU): clip=distance needs the clip-distances feature');
@@ -68,48 +80,67 @@ export class WebGpuOctosortMethod implements WebGpuMethod {
     this.planOptions = { ...ALL_CULLING, cullByBounds: options.cullByBounds, cullByFrustum: options.cullByFrustum, rangeLimit: options.rangeLimit };
     const device = ctx.device;
     this.draws = new DrawUniforms(device, 'octosort');
-    const code = specialise(`${shadeWgsl}\n${octosortWgsl}`, { clip: this.useClipDistance });
-    // enable directives must come first in a module: shade.wgsl has none, so move it up.
-    const ordered = code.includes('enable clip_distances;') ? `enable clip_distances;\n${code.replace('enable clip_distances;', '')}` : code;
-    const module = device.createShaderModule({ label: 'octosort', code: ordered });
+    this.format = format;
+    const module = octosortMeshModule(device, this.useClipDistance);
     this.clipped = meshPipeline(device, 'octosort', module, [this.draws.layout], format);
     this.plain = plainPipeline(device, this.draws, 'octosort', format);
   }
 
   get byteLength(): number {
     let n = this.draws.byteLength;
-    for (const m of this.meshes.values()) n += m.indices.size;
+    for (const m of this.meshes.values()) n += m.indices.size + (m.pieces?.byteLength ?? 0);
     return n;
   }
 
   prepare(mesh: WebGpuMesh): void {
     if (this.meshes.has(mesh)) return;
-    const orders = fixedOrdersFor(mesh.model);
+    const label = `octosort:${mesh.model.name}#${mesh.id}`;
+    const device = this.ctx.device;
+    const split = this.options.raster === 'neutral' ? piecesOf(mesh.model as PreparedModel) : null;
+    let orders: FixedOrders, outsideIndices: () => Uint32Array, orderMesh: Mesh, vertexCount: number, residency: ReturnType<typeof outsideResidency>;
+    let pieces: WebGpuPieceVertices | null = null;
+    if (split) {
+      // Orders over the piece vertex stream (3 vertices per piece), built as WebGL2's
+      // (pieceMeshOrders), expanded: this method uploads index data, not rank tables.
+      const T = mesh.model.mesh.indices.length / 3;
+      vertexCount = 3 * T;
+      residency = outsideResidency(this.options.outside, T, indexBytesFor(vertexCount));
+      const built = pieceMeshOrders(mesh.model.mesh, residency === 'all', 'expanded');
+      orders = built.orders.orders as FixedOrders;
+      const outsideOrders = built.orders.outside;
+      outsideIndices = () => outsideOrders!.indices!;
+      orderMesh = built.soup;
+      pieces = new WebGpuPieceVertices(device, label, split.original, mesh.model.mesh, split.source, split.reference);
+      this.pieceDraw ??= piecePipelines(device, this.draws, this.format, this.useClipDistance);
+    } else {
+      orders = fixedOrdersFor(mesh.model);
+      vertexCount = mesh.vertexCount;
+      residency = outsideResidency(this.options.outside, orders.triangleCount, indexBytesFor(vertexCount));
+      outsideIndices = () => outsideOrdersFor(mesh.model).indices;
+      orderMesh = mesh.model.mesh;
+    }
     const T = orders.triangleCount;
-    const bytes = mesh.vertexCount <= 65536 ? 2 : 4;
-    const residency = outsideResidency(this.options.outside, T, bytes);
+    const bytes = indexBytesFor(vertexCount);
     const stride = bytes === 2 && T % 2 === 1 ? 3 * T + 1 : 3 * T;
     const count = OCTANTS + (residency === 'all' ? OUTSIDE_ORDER_COUNT : residency === 'slots' ? this.options.outsideSlots : 0);
     const all = new Uint32Array(count * stride);
     for (let o = 0; o < OCTANTS; o++) all.set(orders.indices.subarray(o * 3 * T, (o + 1) * 3 * T), o * stride);
     if (residency === 'all') {
-      const outside = outsideOrdersFor(mesh.model).indices;
+      const outside = outsideIndices();
       for (let k = 0; k < OUTSIDE_ORDER_COUNT; k++) all.set(outside.subarray(k * 3 * T, (k + 1) * 3 * T), (OCTANTS + k) * stride);
     }
     // Free slots hold zeros (degenerate triangles); they are never drawn before filled.
-    const data = narrowIndices(all, mesh.vertexCount);
-    const device = this.ctx.device;
-    const label = `octosort:${mesh.model.name}#${mesh.id}:orders`;
-    const indices = createBufferWith(device, label, data, GPUBufferUsage.INDEX | GPUBufferUsage.COPY_DST);
+    const data = narrowIndices(all, vertexCount);
+    const indices = createBufferWith(device, `${label}:orders`, data, GPUBufferUsage.INDEX | GPUBufferUsage.COPY_DST);
     let outside: OutsideLookup | null = residency === 'all' ? ALL_RESIDENT : null;
     let cache: OutsideOrderCache | null = null;
     if (residency === 'slots') {
       const source = (this.outsideSource ??= createOutsideOrderSource());
       const c = new OutsideOrderCache(
         this.options.outsideSlots,
-        (k) => source.build(mesh.id, mesh.model.mesh, k),
+        (k) => source.build(mesh.id, orderMesh, k),
         (slot, order) => {
-          const narrow = narrowIndices(order, mesh.vertexCount);
+          const narrow = narrowIndices(order, vertexCount);
           // stride keeps the offset 4-byte aligned; an odd 16-bit length is padded with one index.
           const padded = narrow.length % 2 === 1 && bytes === 2 ? Uint16Array.from({ length: narrow.length + 1 }, (_, i) => narrow[i] ?? 0) : narrow;
           if (!this.ctx.lost) device.queue.writeBuffer(indices, (OCTANTS + slot) * stride * bytes, padded.buffer as ArrayBuffer, padded.byteOffset, padded.byteLength);
@@ -122,13 +153,14 @@ export class WebGpuOctosortMethod implements WebGpuMethod {
         return slot < 0 ? -1 : OCTANTS + slot;
       };
     }
-    this.meshes.set(mesh, { orders, indices, format: bytes === 2 ? 'uint16' : 'uint32', stride, outside, cache });
+    this.meshes.set(mesh, { orders, indices, format: bytes === 2 ? 'uint16' : 'uint32', stride, outside, cache, bounds: orderMesh.bounds, pieces });
   }
 
   release(mesh: WebGpuMesh): void {
     const m = this.meshes.get(mesh);
     if (!m) return;
     m.indices.destroy();
+    m.pieces?.destroy();
     m.cache?.dispose();
     this.outsideSource?.forget(mesh.id);
     this.meshes.delete(mesh);
@@ -146,7 +178,7 @@ export class WebGpuOctosortMethod implements WebGpuMethod {
       const m = this.meshes.get(o.mesh);
       if (!m) throw new Error(`octosort (WebGPU): mesh ${o.mesh.model.name} was not prepared`);
       const u = this.matrices.updateFor(frame, o);
-      const plan = planObject(u, o.mesh.model.mesh.bounds, m.orders, this.planOptions, this.plan, m.outside);
+      const plan = planObject(u, m.bounds, m.orders, this.planOptions, this.plan, m.outside);
       culledByBounds += plan.culledByBounds;
       culledByFrustum += plan.culledByFrustum;
       culledByRange += plan.culledByRange;
@@ -168,10 +200,12 @@ export class WebGpuOctosortMethod implements WebGpuMethod {
     const pass = overTarget(encoder, target.view, 'octosort');
     let current: GPURenderPipeline | null = null;
     for (const { o, m, offset, plain, passes } of planned) {
-      const pipeline = plain ? this.plain : this.clipped;
+      const pieceDraw = m.pieces ? this.pieceDraw : null;
+      const pipeline = pieceDraw ? (plain ? pieceDraw.plain : pieceDraw.clipped) : plain ? this.plain : this.clipped;
       if (pipeline !== current) pass.setPipeline((current = pipeline));
       pass.setBindGroup(0, group, [offset]);
-      o.mesh.setVertexBuffers(pass);
+      if (m.pieces) m.pieces.bind(pass);
+      else o.mesh.setVertexBuffers(pass);
       pass.setIndexBuffer(m.indices, m.format);
       for (const p of passes) {
         // firstInstance = the octant (octosort.wgsl); the plain pipeline ignores it.
@@ -195,6 +229,11 @@ export class WebGpuOctosortMethod implements WebGpuMethod {
       multiDraw: false,
     };
     return counters;
+  }
+
+  /** Whether a prepared mesh is drawn raster-neutrally, from its pieces (tests). */
+  drawsPieces(mesh: WebGpuMesh): boolean {
+    return !!this.meshes.get(mesh)?.pieces;
   }
 
   destroy(): void {

@@ -1,0 +1,87 @@
+// Method octosort on WebGPU drawing a split mesh raster-neutrally (option raster=neutral),
+// appended to shade.wgsl and octosort-octant.wgsl: the WGSL twin of octosort/webgl's piece
+// chunks (src/webgl/shaders/octosort-piece-vertex.glsl and -fragment.glsl) and of the CPU's
+// pieceKeeps (src/core/split/piece-clip.ts). Each piece is drawn as its source triangle (the
+// very same three vertices, so the rasteriser snaps and covers exactly what it covers
+// unsplit) at the piece's place in the order; the fragment stage discards what lies outside
+// the piece.
+//
+// Vertex buffer: interleavePieceVertices (core/split/piece-stream.ts, PIECE_VERTEX_LAYOUT):
+// position, normal, then the piece's three edge tests (a, b, c, w), the same on all three
+// vertices of a piece. Piece t is vertices 3t, 3t + 1, 3t + 2 (its source's corners A, B, C),
+// and with indexed drawing (base vertex 0) vertex_index is the index, so corner =
+// vertex_index % 3 gives the reference coordinates (u, v): (0,0), (1,0), (0,1) at A, B, C,
+// interpolated perspective-correct as WebGL2's smooth varying. Every piece of one source
+// interpolates the same (u, v) at a pixel (same triangle, same corner values, same clipping
+// within a pass), which is what makes the cut exact.
+//
+// Lines marked //#clip as in octosort.wgsl; the plain pipeline (single-pass objects, outside
+// orders) is built without them.
+//#clip enable clip_distances;
+
+struct PieceVertexIn {
+  @location(0) position: vec3f,
+  @location(1) normal: vec3f,
+  @location(2) edge0: vec4f,
+  @location(3) edge1: vec4f,
+  @location(4) edge2: vec4f,
+}
+
+struct PieceOut {
+  @builtin(position) position: vec4f,
+  @location(0) color: vec4f,
+  @location(1) @interpolate(flat) octant: u32,
+  @location(2) pieceRef: vec2f,
+  @location(3) @interpolate(flat) edge0: vec4f,
+  @location(4) @interpolate(flat) edge1: vec4f,
+  @location(5) @interpolate(flat) edge2: vec4f,
+//#clip   @builtin(clip_distances) clip: array<f32, 3>,
+}
+
+struct PieceIn {
+  @builtin(position) position: vec4f,
+  @location(0) color: vec4f,
+  @location(1) @interpolate(flat) octant: u32,
+  @location(2) pieceRef: vec2f,
+  @location(3) @interpolate(flat) edge0: vec4f,
+  @location(4) @interpolate(flat) edge1: vec4f,
+  @location(5) @interpolate(flat) edge2: vec4f,
+}
+
+@vertex
+fn vs_main(v: PieceVertexIn, @builtin(vertex_index) id: u32, @builtin(instance_index) octant: u32) -> PieceOut {
+  var out: PieceOut;
+  out.octant = octant;
+  out.color = shadeVertexPremult(v.position, v.normal);
+  out.position = transformVertex(v.position);
+  let corner = id % 3u;
+  out.pieceRef = vec2f(select(0.0, 1.0, corner == 1u), select(0.0, 1.0, corner == 2u));
+  out.edge0 = v.edge0;
+  out.edge1 = v.edge1;
+  out.edge2 = v.edge2;
+//#clip   let d = octantClipDistances(octant, v.position, out.position.w);
+//#clip   out.clip = array<f32, 3>(d.x, d.y, d.z);
+  return out;
+}
+
+// Keep where a u + b v + c > 0, or = 0 when w = 1 (pieceKeeps' rule). A source-boundary edge
+// is (0, 0, 1, 1): always kept, the rasteriser's own coverage decides. The two pieces on
+// either side of an internal cut hold the same float32 line with opposite signs (negation is
+// exact and rounding symmetric, so they evaluate exactly opposite values at the same (u, v)),
+// and only one of them keeps the tie: every fragment of the source is kept by exactly one piece.
+fn pieceEdgeKeeps(edge: vec4f, r: vec2f) -> bool {
+  let e = edge.x * r.x + edge.y * r.y + edge.z;
+  return e > 0.0 || (e == 0.0 && edge.w > 0.5);
+}
+
+@fragment
+fn fs_main(in: PieceIn) -> @location(0) vec4f {
+  let keeps = pieceEdgeKeeps(in.edge0, in.pieceRef) && pieceEdgeKeeps(in.edge1, in.pieceRef) && pieceEdgeKeeps(in.edge2, in.pieceRef);
+  if (!keeps) {
+    discard;
+  }
+  if (!octantRayKeeps(in.position, in.octant)) {
+    discard;
+  }
+  return in.color;
+}

@@ -1,0 +1,84 @@
+// WebGPU octosort draws a split mesh raster-neutrally, as the WebGL2 method does
+// (test/browser/split-raster-neutral.browser.test.ts is the WebGL2 side): with prepare=all
+// and raster=neutral (the default) each piece is drawn as its source triangle with the WGSL
+// piece test (octosort-piece.wgsl), so every pixel is covered exactly as often as by the
+// unsplit mesh. Count shading (each fragment adds 1/255 to red) shows it pixel by pixel; the
+// re-tessellated drawing (raster=retess) must differ somewhere at the same views, or the test
+// could not fail. Its image is then WebGL2's raster-neutral image of the same request.
+// SwiftShader on both (render.html and webgpu.html side by side in one browser).
+import { describe, expect, it } from 'vitest';
+import type { RenderRequest } from '../../app/render-api';
+import type { ViewSpec } from '../../src/core/view';
+import type { MethodOptions } from '../../src/methods/types';
+import { decodePixels } from '../support/browser';
+import { useWebGpuPages } from '../support/webgpu';
+import { agreement } from './compare';
+
+const { session, gpu } = useWebGpuPages();
+const SIZE = 256;
+
+// The WebGL2 test's views: two outside orbits (contours of the whole mesh, where the split's
+// new edge vertices bend the silhouette; single-pass or outside-order draws, the plain piece
+// pipeline) and one from inside the box (octant passes, clipped: the clipped piece pipeline).
+const VIEWS: ViewSpec[] = [
+  { kind: 'orbit', yaw: 30, pitch: 20, distance: 2.6 },
+  { kind: 'orbit', yaw: 200, pitch: -35, distance: 2.4 },
+  { kind: 'look', eye: [0.1, 0.05, 0.12], target: [1, 0.4, 0.3] },
+];
+
+async function counts(scene: string, view: ViewSpec, method: string, methodOptions: MethodOptions, prepare?: 'all'): Promise<Uint8Array> {
+  const r = await gpu().render({ scene, view, width: SIZE, height: SIZE, alpha: 1, background: 'dark', shading: 'count', method, methodOptions, prepare });
+  const p = decodePixels(r.pixels);
+  const red = new Uint8Array(SIZE * SIZE);
+  for (let i = 0; i < red.length; i++) red[i] = p[i * 4];
+  return red;
+}
+
+function differing(a: Uint8Array, b: Uint8Array): number {
+  let n = 0;
+  for (let i = 0; i < a.length; i++) if (a[i] !== b[i]) n++;
+  return n;
+}
+
+describe('WebGPU octosort, prepare=all, raster-neutral: fragment counts equal the unsplit mesh\'s', () => {
+  for (const scene of ['stress:boxes', 'stress:thin-shell', 'teapot']) {
+    it(`${scene}`, async () => {
+      let retessDiffers = 0, covered = 0;
+      for (const view of VIEWS) {
+        // The ray test applied in count mode too: each pixel then counts none's fragments exactly.
+        const opts = { countKeepsRayTest: true };
+        const plain = await counts(scene, view, 'none', {});
+        const neutral = await counts(scene, view, 'octosort', opts, 'all');
+        const retess = await counts(scene, view, 'octosort', { ...opts, raster: 'retess' }, 'all');
+        for (const c of plain) if (c) covered++;
+        expect(plain.reduce((m, c) => Math.max(m, c), 0)).toBeLessThan(255);
+        expect(differing(plain, neutral), `${scene} ${JSON.stringify(view)}`).toBe(0);
+        retessDiffers += differing(plain, retess);
+      }
+      expect(covered).toBeGreaterThan(1000);
+      // The re-tessellated mesh's new vertices snap on their own: some pixel counts change.
+      expect(retessDiffers).toBeGreaterThan(0);
+      expect((await gpu().status()).errors).toEqual([]);
+    });
+  }
+});
+
+describe('WebGPU octosort, prepare=all, raster-neutral: the image is WebGL2\'s', () => {
+  it('within 1/255 of WebGL2 octosort:prepare=all on every covered pixel, alpha 0.5 (teapot, thin shell)', async () => {
+    for (const scene of ['teapot', 'stress:thin-shell']) {
+      for (const view of [VIEWS[0], VIEWS[2]]) {
+        const req: RenderRequest = { scene, view, width: SIZE, height: SIZE, alpha: 0.5, background: 'dark', shading: 'position', method: 'octosort', prepare: 'all' };
+        const gl = await session().render(req);
+        const wg = await gpu().render(req);
+        const a = agreement(gl, wg);
+        const where = `${scene} ${JSON.stringify(view)} ${JSON.stringify(a)}`;
+        expect(a.covered, where).toBeGreaterThan(0.03 * a.pixels);
+        expect(a.coveredWithin, where).toBe(a.covered);
+        expect(wg.info.counters.triangles, where).toBe(gl.info.counters.triangles);
+        expect(wg.info.counters.extra?.octantPasses, where).toBe(gl.info.counters.extra?.octantPasses);
+      }
+    }
+    expect(session().errors).toEqual([]);
+    expect((await gpu().status()).errors).toEqual([]);
+  });
+});
