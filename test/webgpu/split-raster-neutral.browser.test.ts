@@ -82,3 +82,19 @@ describe('WebGPU octosort, prepare=all, raster-neutral: the image is WebGL2\'s',
     expect((await gpu().status()).errors).toEqual([]);
   });
 });
+
+describe('WebGPU octosort, prepare=all: the method\'s GPU bytes count the piece stream', () => {
+  it('raster=neutral holds 216 bytes per piece more than raster=retess (teapot)', async () => {
+    // Explicit raster options: method instances of their own (the page keeps one per method and
+    // options), so each holds the teapot's buffers alone.
+    const req: RenderRequest = { scene: 'teapot', view: VIEWS[0], width: 64, height: 64, alpha: 0.5, background: 'dark', shading: 'position', method: 'octosort', prepare: 'all' };
+    const neutral = await gpu().render({ ...req, methodOptions: { raster: 'neutral' } });
+    const retess = await gpu().render({ ...req, methodOptions: { raster: 'retess' } });
+    const pieces = neutral.info.objects[0].triangles;
+    // Measured split: 15,173 pieces; under 65,536 piece vertices both index the same 16-bit
+    // orders, so the piece stream is the whole difference.
+    expect(3 * pieces).toBeLessThanOrEqual(65536);
+    expect(pieces).toBeGreaterThan(10712);
+    expect(neutral.info.methodBytes - retess.info.methodBytes).toBe(216 * pieces);
+  });
+});
