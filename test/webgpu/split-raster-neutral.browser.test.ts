@@ -98,3 +98,20 @@ describe('WebGPU octosort, prepare=all: the method\'s GPU bytes count the piece 
     expect(neutral.info.methodBytes - retess.info.methodBytes).toBe(216 * pieces);
   });
 });
+
+describe('WebGPU octosort, prepare=all, raster-neutral, without clip-distances', () => {
+  it('the piece pipelines discard by the ray test and draw WebGL2 clip=discard\'s image (teapot, inside)', async () => {
+    const st = await gpu().restart(['clip-distances']);
+    expect(st.caps?.clipDistances).toBe(false);
+    const req: RenderRequest = { scene: 'teapot', view: VIEWS[2], width: SIZE, height: SIZE, alpha: 0.5, background: 'dark', shading: 'position', method: 'octosort', prepare: 'all' };
+    const wg = await gpu().render(req);
+    expect(wg.info.counters.extra?.clip).toBe('discard');
+    const gl = await session().render({ ...req, methodOptions: { clip: 'discard' } });
+    const a = agreement(gl, wg);
+    expect(a.covered, JSON.stringify(a)).toBeGreaterThan(0.03 * a.pixels);
+    expect(a.coveredWithin, JSON.stringify(a)).toBe(a.covered);
+    const back = await gpu().restart([]);
+    expect(back.caps?.clipDistances).toBe(true);
+    expect(back.errors).toEqual([]);
+  });
+});

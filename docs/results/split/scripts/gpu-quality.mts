@@ -6,6 +6,10 @@
 // the fragments rasterised per frame relative to an unsplit draw of the same view, on average).
 //   npx tsx docs/results/split/scripts/gpu-quality.mts OUT SIZE VIEWS SCENE...
 // e.g. OUT=/tmp/q 512 8 teapot stress:thin-shell ../shared/models/cow.obj
+// BACKEND=webgpu renders the methods with WebGPU (`octosort quality --backend webgpu`; the
+// truth stays WebGL2 peel of the unsplit mesh) and adds, per scene, WebGPU
+// octosort:prepare=all against WebGL2's (--truth webgl:octosort:prepare=all) at alpha 0.5 on
+// the Test path (agreement.jsonl).
 import { appendFileSync, mkdirSync } from 'node:fs';
 import { basename, join } from 'node:path';
 import { HeadlessSession } from '../../../../cli/headless';
@@ -23,6 +27,7 @@ const [out, size, views, ...scenes] = process.argv.slice(2);
 mkdirSync(out, { recursive: true });
 const n = Number(size);
 const METHODS = ['octosort', 'octosort:prepare=all', 'octosort:prepare=all/raster=retess'];
+const backend = process.env.BACKEND === 'webgpu' ? 'webgpu' : 'webgl';
 
 function area(m: Mesh, t: number): number {
   const p = m.positions, i = m.indices;
@@ -60,12 +65,23 @@ try {
         const r = await runQuality({
           methods: METHODS.map(parseMethodSpec), truth: parseMethodSpec('peel'), scene: sceneFields(scene), views: v,
           width: n, height: n, alpha, background: 'dark', shading: 'position', strips: 0,
-          out: join(out, 'runs'), prepare: 'none', cpuCheck: false,
+          out: join(out, 'runs'), prepare: 'none', cpuCheck: false, backend, truthBackend: 'webgl',
         }, session);
-        const row = { scene, alpha, views: v, renderer: r.renderer, s: (Date.now() - t0) / 1000, summary: r.summary.map((x) => ({ method: x.method, pctOver2: x.pctOver2, pctOver8: x.pctOver8, maxError: x.maxError })) };
+        const row = { scene, alpha, views: v, backend, renderer: r.renderer, methodRenderer: r.methodRenderer, s: (Date.now() - t0) / 1000, summary: r.summary.map((x) => ({ method: x.method, pctOver2: x.pctOver2, pctOver8: x.pctOver8, maxError: x.maxError })) };
         appendFileSync(join(out, 'quality.jsonl'), JSON.stringify(row) + '\n');
         console.log(scene, alpha, v, row.s.toFixed(0) + 's', row.summary.map((x) => `${x.method} ${x.pctOver2.toFixed(4)}`).join(' | '));
       }
+    }
+    if (backend === 'webgpu') {
+      const r = await runQuality({
+        methods: [parseMethodSpec('octosort:prepare=all')], truth: parseMethodSpec('octosort:prepare=all'), scene: sceneFields(scene), views,
+        width: n, height: n, alpha: 0.5, background: 'dark', shading: 'position', strips: 0,
+        out: join(out, 'runs'), prepare: 'none', cpuCheck: false, backend, truthBackend: 'webgl',
+      }, session);
+      const x = r.summary[0];
+      const row = { scene, alpha: 0.5, views, truth: r.truth, methodRenderer: r.methodRenderer, pctOver1: x.pctOver1, pctOver2: x.pctOver2, maxError: x.maxError, sameWorkViews: x.sameWorkViews };
+      appendFileSync(join(out, 'agreement.jsonl'), JSON.stringify(row) + '\n');
+      console.log(scene, 'webgpu vs webgl octosort:prepare=all', JSON.stringify(row));
     }
   }
 } finally {
