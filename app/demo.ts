@@ -162,9 +162,11 @@ export class Demo {
 
   /**
    * Per shown object: whether its model carries its split's pieces (PreparedModel.pieces) and
-   * whether the method draws it from them, raster-neutrally (octosort only; tests).
+   * whether the method draws it from them, raster-neutrally (octosort only, WebGL2's or,
+   * while a WebGPU method is shown, WebGPU's; tests).
    */
   rasterNeutral(): Array<{ name: string; pieces: boolean; drawnAsPieces: boolean }> {
+    if (isWebGpuMethod(this.settings.method) && this.webgpu.view) return this.webgpu.view.rasterNeutral();
     const method = this.pipeline.method;
     return (this.pipeline.scene?.objects ?? []).map((o) => ({
       name: o.mesh.model.name,

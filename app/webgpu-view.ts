@@ -6,9 +6,12 @@
 // Everything on the device is dropped on a loss and made again from the CPU scene after
 // `restore()`; the demo decides what to show meanwhile (it falls back to WebGL2).
 import type { FrameCounters } from '../src/core/counters';
+import type { PreparedModel } from '../src/core/prepared-model';
 import type { Scene } from '../src/core/scene';
+import { piecesOf } from '../src/core/split/piece-stream';
 import { parseMethodSpec, type MethodSpec } from '../src/methods/method-spec';
 import type { WebGpuContext } from '../src/webgpu/device';
+import { WebGpuOctosortMethod } from '../src/webgpu/methods/octosort';
 import { createWebGpuMethod, WEBGPU_METHODS } from '../src/webgpu/registry';
 import { createTarget, readTarget, renderWebGpuScene } from '../src/webgpu/render-scene';
 import { WebGpuScene } from '../src/webgpu/scene';
@@ -78,6 +81,19 @@ export class WebGpuView {
 
   show(on: boolean): void {
     this.canvas.hidden = !on;
+  }
+
+  /**
+   * Per object on the device: whether its model carries its split's pieces and whether the
+   * method draws it from them, raster-neutrally (WebGPU octosort only; the demo's test hook).
+   */
+  rasterNeutral(): Array<{ name: string; pieces: boolean; drawnAsPieces: boolean }> {
+    const method = this.method;
+    return (this.scene?.objects ?? []).map((o) => ({
+      name: o.mesh.model.name,
+      pieces: piecesOf(o.mesh.model as PreparedModel) !== null,
+      drawnAsPieces: method instanceof WebGpuOctosortMethod && method.drawsPieces(o.mesh),
+    }));
   }
 
   /** GPU bytes of the method and the scene's meshes on the WebGPU device. */

@@ -106,6 +106,22 @@ describe('demo with WebGPU (SwiftShader adapter)', () => {
     expect(s.errors).toEqual([]);
   });
 
+  it('WebGPU octosort draws prepare=all raster-neutrally, with WebGL2 octosort\'s image', async () => {
+    const d = demoOf(s);
+    await d.open('?method=octosort&camera=orbit&scene=teapot&prepare=all');
+    await s.page.waitForFunction(() => (window as unknown as { octosortDemo: DemoTestHook }).octosortDemo.rasterNeutral().some((o) => o.drawnAsPieces), null, { timeout: 60_000 });
+    await d.settle(3);
+    const glShot = await d.screenshot();
+    expect(await d.call<boolean>(`change('method', 'webgpu:octosort')`)).toBe(true);
+    await d.settle(3);
+    expect(await d.call<ReturnType<DemoTestHook['rasterNeutral']>>('rasterNeutral()')).toEqual([{ name: 'teapot', pieces: true, drawnAsPieces: true }]);
+    const a = agreement(glShot, await d.screenshot());
+    expect(a.lit).toBeGreaterThan(2000);
+    expect(a.within).toBeGreaterThanOrEqual(0.999);
+    expect((await d.state()).error).toBeNull();
+    expect(s.errors).toEqual([]);
+  });
+
   it('every WebGPU method renders; abuffer shows WebGL2 peel\'s image', async () => {
     const d = demoOf(s);
     await d.open('?method=peel&camera=orbit&scene=teapot');

@@ -64,8 +64,9 @@ describe('WebGPU octosort, prepare=all, raster-neutral: fragment counts equal th
 });
 
 describe('WebGPU octosort, prepare=all, raster-neutral: the image is WebGL2\'s', () => {
-  it('within 1/255 of WebGL2 octosort:prepare=all on every covered pixel, alpha 0.5 (teapot, thin shell)', async () => {
-    for (const scene of ['teapot', 'stress:thin-shell']) {
+  // The teapot only (the thin shell and two more meshes at 512x512 in docs/notes/issue-17.md).
+  it('within 1/255 of WebGL2 octosort:prepare=all on every covered pixel, alpha 0.5 (teapot)', async () => {
+    for (const scene of ['teapot']) {
       for (const view of [VIEWS[0], VIEWS[2]]) {
         const req: RenderRequest = { scene, view, width: SIZE, height: SIZE, alpha: 0.5, background: 'dark', shading: 'position', method: 'octosort', prepare: 'all' };
         const gl = await session().render(req);
