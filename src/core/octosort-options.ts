@@ -46,9 +46,10 @@ export interface OctosortOptions {
   /** Resident outside orders per mesh in 'slots' mode (1..18; default 2). */
   outsideSlots: number;
   /**
-   * How a mesh split by preprocessing (PreparedModel.pieces) is drawn (WebGL2 only):
+   * How a mesh split by preprocessing (PreparedModel.pieces) is drawn (WebGL2 and WebGPU):
    *   'neutral' each piece as its source triangle with a fragment test that keeps the piece's
-   *             part (core/split/piece-clip.ts, the piece chunks of octosort/webgl): coverage
+   *             part (core/split/piece-clip.ts; the piece chunks of octosort/webgl, WebGPU's
+   *             octosort-piece.wgsl; the stream of core/split/piece-stream.ts): coverage
    *             is the unsplit mesh's exactly, only the order changes; costs fragments (a
    *             source cut in k pieces is rasterised k times) and 216 bytes per piece.
    *   'retess'  the re-tessellated mesh as it is: every new vertex snaps to the rasteriser's
