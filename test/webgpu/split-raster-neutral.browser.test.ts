@@ -100,6 +100,28 @@ describe('WebGPU octosort, prepare=all: the method\'s GPU bytes count the piece 
   });
 });
 
+describe('WebGPU octosort, prepare=all, raster-neutral, outside orders in resident slots', () => {
+  it('the worker builds them over the piece stream: the image of all 18 resident (teapot, a face region)', async () => {
+    // On the +z axis outside the box: a face region, drawn with one outside order.
+    const req: RenderRequest = { scene: 'teapot', view: { kind: 'orbit', yaw: 0, pitch: 0, distance: 2.6 }, width: SIZE, height: SIZE, alpha: 0.5, background: 'dark', shading: 'position', method: 'octosort', prepare: 'all' };
+    const all = await gpu().render(req);
+    expect(all.info.counters.extra?.outsideObjects).toBe(1);
+    const slotted = { ...req, methodOptions: { outside: 'slots', outsideSlots: 1 } };
+    let later = await gpu().render(slotted);
+    // Built on first need (by the worker, from the piece soup): missing at first.
+    expect(later.info.counters.extra?.outsideMissing).toBeGreaterThan(0);
+    for (let i = 0; i < 50 && Number(later.info.counters.extra?.outsideMissing) > 0; i++) {
+      await new Promise((r) => setTimeout(r, 100));
+      later = await gpu().render(slotted);
+    }
+    expect(later.info.counters.extra?.outsideMissing).toBe(0);
+    expect(later.info.counters.extra?.outsideObjects).toBe(1);
+    const a = agreement(all, later, 0);
+    expect(a.covered, JSON.stringify(a)).toBeGreaterThan(0.03 * a.pixels);
+    expect(a.coveredWithin, JSON.stringify(a)).toBe(a.covered);
+  });
+});
+
 describe('WebGPU octosort, prepare=all, raster-neutral, without clip-distances', () => {
   it('the piece pipelines discard by the ray test and draw WebGL2 clip=discard\'s image (teapot, inside)', async () => {
     const st = await gpu().restart(['clip-distances']);
