@@ -4,7 +4,7 @@
 // (runQuality) in one browser session. Also the split's triangle growth and its raster-neutral
 // fragment cost (area-weighted: sum over pieces of the source's area / the unsplit mesh's area,
 // the fragments rasterised per frame relative to an unsplit draw of the same view, on average).
-//   npx tsx docs/results/split/scripts/gpu-quality.mts OUT SIZE VIEWS SCENE...
+//   [METHODS=m1,m2] npx tsx docs/results/split/scripts/gpu-quality.mts OUT SIZE VIEWS SCENE...
 // e.g. OUT=/tmp/q 512 8 teapot stress:thin-shell ../shared/models/cow.obj
 import { appendFileSync, mkdirSync } from 'node:fs';
 import { basename, join } from 'node:path';
@@ -22,7 +22,8 @@ import type { Mesh } from '../../../../src/core/mesh';
 const [out, size, views, ...scenes] = process.argv.slice(2);
 mkdirSync(out, { recursive: true });
 const n = Number(size);
-const METHODS = ['octosort', 'octosort:prepare=all', 'octosort:prepare=all/raster=retess'];
+// METHODS=a,b,c (env) replaces the default set, e.g. to leave the re-tessellated drawing out.
+const METHODS = process.env.METHODS?.split(',') ?? ['octosort', 'octosort:prepare=all', 'octosort:prepare=all/raster=retess'];
 
 function area(m: Mesh, t: number): number {
   const p = m.positions, i = m.indices;
