@@ -20,6 +20,8 @@ export interface RenderRequest {
   inline?: { radius: number; models: InlineModel[] };
   /** Preprocessing of every model for fixed orders (splitting); default 'none'. */
   prepare?: SplitMode;
+  /** With `prepare`: PrepareMeshOptions.riskOutsideOrders (absent: the split's default). */
+  riskOutsideOrders?: boolean;
   view: ViewSpec;
   width: number;
   height: number;
@@ -84,7 +86,7 @@ export interface RenderResult {
 }
 
 /** The fields of a request that choose the scene (and so its cache entry in the page). */
-export type SceneRequest = Pick<RenderRequest, 'scene' | 'file' | 'inline' | 'prepare'>;
+export type SceneRequest = Pick<RenderRequest, 'scene' | 'file' | 'inline' | 'prepare' | 'riskOutsideOrders'>;
 
 export interface SceneDescription {
   name: string;

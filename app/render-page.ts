@@ -25,14 +25,14 @@ const methods = new Map<string, TransparencyMethod>();
 
 function gpuScene(req: SceneRequest): Promise<GpuScene> {
   if (req.inline) return Promise.resolve(new GpuScene(ctx, inlineScene(req.inline)));
-  const key = `${req.file ? `file:${req.file.name}:${req.file.base64.length}` : req.scene}|${req.prepare ?? 'none'}`;
+  const key = `${req.file ? `file:${req.file.name}:${req.file.base64.length}` : req.scene}|${req.prepare ?? 'none'}|${req.riskOutsideOrders ?? ''}`;
   let s = scenes.get(key);
   if (!s) {
     const file = req.file ? { name: req.file.name, data: base64ToBytes(req.file.base64).buffer as ArrayBuffer } : undefined;
     // Loaded on first use: the loaders (and the Draco decoder) stay out of the page's
     // start-up for callers that only render inline geometry.
     s = import('../src/io/scenes')
-      .then(({ loadScene }) => loadScene(req.scene, file, { prepare: req.prepare }))
+      .then(({ loadScene }) => loadScene(req.scene, file, { prepare: req.prepare, riskOutsideOrders: req.riskOutsideOrders }))
       .then((scene) => new GpuScene(ctx, scene));
     scenes.set(key, s);
     s.catch(() => scenes.delete(key));

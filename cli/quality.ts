@@ -3,7 +3,7 @@ import { join } from 'node:path';
 import type { BackgroundName, RenderRequest } from '../app/render-api';
 import type { RgbaImage } from '../src/core/image';
 import { compareImages, coverageMask, errorHeatmap, hstackImages, type ImageError } from '../src/core/metrics';
-import { formatViewSpec, insideViews, testPathViews, type ViewSpec } from '../src/core/view';
+import { formatViewSpec, insideViews, parseViewSpec, testPathViews, type ViewSpec } from '../src/core/view';
 import { writePng } from '../src/io/png';
 import { SPLIT_MODES, type SplitMode } from '../src/core/prepared-model';
 import type { ShadingMode } from '../src/methods/types';
@@ -27,7 +27,7 @@ function parseMethodSpec(text: string): MethodSpec {
 }
 
 export const QUALITY_USAGE = `octosort quality [--methods none,sort,wboit,mcfo,dualpeel] [--scene default|NAME|FILE]
-                 [--views N|inside:N] [--size WxH] [--alpha A] [--background dark|light]
+                 [--views N|inside:N|VIEW;VIEW...] [--size WxH] [--alpha A] [--background dark|light]
                  [--shading position|lit] [--prepare none|long|intersections|all] [--truth peel]
                  [--strips K] [--cpu-check] [--backend webgl|webgpu] --out DIR
   Renders every method and the ground truth (peel) from the same views and writes
@@ -37,7 +37,9 @@ export const QUALITY_USAGE = `octosort quality [--methods none,sort,wboit,mcfo,d
   octosort draws a split mesh raster-neutrally (octosort:raster=neutral, the default; =retess
   draws the re-tessellated mesh). --scene stress:KIND[:SEED] picks a seeded stress mesh
   (thin-shell, folded-sheet, crossing-planes, stacked-layers, non-manifold, cad-strips,
-  scanned-noise, boxes, blobs).
+  scanned-noise, boxes, blobs). --views also takes a list of views (test:FRAME,
+  orbit:YAW,PITCH,DISTANCE, look:EX,EY,EZ,TX,TY,TZ) separated by ';'. riskOutsideOrders=true
+  per method counts the outside orders in the split's risk test (with prepare=long|all).
   --cpu-check also renders every view with the CPU reference (float64 depths, 4-bit vertex
   snapping like SwiftShader; position shading only) and counts, per method, the pixels off by
   more than 2 (8) from both peel and the CPU reference: errors that are not peel's own (peel
@@ -140,8 +142,8 @@ export function parseQualityFlags(argv: string[]): QualityOptions {
   if (!f.out) throw new UsageError('quality needs --out DIR');
   const [width, height] = parseSize(String(f.size ?? '512x512'));
   const views = String(f.views ?? '24');
-  if (!/^(inside:)?\d+$/.test(views) || Number(views.replace('inside:', '')) < 1) {
-    throw new UsageError(`--views '${views}' is not N or inside:N`);
+  if (/^(inside:)?\d+$/.test(views) ? Number(views.replace('inside:', '')) < 1 : !viewList(views)) {
+    throw new UsageError(`--views '${views}' is not N, inside:N or a list of views separated by ';'`);
   }
   return {
     methods: parseList(String(f.methods ?? (backend === 'webgpu' ? 'none,octosort,gpusort,abuffer' : 'none,sort,wboit,mcfo,dualpeel'))).map(parseMethodSpec),
@@ -169,6 +171,16 @@ function splitBackend(text: string): { backend: QualityBackend; spec: string } {
 }
 
 type Render = (req: RenderRequest) => Promise<RenderResult>;
+
+/** `--views` as a list of view specs (VIEW;VIEW...), or null when it is N or inside:N. */
+function viewList(views: string): ViewSpec[] | null {
+  if (/^(inside:)?\d+$/.test(views)) return null;
+  try {
+    return views.split(';').map((v) => parseViewSpec(v.trim()));
+  } catch (e) {
+    throw new UsageError((e as Error).message);
+  }
+}
 
 /**
  * The renderers a quality run needs: render.html (the session's page) for WebGL2, and
@@ -269,9 +281,9 @@ async function measureQuality(o: QualityOptions, session: HeadlessSession, rende
   const webgpu = o.backend === 'webgpu' || o.truthBackend === 'webgpu';
   const desc = await session.describeScene(o.scene);
   const n = Number(o.views.replace('inside:', ''));
-  const views: ViewSpec[] = o.views.startsWith('inside:')
+  const views: ViewSpec[] = viewList(o.views) ?? (o.views.startsWith('inside:')
     ? insideViews({ objects: desc.objects.map((x) => ({ modelMatrix: new Float32Array(x.modelMatrix) })) }, n)
-    : testPathViews(n);
+    : testPathViews(n));
   const base = { ...o.scene, width: o.width, height: o.height, alpha: o.alpha, background: o.background, shading: o.shading };
   const bg = o.background === 'dark' ? ([0, 0, 0] as const) : ([255, 255, 255] as const);
   const results: QualityRow[] = [];
@@ -281,7 +293,7 @@ async function measureQuality(o: QualityOptions, session: HeadlessSession, rende
   const splits = new Map<string, QualityReport['prepared'][string]>();
   const scene = o.cpuCheck ? await cpuScene(o) : null;
   for (const [vi, view] of views.entries()) {
-    const truthResult = await renderers.truth({ ...base, method: o.truth.id, methodOptions: o.truth.options, prepare: o.truth.prepare, view });
+    const truthResult = await renderers.truth({ ...base, method: o.truth.id, methodOptions: o.truth.options, prepare: o.truth.prepare, riskOutsideOrders: o.truth.riskOutsideOrders, view });
     renderer = truthResult.info.renderer;
     const truth = toImage(o.width, o.height, truthResult.pixels);
     // SwiftShader snaps window coordinates to 1/16 pixel (SUBPIXEL_BITS 4): so does the reference.
@@ -292,7 +304,7 @@ async function measureQuality(o: QualityOptions, session: HeadlessSession, rende
     const images: RgbaImage[] = [];
     const work: Array<{ passes: number; triangles: number }> = [];
     for (const m of o.methods) {
-      const r = await renderers.method({ ...base, method: m.id, methodOptions: m.options, prepare: m.prepare ?? o.prepare, view });
+      const r = await renderers.method({ ...base, method: m.id, methodOptions: m.options, prepare: m.prepare ?? o.prepare, riskOutsideOrders: m.riskOutsideOrders, view });
       if (vi === 0) splits.set(m.label, r.info.objects.map((x) => ({ name: x.name, ...x.split })));
       images.push(toImage(o.width, o.height, r.pixels));
       work.push({ passes: r.info.counters.passes, triangles: r.info.counters.triangles });

@@ -31,6 +31,13 @@ export interface OctosortOptions {
    */
   countKeepsRayTest: boolean;
   /**
+   * Count shading of a raster-neutral mesh (raster=neutral, a split model) applies the piece
+   * test like any frame, so each pixel counts the unsplit mesh's fragments. With this off it
+   * keeps every fragment each piece rasterises as its source triangle: the sum over pixels is
+   * the piece stream's fragment cost (docs/results/split/scripts/fragment-cost.mts).
+   */
+  countKeepsPieceTest: boolean;
+  /**
    * Outside orders (core/orders.ts): for a camera outside an object's box in a face or edge
    * region (not a corner), one plain draw of the matching outside order, in full, instead of
    * 2-4 clipped octant passes. They cost GPU memory: all 18 take 18 x 3T x indexBytes, so
@@ -108,6 +115,7 @@ export function octosortOptions(o: OptionValues = {}): OctosortOptions {
     clipMarginPx: margin,
     plainSinglePass: flag('plainSinglePass'),
     countKeepsRayTest: flag('countKeepsRayTest', false),
+    countKeepsPieceTest: flag('countKeepsPieceTest'),
     outside: pick('outside', ['auto', 'on', 'slots', 'off'] as const, 'auto'),
     outsideSlots: slots,
     raster: pick('raster', ['neutral', 'retess'] as const, 'neutral'),

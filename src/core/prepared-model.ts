@@ -1,5 +1,5 @@
 import type { Mesh, Model } from './mesh';
-import { DEFAULT_LONG_EDGE_FACTOR, prepareMesh, type SplitMode, type SplitReport } from './split/index';
+import { DEFAULT_LONG_EDGE_FACTOR, prepareMesh, type PrepareMeshOptions, type SplitMode, type SplitReport } from './split/index';
 
 export type { SplitMode } from './split/index';
 /** The long-edge split's default k (see its documentation in split/index.ts for the measurement). */
@@ -18,6 +18,9 @@ export interface PreparedModel extends Model {
   readonly pieces?: { readonly original: Mesh; readonly source: Uint32Array; readonly reference: Float64Array };
 }
 
+/** The split's settings beside its mode, as front ends pass them (PrepareMeshOptions). */
+export type PrepareTuning = Omit<PrepareMeshOptions, 'mode'>;
+
 export function parseSplitMode(text: string): SplitMode {
   if (!(SPLIT_MODES as readonly string[]).includes(text)) {
     throw new Error(`prepare '${text}' must be one of ${SPLIT_MODES.join(', ')}`);
@@ -30,9 +33,9 @@ export function parseSplitMode(text: string): SplitMode {
  * triangles). Same name, source and normalisation: the split mesh covers the same surface in
  * the same model space, so images stay comparable with the unsplit one.
  */
-export function prepareForOrdering(model: Model, mode: SplitMode, longEdgeFactor = DEFAULT_LONG_EDGE_FACTOR): PreparedModel {
+export function prepareForOrdering(model: Model, mode: SplitMode, tuning: PrepareTuning = {}): PreparedModel {
   if (mode === 'none') return model;
-  const { mesh, report, source, reference } = prepareMesh(model.mesh, { mode, longEdgeFactor });
+  const { mesh, report, source, reference } = prepareMesh(model.mesh, { ...tuning, mode });
   if (mesh === model.mesh) return { ...model, split: report };
   // Orders that came with the model (a baked file, a worker) belong to the old mesh.
   const { fixedOrders: _f, outsideOrders: _o, orderRanks: _r, outsideRanks: _s, ...rest } = model;

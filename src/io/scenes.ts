@@ -55,10 +55,13 @@ export interface SceneFile {
 export interface SceneOptions {
   /** Preprocessing for fixed orders applied to every model (default 'none'). */
   prepare?: SplitMode;
+  /** PrepareMeshOptions.riskOutsideOrders for that preprocessing (default: the split's). */
+  riskOutsideOrders?: boolean;
 }
 
 export async function loadScene(name: string, file?: SceneFile, options: SceneOptions = {}): Promise<Scene> {
-  const prepare = (m: Model) => prepareForOrdering(m, options.prepare ?? 'none');
+  const tuning = options.riskOutsideOrders === undefined ? {} : { riskOutsideOrders: options.riskOutsideOrders };
+  const prepare = (m: Model) => prepareForOrdering(m, options.prepare ?? 'none', tuning);
   if (file) return singleModelScene(prepare(await loadModelFile(file.name, file.data)));
   if (name === DEFAULT_SCENE) {
     const [sphere, sponge, teapot, suzanne] = (

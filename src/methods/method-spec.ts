@@ -15,6 +15,12 @@ export interface MethodSpec {
    * be compared side by side.
    */
   prepare?: SplitMode;
+  /**
+   * `riskOutsideOrders=true|false`, likewise a scene option (PrepareMeshOptions.riskOutsideOrders:
+   * the split also counts the 18 outside orders), so `octosort:prepare=all/riskOutsideOrders=true`
+   * and `octosort:prepare=all` can be compared side by side. Absent: the split's default.
+   */
+  riskOutsideOrders?: boolean;
 }
 
 export function parseMethodSpec(text: string): MethodSpec {
@@ -26,10 +32,17 @@ export function parseMethodSpec(text: string): MethodSpec {
     if (i <= 0) throw new Error(`method '${text}': option '${kv}' is not KEY=VALUE`);
     options[kv.slice(0, i)] = parseOptionValue(kv.slice(i + 1));
   }
-  if (options.prepare === undefined) return { label: text, id, options };
-  const prepare = parseSplitMode(String(options.prepare));
+  const spec: MethodSpec = { label: text, id, options };
+  if (options.riskOutsideOrders !== undefined) {
+    const v = options.riskOutsideOrders;
+    if (typeof v !== 'boolean') throw new Error(`method '${text}': riskOutsideOrders=${v} is not true or false`);
+    spec.riskOutsideOrders = v;
+    delete options.riskOutsideOrders;
+  }
+  if (options.prepare === undefined) return spec;
+  spec.prepare = parseSplitMode(String(options.prepare));
   delete options.prepare;
-  return { label: text, id, options, prepare };
+  return spec;
 }
 
 export function parseOptionValue(v: string): string | number | boolean {

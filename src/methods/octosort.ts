@@ -153,6 +153,7 @@ export class OctosortMethod implements TransparencyMethod {
     bindTarget(gl, target);
     applyPassState(gl, premultipliedOver(gl));
     const rayTest = frame.shading !== 'count' || this.options.countKeepsRayTest;
+    const pieceTest = frame.shading !== 'count' || this.options.countKeepsPieceTest;
     this.viewport[2] = target.width;
     this.viewport[3] = target.height;
     let current: Program | null = null;
@@ -176,6 +177,7 @@ export class OctosortMethod implements TransparencyMethod {
       }
       // The plan's matrices are the object's for this frame: no second model-view per object.
       setShadingUniforms(p, frame, plan.view);
+      if (entry.pieces) p.int('uPieceTest', pieceTest ? 1 : 0);
       if (entry.pieces) entry.pieces.bind();
       else o.mesh.vertexArray.bind();
       counters.drawCalls += entry.drawer.draw(plan, { rayTest });

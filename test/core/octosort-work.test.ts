@@ -245,6 +245,7 @@ describe('octosortOptions', () => {
       clipMarginPx: 0.25,
       plainSinglePass: true,
       countKeepsRayTest: false,
+      countKeepsPieceTest: true,
       outside: 'auto',
       outsideSlots: 2,
       raster: 'neutral',
