@@ -4,7 +4,12 @@
 // (runQuality) in one browser session. Also the split's triangle growth and its raster-neutral
 // fragment cost (area-weighted: sum over pieces of the source's area / the unsplit mesh's area,
 // the fragments rasterised per frame relative to an unsplit draw of the same view, on average).
-//   [METHODS=m1,m2] npx tsx docs/results/split/scripts/gpu-quality.mts OUT SIZE VIEWS SCENE...
+//   [METHODS=m1,m2] [VIEWSETS='8|inside:8|edges'] [GROWTH_OUTSIDE=1] \
+//     npx tsx docs/results/split/scripts/gpu-quality.mts OUT SIZE VIEWS SCENE...
+// VIEWSETS replaces the view sets (default VIEWS and inside:VIEWS); `edges` is 8 orbit views at
+// the Test path's distance whose cameras lie in edge regions of a box that fills the scene
+// (yaw 45+90k at pitch 0; yaw 0, 90, 180, 270 at pitch +-40), where an outside order is drawn.
+// GROWTH_OUTSIDE=1 also measures the growth with riskOutsideOrders.
 // e.g. OUT=/tmp/q 512 8 teapot stress:thin-shell ../shared/models/cow.obj
 import { appendFileSync, mkdirSync } from 'node:fs';
 import { basename, join } from 'node:path';
@@ -16,6 +21,7 @@ import { loadScene } from '../../../../src/io/scenes';
 import { loadModelFile } from '../../../../src/io/load';
 import { singleModelScene } from '../../../../src/core/scenes/default-scene';
 import { parseMethodSpec } from '../../../../src/methods/method-spec';
+import { fitDistance } from '../../../../src/core/view';
 import { readFileSync } from 'node:fs';
 import type { Mesh } from '../../../../src/core/mesh';
 
@@ -33,20 +39,21 @@ function area(m: Mesh, t: number): number {
   return 0.5 * Math.hypot(uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx);
 }
 
-async function growth(scene: string): Promise<{ tin: number; tout: number; cost: number }> {
+async function growth(scene: string, riskOutsideOrders = false): Promise<{ tin: number; tout: number; cost: number; ms: number; radius: number }> {
   const s = scene.endsWith('.obj')
     ? singleModelScene(await loadModelFile(basename(scene), readFileSync(scene).buffer as ArrayBuffer))
     : await loadScene(scene);
-  let tin = 0, tout = 0, src = 0, drawn = 0;
+  let tin = 0, tout = 0, src = 0, drawn = 0, ms = 0;
   for (const o of s.objects) {
-    const p = prepareForOrdering(o.model, 'all');
+    const p = prepareForOrdering(o.model, 'all', { riskOutsideOrders });
+    ms += p.split?.ms ?? 0;
     const m = o.model.mesh, T = m.indices.length / 3;
     tin += T; tout += p.mesh.indices.length / 3;
     for (let t = 0; t < T; t++) src += area(m, t);
     if (!p.pieces) { drawn += src; continue; }
     for (const st of p.pieces.source) drawn += area(m, st);
   }
-  return { tin, tout, cost: drawn / src };
+  return { tin, tout, cost: drawn / src, ms, radius: s.radius };
 }
 
 const session = await HeadlessSession.start();
@@ -55,17 +62,22 @@ try {
   for (const scene of scenes) {
     const g = await growth(scene);
     appendFileSync(join(out, 'growth.jsonl'), JSON.stringify({ scene, ...g }) + '\n');
+    if (process.env.GROWTH_OUTSIDE === '1') appendFileSync(join(out, 'growth.jsonl'), JSON.stringify({ scene, riskOutsideOrders: true, ...(await growth(scene, true)) }) + '\n');
+    const d = fitDistance(g.radius);
+    const edges = [45, 135, 225, 315].map((y) => `orbit:${y},0,${d}`).concat([[0, 40], [90, -40], [180, 40], [270, -40]].map(([y, p]) => `orbit:${y},${p},${d}`)).join(';');
+    const sets = process.env.VIEWSETS?.split('|') ?? [views, `inside:${views}`];
     for (const alpha of [1, 0.5]) {
-      for (const v of [views, `inside:${views}`]) {
+      for (const set of sets) {
+        const v = set === 'edges' ? edges : set;
         const t0 = Date.now();
         const r = await runQuality({
           methods: METHODS.map(parseMethodSpec), truth: parseMethodSpec('peel'), scene: sceneFields(scene), views: v,
           width: n, height: n, alpha, background: 'dark', shading: 'position', strips: 0,
           out: join(out, 'runs'), prepare: 'none', cpuCheck: false,
         }, session);
-        const row = { scene, alpha, views: v, renderer: r.renderer, s: (Date.now() - t0) / 1000, summary: r.summary.map((x) => ({ method: x.method, pctOver2: x.pctOver2, pctOver8: x.pctOver8, maxError: x.maxError })) };
+        const row = { scene, alpha, views: set, renderer: r.renderer, s: (Date.now() - t0) / 1000, summary: r.summary.map((x) => ({ method: x.method, pctOver2: x.pctOver2, pctOver8: x.pctOver8, maxError: x.maxError })) };
         appendFileSync(join(out, 'quality.jsonl'), JSON.stringify(row) + '\n');
-        console.log(scene, alpha, v, row.s.toFixed(0) + 's', row.summary.map((x) => `${x.method} ${x.pctOver2.toFixed(4)}`).join(' | '));
+        console.log(scene, alpha, set, row.s.toFixed(0) + 's', row.summary.map((x) => `${x.method} ${x.pctOver2.toFixed(4)}`).join(' | '));
       }
     }
   }
