@@ -15,10 +15,11 @@ console.log('| mesh | triangles | growth | fragment cost | view set | alpha | no
 console.log('|---|---:|---:|---:|---|---:|---:|---:|---:|---:|---|---|');
 for (const r of rows) {
   const g = growth.get(r.scene);
+  // A run without the re-tessellated drawing (METHODS=octosort,octosort:prepare=all) shows '-'.
   const [none, neutral, retess] = r.summary.map((x: { pctOver2: number }) => x.pctOver2);
   const n8 = `${r.summary[1].pctOver8.toFixed(4)}, ${r.summary[1].maxError}`;
   const views = String(r.views).startsWith('inside') ? 'inside' : 'Test path';
-  console.log(`| ${name(r.scene)} | ${g.tin} | x${(g.tout / g.tin).toFixed(4)} | ${g.cost.toFixed(2)}x | ${views} | ${r.alpha} | ${pct(none)} | ${pct(neutral)} | ${pct(retess)} | ${n8} | ${neutral <= none ? 'yes' : '**no**'} | ${neutral <= 0.01 ? 'yes' : '**no**'} |`);
+  console.log(`| ${name(r.scene)} | ${g.tin} | x${(g.tout / g.tin).toFixed(4)} | ${g.cost.toFixed(2)}x | ${views} | ${r.alpha} | ${pct(none)} | ${pct(neutral)} | ${retess === undefined ? '-' : pct(retess)} | ${n8} | ${neutral <= none ? 'yes' : '**no**'} | ${neutral <= 0.01 ? 'yes' : '**no**'} |`);
 }
 
 // One row per mesh (the README's form): each cell "none / all (neutral)", bold where all is worse.

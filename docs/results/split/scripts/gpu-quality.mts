@@ -49,8 +49,12 @@ async function growth(scene: string, riskOutsideOrders = false): Promise<{ tin: 
     ms += p.split?.ms ?? 0;
     const m = o.model.mesh, T = m.indices.length / 3;
     tin += T; tout += p.mesh.indices.length / 3;
-    for (let t = 0; t < T; t++) src += area(m, t);
-    if (!p.pieces) { drawn += src; continue; }
+    // This object's area (an unsplit object is drawn once; until w17m this added the running
+    // total, which overstated the default scene's cost as 1.27x: it is 1.08x).
+    let a = 0;
+    for (let t = 0; t < T; t++) a += area(m, t);
+    src += a;
+    if (!p.pieces) { drawn += a; continue; }
     for (const st of p.pieces.source) drawn += area(m, st);
   }
   return { tin, tout, cost: drawn / src, ms, radius: s.radius };
