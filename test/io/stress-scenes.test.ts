@@ -2,6 +2,7 @@
 // render page measure them like any built-in.
 import { describe, expect, it } from 'vitest';
 import { stressModel } from '../../src/core/scenes/stress';
+import { prepareMesh } from '../../src/core/split/index';
 import { loadScene, stressSceneModel } from '../../src/io/scenes';
 
 describe('stress scene names', () => {
@@ -17,6 +18,16 @@ describe('stress scene names', () => {
     expect(m.pieces?.source.length).toBe(m.mesh.indices.length / 3);
     expect(m.pieces?.reference.length).toBe(m.mesh.indices.length * 2);
     expect(m.pieces?.original.indices.length).toBe(24 * 3);
+  });
+
+  it('pass riskOutsideOrders to the split (the outside orders counted in the risk test)', async () => {
+    const withOutside = (await loadScene('stress:boxes', undefined, { prepare: 'all', riskOutsideOrders: true })).objects[0].model.mesh;
+    const octant = (await loadScene('stress:boxes', undefined, { prepare: 'all', riskOutsideOrders: false })).objects[0].model.mesh;
+    const raw = stressModel('boxes', 1).mesh;
+    expect(withOutside.indices).toEqual(prepareMesh(raw, { mode: 'all', riskOutsideOrders: true }).mesh.indices);
+    expect(octant.indices).toEqual(prepareMesh(raw, { mode: 'all', riskOutsideOrders: false }).mesh.indices);
+    // The boxes are a mesh where the outside orders add splits, so the option really arrived.
+    expect(withOutside.indices.length).toBeGreaterThan(octant.indices.length);
   });
 
   it('name a bad kind or seed', () => {
