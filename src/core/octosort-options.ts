@@ -64,6 +64,14 @@ export interface OctosortOptions {
    */
   raster: 'neutral' | 'retess';
   /**
+   * raster=neutral with WEBGL_clip_cull_distance: also clip each piece's source triangle to
+   * the piece's internal edges with gl_ClipDistance[3..5], each pushed outwards by
+   * clipMarginPx on screen (as the octant planes are), so the rasteriser skips most of the
+   * source outside the piece and the exact piece test decides only in that band. Experimental
+   * (issue 17, w17m): costs 36 bytes per piece; off by default.
+   */
+  pieceClip: boolean;
+  /**
    * 'object' (default): each object's own orders, objects by their centres. 'scene': one
    * kd-tree partition of the whole static scene (core/scene-tree), exact across objects
    * (WebGL2 only so far).
@@ -119,6 +127,7 @@ export function octosortOptions(o: OptionValues = {}): OctosortOptions {
     outside: pick('outside', ['auto', 'on', 'slots', 'off'] as const, 'auto'),
     outsideSlots: slots,
     raster: pick('raster', ['neutral', 'retess'] as const, 'neutral'),
+    pieceClip: flag('pieceClip', false),
     scope: pick('scope', ['object', 'scene'] as const, 'object'),
     leafTriangles: leaf,
     scenePrepare: pick('scenePrepare', ['none', 'long', 'intersections', 'all'] as const, 'intersections'),

@@ -59,6 +59,9 @@ export class OctosortMethod implements TransparencyMethod {
   /** The program with the piece test (raster-neutral split meshes); made on first need. */
   private pieceProgram: Program | null = null;
   private readonly vertexPrelude: string;
+  /** GL enum of the first piece clip distance (CLIP_DISTANCE3), when option pieceClip is on and clip distances exist. */
+  private readonly pieceClip0: number | null;
+  private readonly rayScratch = new Float32Array(9);
   private readonly meshes = new Map<GpuMesh, OctosortMeshEntry>();
   private readonly viewport = new Int32Array(4);
   /** Builds outside orders for meshes in 'slots' residency; made on first need. */
@@ -67,6 +70,7 @@ export class OctosortMethod implements TransparencyMethod {
   constructor(private readonly ctx: GlContext, private readonly options: OctosortOptions) {
     const features = octosortFeatures(ctx.gl, { clip: options.clip, multiDraw: options.multiDraw });
     this.useClipDistance = features.clipDistance;
+    this.pieceClip0 = options.pieceClip && features.clipDistance0 !== null ? features.clipDistance0 + 3 : null;
     this.useMultiDraw = features.multiDraw;
     this.vertexPrelude = features.vertexPrelude;
     const vertex = `${features.vertexPrelude}\n${shadeGlsl}\n${OCTOSORT_VERTEX_CHUNK}\n${octosortVert}`;
@@ -77,7 +81,7 @@ export class OctosortMethod implements TransparencyMethod {
 
   get byteLength(): number {
     let n = 0;
-    for (const e of this.meshes.values()) n += e.drawer.byteLength + (e.pieces?.vertices.byteLength ?? 0);
+    for (const e of this.meshes.values()) n += e.drawer.byteLength + (e.pieces?.vertices.byteLength ?? 0) + (e.pieces?.edgeScales?.byteLength ?? 0);
     return n;
   }
 
@@ -93,7 +97,7 @@ export class OctosortMethod implements TransparencyMethod {
       const built = pieceMeshOrders(mesh.model.mesh, residency === 'all');
       meshOrders = built.orders;
       m = built.soup;
-      pieces = new PieceVertices(this.ctx, `${label}:pieces`, split.original, mesh.model.mesh, split.source, split.reference);
+      pieces = new PieceVertices(this.ctx, `${label}:pieces`, split.original, mesh.model.mesh, split.source, split.reference, this.pieceClip0 !== null);
       this.pieceProgram ??= new Program(this.ctx, 'octosort:pieces', pieceProgramSource(this.vertexPrelude));
     } else {
       // Rank tables: the drawer gathers the index data from the mesh's triangles while it
@@ -177,10 +181,17 @@ export class OctosortMethod implements TransparencyMethod {
       }
       // The plan's matrices are the object's for this frame: no second model-view per object.
       setShadingUniforms(p, frame, plan.view);
+      const pieceClip = entry.pieces?.clips ? this.pieceClip0 : null;
       if (entry.pieces) p.int('uPieceTest', pieceTest ? 1 : 0);
+      if (pieceClip !== null) {
+        // The same on-screen margin as the octant planes', for plain plans too (whose plan has none).
+        p.float('uPieceMarginPerW', windowToRayMatrix(plan.view.modelView, frame.projection, target.width, target.height, this.options.clipMarginPx, this.rayScratch));
+        for (let i = 0; i < 3; i++) gl.enable(pieceClip + i);
+      }
       if (entry.pieces) entry.pieces.bind();
       else o.mesh.vertexArray.bind();
       counters.drawCalls += entry.drawer.draw(plan, { rayTest });
+      if (pieceClip !== null) for (let i = 0; i < 3; i++) gl.disable(pieceClip + i);
       counters.triangles += plan.triangles;
       octantPasses += n;
     }

@@ -54,8 +54,13 @@ export class PieceVertices implements Restorable {
   private vao: WebGLVertexArrayObject | null = null;
   readonly byteLength = 0;
 
-  constructor(private readonly ctx: GlContext, readonly label: string, original: Mesh, split: Mesh, source: Uint32Array, reference?: Float64Array) {
-    this.vertices = new GpuBuffer(ctx, `${label}:vertices`, 'vertex', interleavePieceVertices(rasterNeutralGeometry(original, split, source, reference)));
+  /** Per vertex, each piece edge's model-space gradient length (option pieceClip), or null. */
+  readonly edgeScales: GpuBuffer | null;
+
+  constructor(private readonly ctx: GlContext, readonly label: string, original: Mesh, split: Mesh, source: Uint32Array, reference?: Float64Array, clip = false) {
+    const g = rasterNeutralGeometry(original, split, source, reference);
+    this.vertices = new GpuBuffer(ctx, `${label}:vertices`, 'vertex', interleavePieceVertices(g));
+    this.edgeScales = clip ? new GpuBuffer(ctx, `${label}:edge-scales`, 'vertex', pieceEdgeScales(original, source, g.planes)) : null;
     this.restore();
     ctx.track(this);
   }
@@ -80,8 +85,17 @@ export class PieceVertices implements Restorable {
     attrib(2, 4, L.edge0);
     attrib(3, 4, L.edge1);
     attrib(4, 4, L.edge2);
+    if (this.edgeScales) {
+      gl.bindBuffer(gl.ARRAY_BUFFER, this.edgeScales.buffer);
+      gl.enableVertexAttribArray(5);
+      gl.vertexAttribPointer(5, 3, gl.FLOAT, false, 12, 0);
+    }
     gl.bindVertexArray(null);
     gl.bindBuffer(gl.ARRAY_BUFFER, null);
+  }
+
+  get clips(): boolean {
+    return this.edgeScales !== null;
   }
 
   bind(): void {
@@ -92,6 +106,34 @@ export class PieceVertices implements Restorable {
     if (this.vao) this.ctx.gl.deleteVertexArray(this.vao);
     this.vao = null;
     this.vertices.dispose();
+    this.edgeScales?.dispose();
     this.ctx.untrack(this);
   }
+}
+
+/**
+ * For option pieceClip: per piece vertex (3 per piece, the same value on each), the length
+ * of each edge test's gradient in model space, |g| with g in the source's plane, g·(B - A) =
+ * a and g·(C - A) = b for the test a u + b v + c. The vertex shader turns the on-screen margin
+ * (model units per clip w) into the test's own units with it. 0 for a source-boundary edge
+ * (the test (0, 0, 1): never clipped).
+ */
+export function pieceEdgeScales(original: Mesh, source: Uint32Array, planes: Float32Array): Float32Array {
+  const p = original.positions, ix = original.indices, out = new Float32Array(source.length * 9);
+  for (let q = 0; q < source.length; q++) {
+    const t = source[q], A = ix[t * 3] * 3, B = ix[t * 3 + 1] * 3, C = ix[t * 3 + 2] * 3;
+    const e1 = [p[B] - p[A], p[B + 1] - p[A + 1], p[B + 2] - p[A + 2]];
+    const e2 = [p[C] - p[A], p[C + 1] - p[A + 1], p[C + 2] - p[A + 2]];
+    const g11 = e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2];
+    const g12 = e1[0] * e2[0] + e1[1] * e2[1] + e1[2] * e2[2];
+    const g22 = e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2];
+    const det = g11 * g22 - g12 * g12;
+    for (let i = 0; i < 3; i++) {
+      const a = planes[q * 12 + i * 4], b = planes[q * 12 + i * 4 + 1];
+      // |g|^2 = (a, b) G^-1 (a, b)^T with G the Gram matrix of (B - A, C - A).
+      const s = det > 0 ? Math.sqrt(Math.max(0, (a * a * g22 - 2 * a * b * g12 + b * b * g11) / det)) : 0;
+      for (let k = 0; k < 3; k++) out[q * 9 + k * 3 + i] = s;
+    }
+  }
+  return out;
 }

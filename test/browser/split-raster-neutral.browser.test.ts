@@ -38,12 +38,12 @@ function differing(a: Uint8Array, b: Uint8Array): number {
 }
 
 describe('raster-neutral split drawing: fragment counts equal the unsplit mesh\'s', () => {
-  for (const scene of ['stress:boxes', 'stress:thin-shell', 'stress:crossing-planes', 'teapot']) {
-    it(`${scene}, prepare=all`, async () => {
+  for (const [scene, clip] of [['stress:boxes', false], ['stress:thin-shell', false], ['stress:crossing-planes', false], ['teapot', false], ['stress:boxes', true], ['teapot', true]] as const) {
+    it(`${scene}, prepare=all${clip ? ', pieceClip (each source clipped to its piece)' : ''}`, async () => {
       let retessDiffers = 0, covered = 0;
       for (const view of VIEWS) {
         // The ray test applied in count mode too: each pixel then counts none's fragments exactly.
-        const opts = { countKeepsRayTest: true };
+        const opts = { countKeepsRayTest: true, pieceClip: clip };
         const plain = await counts(scene, view, 'none', {});
         const neutral = await counts(scene, view, 'octosort', opts, 'all');
         const retess = await counts(scene, view, 'octosort', { ...opts, raster: 'retess' }, 'all');
@@ -79,6 +79,16 @@ describe('raster-neutral split drawing: its fragment cost, counted', () => {
     // and several times as many here (measured 12.9x over 16 views at 512x512).
     expect(below).toBe(0);
     expect(sumAll).toBeGreaterThan(4 * sumPlain);
+    // pieceClip clips each source to its piece plus a band: far fewer fragments, still every
+    // one the unsplit mesh has.
+    const clipped = await counts('stress:boxes', view, 'octosort', { countKeepsPieceTest: false, pieceClip: true }, 'all');
+    let sumClipped = 0;
+    for (let i = 0; i < clipped.length; i++) {
+      sumClipped += clipped[i];
+      if (clipped[i] < plain[i]) below++;
+    }
+    expect(below).toBe(0);
+    expect(sumClipped).toBeLessThan(sumAll / 2);
     expect(session().errors).toEqual([]);
   });
 });

@@ -249,6 +249,7 @@ describe('octosortOptions', () => {
       outside: 'auto',
       outsideSlots: 2,
       raster: 'neutral',
+      pieceClip: false,
       scope: 'object',
       leafTriangles: undefined,
       scenePrepare: 'intersections',
