@@ -8,6 +8,8 @@
 //             fragment of every piece drawn as its source triangle (the piece test disabled)
 //   kept      the same with the piece test on: must equal `octosort` per pixel
 //   retess    octosort:prepare=all raster=retess: the re-tessellated mesh (each piece once)
+//   clipped   as neutral with pieceClip=true: each source clipped to its piece plus a band
+// KINDS=octosort,clipped (env) measures only those (octosort is always needed: the ratios' base).
 // and the area-weighted estimate (sum over pieces of the source's area / the mesh's area).
 //   npx tsx docs/results/split/scripts/fragment-cost.mts OUT.jsonl SIZE VIEWS SCENE...
 import { appendFileSync, readFileSync } from 'node:fs';
@@ -66,7 +68,10 @@ try {
       neutral: { method: 'octosort', methodOptions: { countKeepsPieceTest: false }, prepare: 'all' as const },
       kept: { method: 'octosort', methodOptions: {}, prepare: 'all' as const },
       retess: { method: 'octosort', methodOptions: { raster: 'retess' }, prepare: 'all' as const },
+      clipped: { method: 'octosort', methodOptions: { countKeepsPieceTest: false, pieceClip: true }, prepare: 'all' as const },
     };
+    const wanted = process.env.KINDS?.split(',') ?? ['none', 'octosort', 'neutral', 'kept', 'retess'];
+    for (const k of Object.keys(kinds)) if (!wanted.includes(k)) delete (kinds as Record<string, unknown>)[k];
     const sums: Record<string, number> = Object.fromEntries(Object.keys(kinds).map((k) => [k, 0]));
     let saturated = 0, keptDiffers = 0, renderer = '';
     for (const view of views) {
@@ -84,7 +89,9 @@ try {
         }
         reds[k] = red;
       }
-      for (let i = 0; i < n * n; i++) if (reds.kept[i] !== reds.octosort[i]) keptDiffers++;
+      // With the ray test off (count shading's default) the passes' margin bands count twice,
+      // and which pieces a pass draws differs from the unsplit mesh: a few pixels may differ.
+      if (reds.kept) for (let i = 0; i < n * n; i++) if (reds.kept[i] !== reds.octosort[i]) keptDiffers++;
     }
     const e = await estimate(scene);
     const row = {
@@ -92,9 +99,10 @@ try {
       ...e, fragments: sums, saturated, keptDiffers,
       neutralOverOctosort: sums.neutral / sums.octosort, retessOverOctosort: sums.retess / sums.octosort,
       neutralOverNone: sums.neutral / sums.none, octosortOverNone: sums.octosort / sums.none,
+      clippedOverOctosort: sums.clipped / sums.octosort,
     };
     appendFileSync(out, JSON.stringify(row) + '\n');
-    console.log(scene, `area ${e.areaCost.toFixed(2)}x`, `neutral/octosort ${row.neutralOverOctosort.toFixed(2)}x`, `retess/octosort ${row.retessOverOctosort.toFixed(2)}x`, `octosort/none ${row.octosortOverNone.toFixed(2)}x`, `sat ${saturated} keptDiffers ${keptDiffers}`);
+    console.log(scene, `area ${e.areaCost.toFixed(2)}x`, `clipped/octosort ${row.clippedOverOctosort.toFixed(3)}x`, `neutral/octosort ${row.neutralOverOctosort.toFixed(2)}x`, `retess/octosort ${row.retessOverOctosort.toFixed(2)}x`, `octosort/none ${row.octosortOverNone.toFixed(2)}x`, `sat ${saturated} keptDiffers ${keptDiffers}`);
   }
   if (session.errors.length) throw new Error(session.errors.join('\n'));
 } finally {
