@@ -38,7 +38,7 @@ function differing(a: Uint8Array, b: Uint8Array): number {
 }
 
 describe('raster-neutral split drawing: fragment counts equal the unsplit mesh\'s', () => {
-  for (const [scene, clip] of [['stress:boxes', false], ['stress:thin-shell', false], ['stress:crossing-planes', false], ['teapot', false], ['stress:boxes', true], ['teapot', true]] as const) {
+  for (const [scene, clip] of [['stress:boxes', false], ['stress:thin-shell', false], ['stress:crossing-planes', false], ['teapot', false], ['stress:boxes', true], ['stress:thin-shell', true], ['stress:crossing-planes', true], ['teapot', true]] as const) {
     it(`${scene}, prepare=all${clip ? ', pieceClip (each source clipped to its piece)' : ''}`, async () => {
       let retessDiffers = 0, covered = 0;
       for (const view of VIEWS) {
