@@ -31,6 +31,13 @@ export interface OctosortOptions {
    */
   countKeepsRayTest: boolean;
   /**
+   * Count shading of a raster-neutral mesh (raster=neutral, a split model) applies the piece
+   * test like any frame, so each pixel counts the unsplit mesh's fragments. With this off it
+   * keeps every fragment each piece rasterises as its source triangle: the sum over pixels is
+   * the piece stream's fragment cost (docs/results/split/scripts/fragment-cost.mts).
+   */
+  countKeepsPieceTest: boolean;
+  /**
    * Outside orders (core/orders.ts): for a camera outside an object's box in a face or edge
    * region (not a corner), one plain draw of the matching outside order, in full, instead of
    * 2-4 clipped octant passes. They cost GPU memory: all 18 take 18 x 3T x indexBytes, so
@@ -57,6 +64,14 @@ export interface OctosortOptions {
    * Unsplit meshes are drawn the same either way.
    */
   raster: 'neutral' | 'retess';
+  /**
+   * raster=neutral with WEBGL_clip_cull_distance: also clip each piece's source triangle to
+   * the piece's internal edges with gl_ClipDistance[3..5], each pushed outwards by
+   * clipMarginPx on screen (as the octant planes are), so the rasteriser skips most of the
+   * source outside the piece and the exact piece test decides only in that band. Experimental
+   * (issue 17, w17m): costs 36 bytes per piece; off by default.
+   */
+  pieceClip: boolean;
   /**
    * 'object' (default): each object's own orders, objects by their centres. 'scene': one
    * kd-tree partition of the whole static scene (core/scene-tree), exact across objects
@@ -109,9 +124,11 @@ export function octosortOptions(o: OptionValues = {}): OctosortOptions {
     clipMarginPx: margin,
     plainSinglePass: flag('plainSinglePass'),
     countKeepsRayTest: flag('countKeepsRayTest', false),
+    countKeepsPieceTest: flag('countKeepsPieceTest'),
     outside: pick('outside', ['auto', 'on', 'slots', 'off'] as const, 'auto'),
     outsideSlots: slots,
     raster: pick('raster', ['neutral', 'retess'] as const, 'neutral'),
+    pieceClip: flag('pieceClip', false),
     scope: pick('scope', ['object', 'scene'] as const, 'object'),
     leafTriangles: leaf,
     scenePrepare: pick('scenePrepare', ['none', 'long', 'intersections', 'all'] as const, 'intersections'),
