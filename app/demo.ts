@@ -7,6 +7,7 @@ import { GpuTimer } from '../src/gl/timer';
 import { parseMethodSpec } from '../src/methods/method-spec';
 import { availability, getMethod } from '../src/methods/registry';
 import { OctosortMethod } from '../src/methods/octosort';
+import { SceneOctosortMethod, type SceneBuildStatus } from '../src/methods/octosort-scene';
 import { piecesOf } from '../src/methods/piece-mesh';
 import { CameraRig } from './camera/rig';
 import { InputTracker } from './camera/input';
@@ -19,7 +20,7 @@ import type { SplitMode } from '../src/core/prepared-model';
 import type { Notices } from './notices';
 import { Pipeline } from './pipeline';
 import { SceneLibrary } from './scene-library';
-import { affectsPerformance, defaultSettings, SPLIT_LABELS, type SettingKey, type Settings } from './settings';
+import { affectsPerformance, defaultSettings, listedMethod, SPLIT_LABELS, type SettingKey, type Settings } from './settings';
 import { StatsAccumulator } from './stats';
 import { StatsView } from './stats-view';
 import { settingsFromQuery, writeSettingsToUrl } from './url-state';
@@ -74,7 +75,7 @@ export class Demo {
     ];
     const runnable = this.methods.filter((m) => !m.reason).map((m) => m.id);
     this.settings = settingsFromQuery(location.search, { methods: runnable, scenes: this.library.names() });
-    if (!runnable.includes(this.settings.method)) this.settings.method = runnable[0] ?? defaultSettings().method;
+    if (!listedMethod(this.settings.method, runnable)) this.settings.method = runnable[0] ?? defaultSettings().method;
     // A WebGPU method from the URL: WebGL2 keeps the scene (and its twin) ready to fall back to.
     if (isWebGpuMethod(this.settings.method)) {
       if (this.settings.compare) this.settings.compare = false;
@@ -127,6 +128,27 @@ export class Demo {
       if (isWebGpuMethod(this.settings.method)) this.fallBackToWebGl(`The WebGPU device was lost (${loss.reason}): ${loss.message || 'no message'}`);
     });
     writeSettingsToUrl(this.settings);
+    // scope=scene builds its tree in octosort/worker; the frames go on meanwhile, so its
+    // progress is polled rather than waited for.
+    setInterval(() => this.showSceneBuild(), 200);
+  }
+
+  private sceneBuildShown: SceneBuildStatus | null = null;
+
+  /** The scope=scene tree's build as a progress bar, and its failure as an error (the method draws scope=object then). */
+  private showSceneBuild(): void {
+    const m = this.pipeline.method;
+    const s = m instanceof SceneOctosortMethod ? m.buildStatus : null;
+    const was = this.sceneBuildShown;
+    if (s === was) return;
+    this.sceneBuildShown = s;
+    if (s?.state === 'building') {
+      const stage = s.stage ? `: ${s.stage}` : '';
+      this.notices.showProgress(`Building the scene tree of ${s.triangles.toLocaleString('en-US')} triangles in a worker${stage} (drawing per-object octosort meanwhile)\u2026`, s.stage ? s.fraction : null);
+    } else if (was?.state === 'building' && this.loads === 0) {
+      this.notices.hideProgress();
+    }
+    if (s?.state === 'failed' && was?.state !== 'failed') this.notices.showError(`octosort:scope=scene could not build the scene tree: ${s.message}. Drawing per-object octosort (scope=object) instead.`);
   }
 
   /**
@@ -235,7 +257,8 @@ export class Demo {
   }
 
   private switchMethod(id: string): boolean {
-    const choice = this.methods.find((m) => m.id === id);
+    const listed = listedMethod(id, this.methods.map((m) => m.id));
+    const choice = this.methods.find((m) => m.id === listed);
     if (!choice || choice.reason) {
       this.notices.showError(`Method ${id} is not available in this browser: ${choice?.reason ?? 'unknown method'}`);
       return false;

@@ -120,7 +120,9 @@ export class Pipeline {
   private build(id: string, gpu: GpuScene): TransparencyMethod {
     const spec = parseMethodSpec(id);
     if (spec.prepare) throw new Error(`method '${id}': prepare= is the demo's own Prepare setting, not part of the method`);
-    const m = createMethod(spec.id, this.ctx, spec.options);
+    // scope=scene: the demo builds the tree in octosort/worker and keeps drawing meanwhile.
+    const options = spec.options?.scope === 'scene' && spec.options.sceneBuild === undefined ? { ...spec.options, sceneBuild: 'worker' } : spec.options;
+    const m = createMethod(spec.id, this.ctx, options);
     try {
       gpu.prepare(m);
       m.resize(this.width, this.height);

@@ -72,6 +72,15 @@ export interface SettingsDomain {
 export type SettingKey = keyof Settings;
 
 /**
+ * The listed method a spec names: the spec itself, or a listed one with more options after a
+ * '/' (`octosort:scope=scene/sceneBudgetMB=512`: a URL can tune a menu entry), else null.
+ */
+export function listedMethod(spec: string, methods: readonly string[]): string | null {
+  if (methods.includes(spec)) return spec;
+  return methods.find((m) => m.includes(':') && spec.startsWith(`${m}/`) && /^[A-Za-z]+=[^/]+(\/[A-Za-z]+=[^/]+)*$/.test(spec.slice(m.length + 1))) ?? null;
+}
+
+/**
  * Parses one setting from its text form (URL parameter), or returns null when the text is not
  * a valid value. Numbers outside their range are invalid rather than clamped: a URL that says
  * load=1000 was probably not meant as load=100.
@@ -82,7 +91,7 @@ export function parseSetting<K extends SettingKey>(key: K, text: string, domain:
   let v: Settings[SettingKey] | null;
   switch (key) {
     case 'method':
-      v = pick(domain.methods);
+      v = listedMethod(text, domain.methods) ? text : null;
       break;
     case 'camera':
       v = pick(CAMERA_MODES);

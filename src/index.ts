@@ -77,9 +77,9 @@ export type { ImageError } from './core/metrics';
 export { compareImages, coverageMask, errorHeatmap } from './core/metrics';
 
 // The page's side of octosort/worker
-export type { WorkerBuildOptions, WorkerLike } from './worker/client';
+export type { WorkerBuildOptions, WorkerLike, WorkerSceneOptions } from './worker/client';
 export { OctosortWorker, OctosortWorkerError } from './worker/client';
 
 // Scene-scale octosort: one partition of a whole static scene (exact order across objects)
-export type { SceneCell, SceneTree, SceneTreeNodes, SceneTreeObject, SceneTreeOptions, SceneTreeReport, ScenePlanInput, SplitRule } from './core/scene-tree/index';
-export { buildSceneTree, DEFAULT_LEAF_TRIANGLES, planScene, ScenePlan, SCENE_CELL_ORDERS, sceneOrderIndices, scenePassOffset } from './core/scene-tree/index';
+export type { SceneBuildStage, SceneCell, SceneInputLimits, SceneTree, SceneTreeNodes, SceneTreeObject, SceneTreeOptions, SceneTreeReport, ScenePlanInput, SplitRule } from './core/scene-tree/index';
+export { buildSceneTree, checkSceneObjects, DEFAULT_LEAF_TRIANGLES, planScene, SceneTreeInputError, sceneTreeBuildBytes, sceneTreeTransferables, ScenePlan, SCENE_CELL_ORDERS, sceneOrderIndices, scenePassOffset } from './core/scene-tree/index';

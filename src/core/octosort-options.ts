@@ -66,6 +66,19 @@ export interface OctosortOptions {
   leafTriangles: number | undefined;
   /** scope=scene: the preprocessing of the whole scene before partitioning (SceneTreeOptions.prepare). */
   scenePrepare: 'none' | 'long' | 'intersections' | 'all';
+  /**
+   * scope=scene: where the partition is built. 'thread' (default): on the page's thread, on the
+   * first frame that shows the scene (that frame waits: the CLI, the benchmark and tests want
+   * the tree in that frame). 'worker': in octosort/worker; until the tree arrives the method
+   * draws the objects with scope=object (the demo's choice: the page keeps running).
+   */
+  sceneBuild: 'thread' | 'worker';
+  /**
+   * scope=scene: refuse a scene whose build is estimated (sceneTreeBuildBytes) over this many
+   * MB, with a clear error, before building. Default 4096 (the loaders' budget); lower it on
+   * phones.
+   */
+  sceneBudgetMB: number;
 }
 
 /** How a mesh keeps its outside orders (see OctosortOptions.outside). */
@@ -97,6 +110,8 @@ export function octosortOptions(o: OptionValues = {}): OctosortOptions {
   if (!Number.isInteger(slots) || slots < 1 || slots > OUTSIDE_ORDER_COUNT) throw new Error(`octosort: option outsideSlots=${o.outsideSlots} is not an integer in 1..${OUTSIDE_ORDER_COUNT}`);
   const margin = o.clipMarginPx === undefined ? 0.25 : Number(o.clipMarginPx);
   if (!Number.isFinite(margin) || margin < 0) throw new Error(`octosort: option clipMarginPx=${o.clipMarginPx} is not a number >= 0`);
+  const sceneBudget = o.sceneBudgetMB === undefined ? 4096 : Number(o.sceneBudgetMB);
+  if (!(Number.isFinite(sceneBudget) && sceneBudget > 0)) throw new Error(`octosort: option sceneBudgetMB=${o.sceneBudgetMB} is not a number > 0`);
   const leaf = o.leafTriangles === undefined ? undefined : Number(o.leafTriangles);
   if (leaf !== undefined && !(Number.isInteger(leaf) && leaf >= 1)) throw new Error(`octosort: option leafTriangles=${o.leafTriangles} is not an integer >= 1`);
   return {
@@ -114,5 +129,7 @@ export function octosortOptions(o: OptionValues = {}): OctosortOptions {
     scope: pick('scope', ['object', 'scene'] as const, 'object'),
     leafTriangles: leaf,
     scenePrepare: pick('scenePrepare', ['none', 'long', 'intersections', 'all'] as const, 'intersections'),
+    sceneBuild: pick('sceneBuild', ['thread', 'worker'] as const, 'thread'),
+    sceneBudgetMB: sceneBudget,
   };
 }

@@ -1,7 +1,12 @@
 import { emptyCounters, type FrameCounters } from '../core/counters';
 import { ObjectView } from '../core/object-view';
 import type { OctosortOptions } from '../core/octosort-options';
-import { buildSceneTree, type SceneTree } from '../core/scene-tree/build';
+import { buildSceneTree, type SceneBuildStage, type SceneTree } from '../core/scene-tree/build';
+import { checkSceneObjects } from '../core/scene-tree/check-input';
+import type { SceneTreeObject } from '../core/scene-tree/world-geometry';
+import { workerSceneBuilder, type SceneTreeBuilder } from '../worker/scene-builder';
+import { OctosortMethod } from './octosort';
+import { SceneSet } from './scene-set';
 import type { GlContext, Restorable } from '../gl/context';
 import { GpuBuffer } from '../gl/buffer';
 import { Program } from '../gl/program';
@@ -27,6 +32,24 @@ export const MAX_SCENE_OBJECTS = 48;
 
 const IDENTITY = new Float32Array([1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]);
 
+/** Where a scope=scene partition stands (sceneBuild=worker: the demo shows it while the page keeps drawing). */
+export interface SceneBuildStatus {
+  readonly state: 'none' | 'building' | 'ready' | 'failed';
+  readonly stage: SceneBuildStage | null;
+  /** Of the stage, 0..1. */
+  readonly fraction: number;
+  /** Why the build failed (state 'failed'); the method then keeps drawing with scope=object. */
+  readonly message: string | null;
+  /** Source triangles of the scene being built. */
+  readonly triangles: number;
+}
+
+/** One module worker (octosort/worker) for every scope=scene method of the page, made on first use. */
+let sharedBuilder: SceneTreeBuilder | null = null;
+function sceneBuilder(): SceneTreeBuilder {
+  return (sharedBuilder ??= workerSceneBuilder(() => new Worker(new URL('../worker/worker.ts', import.meta.url), { type: 'module', name: 'octosort:scene' }), 'octosort:scope=scene'));
+}
+
 /**
  * `octosort:scope=scene`: the whole static scene as one kd-tree partition (core/scene-tree),
  * drawn by octosort/webgl's SceneDrawer: cells back to front by walking the tree, each plain
@@ -34,15 +57,26 @@ const IDENTITY = new Float32Array([1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 
  * camera's cell as clipped octant passes. Exact across objects that nest, touch and
  * interpenetrate, where scope=object orders whole objects by their centres.
  *
- * The partition is built on the first frame that shows a given set of objects (meshes and
+ * The partition is built for the first frame that shows a given set of objects (meshes and
  * model matrices: a static scene), and rebuilt if that set changes; a build takes seconds for
  * 100k triangles (the intersection cut and 26 orders per cell), so this is for static scenes.
+ * With `sceneBuild=worker` the build runs in octosort/worker and, until the tree arrives (or
+ * if the build fails: `buildStatus` says why), the frames are drawn by a scope=object octosort
+ * made for that time only; with 'thread' (the default) that first frame builds it.
  */
 export class SceneOctosortMethod implements TransparencyMethod {
   readonly id = 'octosort';
   private readonly plainProgram: Program;
   private readonly clippedProgram: Program;
   private entry: SceneEntry | null = null;
+  /** The objects the current (or pending) partition is for. */
+  private set: SceneSet | null = null;
+  /** Bumped by every new build: a tree arriving for an older set is dropped. */
+  private generation = 0;
+  private status: SceneBuildStatus = { state: 'none', stage: null, fraction: 0, message: null, triangles: 0 };
+  /** scope=object octosort, only while a worker build is pending or after it failed. */
+  private fallback: OctosortMethod | null = null;
+  private disposed = false;
   private readonly view = new ObjectView();
   private readonly viewport = new Int32Array(4);
 
@@ -57,14 +91,20 @@ export class SceneOctosortMethod implements TransparencyMethod {
   }
 
   get byteLength(): number {
-    return this.entry ? this.entry.drawer.byteLength + this.entry.vertices.byteLength : 0;
+    return (this.entry ? this.entry.drawer.byteLength + this.entry.vertices.byteLength : 0) + (this.fallback?.byteLength ?? 0);
+  }
+
+  /** Where the partition stands (sceneBuild=worker: building, ready, or failed and why). */
+  get buildStatus(): SceneBuildStatus {
+    return this.status;
   }
 
   prepare(_mesh: GpuMesh): void {}
 
-  release(_mesh: GpuMesh): void {
+  release(mesh: GpuMesh): void {
     // A mesh going away changes the scene: the next frame rebuilds (or has nothing to draw).
-    this.disposeEntry();
+    this.forgetScene();
+    this.fallback?.release(mesh);
   }
 
   resize(): void {}
@@ -79,13 +119,14 @@ export class SceneOctosortMethod implements TransparencyMethod {
     const counters = emptyCounters();
     if (objects.length === 0) return counters;
     const entry = this.entryFor(objects);
+    if (!entry) return this.renderFallback(frame, objects, target);
     bindTarget(gl, target);
     applyPassState(gl, premultipliedOver(gl));
     this.viewport[2] = target.width;
     this.viewport[3] = target.height;
     // Each object's model-view exactly as every other method computes and uploads it.
     const mv = entry.modelViews;
-    entry.objects.forEach((o, k) => mv.set(this.view.update(o.modelMatrix, frame.view, frame.projection).modelView, k * 16));
+    for (let k = 0; k < entry.set.size; k++) mv.set(this.view.update(entry.set.matrix(k), frame.view, frame.projection).modelView, k * 16);
     const plan = entry.drawer.plan({ viewMatrix: frame.view, projectionMatrix: frame.projection, viewport: this.viewport });
     const rayTest = frame.shading !== 'count' || this.options.countKeepsRayTest;
     const use = (p: Program) => () => {
@@ -109,15 +150,53 @@ export class SceneOctosortMethod implements TransparencyMethod {
     return counters;
   }
 
-  private entryFor(objects: readonly RenderObject[]): SceneEntry {
-    // A static scene is the same meshes at the same places, whatever order the caller lists them in.
-    const keyed = objects.map((o) => ({ o, key: `${o.mesh.id}:${Array.from(o.modelMatrix).join(',')}` })).sort((a, b) => (a.key < b.key ? -1 : a.key > b.key ? 1 : 0));
-    const key = keyed.map((k) => k.key).join('|');
-    if (this.entry?.key === key) return this.entry;
-    this.disposeEntry();
-    if (keyed.length > MAX_SCENE_OBJECTS) throw new Error(`octosort:scope=scene: the scene has ${keyed.length} objects, at most ${MAX_SCENE_OBJECTS} are supported`);
-    const ordered = keyed.map((k) => k.o);
-    const tree = buildSceneTree(ordered.map((o) => ({ mesh: o.mesh.model.mesh, modelMatrix: o.modelMatrix })), { leafTriangles: this.options.leafTriangles, prepare: this.options.scenePrepare });
+  /** The partition for these objects, or null while it is being built in the worker (or failed there). */
+  private entryFor(objects: readonly RenderObject[]): SceneEntry | null {
+    if (this.set?.matches(objects)) return this.entry;
+    this.forgetScene();
+    const set = (this.set = new SceneSet(objects));
+    const input: SceneTreeObject[] = set.meshes.map((m, k) => ({ mesh: m.model.mesh, modelMatrix: set.matrix(k) }));
+    const treeOptions = { leafTriangles: this.options.leafTriangles, prepare: this.options.scenePrepare };
+    const limits = { maxObjects: MAX_SCENE_OBJECTS, memoryBudget: this.options.sceneBudgetMB * 1e6 };
+    const triangles = input.reduce((n, o) => n + o.mesh.indices.length / 3, 0);
+    if (this.options.sceneBuild === 'thread') {
+      checkSceneObjects(input, limits);
+      this.entry = this.makeEntry(set, buildSceneTree(input, treeOptions));
+      this.status = { state: 'ready', stage: null, fraction: 1, message: null, triangles };
+      return this.entry;
+    }
+    const generation = ++this.generation;
+    this.status = { state: 'building', stage: null, fraction: 0, message: null, triangles };
+    const current = () => generation === this.generation && !this.disposed;
+    sceneBuilder()(input, { ...treeOptions, ...limits, onProgress: (stage, fraction) => {
+      if (current()) this.status = { ...this.status, stage, fraction };
+    } }).then(
+      (tree) => {
+        if (!current()) return;
+        this.entry = this.makeEntry(set, tree);
+        this.status = { state: 'ready', stage: null, fraction: 1, message: null, triangles };
+        // The per-object orders were for the wait only.
+        this.fallback?.dispose();
+        this.fallback = null;
+      },
+      (e: unknown) => {
+        if (current()) this.status = { state: 'failed', stage: null, fraction: 0, message: e instanceof Error ? e.message : String(e), triangles };
+      },
+    );
+    return null;
+  }
+
+  /** While the tree is built (or after its build failed): the objects as scope=object draws them. */
+  private renderFallback(frame: Frame, objects: readonly RenderObject[], target: RenderTarget): FrameCounters {
+    const f = (this.fallback ??= new OctosortMethod(this.ctx, { ...this.options, scope: 'object' }));
+    for (const o of objects) f.prepare(o.mesh);
+    const counters = f.render(frame, objects, target);
+    const s = this.status;
+    counters.extra = { ...counters.extra, scope: 'scene', sceneBuild: s.state, ...(s.stage ? { sceneBuildStage: s.stage, sceneBuildFraction: s.fraction } : {}) };
+    return counters;
+  }
+
+  private makeEntry(set: SceneSet, tree: SceneTree): SceneEntry {
     const drawer = new SceneDrawer(this.ctx.gl, tree, {
       clip: this.options.clip, multiDraw: this.options.multiDraw,
       culling: { cullByBounds: this.options.cullByBounds, cullByFrustum: this.options.cullByFrustum, rangeLimit: this.options.rangeLimit },
@@ -126,8 +205,14 @@ export class SceneOctosortMethod implements TransparencyMethod {
     const vertices = new GpuBuffer(this.ctx, 'octosort:scene:vertices', 'vertex', sceneVertexData(tree));
     const vao = new SceneVertexArray(this.ctx, vertices);
     const restorable = this.ctx.track({ label: 'octosort:scene:indices', get byteLength() { return drawer.byteLength; }, restore: () => drawer.restore() });
-    this.entry = { key, objects: ordered, drawer, vertices, vao, restorable, modelViews: new Float32Array(16 * ordered.length) };
-    return this.entry;
+    return { set, drawer, vertices, vao, restorable, modelViews: new Float32Array(16 * set.size) };
+  }
+
+  /** Drops the partition (and any build in flight): the next frame starts over. */
+  private forgetScene(): void {
+    this.generation++;
+    this.set = null;
+    this.disposeEntry();
   }
 
   private disposeEntry(): void {
@@ -141,15 +226,17 @@ export class SceneOctosortMethod implements TransparencyMethod {
   }
 
   dispose(): void {
-    this.disposeEntry();
+    this.disposed = true;
+    this.forgetScene();
+    this.fallback?.dispose();
+    this.fallback = null;
     this.plainProgram.dispose();
     this.clippedProgram.dispose();
   }
 }
 
 interface SceneEntry {
-  readonly key: string;
-  readonly objects: readonly RenderObject[];
+  readonly set: SceneSet;
   readonly drawer: SceneDrawer;
   readonly vertices: GpuBuffer;
   readonly vao: SceneVertexArray;

@@ -1,6 +1,9 @@
 import type { PreparedOrders, MeshInput } from '../core/prepare-orders';
 import type { SplitMode } from '../core/split/index';
-import type { BuildRequest, WorkerReply } from './protocol';
+import type { SceneBuildStage, SceneTree, SceneTreeOptions } from '../core/scene-tree/build';
+import { checkSceneObjects, type SceneInputLimits } from '../core/scene-tree/check-input';
+import type { SceneTreeObject } from '../core/scene-tree/world-geometry';
+import type { BuildRequest, SceneBuildRequest, WorkerReply } from './protocol';
 
 /** The part of a Worker the client uses (a browser Worker fits; so does a test double). */
 export interface WorkerLike {
@@ -27,6 +30,13 @@ export interface WorkerBuildOptions {
   readonly transferInput?: boolean;
 }
 
+/** Options of OctosortWorker.buildScene: the tree's (SceneTreeOptions, without its callback), the input limits, progress. */
+export interface WorkerSceneOptions extends Omit<SceneTreeOptions, 'onProgress'>, SceneInputLimits {
+  readonly onProgress?: (stage: SceneBuildStage, fraction: number) => void;
+  /** Transfer the objects' arrays to the worker instead of copying them (detached here afterwards). Default false. */
+  readonly transferInput?: boolean;
+}
+
 export class OctosortWorkerError extends Error {
   constructor(message: string) {
     super(message);
@@ -35,9 +45,9 @@ export class OctosortWorkerError extends Error {
 }
 
 interface Waiting {
-  resolve(r: PreparedOrders): void;
+  resolve(r: PreparedOrders | SceneTree): void;
   reject(e: Error): void;
-  onProgress?: (stage: 'prepare' | 'orders', fraction: number) => void;
+  onProgress?: (stage: string, fraction: number) => void;
 }
 
 /**
@@ -79,10 +89,55 @@ export class OctosortWorker {
     };
     const transfer = new Set<ArrayBufferLike>([positions.buffer, indices.buffer]);
     if (normals) transfer.add(normals.buffer);
-    return new Promise((resolve, reject) => {
-      this.waiting.set(id, { resolve, reject, ...(options.onProgress ? { onProgress: options.onProgress } : {}) });
+    return new Promise<PreparedOrders>((resolve, reject) => {
+      this.waiting.set(id, { resolve: resolve as (r: PreparedOrders | SceneTree) => void, reject, ...(options.onProgress ? { onProgress: options.onProgress as (stage: string, fraction: number) => void } : {}) });
       this.worker.postMessage(request, [...transfer] as ArrayBuffer[]);
     });
+  }
+
+  /**
+   * Builds a scene's partition (core `buildSceneTree`) in the worker and resolves with the tree,
+   * its arrays transferred back: the same tree, bit for bit, as a build on this thread. The
+   * input is checked here first (non-finite values, `maxObjects`, `memoryBudget`: a clear
+   * SceneTreeInputError before anything is posted) and again in the worker; a build error
+   * rejects with an OctosortWorkerError carrying the worker's message.
+   */
+  buildScene(objects: readonly SceneTreeObject[], options: WorkerSceneOptions = {}): Promise<SceneTree> {
+    try {
+      checkSceneObjects(objects, options);
+    } catch (e) {
+      return Promise.reject(e);
+    }
+    if (this.failure) return Promise.reject(new OctosortWorkerError(this.failure));
+    const id = this.nextId++;
+    const give = options.transferInput === true;
+    const transfer = new Set<ArrayBufferLike>();
+    const sent = objects.map((o) => {
+      const m = o.mesh;
+      const arrays = give ? { positions: m.positions, normals: m.normals, indices: m.indices } : { positions: m.positions.slice(), normals: m.normals.slice(), indices: m.indices.slice() };
+      transfer.add(arrays.positions.buffer).add(arrays.normals.buffer).add(arrays.indices.buffer);
+      return { ...arrays, modelMatrix: Float64Array.from(o.modelMatrix) };
+    });
+    const request: SceneBuildRequest = {
+      type: 'octosort:scene',
+      id,
+      objects: sent,
+      ...(options.leafTriangles !== undefined ? { leafTriangles: options.leafTriangles } : {}),
+      ...(options.rule !== undefined ? { rule: options.rule } : {}),
+      ...(options.prepare !== undefined ? { prepare: options.prepare } : {}),
+      ...(options.maxDepth !== undefined ? { maxDepth: options.maxDepth } : {}),
+      ...(options.maxObjects !== undefined ? { maxObjects: options.maxObjects } : {}),
+      ...(options.memoryBudget !== undefined ? { memoryBudget: options.memoryBudget } : {}),
+    };
+    return new Promise<SceneTree>((resolve, reject) => {
+      this.waiting.set(id, { resolve: resolve as (r: PreparedOrders | SceneTree) => void, reject, ...(options.onProgress ? { onProgress: options.onProgress as (stage: string, fraction: number) => void } : {}) });
+      this.worker.postMessage(request, [...transfer] as ArrayBuffer[]);
+    });
+  }
+
+  /** Why this worker no longer works (it failed to load, or was terminated), or null while it does. */
+  get failureReason(): string | null {
+    return this.failure;
   }
 
   /** Stops the worker; pending builds reject. */
@@ -95,12 +150,13 @@ export class OctosortWorker {
     if (!reply || typeof reply.type !== 'string' || !reply.type.startsWith('octosort:')) return;
     const w = this.waiting.get(reply.id);
     if (!w) return;
-    if (reply.type === 'octosort:progress') {
+    if (reply.type === 'octosort:progress' || reply.type === 'octosort:scene-progress') {
       w.onProgress?.(reply.stage, reply.fraction);
       return;
     }
     this.waiting.delete(reply.id);
     if (reply.type === 'octosort:done') w.resolve(reply.result);
+    else if (reply.type === 'octosort:scene-done') w.resolve(reply.tree);
     else w.reject(new OctosortWorkerError(reply.message));
   }
 

@@ -4,6 +4,7 @@
 import { addMeshOrdersBuffers } from '../core/mesh-orders';
 import type { PreparedOrders } from '../core/prepare-orders';
 import type { SplitMode } from '../core/split/index';
+import type { SceneBuildStage, SceneTree, SplitRule } from '../core/scene-tree/build';
 
 export interface BuildRequest {
   readonly type: 'octosort:build';
@@ -18,9 +19,24 @@ export interface BuildRequest {
   readonly memoryBudget?: number;
 }
 
+/** A scene build (buildSceneTree): each object's arrays and its model matrix (float64, as the build reads it). */
+export interface SceneBuildRequest {
+  readonly type: 'octosort:scene';
+  readonly id: number;
+  readonly objects: ReadonlyArray<{ readonly positions: Float32Array; readonly normals: Float32Array; readonly indices: Uint32Array; readonly modelMatrix: Float64Array }>;
+  readonly leafTriangles?: number;
+  readonly rule?: SplitRule;
+  readonly prepare?: SplitMode;
+  readonly maxDepth?: number;
+  readonly maxObjects?: number;
+  readonly memoryBudget?: number;
+}
+
 export type WorkerReply =
   | { readonly type: 'octosort:progress'; readonly id: number; readonly stage: 'prepare' | 'orders'; readonly fraction: number }
+  | { readonly type: 'octosort:scene-progress'; readonly id: number; readonly stage: SceneBuildStage; readonly fraction: number }
   | { readonly type: 'octosort:done'; readonly id: number; readonly result: PreparedOrders }
+  | { readonly type: 'octosort:scene-done'; readonly id: number; readonly tree: SceneTree }
   | { readonly type: 'octosort:error'; readonly id: number; readonly message: string };
 
 /** Every buffer of a result, once (a buffer listed twice is a DataCloneError). */

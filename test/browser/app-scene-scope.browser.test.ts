@@ -59,6 +59,31 @@ describe('demo: octosort:scope=scene in the menu', () => {
     const objectImage = await screenshot();
 
     await menuSelect('Method').selectOption('octosort:scope=scene');
+    // The tree is built in octosort/worker: frames go on meanwhile (drawn by scope=object),
+    // with the build's progress in the bar, until the tree arrives.
+    const seen = await s.page.evaluate(async () => {
+      const hook = (window as unknown as { octosortDemo: DemoTestHook }).octosortDemo;
+      const states: string[] = [];
+      let framesWhileBuilding = 0, bar = '';
+      const t0 = performance.now();
+      while (performance.now() - t0 < 90_000) {
+        const x = hook.stats().extra;
+        const state = x?.cells !== undefined ? 'tree' : String(x?.sceneBuild);
+        if (states.at(-1) !== state) states.push(state);
+        if (state === 'building') {
+          framesWhileBuilding = Math.max(framesWhileBuilding, hook.frameCount());
+          const label = document.querySelector('.load-progress-label')?.textContent ?? '';
+          if (label.includes('scene tree')) bar = label;
+        }
+        if (state === 'tree') break;
+        await new Promise((r) => setTimeout(r, 30));
+      }
+      return { states, framesWhileBuilding, bar };
+    });
+    expect(seen.states.at(-1)).toBe('tree');
+    expect(seen.states).toContain('building');
+    expect(seen.framesWhileBuilding).toBeGreaterThan(0);
+    expect(seen.bar).toMatch(/^Building the scene tree of [\d,]+ triangles in a worker/);
     await settle(3);
     const after = await demo<State>('state()');
     expect(after.settings.method).toBe('octosort:scope=scene');
@@ -81,6 +106,20 @@ describe('demo: octosort:scope=scene in the menu', () => {
     expect(s.errors).toEqual([]);
   });
 
+  it('a scene over the tree\'s memory budget shows why and keeps drawing with scope=object', async () => {
+    await s.open('/index.html?method=octosort:scope=scene/sceneBudgetMB=1&scene=assembly&camera=orbit');
+    await s.page.waitForFunction(() => !(window as unknown as { octosortDemo: DemoTestHook }).octosortDemo.state().loading, null, { timeout: 90_000 });
+    await expect.poll(async () => (await demo<State>('state()')).error, { timeout: 30_000 })
+      .toMatch(/^octosort:scope=scene could not build the scene tree: scene tree: [\d,]+ triangles need about \d+ MB to build, over the 1 MB memory budget.*Drawing per-object octosort \(scope=object\) instead\.$/);
+    const frames = await demo<number>('frameCount()');
+    await settle(3);
+    const st = await demo<Stats>('stats()');
+    expect(st.extra).toMatchObject({ scope: 'scene', sceneBuild: 'failed' });
+    expect(st.triangles).toBeGreaterThan(50_000);
+    expect(await demo<number>('frameCount()')).toBeGreaterThan(frames);
+    expect(s.errors).toEqual([]);
+  });
+
   it('starts from the URL with the spec', async () => {
     await s.open('/index.html?method=octosort:scope=scene&scene=assembly&camera=orbit');
     await s.page.waitForFunction(() => !(window as unknown as { octosortDemo: DemoTestHook }).octosortDemo.state().loading, null, { timeout: 90_000 });
@@ -90,3 +129,4 @@ describe('demo: octosort:scope=scene in the menu', () => {
     expect(s.errors).toEqual([]);
   });
 });
+

@@ -251,7 +251,12 @@ describe('octosortOptions', () => {
       scope: 'object',
       leafTriangles: undefined,
       scenePrepare: 'intersections',
+      sceneBuild: 'thread',
+      sceneBudgetMB: 4096,
     });
+    expect(() => octosortOptions({ sceneBudgetMB: 0 })).toThrow(/sceneBudgetMB=0 is not a number > 0/);
+    expect(octosortOptions({ sceneBuild: 'worker' }).sceneBuild).toBe('worker');
+    expect(() => octosortOptions({ sceneBuild: 'gpu' })).toThrow(/sceneBuild=gpu is not one of thread, worker/);
     expect(octosortOptions({ scope: 'scene', leafTriangles: '2048' })).toMatchObject({ scope: 'scene', leafTriangles: 2048 });
     expect(() => octosortOptions({ scope: 'world' })).toThrow(/scope=world is not one of object, scene/);
     expect(() => octosortOptions({ leafTriangles: 0 })).toThrow(/leafTriangles/);

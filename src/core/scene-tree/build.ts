@@ -43,7 +43,12 @@ export interface SceneTreeOptions {
   readonly prepare?: SplitMode;
   /** Depth bound (default 24). */
   readonly maxDepth?: number;
+  /** Called as the build goes: each stage with 0 first and 1 last (octosort/worker posts it to the page). */
+  readonly onProgress?: (stage: SceneBuildStage, fraction: number) => void;
 }
+
+/** The stages of a scene build: the whole-scene preprocessing, the plane cuts, the cells' orders. */
+export type SceneBuildStage = 'intersections' | 'partition' | 'orders';
 
 /** Chosen by measurement (docs/notes/issue-15.md: triangle growth from cutting against the camera cell's passes). */
 export const DEFAULT_LEAF_TRIANGLES = 8192;
@@ -124,7 +129,11 @@ export function buildSceneTree(objects: readonly SceneTreeObject[], options: Sce
   const maxDepth = options.maxDepth ?? 24;
   // planScene's walk keeps at most depth + 1 nodes on its 64-entry stack.
   if (!(Number.isInteger(maxDepth) && maxDepth >= 0 && maxDepth <= 48)) throw new RangeError(`scene tree: maxDepth=${maxDepth} must be an integer in 0..48`);
+  const progress = options.onProgress ?? (() => {});
+  progress('intersections', 0);
   const { geometry: g, report: worldReport } = worldGeometry(objects, options.prepare ?? 'intersections');
+  progress('intersections', 1);
+  progress('partition', 0);
 
   const nodes: BuildNode[] = [];
   let trianglesCut = 0, collapsed = 0, depthReached = 0;
@@ -150,7 +159,8 @@ export function buildSceneTree(objects: readonly SceneTreeObject[], options: Sce
   }
   // Edges in a splitting plane, cut on one side only: give the other side the points too.
   for (const node of nodes) if (node.ids) node.ids = conformCuts(g, node.ids, roots);
-  return assemble(g, nodes, objects.length, worldReport, { trianglesCut, collapsed, depth: depthReached, t0 });
+  progress('partition', 1);
+  return assemble(g, nodes, objects.length, worldReport, { trianglesCut, collapsed, depth: depthReached, t0, progress });
 }
 
 function newNode(nodes: BuildNode[]): number {
@@ -212,7 +222,7 @@ function choosePlane(g: CutGeometry, ids: Uint32Array, rule: SplitRule): { axis:
 
 function assemble(
   g: CutGeometry, nodes: BuildNode[], objectCount: number, worldReport: WorldGeometryReport,
-  s: { trianglesCut: number; collapsed: number; depth: number; t0: number },
+  s: { trianglesCut: number; collapsed: number; depth: number; t0: number; progress: (stage: SceneBuildStage, fraction: number) => void },
 ): SceneTree {
   const N = nodes.length;
   const flat: SceneTreeNodes = {
@@ -266,12 +276,16 @@ function assemble(
     if (l > 0) for (let i = 0; i < 3; i++) normals[w * 3 + i] /= l;
     else normals[w * 3 + 2] = 1;
   }
-  const cells: SceneCell[] = cellRanges.map(({ first, count }) => {
+  s.progress('orders', 0);
+  const cells: SceneCell[] = cellRanges.map(({ first, count }, k) => {
     const cellIndices = indices.subarray(first * 3, (first + count) * 3);
     const bounds = boundsOf(positions, cellIndices);
     const mesh = { positions, normals: new Float32Array(0), indices: cellIndices, bounds };
-    return { first, count, bounds, orders: buildFixedOrders(mesh), outside: buildOutsideOrders(mesh) };
+    const cell = { first, count, bounds, orders: buildFixedOrders(mesh), outside: buildOutsideOrders(mesh) };
+    if (k + 1 < cellRanges.length) s.progress('orders', (k + 1) / cellRanges.length);
+    return cell;
   });
+  s.progress('orders', 1);
   // Tight node boxes, bottom up (children have larger ids than their parent).
   for (let n = N - 1; n >= 0; n--) {
     const b = flat.axis[n] < 0 ? cells[flat.low[n]].bounds : null;

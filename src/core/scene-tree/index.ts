@@ -1,9 +1,12 @@
 // Scene-scale octosort (issue 15): one partition of a whole static scene, exact order across
 // objects. build.ts makes it once; plan.ts walks it per frame; draw-ranges.ts says where each
 // planned pass lies in the index buffer.
-export type { SceneCell, SceneTree, SceneTreeNodes, SceneTreeOptions, SceneTreeReport, SplitRule } from './build';
+export type { SceneBuildStage, SceneCell, SceneTree, SceneTreeNodes, SceneTreeOptions, SceneTreeReport, SplitRule } from './build';
 export { buildSceneTree, DEFAULT_LEAF_TRIANGLES, SCENE_CELL_ORDERS, sceneOrderIndices } from './build';
 export type { ScenePlanInput } from './plan';
 export { planScene, ScenePlan } from './plan';
 export type { SceneTreeObject } from './world-geometry';
 export { scenePassOffset } from './draw-ranges';
+export { checkSceneObjects, SceneTreeInputError, sceneTreeBuildBytes } from './check-input';
+export type { SceneInputLimits } from './check-input';
+export { sceneTreeTransferables } from './transfer';
