@@ -87,7 +87,35 @@ export interface GltfCheckResult {
   glError: number;
 }
 
+/** OctosortScene checks (app/three-scene-check.ts): a built-in scene as one THREE.Group. */
+export interface SceneCheckRequest {
+  scene: string;
+  /** 'scene': OctosortScene with the position shading; 'objects': octosort(mesh) per mesh; 'plain': three alone (DoubleSide); 'basic': OctosortScene's default material, a colour per mesh; 'opaque': three, those colours, opaque with depth test. */
+  mode: 'scene' | 'objects' | 'plain' | 'basic' | 'opaque';
+  views: ViewSpec[];
+  size: number;
+  alpha: number;
+  /** false: build the tree on the page's thread. */
+  worker?: boolean;
+}
+
+export interface SceneCheckResult {
+  shots: Array<{ pixels: string; calls: number; cellsDrawn: number; clippedCells: number; triangles: number }>;
+  glError: number;
+  clipEnabled: boolean[] | null;
+  /** An element buffer bound after the frames (three binds none outside its vertex arrays). */
+  elementBufferAfter: boolean;
+  cells: number;
+  sceneTriangles: number;
+  hiddenMeshes: number;
+  buildMs: number;
+  visibleAfterDispose?: number;
+  childrenAfterDispose?: number;
+}
+
 export interface ThreePageApi {
+  /** A built-in scene as a THREE.Group, drawn as one OctosortScene or otherwise (see SceneCheckRequest). */
+  sceneCheck(req: SceneCheckRequest): Promise<SceneCheckResult>;
   render(req: ThreeRenderRequest): Promise<ThreeRenderResult>;
   /** Renders `views` one after the other with the same objects; programs after each frame. */
   programsOver(req: ThreeRenderRequest, views: ViewSpec[]): Promise<{ programs: number[]; glError: number; modes: string[] }>;

@@ -13,6 +13,7 @@ import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { createDefaultWorker } from '../src/three/default-worker';
 import { OctosortWorker } from '../src/worker/client';
 import { positionColours, positionMaterial, setCameraMatrices, threeMeshOf } from './three-scene';
+import { sceneCheck } from './three-scene-check';
 import type { GltfCheckRequest, GltfCheckResult, ShadowCheckResult, ThreePageApi, ThreeRenderRequest, ThreeRenderResult } from './three-api';
 
 const canvas = document.createElement('canvas');
@@ -450,6 +451,6 @@ async function gltfCheck(req: GltfCheckRequest): Promise<GltfCheckResult> {
   return out;
 }
 
-const api: ThreePageApi = { render, programsOver, badInput, loseAndRestoreContext, timeFrames, materialsCheck, shadowCheck, gltfCheck };
+const api: ThreePageApi = { render, programsOver, badInput, loseAndRestoreContext, timeFrames, materialsCheck, shadowCheck, gltfCheck, sceneCheck: (req) => sceneCheck(renderer, req) };
 (window as unknown as { octosortThree: ThreePageApi }).octosortThree = api;
 document.title = 'octosort three: ready';

@@ -11,3 +11,5 @@ export type { OctosortFrameInfo, OctosortThreeOptions } from './octosort-mesh';
 export { OctosortThreeError } from './errors';
 export { OctosortGLTFPlugin, octosortGLTFPlugin } from './gltf-plugin';
 export type { OctosortGLTFPluginOptions, OctosortGLTFResult } from './gltf-plugin';
+export { MAX_SCENE_MESHES, OctosortScene, octosortScene } from './octosort-scene';
+export type { OctosortSceneFrameInfo, OctosortSceneOptions } from './octosort-scene';

@@ -305,7 +305,8 @@ export class OctosortMesh {
 
 const featureCache = new WeakMap<WebGLRenderer, Map<string, OctosortFeatures>>();
 
-function featuresOf(renderer: WebGLRenderer, options: OctosortFeatureOptions): OctosortFeatures {
+/** The context's octosort features for these options (cached per renderer, dropped on a context restore). */
+export function featuresOf(renderer: WebGLRenderer, options: OctosortFeatureOptions): OctosortFeatures {
   let perOptions = featureCache.get(renderer);
   if (!perOptions) {
     const map = (perOptions = new Map());

@@ -9,7 +9,7 @@ export interface ShaderSources {
 }
 
 const MAIN = /\bvoid\s+main\s*\(\s*(?:void\s*)?\)/g;
-const USER_MAIN = 'octosort_userMain';
+export const USER_MAIN = 'octosort_userMain';
 
 /**
  * Adds octosort's GLSL chunks to a three.js material's shaders, in place, without touching
@@ -38,7 +38,7 @@ export function injectOctosort(shader: ShaderSources, features: OctosortFeatures
   shader.fragmentShader = `${fragment}\n${OCTOSORT_FRAGMENT_CHUNK}\nvoid main() {\n  if (!octosortKeepFragment()) discard;\n  ${USER_MAIN}();\n}\n`;
 }
 
-function renameMain(source: string, stage: string, label: string): string {
+export function renameMain(source: string, stage: string, label: string): string {
   if (source.includes(USER_MAIN)) throw new OctosortThreeError(`${label}: the ${stage} shader already holds octosort's code (onBeforeCompile chained twice?)`);
   const found = source.match(MAIN)?.length ?? 0;
   if (found !== 1) throw new OctosortThreeError(`${label}: expected one 'void main()' in the material's ${stage} shader, found ${found}`);

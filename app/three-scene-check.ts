@@ -1,0 +1,77 @@
+// three.html's scene-scope checks (octosort/three's OctosortScene): the assembly as a THREE.Group
+// of meshes, drawn as one scene-scale octosort object, or per mesh with octosort(mesh) (three
+// orders the meshes by their centres), or by three alone; the pixels go back to the test.
+import * as THREE from 'three';
+import { flipRows } from '../src/core/image';
+import type { Scene } from '../src/core/scene';
+import { cameraForView, type ViewSpec } from '../src/core/view';
+import { loadScene } from '../src/io/scenes';
+import { octosort, octosortScene, type OctosortMesh, type OctosortScene } from '../src/three/index';
+import { bytesToBase64 } from './base64';
+import { positionMaterial, setCameraMatrices, threeMeshOf } from './three-scene';
+import type { SceneCheckRequest, SceneCheckResult } from './three-api';
+
+/** The project's `position` shading as a scene material: clamp(p * 0.5 + 0.5) of the model-space position, premultiplied. */
+function positionSceneMaterial(alpha: number): THREE.ShaderMaterial {
+  return new THREE.ShaderMaterial({
+    glslVersion: THREE.GLSL3,
+    uniforms: { alpha: { value: alpha } },
+    vertexShader: 'out vec3 vBase;\nvoid main() {\n  vBase = clamp(position * 0.5 + 0.5, 0.0, 1.0);\n  gl_Position = octosortClipPosition();\n}',
+    fragmentShader: 'in vec3 vBase;\nuniform float alpha;\nout highp vec4 fragColor;\nvoid main() {\n  fragColor = vec4(vBase * alpha, alpha);\n}',
+    transparent: true, premultipliedAlpha: true, blending: THREE.NormalBlending, depthTest: false, depthWrite: false, side: THREE.DoubleSide, forceSinglePass: true,
+  });
+}
+
+const COLOURS = [0xff4040, 0x40ff40, 0x4060ff, 0xffff40, 0xff40ff, 0x40ffff];
+
+export async function sceneCheck(renderer: THREE.WebGLRenderer, req: SceneCheckRequest): Promise<SceneCheckResult> {
+  const gl = renderer.getContext() as WebGL2RenderingContext;
+  const ps: Scene = await loadScene(req.scene);
+  const scene = new THREE.Scene();
+  const group = new THREE.Group();
+  group.name = req.scene;
+  scene.add(group);
+  const meshes = ps.objects.map((o, k) => {
+    const material = req.mode === 'basic' || req.mode === 'opaque'
+      ? new THREE.MeshBasicMaterial({ color: COLOURS[k % COLOURS.length], transparent: req.mode === 'basic', opacity: req.mode === 'basic' ? req.alpha : 1, depthTest: req.mode === 'opaque', depthWrite: req.mode === 'opaque', side: THREE.DoubleSide })
+      : positionMaterial(req.alpha, THREE.DoubleSide, false);
+    const mesh = threeMeshOf(o, material);
+    group.add(mesh);
+    return mesh;
+  });
+  let sceneObject: OctosortScene | null = null;
+  let perMesh: OctosortMesh[] = [];
+  const t0 = performance.now();
+  if (req.mode === 'scene') sceneObject = await octosortScene(group, { material: positionSceneMaterial(req.alpha), ...(req.worker === false ? { worker: false } : {}) });
+  else if (req.mode === 'basic') sceneObject = await octosortScene(group);
+  else if (req.mode === 'objects') perMesh = await Promise.all(meshes.map((m) => octosort(m)));
+  const buildMs = performance.now() - t0;
+  renderer.setSize(req.size, req.size, false);
+  const camera = new THREE.PerspectiveCamera();
+  const shots: SceneCheckResult['shots'] = [];
+  for (const view of req.views) {
+    setCameraMatrices(camera, cameraForView(view, ps.radius, 1));
+    renderer.render(scene, camera);
+    const pixels = new Uint8Array(req.size * req.size * 4);
+    gl.readPixels(0, 0, req.size, req.size, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
+    flipRows(pixels, req.size, req.size);
+    const f = sceneObject?.frame;
+    shots.push({ pixels: bytesToBase64(pixels), calls: renderer.info.render.calls, cellsDrawn: f?.cellsDrawn ?? 0, clippedCells: f?.clippedCells ?? 0, triangles: renderer.info.render.triangles });
+  }
+  const ext = gl.getExtension('WEBGL_clip_cull_distance');
+  const result: SceneCheckResult = {
+    shots,
+    glError: gl.getError(),
+    clipEnabled: ext ? [0, 1, 2].map((i) => gl.isEnabled(ext.CLIP_DISTANCE0_WEBGL + i)) : null,
+    elementBufferAfter: gl.getParameter(gl.ELEMENT_ARRAY_BUFFER_BINDING) !== null,
+    cells: sceneObject?.sceneTree?.cells.length ?? 0,
+    sceneTriangles: sceneObject?.sceneTree?.triangleCount ?? 0,
+    hiddenMeshes: meshes.filter((m) => !m.visible).length,
+    buildMs,
+  };
+  sceneObject?.dispose();
+  for (const p of perMesh) p.dispose();
+  result.visibleAfterDispose = meshes.filter((m) => m.visible).length;
+  result.childrenAfterDispose = group.children.length;
+  return result;
+}

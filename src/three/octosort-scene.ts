@@ -1,0 +1,254 @@
+import { BufferAttribute, BufferGeometry, Mesh, Vector4, type Camera, type Group, type Material, type Object3D, type ShaderMaterial, type WebGLRenderer } from 'three';
+import { ObjectView } from '../core/object-view';
+import type { SceneTree, SplitRule } from '../core/scene-tree/build';
+import type { SceneBuildStage } from '../core/scene-tree/build';
+import type { SceneTreeObject } from '../core/scene-tree/world-geometry';
+import type { SplitMode } from '../core/split/index';
+import type { OctosortFeatureOptions } from '../webgl/features';
+import { SceneDrawer } from '../webgl/scene-drawer';
+import type { OctosortWorker } from '../worker/client';
+import { mainThreadSceneBuilder, workerSceneBuilder, type SceneTreeBuilder } from '../worker/scene-builder';
+import { createDefaultWorker } from './default-worker';
+import { OctosortThreeError } from './errors';
+import { readGeometry } from './geometry';
+import { featuresOf } from './octosort-mesh';
+import { basicSceneMaterial, makeSceneMaterial, sceneUniforms, type SceneUniforms } from './scene-material';
+import { validateMesh } from './validate';
+
+/** Meshes one OctosortScene may hold: 4 vertex uniform vectors each (see shaders/scene-prelude.vert.glsl). */
+export const MAX_SCENE_MESHES = 48;
+
+export interface OctosortSceneOptions extends OctosortFeatureOptions {
+  /**
+   * The scene's material: a ShaderMaterial (glslVersion GLSL3) of yours, which gets the
+   * prelude (shaders/scene-prelude.*.glsl: `position`/`normal` in each mesh's model space,
+   * `octosortObjectIndex()`, `octosortClipPosition()`, `octosortModelView[]` in the vertex
+   * stage, `octosortObjectId` and `octosortColor[]` in the fragment stage). By default a
+   * basic one: each mesh's material.color and opacity, unlit.
+   */
+  readonly material?: ShaderMaterial;
+  /** Where the tree is built: an OctosortWorker of yours, false for this thread, or by default one shared module worker. */
+  readonly worker?: OctosortWorker | false;
+  /** The tree's leaf size, split rule and preprocessing (SceneTreeOptions). */
+  readonly leafTriangles?: number;
+  readonly rule?: SplitRule;
+  readonly prepare?: SplitMode;
+  /** Refuse a scene whose build is estimated over this many bytes (default 4 GB). */
+  readonly memoryBudget?: number;
+  readonly clipMarginPx?: number;
+  readonly rayTest?: boolean;
+  readonly onProgress?: (stage: SceneBuildStage, fraction: number) => void;
+}
+
+/** What the scene submitted in its last rendered frame. */
+export interface OctosortSceneFrameInfo {
+  cellsDrawn: number;
+  clippedCells: number;
+  triangles: number;
+  /** GL draw calls octosort issued (three's own draw of the scene object has 0 vertices). */
+  calls: number;
+}
+
+let sharedBuilder: SceneTreeBuilder | null = null;
+
+/**
+ * A static group of meshes drawn as ONE scene-scale octosort object (core `buildSceneTree`,
+ * octosort/webgl's SceneDrawer): exact back-to-front order across the meshes, also where they
+ * nest and interpenetrate and from inside them, with each mesh's own colour and opacity (a
+ * per-vertex object id picks its uniforms).
+ *
+ * How it draws (WebGLRenderer r187): `object`, a THREE.Mesh added to the group, holds the
+ * scene's vertices (each mesh's model-space position and normal, the world position, the
+ * object id; no index: SceneDrawer owns the index buffer of every cell's orders) and the scene
+ * material. Its draw range is empty, so three binds the material's program, uniforms, vertex
+ * array and blend state and draws nothing; `onAfterRender`, with that still bound, draws the
+ * frame's plan: the cells back to front (tree walk), runs of plain cells as one multi-draw,
+ * the camera's cell as clipped octant passes, cells outside the frustum skipped. The element
+ * buffer binding and clip-distance enables are put back (SceneDrawer), so three's state
+ * tracking stays right. The original meshes are hidden (visible = false) while the scene
+ * draws them and shown again by `dispose()`. The scene is static: the meshes' world matrices
+ * are read once (a moved mesh needs a new OctosortScene); colours and opacities are read
+ * every frame.
+ *
+ * Supported: Mesh with one material and a triangle BufferGeometry (what octosort(mesh)
+ * takes); the default material uses material.color and material.opacity only (no maps,
+ * vertex colours, lights or fog: a custom ShaderMaterial can do its own shading from the
+ * model-space position and normal); all meshes' materials must agree on transparent,
+ * blending, premultipliedAlpha, depthTest, depthWrite and side (one draw state for the
+ * scene). At most 48 meshes. Perspective cameras only.
+ */
+export class OctosortScene {
+  /** Resolves once the scene draws (the tree built); rejects with the build's error (the meshes stay as they were). */
+  readonly ready: Promise<this>;
+  readonly label: string;
+  /** The three object that draws the scene (a child of the group once ready). */
+  readonly object: Mesh<BufferGeometry, ShaderMaterial>;
+  readonly meshes: readonly Mesh[];
+  readonly frame: OctosortSceneFrameInfo = { cellsDrawn: 0, clippedCells: 0, triangles: 0, calls: 0 };
+  private tree: SceneTree | null = null;
+  private drawer: SceneDrawer | null = null;
+  private readonly uniforms: SceneUniforms;
+  private readonly matrices: Float32Array[];
+  private readonly view = new ObjectView();
+  private readonly viewport = new Vector4();
+  private readonly viewportArray = [0, 0, 0, 0];
+  private readonly features: OctosortFeatureOptions;
+  private readonly ownMaterial: boolean;
+  private pending = false;
+  private disposed = false;
+  private restoreListener: (() => void) | null = null;
+  private renderer: WebGLRenderer | null = null;
+
+  constructor(readonly group: Object3D, private readonly options: OctosortSceneOptions = {}) {
+    this.label = `octosort/three scene(${group.name || group.uuid.slice(0, 8)})`;
+    const meshes: Mesh[] = [];
+    group.traverse((o) => { if ((o as Mesh).isMesh) meshes.push(o as Mesh); });
+    if (meshes.length === 0) throw new OctosortThreeError(`${this.label}: the group holds no meshes`);
+    if (meshes.length > MAX_SCENE_MESHES) throw new OctosortThreeError(`${this.label}: the group holds ${meshes.length} meshes, at most ${MAX_SCENE_MESHES} are supported (one model-view matrix uniform each)`);
+    meshes.forEach((m, k) => validateMesh(m, `${this.label}: mesh ${k} (${m.name || m.uuid.slice(0, 8)})`));
+    const first = meshes[0].material as Material;
+    for (const [k, m] of meshes.entries()) {
+      const x = m.material as Material;
+      for (const p of ['transparent', 'blending', 'premultipliedAlpha', 'depthTest', 'depthWrite', 'side'] as const) {
+        if (x[p] !== first[p]) throw new OctosortThreeError(`${this.label}: mesh ${k}'s material has ${p} = ${String(x[p])}, mesh 0's ${String(first[p])}; the scene is drawn with one draw state, so they must agree`);
+      }
+    }
+    const margin = options.clipMarginPx ?? 0.25;
+    if (!(margin >= 0) || !Number.isFinite(margin)) throw new OctosortThreeError(`${this.label}: clipMarginPx=${margin} is not a number >= 0`);
+    this.meshes = meshes;
+    this.features = { ...(options.clip ? { clip: options.clip } : {}), ...(options.multiDraw ? { multiDraw: options.multiDraw } : {}) };
+    group.updateMatrixWorld(true);
+    this.matrices = meshes.map((m) => Float32Array.from(m.matrixWorld.elements));
+    this.uniforms = sceneUniforms(meshes.length);
+    this.ownMaterial = !options.material;
+    const material = options.material ?? basicSceneMaterial(first);
+    makeSceneMaterial(material, this.uniforms, meshes.length, (r) => featuresOf(r, this.features), this.features, this.label);
+    this.object = new Mesh(new BufferGeometry(), material);
+    this.object.name = 'octosort scene';
+    const builder = options.worker === false ? mainThreadSceneBuilder
+      : options.worker ? (objects: readonly SceneTreeObject[], o: Parameters<SceneTreeBuilder>[1]) => (options.worker as OctosortWorker).buildScene(objects, o)
+      : (sharedBuilder ??= workerSceneBuilder(createDefaultWorker, 'octosort/three'));
+    this.ready = this.build(builder).then(() => this);
+  }
+
+  private async build(builder: SceneTreeBuilder): Promise<void> {
+    const objects: SceneTreeObject[] = this.meshes.map((m, k) => {
+      const g = readGeometry(m.geometry);
+      // A mesh without normals gets zero normals (the default material does not read them).
+      return { mesh: { positions: g.positions, indices: g.indices, normals: g.normals ?? new Float32Array(g.positions.length) }, modelMatrix: this.matrices[k] };
+    });
+    const o = this.options;
+    const tree = await builder(objects, {
+      maxObjects: MAX_SCENE_MESHES,
+      ...(o.leafTriangles !== undefined ? { leafTriangles: o.leafTriangles } : {}),
+      ...(o.rule !== undefined ? { rule: o.rule } : {}),
+      ...(o.prepare !== undefined ? { prepare: o.prepare } : {}),
+      ...(o.memoryBudget !== undefined ? { memoryBudget: o.memoryBudget } : {}),
+      ...(o.onProgress ? { onProgress: o.onProgress } : {}),
+    });
+    if (this.disposed) return;
+    this.attach(tree);
+  }
+
+  private attach(tree: SceneTree): void {
+    this.tree = tree;
+    const g = this.object.geometry;
+    g.setAttribute('position', new BufferAttribute(tree.modelPositions, 3));
+    g.setAttribute('normal', new BufferAttribute(tree.normals, 3));
+    g.setAttribute('octosortWorld', new BufferAttribute(tree.positions, 3));
+    g.setAttribute('octosortObject', new BufferAttribute(Float32Array.from(tree.objectIds), 1));
+    g.setDrawRange(0, 0);
+    const obj = this.object;
+    // The scene's vertices are in each mesh's space and the world: the object itself is never moved.
+    obj.matrixAutoUpdate = false;
+    obj.matrixWorldAutoUpdate = false;
+    obj.matrixWorld.identity();
+    // SceneDrawer culls whole cells by the frustum; three's test by a bounding sphere adds nothing.
+    obj.frustumCulled = false;
+    obj.renderOrder = Math.max(...this.meshes.map((m) => m.renderOrder));
+    obj.onBeforeRender = (renderer, _scene, camera) => this.beforeRender(renderer, camera);
+    obj.onAfterRender = (renderer) => this.afterRender(renderer);
+    for (const m of this.meshes) m.visible = false;
+    this.group.add(obj);
+  }
+
+  private beforeRender(renderer: WebGLRenderer, camera: Camera): void {
+    const tree = this.tree;
+    this.pending = false;
+    if (!tree || this.disposed) return;
+    if (!(camera as { isPerspectiveCamera?: boolean }).isPerspectiveCamera) throw new OctosortThreeError(`${this.label}: only perspective cameras are supported`);
+    if (!this.drawer || this.renderer !== renderer) this.makeDrawer(renderer, tree);
+    const drawer = this.drawer!;
+    const view = camera.matrixWorldInverse.elements, projection = camera.projectionMatrix.elements;
+    const mv = this.uniforms.octosortModelView.value, colour = this.uniforms.octosortColor.value;
+    this.meshes.forEach((m, k) => {
+      mv.set(this.view.update(this.matrices[k], view, projection).modelView, 16 * k);
+      const mat = m.material as Material & { color?: { r: number; g: number; b: number } };
+      const c = mat.color;
+      colour[4 * k] = c ? c.r : 1;
+      colour[4 * k + 1] = c ? c.g : 1;
+      colour[4 * k + 2] = c ? c.b : 1;
+      colour[4 * k + 3] = mat.opacity;
+    });
+    renderer.getCurrentViewport(this.viewport);
+    this.viewport.toArray(this.viewportArray);
+    const plan = drawer.plan({ viewMatrix: view, projectionMatrix: projection, viewport: this.viewportArray });
+    const s = plan.scene;
+    this.frame.cellsDrawn = s.count;
+    this.frame.clippedCells = s.clippedCells;
+    this.frame.triangles = plan.triangles;
+    this.frame.calls = 0;
+    this.pending = s.count > 0;
+  }
+
+  private afterRender(renderer: WebGLRenderer): void {
+    if (!this.pending || !this.drawer) return;
+    this.pending = false;
+    const gl = renderer.getContext() as WebGL2RenderingContext;
+    if (!gl.getParameter(gl.CURRENT_PROGRAM)) return;
+    const calls = this.drawer.draw(undefined, { rayTest: this.options.rayTest !== false });
+    this.frame.calls = calls;
+    renderer.info.render.calls += calls;
+    renderer.info.render.triangles += this.frame.triangles;
+  }
+
+  private makeDrawer(renderer: WebGLRenderer, tree: SceneTree): void {
+    this.releaseDrawer();
+    const gl = renderer.getContext() as WebGL2RenderingContext;
+    const drawer = new SceneDrawer(gl, tree, { ...this.features, clipMarginPx: this.options.clipMarginPx ?? 0.25, label: this.label });
+    const restore = () => drawer.restore();
+    renderer.domElement.addEventListener('webglcontextrestored', restore);
+    this.drawer = drawer;
+    this.renderer = renderer;
+    this.restoreListener = restore;
+  }
+
+  private releaseDrawer(): void {
+    if (this.restoreListener && this.renderer) this.renderer.domElement.removeEventListener('webglcontextrestored', this.restoreListener);
+    this.drawer?.dispose();
+    this.drawer = null;
+    this.restoreListener = null;
+  }
+
+  /** The partition drawn (null until ready): its report has the cut triangles, the cells, the build time. */
+  get sceneTree(): SceneTree | null {
+    return this.tree;
+  }
+
+  /** Removes the scene object, frees its buffers and shows the original meshes again. Idempotent. */
+  dispose(): void {
+    if (this.disposed) return;
+    this.disposed = true;
+    this.releaseDrawer();
+    this.object.removeFromParent();
+    this.object.geometry.dispose();
+    if (this.ownMaterial) this.object.material.dispose();
+    if (this.tree) for (const m of this.meshes) m.visible = true;
+  }
+}
+
+/** `await octosort.scene(group)`-style: draws a static group of meshes as one scene-scale octosort object (see OctosortScene). */
+export async function octosortScene(group: Group | Object3D, options?: OctosortSceneOptions): Promise<OctosortScene> {
+  return new OctosortScene(group, options).ready;
+}
+

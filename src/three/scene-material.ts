@@ -1,0 +1,71 @@
+import { GLSL3, ShaderMaterial, type Material, type WebGLProgramParametersWithUniforms, type WebGLRenderer } from 'three';
+import { OCTOSORT_FRAGMENT_CHUNK, OCTOSORT_VERTEX_CHUNK } from '../webgl/chunks';
+import type { OctosortFeatureOptions, OctosortFeatures } from '../webgl/features';
+import { OctosortThreeError } from './errors';
+import { renameMain, USER_MAIN } from './shader-inject';
+import preludeVert from './shaders/scene-prelude.vert.glsl?raw';
+import preludeFrag from './shaders/scene-prelude.frag.glsl?raw';
+import basicVert from './shaders/scene-basic.vert.glsl?raw';
+import basicFrag from './shaders/scene-basic.frag.glsl?raw';
+
+/** The per-mesh uniforms a scene material reads (see shaders/scene-prelude.*.glsl). */
+export interface SceneUniforms {
+  readonly octosortModelView: { value: Float32Array };
+  readonly octosortColor: { value: Float32Array };
+}
+
+export function sceneUniforms(objects: number): SceneUniforms {
+  return { octosortModelView: { value: new Float32Array(16 * objects) }, octosortColor: { value: new Float32Array(4 * objects) } };
+}
+
+/**
+ * The default material of a scene: one ShaderMaterial (GLSL3) for all meshes, each mesh's
+ * material.color and opacity read per fragment by the vertex's object id. Blending, depth and
+ * side are the first mesh's (OctosortScene checks that all meshes agree on them).
+ */
+export function basicSceneMaterial(like: Material): ShaderMaterial {
+  return new ShaderMaterial({
+    name: 'octosort scene (basic)',
+    glslVersion: GLSL3,
+    vertexShader: basicVert,
+    fragmentShader: basicFrag,
+    transparent: like.transparent,
+    blending: like.blending,
+    premultipliedAlpha: like.premultipliedAlpha,
+    depthTest: like.depthTest,
+    depthWrite: like.depthWrite,
+    side: like.side,
+    // three would draw a DoubleSide material twice (back faces, then front faces); the orders order both.
+    forceSinglePass: true,
+  });
+}
+
+/**
+ * Makes a ShaderMaterial (GLSL3) a scene material: the prelude's attributes, uniforms and
+ * helpers go before its code, and its `main` is wrapped (renamed, as material-patch.ts does
+ * for meshes) in one that sets the object id for the fragment stage, runs it, and then calls
+ * octosortVertex with the WORLD position (the scene's orders and clip planes are in world
+ * space). The uniforms object is shared with the OctosortScene, which fills it every frame.
+ */
+export function makeSceneMaterial(m: ShaderMaterial, uniforms: SceneUniforms, objects: number, features: (r: WebGLRenderer) => OctosortFeatures, options: OctosortFeatureOptions, label: string): void {
+  const x = m as ShaderMaterial & { isRawShaderMaterial?: boolean };
+  if (!(m as { isShaderMaterial?: boolean }).isShaderMaterial || x.isRawShaderMaterial) throw new OctosortThreeError(`${label}: the scene's material must be a THREE.ShaderMaterial (three's prefix declares position, projectionMatrix and the output)`);
+  if (m.glslVersion !== GLSL3) throw new OctosortThreeError(`${label}: the scene's ShaderMaterial needs glslVersion: THREE.GLSL3 (octosort's chunks are GLSL ES 3.00)`);
+  Object.assign(m.uniforms, uniforms);
+  m.defines = { ...m.defines, OCTOSORT_OBJECTS: objects };
+  const own = m.onBeforeCompile;
+  m.onBeforeCompile = function (this: Material, shader: WebGLProgramParametersWithUniforms, renderer: WebGLRenderer) {
+    own.call(this, shader, renderer);
+    const defines = features(renderer).vertexPrelude.split('\n').filter((l) => l.startsWith('#define')).join('\n');
+    const vertex = renameMain(shader.vertexShader, 'vertex', label);
+    const fragment = renameMain(shader.fragmentShader, 'fragment', label);
+    shader.vertexShader = `${defines}\n${preludeVert}\n${vertex}\n${OCTOSORT_VERTEX_CHUNK}\nvoid main() {\n  octosortObjectId = octosortObjectIndex();\n  ${USER_MAIN}();\n  octosortVertex(octosortWorld, gl_Position);\n}\n`;
+    shader.fragmentShader = `${preludeFrag}\n${fragment}\n${OCTOSORT_FRAGMENT_CHUNK}\nvoid main() {\n  if (!octosortKeepFragment()) discard;\n  ${USER_MAIN}();\n}\n`;
+  };
+  const key = m.customProgramCacheKey;
+  m.customProgramCacheKey = function (this: Material) {
+    return `${key.call(this)}|octosort-scene:${objects}:${options.clip ?? 'auto'}:${options.multiDraw ?? 'auto'}`;
+  };
+  m.extensions = { ...m.extensions, clipCullDistance: options.clip !== 'discard', multiDraw: options.multiDraw !== 'off' };
+  m.needsUpdate = true;
+}
