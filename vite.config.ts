@@ -33,6 +33,7 @@ export default defineConfig({
         'example-webgl': resolve(__dirname, 'examples/webgl/index.html'),
         three: resolve(__dirname, 'three.html'),
         'examples-three': resolve(__dirname, 'examples/three/index.html'),
+        'examples-three-scene': resolve(__dirname, 'examples/three-scene/index.html'),
         webgpu: resolve(__dirname, 'webgpu.html'),
       },
     },
