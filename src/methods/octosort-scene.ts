@@ -154,17 +154,21 @@ export class SceneOctosortMethod implements TransparencyMethod {
   private entryFor(objects: readonly RenderObject[]): SceneEntry | null {
     if (this.set?.matches(objects)) return this.entry;
     this.forgetScene();
-    const set = (this.set = new SceneSet(objects));
+    const set = new SceneSet(objects);
     const input: SceneTreeObject[] = set.meshes.map((m, k) => ({ mesh: m.model.mesh, modelMatrix: set.matrix(k) }));
     const treeOptions = { leafTriangles: this.options.leafTriangles, prepare: this.options.scenePrepare };
     const limits = { maxObjects: MAX_SCENE_OBJECTS, memoryBudget: this.options.sceneBudgetMB * 1e6 };
     const triangles = input.reduce((n, o) => n + o.mesh.indices.length / 3, 0);
     if (this.options.sceneBuild === 'thread') {
+      // The set is kept only once built: a scene that fails throws on every frame, as it should.
       checkSceneObjects(input, limits);
       this.entry = this.makeEntry(set, buildSceneTree(input, treeOptions));
+      this.set = set;
       this.status = { state: 'ready', stage: null, fraction: 1, message: null, triangles };
       return this.entry;
     }
+    // A worker build keeps the set at once: its frames draw scope=object until the tree comes.
+    this.set = set;
     const generation = ++this.generation;
     this.status = { state: 'building', stage: null, fraction: 0, message: null, triangles };
     const current = () => generation === this.generation && !this.disposed;
@@ -173,7 +177,12 @@ export class SceneOctosortMethod implements TransparencyMethod {
     } }).then(
       (tree) => {
         if (!current()) return;
-        this.entry = this.makeEntry(set, tree);
+        try {
+          this.entry = this.makeEntry(set, tree);
+        } catch (e) {
+          this.status = { state: 'failed', stage: null, fraction: 0, message: e instanceof Error ? e.message : String(e), triangles };
+          return;
+        }
         this.status = { state: 'ready', stage: null, fraction: 1, message: null, triangles };
         // The per-object orders were for the wait only.
         this.fallback?.dispose();
