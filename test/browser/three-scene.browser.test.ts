@@ -47,8 +47,8 @@ function shareOver(a: RgbaImage, b: RgbaImage): number {
   return over / n;
 }
 
-async function project(view: ViewSpec): Promise<RgbaImage> {
-  const r: RenderResult = await session().render({ method: 'octosort', methodOptions: { scope: 'scene' }, scene: 'assembly', view, width: SIZE, height: SIZE, alpha: ALPHA, background: 'dark', shading: 'position' });
+async function project(view: ViewSpec, method = 'octosort'): Promise<RgbaImage> {
+  const r: RenderResult = await session().render({ method, ...(method === 'octosort' ? { methodOptions: { scope: 'scene' } } : {}), scene: 'assembly', view, width: SIZE, height: SIZE, alpha: ALPHA, background: 'dark', shading: 'position' });
   return image(r.pixels);
 }
 
@@ -65,7 +65,11 @@ describe('octosort/three: OctosortScene', () => {
       const truth = await project(view);
       const s = shareOver(truth, image(scene.shots[i].pixels));
       const o = shareOver(truth, image(objects.shots[i].pixels));
-      figures.push(`view ${i}: scene ${(100 * s).toFixed(3)}%, per mesh ${(100 * o).toFixed(3)}%`);
+      // Against the exact truth (peel), the adapter holds the project's own level (0.2% outside, 2% inside: octosort-scene.browser.test.ts).
+      const peel = await project(view, 'peel');
+      const sp = shareOver(peel, image(scene.shots[i].pixels)), op = shareOver(peel, image(objects.shots[i].pixels));
+      figures.push(`view ${i}: scene ${(100 * s).toFixed(4)}%, per mesh ${(100 * o).toFixed(3)}% off the project's scope=scene; against peel scene ${(100 * sp).toFixed(3)}%, per mesh ${(100 * op).toFixed(3)}%`);
+      expect(sp, figures.at(-1)).toBeLessThanOrEqual(i === 0 ? 0.002 : 0.02);
       console.log(figures.at(-1));
       expect(s, figures.at(-1)).toBeLessThanOrEqual(0.001);
       if (i === 1) {
