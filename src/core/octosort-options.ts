@@ -53,7 +53,9 @@ export interface OctosortOptions {
    *             source cut in k pieces is rasterised k times) and 216 bytes per piece.
    *   'retess'  the re-tessellated mesh as it is: every new vertex snaps to the rasteriser's
    *             grid on its own, so split contour edges move by up to 1/32 pixel.
-   * Unsplit meshes are drawn the same either way.
+   * Unsplit meshes are drawn the same either way. With scope=scene it applies to the scene's
+   * cut mesh (intersection split and plane cuts: each cut triangle drawn as its source
+   * triangle of the uncut scene, 264 bytes per piece).
    */
   raster: 'neutral' | 'retess';
   /**

@@ -10,10 +10,14 @@ import shadeGlsl from '../gl/shaders/shade.glsl?raw';
 import sceneVert from '../gl/shaders/scene.vert?raw';
 import colorFrag from '../gl/shaders/color.frag?raw';
 import octosortFrag from '../gl/shaders/octosort.frag?raw';
+import octosortPieceFrag from '../gl/shaders/octosort-piece.frag?raw';
+import scenePieceFrag from '../gl/shaders/scene-piece.frag?raw';
 import shadeFragmentGlsl from '../gl/shaders/shade-fragment.glsl?raw';
 import { OCTOSORT_FRAGMENT_CHUNK, OCTOSORT_VERTEX_CHUNK } from '../webgl/chunks';
 import { octosortFeatures } from '../webgl/features';
+import { OCTOSORT_PIECE_FRAGMENT_CHUNK, OCTOSORT_PIECE_VERTEX_CHUNK } from '../webgl/pieces';
 import { SCENE_VERTEX_FLOATS, SceneDrawer, sceneVertexData } from '../webgl/scene-drawer';
+import { SCENE_PIECE_VERTEX_LAYOUT, scenePieceVertexData } from '../webgl/scene-pieces';
 import type { GpuMesh } from '../gl/gpu-mesh';
 import { bindTarget } from './mesh-indices';
 import { setShadingUniforms } from './object-uniforms';
@@ -46,13 +50,20 @@ export class SceneOctosortMethod implements TransparencyMethod {
   private readonly view = new ObjectView();
   private readonly viewport = new Int32Array(4);
 
+  /** raster=neutral: the cut scene drawn as pieces of its source triangles (scenePieceVertexData). */
+  private readonly pieces: boolean;
+
   constructor(private readonly ctx: GlContext, private readonly options: OctosortOptions) {
     const features = octosortFeatures(ctx.gl, { clip: options.clip, multiDraw: options.multiDraw });
-    const defines = [`#define OCTOSORT_SCENE_OBJECTS ${MAX_SCENE_OBJECTS}`];
-    const fragmentPlain = `${shadeFragmentGlsl}\n${colorFrag}`;
-    this.plainProgram = new Program(ctx, 'octosort:scene:plain', { vertex: `${shadeGlsl}\n${sceneVert}`, fragment: fragmentPlain, defines });
-    const vertex = `${features.vertexPrelude}\n#define OCTOSORT_SCENE_CLIPPED 1\n${shadeGlsl}\n${OCTOSORT_VERTEX_CHUNK}\n${sceneVert}`;
-    const fragment = `${shadeFragmentGlsl}\nprecision highp int;\n${OCTOSORT_FRAGMENT_CHUNK}\n${octosortFrag}`;
+    this.pieces = options.raster === 'neutral';
+    const defines = [`#define OCTOSORT_SCENE_OBJECTS ${MAX_SCENE_OBJECTS}`, ...(this.pieces ? ['#define OCTOSORT_SCENE_PIECES 1'] : [])];
+    // The piece chunks (octosort/webgl) beside the scene's own stages, as an app would add them.
+    const pieceVertex = this.pieces ? `${OCTOSORT_PIECE_VERTEX_CHUNK}\n` : '';
+    const pieceFragment = this.pieces ? `${OCTOSORT_PIECE_FRAGMENT_CHUNK}\n` : '';
+    const fragmentPlain = `${shadeFragmentGlsl}\n${pieceFragment}${this.pieces ? scenePieceFrag : colorFrag}`;
+    this.plainProgram = new Program(ctx, 'octosort:scene:plain', { vertex: `${shadeGlsl}\n${pieceVertex}${sceneVert}`, fragment: fragmentPlain, defines });
+    const vertex = `${features.vertexPrelude}\n#define OCTOSORT_SCENE_CLIPPED 1\n${shadeGlsl}\n${OCTOSORT_VERTEX_CHUNK}\n${pieceVertex}${sceneVert}`;
+    const fragment = `${shadeFragmentGlsl}\nprecision highp int;\n${OCTOSORT_FRAGMENT_CHUNK}\n${pieceFragment}${this.pieces ? octosortPieceFrag : octosortFrag}`;
     this.clippedProgram = new Program(ctx, 'octosort:scene:clipped', { vertex, fragment, defines });
   }
 
@@ -122,9 +133,10 @@ export class SceneOctosortMethod implements TransparencyMethod {
       clip: this.options.clip, multiDraw: this.options.multiDraw,
       culling: { cullByBounds: this.options.cullByBounds, cullByFrustum: this.options.cullByFrustum, rangeLimit: this.options.rangeLimit },
       clipMarginPx: this.options.clipMarginPx, plainSinglePass: this.options.plainSinglePass, outside: this.options.outside !== 'off',
+      raster: this.pieces ? 'neutral' : 'retess',
     });
-    const vertices = new GpuBuffer(this.ctx, 'octosort:scene:vertices', 'vertex', sceneVertexData(tree));
-    const vao = new SceneVertexArray(this.ctx, vertices);
+    const vertices = new GpuBuffer(this.ctx, 'octosort:scene:vertices', 'vertex', this.pieces ? scenePieceVertexData(tree) : sceneVertexData(tree));
+    const vao = new SceneVertexArray(this.ctx, vertices, this.pieces);
     const restorable = this.ctx.track({ label: 'octosort:scene:indices', get byteLength() { return drawer.byteLength; }, restore: () => drawer.restore() });
     this.entry = { key, objects: ordered, drawer, vertices, vao, restorable, modelViews: new Float32Array(16 * ordered.length) };
     return this.entry;
@@ -157,13 +169,13 @@ interface SceneEntry {
   readonly modelViews: Float32Array;
 }
 
-/** The vertex array over sceneVertexData's layout (locations 0-3 as in scene.vert). */
+/** The vertex array over sceneVertexData's layout (locations 0-3 as in scene.vert), or scenePieceVertexData's (0-6). */
 class SceneVertexArray implements Restorable {
   vao!: WebGLVertexArrayObject;
   readonly label = 'octosort:scene:vao';
   readonly byteLength = 0;
 
-  constructor(private readonly ctx: GlContext, private readonly vertices: GpuBuffer) {
+  constructor(private readonly ctx: GlContext, private readonly vertices: GpuBuffer, private readonly pieces: boolean) {
     this.restore();
     ctx.track(this);
   }
@@ -175,8 +187,9 @@ class SceneVertexArray implements Restorable {
     this.vao = vao;
     gl.bindVertexArray(vao);
     gl.bindBuffer(gl.ARRAY_BUFFER, this.vertices.buffer);
-    const stride = SCENE_VERTEX_FLOATS * 4;
-    const sizes = [3, 3, 3, 1];
+    // Both layouts start with the same 10 floats; the piece stream adds 3 edge tests (locations 4-6).
+    const stride = (this.pieces ? SCENE_PIECE_VERTEX_LAYOUT.floats : SCENE_VERTEX_FLOATS) * 4;
+    const sizes = this.pieces ? [3, 3, 3, 1, 4, 4, 4] : [3, 3, 3, 1];
     let offset = 0;
     sizes.forEach((size, location) => {
       gl.enableVertexAttribArray(location);

@@ -6,6 +6,7 @@ import { ALL_CULLING, type PlanOptions } from '../core/plan';
 import { windowToRayMatrix } from '../core/ray-matrix';
 import { sceneOrderIndices, type SceneTree } from '../core/scene-tree/build';
 import { scenePassOffset } from '../core/scene-tree/draw-ranges';
+import { scenePieceOrderIndices } from '../core/scene-tree/pieces';
 import { planScene, ScenePlan } from '../core/scene-tree/plan';
 import { LocationCache, PassDraws } from './pass-draws';
 import { octosortFeatures, type OctosortFeatureOptions, type OctosortFeatures } from './features';
@@ -21,6 +22,13 @@ export interface SceneDrawerOptions extends OctosortFeatureOptions {
   readonly plainSinglePass?: boolean;
   /** Draw cells the camera is outside of with their outside orders (default true). */
   readonly outside?: boolean;
+  /**
+   * 'retess' (default): the cut scene drawn as it is, indices = the tree's vertex ids (vertex
+   * buffer: sceneVertexData). 'neutral': each piece drawn as its source triangle, indices =
+   * the piece stream's vertex ids (vertex buffer: scenePieceVertexData; the app's program
+   * adds the piece chunks), so the scene covers exactly the pixels it covers uncut.
+   */
+  readonly raster?: 'neutral' | 'retess';
   readonly label?: string;
 }
 
@@ -95,7 +103,9 @@ export class SceneDrawer {
     this.plainSinglePass = options.plainSinglePass ?? true;
     this.planOptions = { ...ALL_CULLING, ...options.culling };
     this.features = octosortFeatures(gl, options);
-    this.data = sceneOrderIndices(tree);
+    const raster = options.raster ?? 'retess';
+    if (raster !== 'neutral' && raster !== 'retess') throw new RangeError(`${this.label}: raster '${String(raster)}' must be neutral or retess`);
+    this.data = raster === 'neutral' ? scenePieceOrderIndices(tree) : sceneOrderIndices(tree);
     this.indexBytes = this.data.BYTES_PER_ELEMENT as 2 | 4;
     this.indexType = this.indexBytes === 4 ? gl.UNSIGNED_INT : gl.UNSIGNED_SHORT;
     this.counts = new Int32Array(tree.cells.length);
@@ -107,7 +117,7 @@ export class SceneDrawer {
     return this.options.label ?? 'octosort:scene';
   }
 
-  /** GPU bytes of the index buffer (26 orders x 3 indices per triangle of the cut scene). */
+  /** GPU bytes of the index buffer (26 orders x 3 indices per triangle of the cut scene; 4-byte indices with raster 'neutral' from 21,846 pieces on). */
   get byteLength(): number {
     return this.data.byteLength;
   }

@@ -98,3 +98,41 @@ describe('octosort:scope=scene', () => {
     await expect(render('assembly', testPathViews(24)[5], 'octosort', 0.5, { scope: 'world' })).rejects.toThrow(/scope=world/);
   });
 });
+
+describe('octosort:scope=scene drawn raster-neutrally: fragment counts equal the uncut scene\'s', () => {
+  // Count shading (each fragment adds 1/255 to red), ray test kept in count mode, so every
+  // pixel counts `none`'s fragments exactly when the cut scene covers what the uncut one
+  // covers. raster=neutral draws each piece of the plane and intersection cuts as its source
+  // triangle with the piece test; raster=retess (the cut mesh as it is) must differ somewhere
+  // at the same views (its cut vertices snap on their own where cut edges reach a contour).
+  async function counts(scene: string, view: ViewSpec, method: string, methodOptions: MethodOptions): Promise<Uint8Array> {
+    const r = await session().render({ scene, view, width: SIZE, height: SIZE, alpha: 1, background: 'dark', shading: 'count', method, methodOptions });
+    const p = decodePixels(r.pixels);
+    const red = new Uint8Array(SIZE * SIZE);
+    for (let i = 0; i < red.length; i++) red[i] = p[i * 4];
+    return red;
+  }
+  const differing = (a: Uint8Array, b: Uint8Array): number => a.reduce((n, x, i) => n + (x !== b[i] ? 1 : 0), 0);
+
+  for (const [scene, views] of [
+    ['default', (): ViewSpec[] => [testPathViews(24)[9], { kind: 'look', eye: [-2.0, 0.1, 2.3], target: [-1.2, -0.2, 1.5] }]],
+    ['assembly', (): ViewSpec[] => [testPathViews(24)[5]]],
+  ] as const) {
+    it(`${scene}: raster=neutral counts none's fragments pixel for pixel, raster=retess does not`, async () => {
+      let retessDiffers = 0, covered = 0;
+      for (const view of views()) {
+        const opts = { scope: 'scene', countKeepsRayTest: true };
+        const plain = await counts(scene, view, 'none', {});
+        const neutral = await counts(scene, view, 'octosort', opts);
+        const retess = await counts(scene, view, 'octosort', { ...opts, raster: 'retess' });
+        for (const c of plain) if (c) covered++;
+        expect(plain.reduce((m, c) => Math.max(m, c), 0)).toBeLessThan(255);
+        expect(differing(plain, neutral), `${scene} ${formatViewSpec(view)}`).toBe(0);
+        retessDiffers += differing(plain, retess);
+      }
+      expect(covered).toBeGreaterThan(1000);
+      expect(retessDiffers).toBeGreaterThan(0);
+      expect(session().errors).toEqual([]);
+    });
+  }
+});

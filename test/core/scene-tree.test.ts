@@ -5,7 +5,11 @@ import { describe, expect, it } from 'vitest';
 import { cameraForView, seededRandom, testPathViews } from '../../src/core/view';
 import { generateBuiltin } from '../../src/core/scenes/builtins';
 import { assemblyScene } from '../../src/core/scenes/assembly-scene';
-import { buildSceneTree, planScene, scenePassOffset, sceneOrderIndices, type SceneTree } from '../../src/core/scene-tree/index';
+import { buildSceneTree, planScene, SCENE_CELL_ORDERS, scenePassOffset, sceneOrderIndices, scenePieceClipPlanes, scenePieceOrderIndices, type SceneTree } from '../../src/core/scene-tree/index';
+import { orbitCamera } from '../../src/core/camera';
+import { Rasterizer } from '../../src/core/reference/rasterize';
+import { mul4, transformPositions } from '../../src/core/reference/render';
+import { pieceKeeps } from '../../src/core/split/piece-clip';
 import { weldByPosition } from '../../src/core/split/bvh';
 import { totalArea } from '../../src/core/split/index';
 import { compareImages, coverageMask } from '../../src/core/metrics';
@@ -295,5 +299,96 @@ describe('scene tree: the assembly scene against the exact reference (CPU)', () 
     expect(r.crossCell).toBe(0);
     expect(r.crossPass).toBe(0);
     expect(r.samePass).toBeGreaterThan(0);
+  });
+});
+
+describe('scene tree: raster-neutral drawing of the cut scene (count shading, 4 sub-pixel bits)', () => {
+  // The scene drawn uncut, the cut scene drawn as it is, and the cut scene drawn as pieces of
+  // its source triangles (scenePieceClipPlanes: the split's fragment tests, from the reference
+  // coordinates the intersection split and the plane cuts exported), rasterised by the
+  // reference rasteriser as SwiftShader does (4 sub-pixel bits). Views around the scene, so
+  // the plane cuts and the intersection cuts end on contours.
+  const SIZE = 128;
+  const VIEWS = [[20, 25], [110, -30], [200, 50], [290, 10], [0, 89]] as const;
+  const planes = scenePieceClipPlanes(tree);
+  const o = tree.original;
+  const clipOf = (positions: Float32Array, yaw: number, pitch: number): Float64Array => {
+    const cam = orbitCamera({ yaw, pitch, distance: 4 }, 1, 2);
+    return transformPositions(mul4(cam.projection, cam.view), positions);
+  };
+  const counts = (positions: Float32Array, indices: Uint32Array, yaw: number, pitch: number): Uint32Array => {
+    const c = new Uint32Array(SIZE * SIZE);
+    const colour = new Float32Array((positions.length / 3) * 4).fill(1);
+    new Rasterizer(SIZE, SIZE, { push: (px) => { c[px]++; } }, 4).drawTriangles(clipOf(positions, yaw, pitch), colour, indices);
+    return c;
+  };
+  const differing = (a: Uint32Array, b: Uint32Array): number => a.reduce((n, x, i) => n + (x !== b[i] ? 1 : 0), 0);
+
+  it('every source fragment is kept by exactly one piece, and the coverage is the uncut scene\'s pixel for pixel', () => {
+    expect(tree.triangleCount).toBeGreaterThan(o.indices.length / 3);
+    expect(tree.source.length).toBe(tree.triangleCount);
+    // Pieces by source; each source rasterised once with its reference coordinates as colour.
+    const pieces: number[][] = Array.from({ length: o.indices.length / 3 }, () => []);
+    for (let t = 0; t < tree.triangleCount; t++) pieces[tree.source[t]].push(t);
+    const basis = new Float32Array(o.positions.length / 3 * 4);
+    let retessDiffers = 0, fragments = 0;
+    for (const [yaw, pitch] of VIEWS) {
+      const truth = counts(o.positions, o.indices, yaw, pitch);
+      const clip = clipOf(o.positions, yaw, pitch);
+      const c = new Uint32Array(SIZE * SIZE);
+      let current: number[] = [], notOne = 0;
+      const ras = new Rasterizer(SIZE, SIZE, {
+        push: (px, _d, _r, u, v) => {
+          let keep = 0;
+          for (const t of current) if (pieceKeeps(planes, t, u, v)) keep++;
+          if (keep !== 1) notOne++;
+          c[px] += keep;
+          fragments++;
+        },
+      }, 4);
+      for (let s = 0; s < pieces.length; s++) {
+        current = pieces[s];
+        if (!current.length) continue;
+        // Corner k gets colour (1,0,0), (0,1,0), (0,0,1): (g, b) interpolate to (u, v).
+        const [a, b, d] = [o.indices[s * 3], o.indices[s * 3 + 1], o.indices[s * 3 + 2]];
+        basis.fill(0, a * 4, a * 4 + 4); basis.fill(0, b * 4, b * 4 + 4); basis.fill(0, d * 4, d * 4 + 4);
+        basis[a * 4] = 1; basis[b * 4 + 1] = 1; basis[d * 4 + 2] = 1;
+        basis[a * 4 + 3] = basis[b * 4 + 3] = basis[d * 4 + 3] = 1;
+        ras.triangle(clip, basis, a, b, d);
+      }
+      expect(notOne, `${yaw}/${pitch}: source fragments not kept by exactly one piece`).toBe(0);
+      expect(differing(c, truth), `${yaw}/${pitch}: raster-neutral coverage against the uncut scene`).toBe(0);
+      retessDiffers += differing(counts(tree.positions, tree.indices, yaw, pitch), truth);
+    }
+    expect(fragments).toBeGreaterThan(20000);
+    // The cut scene drawn as it is does NOT cover what the uncut scene covers (so the check can fail).
+    expect(retessDiffers).toBeGreaterThan(0);
+  });
+
+  it('lays the piece orders out as the scene\'s: the same triangles at the same places, as piece-stream vertex ids', () => {
+    const retess = sceneOrderIndices(tree), neutral = scenePieceOrderIndices(tree);
+    expect(neutral.length).toBe(retess.length);
+    let bad = 0;
+    for (let i = 0; i < neutral.length; i += 3) {
+      const t = neutral[i] / 3;
+      if (!Number.isInteger(t) || neutral[i + 1] !== neutral[i] + 1 || neutral[i + 2] !== neutral[i] + 2) bad++;
+      else if (tree.indices[t * 3] !== retess[i] || tree.indices[t * 3 + 1] !== retess[i + 1] || tree.indices[t * 3 + 2] !== retess[i + 2]) bad++;
+    }
+    expect(bad, 'entries that are not the scene order\'s triangle as 3 piece vertices').toBe(0);
+    // Each order a permutation of its cell's triangles.
+    let notPermutation = 0;
+    const seen = new Int32Array(tree.triangleCount).fill(-1);
+    let serial = 0;
+    for (const c of tree.cells) {
+      for (let k = 0; k < SCENE_CELL_ORDERS; k++, serial++) {
+        const from = scenePassOffset(c, { octant: k, first: 0, count: 0 });
+        for (let r = 0; r < c.count; r++) {
+          const t = neutral[from + r * 3] / 3;
+          if (t < c.first || t >= c.first + c.count || seen[t] === serial) notPermutation++;
+          seen[t] = serial;
+        }
+      }
+    }
+    expect(notPermutation).toBe(0);
   });
 });

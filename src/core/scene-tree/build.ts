@@ -3,7 +3,7 @@ import { buildFixedOrders, buildOutsideOrders, OCTANTS, OUTSIDE_ORDER_COUNT, typ
 import { conformCuts, cutByPlane, CutRoots, triangleSide, type CutGeometry } from '../split/plane-cut';
 import type { SplitMode } from '../split/index';
 import type { Vec3 } from '../vec';
-import { ATTRIBUTES, MODEL_NORMAL, MODEL_POSITION, worldGeometry, type SceneTreeObject, type WorldGeometryReport } from './world-geometry';
+import { ATTRIBUTES, MODEL_NORMAL, MODEL_POSITION, worldGeometry, type SceneSourceMesh, type SceneTreeObject, type WorldGeometryReport } from './world-geometry';
 
 /**
  * Scene-scale octosort, the build (done once per static scene): a kd-tree over all objects in
@@ -99,6 +99,14 @@ export interface SceneTree {
   readonly nodes: SceneTreeNodes;
   readonly bounds: Bounds;
   readonly report: SceneTreeReport;
+  /**
+   * Raster-neutral drawing (split/piece-clip.ts): the scene before any cut, and per triangle of
+   * `indices` its source triangle there and its corners' reference coordinates in it (6
+   * float64, as PreparedMesh.reference), through the intersection split and the plane cuts.
+   */
+  readonly original: SceneSourceMesh;
+  readonly source: Uint32Array;
+  readonly reference: Float64Array;
 }
 
 /** Orders per cell in the index layout: 8 octant orders, then 18 outside orders. */
@@ -124,7 +132,7 @@ export function buildSceneTree(objects: readonly SceneTreeObject[], options: Sce
   const maxDepth = options.maxDepth ?? 24;
   // planScene's walk keeps at most depth + 1 nodes on its 64-entry stack.
   if (!(Number.isInteger(maxDepth) && maxDepth >= 0 && maxDepth <= 48)) throw new RangeError(`scene tree: maxDepth=${maxDepth} must be an integer in 0..48`);
-  const { geometry: g, report: worldReport } = worldGeometry(objects, options.prepare ?? 'intersections');
+  const { geometry: g, original, report: worldReport } = worldGeometry(objects, options.prepare ?? 'intersections');
 
   const nodes: BuildNode[] = [];
   let trianglesCut = 0, collapsed = 0, depthReached = 0;
@@ -150,7 +158,7 @@ export function buildSceneTree(objects: readonly SceneTreeObject[], options: Sce
   }
   // Edges in a splitting plane, cut on one side only: give the other side the points too.
   for (const node of nodes) if (node.ids) node.ids = conformCuts(g, node.ids, roots);
-  return assemble(g, nodes, objects.length, worldReport, { trianglesCut, collapsed, depth: depthReached, t0 });
+  return { ...assemble(g, nodes, objects.length, worldReport, { trianglesCut, collapsed, depth: depthReached, t0 }), original };
 }
 
 function newNode(nodes: BuildNode[]): number {
@@ -213,7 +221,7 @@ function choosePlane(g: CutGeometry, ids: Uint32Array, rule: SplitRule): { axis:
 function assemble(
   g: CutGeometry, nodes: BuildNode[], objectCount: number, worldReport: WorldGeometryReport,
   s: { trianglesCut: number; collapsed: number; depth: number; t0: number },
-): SceneTree {
+): Omit<SceneTree, 'original'> {
   const N = nodes.length;
   const flat: SceneTreeNodes = {
     axis: new Int8Array(N), split: new Float32Array(N), low: new Int32Array(N), high: new Int32Array(N),
@@ -222,6 +230,8 @@ function assemble(
   let total = 0;
   for (const n of nodes) if (n.ids) total += n.ids.length;
   const indices = new Uint32Array(total * 3);
+  const source = new Uint32Array(total);
+  const reference = new Float64Array(total * 6);
   // Vertices in use, renumbered in order of first use (the cut tables left unreferenced ones:
   // the corners of the triangles that were cut and are gone).
   const remap = new Int32Array(g.vertexCount).fill(-1);
@@ -237,6 +247,8 @@ function assemble(
     flat.low[n] = cellRanges.length;
     cellRanges.push({ first: at, count: node.ids.length });
     for (const t of node.ids) {
+      source[at] = g.source[t];
+      reference.set(g.reference.subarray(t * 6, t * 6 + 6), at * 6);
       for (let i = 0; i < 3; i++) {
         const v = g.indices[t * 3 + i];
         if (remap[v] < 0) remap[v] = vertexCount++;
@@ -281,7 +293,7 @@ function assemble(
     }
   }
   return {
-    objectCount, vertexCount, triangleCount: total, positions, modelPositions, normals, objectIds, indices, cells, nodes: flat,
+    objectCount, vertexCount, triangleCount: total, positions, modelPositions, normals, objectIds, indices, source, reference, cells, nodes: flat,
     bounds: computeBounds(positions),
     report: {
       ...worldReport, triangles: total, trianglesCut: s.trianglesCut, piecesCollapsed: s.collapsed,

@@ -7,3 +7,5 @@ export type { ScenePlanInput } from './plan';
 export { planScene, ScenePlan } from './plan';
 export type { SceneTreeObject } from './world-geometry';
 export { scenePassOffset } from './draw-ranges';
+export type { SceneSourceMesh } from './world-geometry';
+export { scenePieceClipPlanes, scenePieceOrderIndices } from './pieces';

@@ -21,6 +21,20 @@ export const MODEL_POSITION = 0;
 export const MODEL_NORMAL = 3;
 export const ATTRIBUTES = 6;
 
+/**
+ * The scene's objects merged in world space, before any cut: what a raster-neutral draw
+ * rasterises (each cut triangle drawn as its source triangle here, SceneTree.source). Same
+ * vertex layout as the tree's own (world and model positions, normals, object ids).
+ */
+export interface SceneSourceMesh {
+  readonly positions: Float32Array;
+  readonly modelPositions: Float32Array;
+  readonly normals: Float32Array;
+  readonly objectIds: Uint32Array;
+  /** 3 vertex ids per source triangle: object by object, each object's triangles in its own order. */
+  readonly indices: Uint32Array;
+}
+
 export interface WorldGeometryReport {
   readonly sourceTriangles: number;
   /** Triangle pairs of different objects (or one) cut along their intersection. */
@@ -36,7 +50,7 @@ export interface WorldGeometryReport {
  * intersections, so no two triangles of one cell cross and the cell's fixed orders can order
  * them.
  */
-export function worldGeometry(objects: readonly SceneTreeObject[], prepare: SplitMode): { geometry: CutGeometry; report: WorldGeometryReport } {
+export function worldGeometry(objects: readonly SceneTreeObject[], prepare: SplitMode): { geometry: CutGeometry; original: SceneSourceMesh; report: WorldGeometryReport } {
   if (objects.length === 0) throw new Error('scene tree: the scene has no objects');
   let vertices = 0, triangles = 0;
   for (const o of objects) {
@@ -72,7 +86,9 @@ export function worldGeometry(objects: readonly SceneTreeObject[], prepare: Spli
     t0 += ix.length / 3;
   });
 
+  const original = sourceMesh(world, attributes, tags, indices);
   let intersectingPairs = 0;
+  let source: Uint32Array | undefined, reference: Float64Array | undefined;
   if (prepare !== 'none') {
     const normals = new Float32Array(vertices * 3);
     for (let v = 0; v < vertices; v++) for (let i = 0; i < 3; i++) normals[v * 3 + i] = attributes[v * ATTRIBUTES + MODEL_NORMAL + i];
@@ -84,12 +100,26 @@ export function worldGeometry(objects: readonly SceneTreeObject[], prepare: Spli
     const r = prepareMesh({ positions: world, normals, indices, bounds: computeBounds(world) }, { mode: prepare, cutAlong: 'segment' });
     intersectingPairs = r.report.intersectingPairs;
     if (r.mesh.indices !== indices) {
+      source = r.source;
+      reference = r.reference;
       ({ world, attributes, tags, indices } = adoptIntersectionSplit(objects, vertices, tags, attributes, indices,
         { positions: r.mesh.positions, normals: r.mesh.normals, indices: r.mesh.indices, source: r.source }));
     }
   }
-  const geometry = new CutGeometry(ATTRIBUTES, world, attributes, tags, weldByPosition(world), indices);
-  return { geometry, report: { sourceTriangles: triangles, intersectingPairs, afterIntersections: indices.length / 3 } };
+  const geometry = new CutGeometry(ATTRIBUTES, world, attributes, tags, weldByPosition(world), indices, source, reference, triangles);
+  return { geometry, original, report: { sourceTriangles: triangles, intersectingPairs, afterIntersections: indices.length / 3 } };
+}
+
+function sourceMesh(world: Float32Array, attributes: Float32Array, tags: Uint32Array, indices: Uint32Array): SceneSourceMesh {
+  const n = tags.length;
+  const modelPositions = new Float32Array(n * 3), normals = new Float32Array(n * 3);
+  for (let v = 0; v < n; v++) {
+    for (let i = 0; i < 3; i++) {
+      modelPositions[v * 3 + i] = attributes[v * ATTRIBUTES + MODEL_POSITION + i];
+      normals[v * 3 + i] = attributes[v * ATTRIBUTES + MODEL_NORMAL + i];
+    }
+  }
+  return { positions: Float32Array.from(world), modelPositions, normals, objectIds: Uint32Array.from(tags), indices: Uint32Array.from(indices) };
 }
 
 /**

@@ -10,6 +10,14 @@
 // the two triangles on either side of an edge, and a seam twin of the edge (same positions,
 // other normals), compute it with the same float operations: same bits, shared point.
 //
+// Sources. Each triangle carries its source (a triangle of the unsplit input) and its corners'
+// reference coordinates in that source (6 float64, as PreparedMesh.reference), so the cut mesh
+// can be drawn raster-neutrally (split/piece-clip.ts: each piece as its source triangle with
+// the piece's fragment test). A cut point's coordinates are made once per (geometric point,
+// source) from its edge's canonical ends and parameter, and reused by every piece of that
+// source that has the point (the other side of an edge, a conforming fix-up), so the pieces of
+// a source share their corners bit for bit, as the piece test needs.
+//
 // Attributes. Each vertex carries `attributeCount` floats (a model-space position and a
 // normal, say) interpolated with the same parameter along the edge, and one integer tag (the
 // object it belongs to) that a cut point inherits from its edge (both ends share it: an edge
@@ -29,8 +37,15 @@ export class CutGeometry {
   /** Geometric id: equal for vertices with bit-identical positions that the cuts must treat as one point. */
   canon: Uint32Array;
   indices: Uint32Array;
+  /** Per triangle: its source triangle (in the unsplit input). */
+  source: Uint32Array;
+  /** Per triangle: its corners' (u, v) in its source, 6 float64 (see the file comment). */
+  reference: Float64Array;
   vertexCount: number;
   triangleCount: number;
+  /** (geometric id, source) -> index into `pointUV` of the point's coordinates in that source. */
+  private readonly pointRef = new Map<number, number>();
+  private readonly pointUV: number[] = [];
 
   constructor(
     readonly attributeCount: number,
@@ -39,17 +54,32 @@ export class CutGeometry {
     tags: Uint32Array,
     canon: Uint32Array,
     indices: Uint32Array,
+    /** Default: each triangle its own source, corners (0,0), (1,0), (0,1). */
+    source?: Uint32Array,
+    reference?: Float64Array,
+    /** Source triangles (for the keys of the per-source coordinates). Default: the triangles given. */
+    readonly sourceCount: number = indices.length / 3,
   ) {
     this.vertexCount = positions.length / 3;
     this.triangleCount = indices.length / 3;
     if (attributes.length !== this.vertexCount * attributeCount || tags.length !== this.vertexCount || canon.length !== this.vertexCount) {
       throw new RangeError(`cut geometry: ${this.vertexCount} vertices but ${attributes.length / attributeCount} attribute rows, ${tags.length} tags, ${canon.length} ids`);
     }
+    const nt = this.triangleCount;
+    if ((source && source.length !== nt) || (reference && reference.length !== nt * 6)) {
+      throw new RangeError(`cut geometry: ${nt} triangles but ${source?.length} sources, ${(reference?.length ?? 0) / 6} reference triples`);
+    }
     this.positions = positions;
     this.attributes = attributes;
     this.tags = tags;
     this.canon = canon;
     this.indices = indices;
+    this.source = source ? Uint32Array.from(source) : Uint32Array.from({ length: nt }, (_, t) => t);
+    if (reference) this.reference = Float64Array.from(reference);
+    else {
+      this.reference = new Float64Array(nt * 6);
+      for (let t = 0; t < nt; t++) { this.reference[t * 6 + 2] = 1; this.reference[t * 6 + 5] = 1; }
+    }
   }
 
   addVertex(): number {
@@ -64,17 +94,56 @@ export class CutGeometry {
     return v;
   }
 
-  addTriangle(a: number, b: number, c: number): number {
+  /**
+   * A piece (a, b, c) of triangle `of`: same source; each corner's reference coordinates are
+   * `of`'s where it is one of `of`'s corners, else the point's recorded ones (pointUV).
+   */
+  addTriangle(a: number, b: number, c: number, of: number): number {
     const t = this.triangleCount++;
-    if (t * 3 + 3 > this.indices.length) this.indices = grow(this.indices, Math.max(48, t * 6));
+    if (t * 3 + 3 > this.indices.length) {
+      this.indices = grow(this.indices, Math.max(48, t * 6));
+      this.source = grow(this.source, Math.max(16, t * 2));
+      this.reference = grow(this.reference, Math.max(96, t * 12));
+    }
     this.indices[t * 3] = a;
     this.indices[t * 3 + 1] = b;
     this.indices[t * 3 + 2] = c;
+    const s = this.source[of];
+    this.source[t] = s;
+    const R = this.reference;
+    [a, b, c].forEach((v, k) => {
+      const o = t * 6 + k * 2;
+      for (let i = 0; i < 3; i++) {
+        if (this.indices[of * 3 + i] === v) { R[o] = R[of * 6 + i * 2]; R[o + 1] = R[of * 6 + i * 2 + 1]; return; }
+      }
+      const at = this.pointRef.get(this.canon[v] * this.sourceCount + s);
+      if (at === undefined) throw new Error(`cut geometry: vertex ${v} of a piece of triangle ${of} has no reference coordinates`);
+      R[o] = this.pointUV[at]; R[o + 1] = this.pointUV[at + 1];
+    });
     return t;
+  }
+
+  /** Reference coordinates (u, v) of geometric point `canon` in the source of triangle t, if recorded. */
+  pointIn(t: number, canon: number): [number, number] | null {
+    const at = this.pointRef.get(canon * this.sourceCount + this.source[t]);
+    return at === undefined ? null : [this.pointUV[at], this.pointUV[at + 1]];
+  }
+
+  /** Records point `canon`'s (u, v) in the source of triangle t (the first record stands). */
+  recordPoint(t: number, canon: number, u: number, v: number): void {
+    const key = canon * this.sourceCount + this.source[t];
+    if (this.pointRef.has(key)) return;
+    this.pointRef.set(key, this.pointUV.length);
+    this.pointUV.push(u, v);
+  }
+
+  /** Reference coordinates of corner k of triangle t. */
+  cornerUV(t: number, k: number): [number, number] {
+    return [this.reference[t * 6 + k * 2], this.reference[t * 6 + k * 2 + 1]];
   }
 }
 
-function grow<T extends Float32Array | Uint32Array>(a: T, size: number): T {
+function grow<T extends Float32Array | Uint32Array | Float64Array>(a: T, size: number): T {
   const b = new (a.constructor as { new (n: number): T })(size);
   b.set(a);
   return b;
@@ -117,12 +186,19 @@ export function cutByPlane(g: CutGeometry, ids: ArrayLike<number>, axis: number,
   const byPoint = new PairTable(64);
   let cut = 0, collapsed = 0;
   const s = [0, 0, 0], v = [0, 0, 0];
+  let t = 0;
   const emit = (a: number, b: number, c: number, side: number): void => {
     if (samePoint(g, a, b) || samePoint(g, b, c) || samePoint(g, a, c)) { collapsed++; return; }
-    (side < 0 ? low : high).push(g.addTriangle(a, b, c));
+    (side < 0 ? low : high).push(g.addTriangle(a, b, c, t));
+  };
+  // Cut point m on the edge from corner i to corner j of t: its coordinates in t's source.
+  const at = (i: number, j: number): number => {
+    const m = cutPoint(g, byVertices, byPoint, v[i], v[j], axis, k, roots);
+    edgePointUV(g, t, i, j, m, axis, k);
+    return m;
   };
   for (let n = 0; n < ids.length; n++) {
-    const t = ids[n];
+    t = ids[n];
     const side = triangleSide(g, t, axis, k);
     if (side !== 0) { (side < 0 ? low : high).push(t); continue; }
     cut++;
@@ -135,7 +211,7 @@ export function cutByPlane(g: CutGeometry, ids: ArrayLike<number>, axis: number,
     if (zero >= 0) {
       // One corner on the plane, the other two on opposite sides: cut the opposite edge.
       const z = v[zero], p = v[(zero + 1) % 3], q = v[(zero + 2) % 3];
-      const m = cutPoint(g, byVertices, byPoint, p, q, axis, k, roots);
+      const m = at((zero + 1) % 3, (zero + 2) % 3);
       emit(z, p, m, s[(zero + 1) % 3]);
       emit(z, m, q, s[(zero + 2) % 3]);
       continue;
@@ -143,8 +219,8 @@ export function cutByPlane(g: CutGeometry, ids: ArrayLike<number>, axis: number,
     // The lone corner (its side differs from the other two) first, orientation kept.
     const lone = s[0] === s[1] ? 2 : s[0] === s[2] ? 1 : 0;
     const a = v[lone], b = v[(lone + 1) % 3], c = v[(lone + 2) % 3];
-    const mab = cutPoint(g, byVertices, byPoint, a, b, axis, k, roots);
-    const mca = cutPoint(g, byVertices, byPoint, c, a, axis, k, roots);
+    const mab = at(lone, (lone + 1) % 3);
+    const mca = at((lone + 2) % 3, lone);
     emit(a, mab, mca, s[lone]);
     // The quadrilateral mab b c mca, by its shorter diagonal (better shaped pieces).
     const other = s[(lone + 1) % 3];
@@ -180,6 +256,27 @@ function cutPoint(g: CutGeometry, byVertices: PairTable, byPoint: PairTable, a: 
   g.canon[m] = byPoint.getOrAdd(g.canon[lo], g.canon[hi], m);
   if (roots && g.canon[m] === m) roots.record(g.canon[lo], g.canon[hi], m, t);
   return m;
+}
+
+/**
+ * Records the reference coordinates (in t's source) of cut point m on t's edge from corner i to
+ * corner j: from the edge's canonical end (lower geometric id) with the parameter cutPoint
+ * uses, so the other triangle of that source on the edge gets the same bits. A point that
+ * came out at an end's float32 position gets that end's coordinates exactly: the piece that
+ * collapses there (dropped) then has no area in the source either.
+ */
+function edgePointUV(g: CutGeometry, t: number, i: number, j: number, m: number, axis: number, k: number): void {
+  if (g.pointIn(t, g.canon[m])) return;
+  let a = i, b = j;
+  const ix = g.indices;
+  if (g.canon[ix[t * 3 + j]] < g.canon[ix[t * 3 + i]]) { a = j; b = i; }
+  const lo = ix[t * 3 + a], hi = ix[t * 3 + b];
+  const [ua, va] = g.cornerUV(t, a), [ub, vb] = g.cornerUV(t, b);
+  if (samePoint(g, m, lo)) { g.recordPoint(t, g.canon[m], ua, va); return; }
+  if (samePoint(g, m, hi)) { g.recordPoint(t, g.canon[m], ub, vb); return; }
+  const P = g.positions;
+  const s = (k - P[lo * 3 + axis]) / (P[hi * 3 + axis] - P[lo * 3 + axis]);
+  g.recordPoint(t, g.canon[m], ua + s * (ub - ua), va + s * (vb - va));
 }
 
 function samePoint(g: CutGeometry, a: number, b: number): boolean {
@@ -272,11 +369,11 @@ export function conformCuts(g: CutGeometry, ids: Uint32Array, roots: CutRoots): 
       corner.push(ring.length);
       ring.push(v[k]);
       const a = v[k], b = v[(k + 1) % 3];
-      for (const q of extra[k] ?? []) ring.push(pointOnEdge(g, made, a, b, q));
+      for (const q of extra[k] ?? []) ring.push(pointOnEdge(g, made, t, k, q));
     }
     const emit = (a: number, b: number, c: number): void => {
       if (samePoint(g, a, b) || samePoint(g, b, c) || samePoint(g, a, c)) return;
-      out.push(g.addTriangle(a, b, c));
+      out.push(g.addTriangle(a, b, c, t));
     };
     const n = ring.length;
     if (withPoints === 1) {
@@ -292,6 +389,9 @@ export function conformCuts(g: CutGeometry, ids: Uint32Array, roots: CutRoots): 
       for (let i = 0; i < m; i++) A[c * m + i] = (A[v[0] * m + i] + A[v[1] * m + i] + A[v[2] * m + i]) / 3;
       g.tags[c] = g.tags[v[0]];
       g.canon[c] = c;
+      // An interior point of t alone: the mean of t's corners' coordinates.
+      const r = g.reference;
+      g.recordPoint(t, c, (r[t * 6] + r[t * 6 + 2] + r[t * 6 + 4]) / 3, (r[t * 6 + 1] + r[t * 6 + 3] + r[t * 6 + 5]) / 3);
       for (let i = 0; i < n; i++) emit(c, ring[i], ring[(i + 1) % n]);
     }
   }
@@ -302,7 +402,22 @@ export function conformCuts(g: CutGeometry, ids: Uint32Array, roots: CutRoots): 
  * A vertex at cut point q's exact position on edge (a, b) of this triangle, with this side's
  * attributes (always a new one: a seam twin or the other object must not borrow q's normal).
  */
-function pointOnEdge(g: CutGeometry, made: Map<string, number>, a: number, b: number, q: number): number {
+function pointOnEdge(g: CutGeometry, made: Map<string, number>, t: number, corner: number, q: number): number {
+  const a = g.indices[t * 3 + corner], b = g.indices[t * 3 + (corner + 1) % 3];
+  // Its coordinates in t's source: those the cut gave it there if a piece of the same source
+  // on the other side of the plane has it (same bits: the pieces' common edge), else from
+  // its place on t's edge (then the edge is on the source's boundary).
+  if (!g.pointIn(t, g.canon[q])) {
+    const P = g.positions;
+    let axis = 0, best = -1;
+    for (let i = 0; i < 3; i++) {
+      const d = Math.abs(P[b * 3 + i] - P[a * 3 + i]);
+      if (d > best) { best = d; axis = i; }
+    }
+    const s = (P[q * 3 + axis] - P[a * 3 + axis]) / (P[b * 3 + axis] - P[a * 3 + axis]);
+    const [ua, va] = g.cornerUV(t, corner), [ub, vb] = g.cornerUV(t, (corner + 1) % 3);
+    g.recordPoint(t, g.canon[q], ua + s * (ub - ua), va + s * (vb - va));
+  }
   const key = a < b ? `${a},${b},${q}` : `${b},${a},${q}`;
   const known = made.get(key);
   if (known !== undefined) return known;
