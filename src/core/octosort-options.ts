@@ -64,7 +64,7 @@ export interface OctosortOptions {
    * (WebGL2 only so far).
    */
   scope: 'object' | 'scene';
-  /** scope=scene: the partition's leaf size in triangles (default DEFAULT_LEAF_TRIANGLES). */
+  /** scope=scene: the partition's leaf size in triangles (default defaultLeafTriangles(the scene's triangles)). */
   leafTriangles: number | undefined;
   /** scope=scene: the preprocessing of the whole scene before partitioning (SceneTreeOptions.prepare). */
   scenePrepare: 'none' | 'long' | 'intersections' | 'all';

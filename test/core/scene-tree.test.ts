@@ -331,7 +331,7 @@ describe('scene tree: raster-neutral drawing of the cut scene (count shading, 4 
     const pieces: number[][] = Array.from({ length: o.indices.length / 3 }, () => []);
     for (let t = 0; t < tree.triangleCount; t++) pieces[tree.source[t]].push(t);
     const basis = new Float32Array(o.positions.length / 3 * 4);
-    let retessDiffers = 0, fragments = 0;
+    let retessDiffers = 0, fragments = 0, rasterised = 0;
     for (const [yaw, pitch] of VIEWS) {
       const truth = counts(o.positions, o.indices, yaw, pitch);
       const clip = clipOf(o.positions, yaw, pitch);
@@ -344,6 +344,7 @@ describe('scene tree: raster-neutral drawing of the cut scene (count shading, 4 
           if (keep !== 1) notOne++;
           c[px] += keep;
           fragments++;
+          rasterised += current.length;
         },
       }, 4);
       for (let s = 0; s < pieces.length; s++) {
@@ -361,6 +362,9 @@ describe('scene tree: raster-neutral drawing of the cut scene (count shading, 4 
       retessDiffers += differing(counts(tree.positions, tree.indices, yaw, pitch), truth);
     }
     expect(fragments).toBeGreaterThan(20000);
+    // What raster-neutral drawing costs: each source is rasterised once per piece.
+    console.log(`[scene raster-neutral] ${o.indices.length / 3} -> ${tree.triangleCount} triangles; fragments rasterised ${(rasterised / fragments).toFixed(3)}x the uncut scene's; ` +
+      `re-tessellated drawing differs in ${retessDiffers} pixel counts over ${VIEWS.length} views, raster-neutral in 0`);
     // The cut scene drawn as it is does NOT cover what the uncut scene covers (so the check can fail).
     expect(retessDiffers).toBeGreaterThan(0);
   });

@@ -24,10 +24,10 @@ import { ATTRIBUTES, MODEL_NORMAL, MODEL_POSITION, worldGeometry, type SceneSour
  * scene vertex ids (one vertex buffer for the whole scene).
  */
 
-export type SplitRule = 'median' | 'fewest-cuts';
+export type SplitRule = 'median' | 'fewest-cuts' | 'sweep';
 
 export interface SceneTreeOptions {
-  /** A cell is not split further at or below this many triangles. Default DEFAULT_LEAF_TRIANGLES. */
+  /** A cell is not split further at or below this many triangles. Default defaultLeafTriangles(the scene's triangles). */
   readonly leafTriangles?: number;
   /**
    * How the plane is chosen: 'median': the centroid median along the node's longest
@@ -35,6 +35,17 @@ export interface SceneTreeOptions {
    * triangles (measured, see the README section).
    */
   readonly rule?: SplitRule;
+  /**
+   * Rule 'sweep': the weight of the imbalance against the cut triangles (cost = cut + w |low - high|).
+   * Default DEFAULT_BALANCE_WEIGHT.
+   */
+  readonly balanceWeight?: number;
+  /**
+   * Rule 'sweep': a candidate must leave at least this fraction of the node's triangles on each
+   * side (thin slabs of cells make poor cells: a camera near one sees its box grazing and
+   * draws it in octant passes). Default DEFAULT_MIN_SIDE.
+   */
+  readonly minSide?: number;
   /**
    * The preprocessing of the whole scene before partitioning (split/index.ts, across objects):
    * 'intersections' (default) cuts crossing triangles along their intersections; 'all' also
@@ -45,8 +56,20 @@ export interface SceneTreeOptions {
   readonly maxDepth?: number;
 }
 
-/** Chosen by measurement (docs/notes/issue-15.md: triangle growth from cutting against the camera cell's passes). */
+/** The smallest default leaf (docs/notes/issue-15.md: triangle growth from cutting against the camera cell's passes). */
 export const DEFAULT_LEAF_TRIANGLES = 8192;
+
+/**
+ * The default leaf size for a scene of `triangles` (unsplit): DEFAULT_LEAF_TRIANGLES up to
+ * about 330k triangles, then the power of two nearest triangles / 40 (32768 at 1.34M). Why it
+ * grows: the growth from cutting falls with fewer planes while the camera's cell stays a small
+ * part of a big scene (measured: 1.34M triangles, leaf 8192 1.14x growth, 0.28x inside work;
+ * 32768 1.08x, 0.41x).
+ */
+export function defaultLeafTriangles(triangles: number): number {
+  const target = triangles / 40;
+  return Math.max(DEFAULT_LEAF_TRIANGLES, 2 ** Math.round(Math.log2(Math.max(1, target))));
+}
 
 export interface SceneCell {
   /** First triangle in SceneTree.indices; the cell's triangles are [first, first + count). */
@@ -125,10 +148,14 @@ interface BuildNode {
 /** Builds the partition and every cell's orders (about the cost of the orders of the whole scene, plus the cuts). */
 export function buildSceneTree(objects: readonly SceneTreeObject[], options: SceneTreeOptions = {}): SceneTree {
   const t0 = clock.now();
-  const leaf = options.leafTriangles ?? DEFAULT_LEAF_TRIANGLES;
+  const leaf = options.leafTriangles ?? defaultLeafTriangles(objects.reduce((n, o) => n + o.mesh.indices.length / 3, 0));
   if (!(Number.isInteger(leaf) && leaf >= 1)) throw new RangeError(`scene tree: leafTriangles=${leaf} must be an integer >= 1`);
   const rule = options.rule ?? 'fewest-cuts';
-  if (rule !== 'median' && rule !== 'fewest-cuts') throw new RangeError(`scene tree: rule '${String(rule)}' must be median or fewest-cuts`);
+  if (rule !== 'median' && rule !== 'fewest-cuts' && rule !== 'sweep') throw new RangeError(`scene tree: rule '${String(rule)}' must be median, fewest-cuts or sweep`);
+  const balance = options.balanceWeight ?? DEFAULT_BALANCE_WEIGHT;
+  if (!(balance >= 0 && Number.isFinite(balance))) throw new RangeError(`scene tree: balanceWeight=${balance} must be a number >= 0`);
+  const minSide = options.minSide ?? DEFAULT_MIN_SIDE;
+  if (!(minSide >= 0 && minSide < 0.5)) throw new RangeError(`scene tree: minSide=${minSide} must be in [0, 0.5)`);
   const maxDepth = options.maxDepth ?? 24;
   // planScene's walk keeps at most depth + 1 nodes on its 64-entry stack.
   if (!(Number.isInteger(maxDepth) && maxDepth >= 0 && maxDepth <= 48)) throw new RangeError(`scene tree: maxDepth=${maxDepth} must be an integer in 0..48`);
@@ -144,7 +171,7 @@ export function buildSceneTree(objects: readonly SceneTreeObject[], options: Sce
   while (stack.length) {
     const [n, ids, depth] = stack.pop()!;
     depthReached = Math.max(depthReached, depth);
-    const plane = ids.length > leaf && depth < maxDepth ? choosePlane(g, ids, rule) : null;
+    const plane = ids.length > leaf && depth < maxDepth ? (rule === 'sweep' ? sweepPlane(g, ids, balance, minSide) : choosePlane(g, ids, rule)) : null;
     if (!plane) { nodes[n].ids = ids; continue; }
     const r = cutByPlane(g, ids, plane.axis, plane.k, roots);
     trianglesCut += r.cut;
@@ -216,6 +243,66 @@ function choosePlane(g: CutGeometry, ids: Uint32Array, rule: SplitRule): { axis:
     }
   }
   return best;
+}
+
+/** Rule 'sweep': weight of |low - high| against one cut triangle (chosen by measurement, docs/notes/issue-15.md). */
+export const DEFAULT_BALANCE_WEIGHT = 0.02;
+/** Rule 'sweep': the least fraction of a node's triangles on each side of its plane. */
+export const DEFAULT_MIN_SIDE = 0.2;
+
+/**
+ * Rule 'sweep': every plane through a triangle's extreme coordinate on each axis is a
+ * candidate (so the gaps between parts, and faces in an axis plane, are found exactly: a plane
+ * there cuts nothing), priced as cut + w |low - high| with the sides counted from the sorted
+ * extents (one binary search each), the cheapest taken. k is a float32 (a vertex coordinate).
+ */
+function sweepPlane(g: CutGeometry, ids: Uint32Array, w: number, minSide: number): { axis: number; k: number } | null {
+  const n = ids.length;
+  const least = Math.max(1, Math.ceil(minSide * n));
+  const lo = new Float64Array(n), hi = new Float64Array(n);
+  let best: { axis: number; k: number } | null = null, bestCost = Infinity;
+  for (let axis = 0; axis < 3; axis++) {
+    const flats: number[] = [];
+    for (let m = 0; m < n; m++) {
+      const t = ids[m];
+      let a = Infinity, b = -Infinity;
+      for (let i = 0; i < 3; i++) {
+        const x = g.positions[g.indices[t * 3 + i] * 3 + axis];
+        if (x < a) a = x;
+        if (x > b) b = x;
+      }
+      lo[m] = a; hi[m] = b;
+      if (a === b) flats.push(a);
+    }
+    const sLo = lo.slice().sort(), sHi = hi.slice().sort(), sFlat = Float64Array.from(flats).sort();
+    const boxMin = sLo[0], boxMax = sHi[n - 1];
+    const price = (k: number): void => {
+      if (!(k > boxMin && k < boxMax)) return;
+      // Low: every corner <= k (max <= k); high: every corner >= k and not all = k.
+      const low = upperBound(sHi, k);
+      const high = n - lowerBound(sLo, k) - (upperBound(sFlat, k) - lowerBound(sFlat, k));
+      if (low < least || high < least) return;
+      const cost = n - low - high + w * Math.abs(low - high);
+      if (cost < bestCost) { bestCost = cost; best = { axis, k }; }
+    };
+    for (let m = 0; m < n; m++) if (m === 0 || sHi[m] !== sHi[m - 1]) price(sHi[m]);
+    for (let m = 0; m < n; m++) if (m === 0 || sLo[m] !== sLo[m - 1]) price(sLo[m]);
+  }
+  return best;
+}
+
+/** First index with a[i] >= x (a sorted ascending). */
+function lowerBound(a: Float64Array, x: number): number {
+  let l = 0, r = a.length;
+  while (l < r) { const m = (l + r) >> 1; if (a[m] < x) l = m + 1; else r = m; }
+  return l;
+}
+
+/** First index with a[i] > x. */
+function upperBound(a: Float64Array, x: number): number {
+  let l = 0, r = a.length;
+  while (l < r) { const m = (l + r) >> 1; if (a[m] <= x) l = m + 1; else r = m; }
+  return l;
 }
 
 function assemble(

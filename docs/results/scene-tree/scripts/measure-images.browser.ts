@@ -43,15 +43,22 @@ it('measure', { timeout: 900_000 }, async () => {
       }
       console.log(`RESULT fragments ${scene} ${kind}: scene/none ${(sc / none).toFixed(4)} object/none ${(ob / none).toFixed(4)} saturated ${sat}`);
     }
-    for (const alpha of [0.5]) for (const [kind, views] of (scene === 'default' ? [['test', testPathViews(8)]] : [['test', testPathViews(8)], ['inside', insideViews(scenes[scene], 8, 11)]]) as Array<[string, ViewSpec[]]>) {
-      let so = 0, oo = 0, cc = 0, sw = 0, ow = 0;
+    for (const alpha of [0.5, 1]) for (const [kind, views] of [['test', testPathViews(8)], ['inside', insideViews(scenes[scene], 8, 11)]] as Array<[string, ViewSpec[]]>) {
+      // scope=scene drawn raster-neutrally (the default) and re-tessellated, scope=object.
+      const sum = { neutral: 0, retess: 0, object: 0 }, worst = { neutral: 0, retess: 0, object: 0 };
+      let cc = 0;
       for (const v of views) {
         const t = await render(scene, v, 'peel', alpha);
-        const [a, c] = off(t, await render(scene, v, 'octosort', alpha, { scope: 'scene' }));
-        const [b] = off(t, await render(scene, v, 'octosort', alpha));
-        so += a; oo += b; cc += c; sw = Math.max(sw, a / c); ow = Math.max(ow, b / c);
+        const runs = { neutral: { scope: 'scene' }, retess: { scope: 'scene', raster: 'retess' }, object: undefined } as const;
+        let c = 0;
+        for (const [name, opts] of Object.entries(runs) as Array<[keyof typeof sum, MethodOptions | undefined]>) {
+          const [a, covered] = off(t, await render(scene, v, 'octosort', alpha, opts));
+          sum[name] += a; c = covered; worst[name] = Math.max(worst[name], a / covered);
+        }
+        cc += c;
       }
-      console.log(`RESULT image ${scene} ${kind} alpha ${alpha}: scene ${(100 * so / cc).toFixed(3)}% (worst view ${(100 * sw).toFixed(2)}%), object ${(100 * oo / cc).toFixed(3)}% (worst ${(100 * ow).toFixed(2)}%)`);
+      const f = (k: keyof typeof sum) => `${(100 * sum[k] / cc).toFixed(3)}% (${(100 * worst[k]).toFixed(2)}%)`;
+      console.log(`RESULT image ${scene} ${kind} alpha ${alpha}: scene neutral ${f('neutral')}, scene retess ${f('retess')}, object ${f('object')}`);
     }
   }
 });

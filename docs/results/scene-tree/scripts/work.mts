@@ -1,8 +1,8 @@
 // Work of octosort:scope=scene from the pure plan (deterministic, what the method submits):
 // mean triangles submitted over the Test path (24 views) and 50 inside views, over the scene's
 // unsplit triangles, beside scope=object's plan; and the partition's growth and index bytes.
-// Run: npx tsx docs/results/scene-tree/scripts/work.mts SCENE [leaf...]
-//   SCENE: default | assembly | assembly-1m
+// Run: [RULE=sweep|fewest-cuts|median] [BALANCE=w] [MINSIDE=f] npx tsx docs/results/scene-tree/scripts/work.mts SCENE [leaf...]
+//   SCENE: default | assembly | assembly-1m; leaf 'auto': the build's default for the scene's size
 import { mat4 } from 'gl-matrix';
 import { generateBuiltin } from '../../../../src/core/scenes/builtins';
 import { defaultScene } from '../../../../src/core/scenes/default-scene';
@@ -18,7 +18,10 @@ import { loadSuzanne } from '../../../../src/io/suzanne';
 import type { Scene } from '../../../../src/core/scene';
 
 const [name = 'assembly', ...leafArgs] = process.argv.slice(2);
-const leaves = leafArgs.length ? leafArgs.map(Number) : [4096];
+const leaves = leafArgs.length ? leafArgs.map((a) => (a === 'auto' ? undefined : Number(a))) : [undefined];
+const rule = process.env.RULE as 'sweep' | 'fewest-cuts' | 'median' | undefined;
+const balanceWeight = process.env.BALANCE === undefined ? undefined : Number(process.env.BALANCE);
+const minSide = process.env.MINSIDE === undefined ? undefined : Number(process.env.MINSIDE);
 async function sceneFor(n: string): Promise<Scene> {
   if (n === 'default') return defaultScene({ sphere: generateBuiltin('sphere'), sponge: generateBuiltin('sponge'), teapot: generateBuiltin('teapot'), suzanne: await loadSuzanne() });
   if (n === 'assembly') return assemblyScene({ sponge: generateBuiltin('sponge'), sphere: generateBuiltin('sphere'), teapot: generateBuiltin('teapot'), bunny: generateBuiltin('bunny') });
@@ -50,7 +53,7 @@ const objectBytes = scene.objects.reduce((n, o) => {
 }, 0);
 
 for (const leaf of leaves) {
-  const tree = buildSceneTree(scene.objects.map((o) => ({ mesh: o.model.mesh, modelMatrix: o.modelMatrix })), { leafTriangles: leaf });
+  const tree = buildSceneTree(scene.objects.map((o) => ({ mesh: o.model.mesh, modelMatrix: o.modelMatrix })), { leafTriangles: leaf, rule, balanceWeight, minSide });
   const mean: Record<string, number> = {};
   const clipped: Record<string, number> = {};
   for (const [kind, list] of Object.entries(views)) {
@@ -67,7 +70,7 @@ for (const leaf of leaves) {
   }
   const sceneBytes = (OCTANTS + OUTSIDE_ORDER_COUNT) * 3 * tree.triangleCount * indexBytesFor(tree.vertexCount);
   console.log(JSON.stringify({
-    scene: name, leaf, sourceTriangles: source, afterIntersections: tree.report.afterIntersections, cutTriangles: tree.triangleCount,
+    scene: name, leaf: leaf ?? 'auto', rule: rule ?? 'default', balanceWeight, minSide, sourceTriangles: source, afterIntersections: tree.report.afterIntersections, cutTriangles: tree.triangleCount,
     growth: +(tree.triangleCount / source).toFixed(3), cells: tree.cells.length, buildMs: Math.round(tree.report.ms),
     submittedTest: +mean.test.toFixed(3), submittedInside: +mean.inside.toFixed(3), clippedCellsTest: clipped.test, clippedCellsInside: clipped.inside,
     objectSubmittedTest: +objectMean.test.toFixed(3), objectSubmittedInside: +objectMean.inside.toFixed(3),
