@@ -30,9 +30,12 @@ export interface SceneTreeOptions {
   /** A cell is not split further at or below this many triangles. Default defaultLeafTriangles(the scene's triangles). */
   readonly leafTriangles?: number;
   /**
-   * How the plane is chosen: 'median': the centroid median along the node's longest
-   * axis; 'fewest-cuts' (default): centroid quantiles 0.3-0.7 on every axis, the one that cuts the fewest
-   * triangles (measured, see the README section).
+   * How the plane is chosen: 'sweep' (default): every plane through a triangle's extreme
+   * coordinate on each axis that leaves minSide of the triangles on each side, the one with
+   * the least cut + balanceWeight |low - high| (finds the gaps between parts and the planes of
+   * axis-aligned faces); 'fewest-cuts': centroid quantiles 0.3-0.7 on every axis, the one that
+   * cuts the fewest triangles; 'median': the centroid median along the node's longest axis
+   * (measured, docs/notes/issue-15.md).
    */
   readonly rule?: SplitRule;
   /**
@@ -150,7 +153,7 @@ export function buildSceneTree(objects: readonly SceneTreeObject[], options: Sce
   const t0 = clock.now();
   const leaf = options.leafTriangles ?? defaultLeafTriangles(objects.reduce((n, o) => n + o.mesh.indices.length / 3, 0));
   if (!(Number.isInteger(leaf) && leaf >= 1)) throw new RangeError(`scene tree: leafTriangles=${leaf} must be an integer >= 1`);
-  const rule = options.rule ?? 'fewest-cuts';
+  const rule = options.rule ?? 'sweep';
   if (rule !== 'median' && rule !== 'fewest-cuts' && rule !== 'sweep') throw new RangeError(`scene tree: rule '${String(rule)}' must be median, fewest-cuts or sweep`);
   const balance = options.balanceWeight ?? DEFAULT_BALANCE_WEIGHT;
   if (!(balance >= 0 && Number.isFinite(balance))) throw new RangeError(`scene tree: balanceWeight=${balance} must be a number >= 0`);
@@ -246,7 +249,7 @@ function choosePlane(g: CutGeometry, ids: Uint32Array, rule: SplitRule): { axis:
 }
 
 /** Rule 'sweep': weight of |low - high| against one cut triangle (chosen by measurement, docs/notes/issue-15.md). */
-export const DEFAULT_BALANCE_WEIGHT = 0.02;
+export const DEFAULT_BALANCE_WEIGHT = 0.01;
 /** Rule 'sweep': the least fraction of a node's triangles on each side of its plane. */
 export const DEFAULT_MIN_SIDE = 0.2;
 

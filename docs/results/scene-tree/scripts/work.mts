@@ -68,6 +68,17 @@ for (const leaf of leaves) {
     mean[kind] = sum / list.length / source;
     clipped[kind] = c / list.length;
   }
+  // Raster-neutral drawing rasterises each piece's SOURCE triangle: fragments over the uncut
+  // scene's, by world area (a view-independent proxy for the fragments rasterised).
+  const o = tree.original, area = (t: number) => {
+    const a = o.indices[t * 3] * 3, b = o.indices[t * 3 + 1] * 3, c = o.indices[t * 3 + 2] * 3, P = o.positions;
+    const ux = P[b] - P[a], uy = P[b + 1] - P[a + 1], uz = P[b + 2] - P[a + 2], vx = P[c] - P[a], vy = P[c + 1] - P[a + 1], vz = P[c + 2] - P[a + 2];
+    return Math.hypot(uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx);
+  };
+  let rasterised = 0, uncut = 0;
+  for (let t = 0; t < tree.triangleCount; t++) rasterised += area(tree.source[t]);
+  for (let t = 0; t < o.indices.length / 3; t++) uncut += area(t);
+  const pieceBytes = 264 * tree.triangleCount + (OCTANTS + OUTSIDE_ORDER_COUNT) * 3 * tree.triangleCount * (3 * tree.triangleCount <= 65536 ? 2 : 4);
   const sceneBytes = (OCTANTS + OUTSIDE_ORDER_COUNT) * 3 * tree.triangleCount * indexBytesFor(tree.vertexCount);
   console.log(JSON.stringify({
     scene: name, leaf: leaf ?? 'auto', rule: rule ?? 'default', balanceWeight, minSide, sourceTriangles: source, afterIntersections: tree.report.afterIntersections, cutTriangles: tree.triangleCount,
@@ -75,6 +86,7 @@ for (const leaf of leaves) {
     submittedTest: +mean.test.toFixed(3), submittedInside: +mean.inside.toFixed(3), clippedCellsTest: clipped.test, clippedCellsInside: clipped.inside,
     objectSubmittedTest: +objectMean.test.toFixed(3), objectSubmittedInside: +objectMean.inside.toFixed(3),
     indexBytesPerSourceTriangle: +(sceneBytes / source).toFixed(1), objectIndexBytesPerTriangle: +(objectBytes / source).toFixed(1),
-    vertexCount: tree.vertexCount,
+    vertexCount: tree.vertexCount, neutralFragmentsByArea: +(rasterised / uncut).toFixed(3),
+    neutralBytesPerSourceTriangle: +(pieceBytes / source).toFixed(1), retessVertexBytesPerSourceTriangle: +(40 * tree.vertexCount / source).toFixed(1),
   }));
 }
