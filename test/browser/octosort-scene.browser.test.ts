@@ -41,11 +41,11 @@ function diff(a: RenderResult, b: RenderResult): { covered: number; off: number 
 /**
  * scope=scene against peel on a scene's views, held at the levels measured (docs/notes/issue-15.md).
  * The issue's target is 1/255 on >= 99.9% of covered pixels; measured over 8 Test-path views at
- * alpha 0.5 it is 0.048% (default) and 0.090% (assembly, worst view 0.12%) of pixels over 1/255,
- * nearly all of it the re-tessellation along the cut planes (one cell, no plane cut: 0.007%):
- * cut vertices are snapped to the rasteriser's grid on their own, so an edge with a cut point
- * bends by up to 1/32 pixel. Hence 0.2% from outside here, 2% from inside (see below). With
- * `objectWorse`, scope=object must be at least 10x worse at alpha 0.5 on those views.
+ * alpha 0.5 with the cut scene drawn raster-neutrally (the default) it is 0.007% (default scene;
+ * scope=object 0.005%) and 0.062% (assembly, worst view 0.10%) of pixels over 1/255; drawn
+ * re-tessellated (raster=retess: cut vertices snap to the rasteriser's grid on their own) 0.039%
+ * and 0.094%. Hence 0.2% from outside here, 2% from inside (see below). With `objectWorse`,
+ * scope=object must be at least 10x worse at alpha 0.5 on those views.
  */
 async function checkScene(scene: string, outside: ViewSpec[], inside: ViewSpec[], objectWorse: boolean): Promise<void> {
   for (const [kind, views] of [['outside', outside], ['inside', inside]] as const) {
