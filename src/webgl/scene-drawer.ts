@@ -75,6 +75,10 @@ export interface SceneDrawOptions {
  * camera's own, which comes last, or one a ray grazes) as its octant passes with the clip
  * planes, exactly as OctosortDrawer draws an object.
  *
+ * With `raster: 'neutral'` the index data addresses the piece stream instead
+ * (scenePieceVertexData: each cut triangle drawn as its source triangle of the uncut scene, the
+ * app's program adding the piece chunks), so the scene covers exactly the pixels it covers uncut.
+ *
  * GL state as OctosortDrawer: the previous ELEMENT_ARRAY_BUFFER binding and clip-distance
  * enables are put back; the program, vertex array, blending and framebuffer are the app's.
  */
