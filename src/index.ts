@@ -81,5 +81,5 @@ export type { WorkerBuildOptions, WorkerLike } from './worker/client';
 export { OctosortWorker, OctosortWorkerError } from './worker/client';
 
 // Scene-scale octosort: one partition of a whole static scene (exact order across objects)
-export type { SceneCell, SceneSourceMesh, SceneTree, SceneTreeNodes, SceneTreeObject, SceneTreeOptions, SceneTreeReport, ScenePlanInput, SplitRule } from './core/scene-tree/index';
-export { buildSceneTree, DEFAULT_BALANCE_WEIGHT, DEFAULT_LEAF_TRIANGLES, DEFAULT_MIN_SIDE, defaultLeafTriangles, planScene, ScenePlan, SCENE_CELL_ORDERS, sceneOrderIndices, scenePassOffset, scenePieceClipPlanes, scenePieceOrderIndices } from './core/scene-tree/index';
+export type { SceneCell, ScenePieceLayout, SceneSourceMesh, SceneTree, SceneTreeNodes, SceneTreeObject, SceneTreeOptions, SceneTreeReport, ScenePlanInput, SplitRule } from './core/scene-tree/index';
+export { buildSceneTree, DEFAULT_BALANCE_WEIGHT, DEFAULT_LEAF_TRIANGLES, DEFAULT_MIN_SIDE, defaultLeafTriangles, planScene, ScenePlan, SCENE_CELL_ORDERS, sceneOrderIndices, scenePassOffset, scenePieceClipPlanes, scenePieceLayout, scenePieceOrderIndices } from './core/scene-tree/index';

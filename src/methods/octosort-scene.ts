@@ -2,6 +2,7 @@ import { emptyCounters, type FrameCounters } from '../core/counters';
 import { ObjectView } from '../core/object-view';
 import type { OctosortOptions } from '../core/octosort-options';
 import { buildSceneTree, type SceneTree } from '../core/scene-tree/build';
+import { scenePieceLayout } from '../core/scene-tree/pieces';
 import type { GlContext, Restorable } from '../gl/context';
 import { GpuBuffer } from '../gl/buffer';
 import { Program } from '../gl/program';
@@ -129,13 +130,14 @@ export class SceneOctosortMethod implements TransparencyMethod {
     if (keyed.length > MAX_SCENE_OBJECTS) throw new Error(`octosort:scope=scene: the scene has ${keyed.length} objects, at most ${MAX_SCENE_OBJECTS} are supported`);
     const ordered = keyed.map((k) => k.o);
     const tree = buildSceneTree(ordered.map((o) => ({ mesh: o.mesh.model.mesh, modelMatrix: o.modelMatrix })), { leafTriangles: this.options.leafTriangles, prepare: this.options.scenePrepare });
+    const pieceLayout = this.pieces ? scenePieceLayout(tree) : undefined;
     const drawer = new SceneDrawer(this.ctx.gl, tree, {
       clip: this.options.clip, multiDraw: this.options.multiDraw,
       culling: { cullByBounds: this.options.cullByBounds, cullByFrustum: this.options.cullByFrustum, rangeLimit: this.options.rangeLimit },
       clipMarginPx: this.options.clipMarginPx, plainSinglePass: this.options.plainSinglePass, outside: this.options.outside !== 'off',
-      raster: this.pieces ? 'neutral' : 'retess',
+      raster: this.pieces ? 'neutral' : 'retess', pieceLayout,
     });
-    const vertices = new GpuBuffer(this.ctx, 'octosort:scene:vertices', 'vertex', this.pieces ? scenePieceVertexData(tree) : sceneVertexData(tree));
+    const vertices = new GpuBuffer(this.ctx, 'octosort:scene:vertices', 'vertex', pieceLayout ? scenePieceVertexData(tree, pieceLayout) : sceneVertexData(tree));
     const vao = new SceneVertexArray(this.ctx, vertices, this.pieces);
     const restorable = this.ctx.track({ label: 'octosort:scene:indices', get byteLength() { return drawer.byteLength; }, restore: () => drawer.restore() });
     this.entry = { key, objects: ordered, drawer, vertices, vao, restorable, modelViews: new Float32Array(16 * ordered.length) };

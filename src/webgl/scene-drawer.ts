@@ -6,7 +6,7 @@ import { ALL_CULLING, type PlanOptions } from '../core/plan';
 import { windowToRayMatrix } from '../core/ray-matrix';
 import { sceneOrderIndices, type SceneTree } from '../core/scene-tree/build';
 import { scenePassOffset } from '../core/scene-tree/draw-ranges';
-import { scenePieceOrderIndices } from '../core/scene-tree/pieces';
+import { scenePieceOrderIndices, type ScenePieceLayout } from '../core/scene-tree/pieces';
 import { planScene, ScenePlan } from '../core/scene-tree/plan';
 import { LocationCache, PassDraws } from './pass-draws';
 import { octosortFeatures, type OctosortFeatureOptions, type OctosortFeatures } from './features';
@@ -29,6 +29,8 @@ export interface SceneDrawerOptions extends OctosortFeatureOptions {
    * adds the piece chunks), so the scene covers exactly the pixels it covers uncut.
    */
   readonly raster?: 'neutral' | 'retess';
+  /** raster 'neutral': the piece stream's layout (core scenePieceLayout), when the app has made it for scenePieceVertexData already. */
+  readonly pieceLayout?: ScenePieceLayout;
   readonly label?: string;
 }
 
@@ -109,7 +111,7 @@ export class SceneDrawer {
     this.features = octosortFeatures(gl, options);
     const raster = options.raster ?? 'retess';
     if (raster !== 'neutral' && raster !== 'retess') throw new RangeError(`${this.label}: raster '${String(raster)}' must be neutral or retess`);
-    this.data = raster === 'neutral' ? scenePieceOrderIndices(tree) : sceneOrderIndices(tree);
+    this.data = raster === 'neutral' ? scenePieceOrderIndices(tree, options.pieceLayout) : sceneOrderIndices(tree);
     this.indexBytes = this.data.BYTES_PER_ELEMENT as 2 | 4;
     this.indexType = this.indexBytes === 4 ? gl.UNSIGNED_INT : gl.UNSIGNED_SHORT;
     this.counts = new Int32Array(tree.cells.length);

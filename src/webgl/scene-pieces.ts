@@ -1,5 +1,5 @@
 import type { SceneTree } from '../core/scene-tree/build';
-import { scenePieceClipPlanes } from '../core/scene-tree/pieces';
+import { scenePieceLayout, type ScenePieceLayout } from '../core/scene-tree/pieces';
 import { PIECE_CLIP_FLOATS } from '../core/split/piece-clip';
 
 // Raster-neutral drawing of a scene tree with octosort/webgl (the GPU half of
@@ -11,37 +11,43 @@ import { PIECE_CLIP_FLOATS } from '../core/split/piece-clip';
 // OCTOSORT_PIECE_FRAGMENT_CHUNK: discard where `octosortPieceKeepsFragment()` is false).
 
 /**
- * Interleaved layout of scenePieceVertexData, in floats per vertex (22 floats, 88 bytes;
- * 264 bytes per piece): model position at 0, model normal at 3, world position at 6, object
- * id at 9 (as sceneVertexData), then the piece's edge tests (vec4 each) at 10, 14, 18, the
- * same on the 3 vertices of a piece.
+ * Interleaved layout of scenePieceVertexData, in floats per vertex (22 floats, 88 bytes; a cut
+ * piece owns 3 vertices, 264 bytes): model position at 0, model normal at 3, world position at
+ * 6, object id at 9 (as sceneVertexData), then the piece's edge tests (vec4 each) at 10, 14, 18,
+ * the same on the 3 vertices of a piece ("always keep" on a shared vertex).
  */
 export const SCENE_PIECE_VERTEX_LAYOUT = { floats: 22, position: 0, normal: 3, world: 6, object: 9, edge0: 10, edge1: 14, edge2: 18 } as const;
 
+/** Edge test that keeps every fragment (a side of the source: the rasteriser decides). */
+const ALWAYS = [0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1, 1];
+
 /**
- * The piece stream of a scene tree (SCENE_PIECE_VERTEX_LAYOUT): vertices 3t..3t+2 are the
- * corners A, B, C of tree triangle t's source (SceneTree.original, SceneTree.source), so
- * gl_VertexID mod 3 is the corner, as the piece chunk expects. The normals are the objects'
- * own (not renormalised), so a fragment is shaded exactly as when its object is drawn alone.
+ * The piece stream of a scene tree (SCENE_PIECE_VERTEX_LAYOUT, ordered as core's
+ * ScenePieceLayout, which SceneDrawer's index data with raster 'neutral' uses too): cut piece p
+ * as vertices 3p..3p+2, the corners A, B, C of its source (SceneTree.original), so
+ * gl_VertexID mod 3 is the corner, as the piece chunk expects; then the shared vertices of the
+ * triangles that are their source whole. The normals are the objects' own (not renormalised),
+ * so a fragment is shaded exactly as when its object is drawn alone.
  */
-export function scenePieceVertexData(tree: SceneTree): Float32Array {
-  const planes = scenePieceClipPlanes(tree);
+export function scenePieceVertexData(tree: SceneTree, layout: ScenePieceLayout = scenePieceLayout(tree)): Float32Array {
   const L = SCENE_PIECE_VERTEX_LAYOUT, F = L.floats;
   const o = tree.original;
-  const T = tree.triangleCount;
-  const out = new Float32Array(T * 3 * F);
-  for (let t = 0; t < T; t++) {
-    const s = tree.source[t];
-    for (let k = 0; k < 3; k++) {
-      const v = o.indices[s * 3 + k], w = (t * 3 + k) * F;
-      for (let i = 0; i < 3; i++) {
-        out[w + L.position + i] = o.modelPositions[v * 3 + i];
-        out[w + L.normal + i] = o.normals[v * 3 + i];
-        out[w + L.world + i] = o.positions[v * 3 + i];
-      }
-      out[w + L.object] = o.objectIds[v];
-      out.set(planes.subarray(t * PIECE_CLIP_FLOATS, (t + 1) * PIECE_CLIP_FLOATS), w + L.edge0);
+  const out = new Float32Array(layout.vertexCount * F);
+  const put = (w: number, v: number, edges: ArrayLike<number>): void => {
+    for (let i = 0; i < 3; i++) {
+      out[w + L.position + i] = o.modelPositions[v * 3 + i];
+      out[w + L.normal + i] = o.normals[v * 3 + i];
+      out[w + L.world + i] = o.positions[v * 3 + i];
     }
+    out[w + L.object] = o.objectIds[v];
+    out.set(edges, w + L.edge0);
+  };
+  for (let t = 0; t < tree.triangleCount; t++) {
+    const p = layout.piece[t];
+    if (p < 0) continue;
+    const edges = layout.planes.subarray(t * PIECE_CLIP_FLOATS, (t + 1) * PIECE_CLIP_FLOATS);
+    for (let k = 0; k < 3; k++) put((3 * p + k) * F, o.indices[tree.source[t] * 3 + k], edges);
   }
+  for (let v = 0; v < layout.shared.length; v++) if (layout.shared[v] >= 0) put(layout.shared[v] * F, v, ALWAYS);
   return out;
 }

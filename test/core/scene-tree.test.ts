@@ -5,7 +5,7 @@ import { describe, expect, it } from 'vitest';
 import { cameraForView, seededRandom, testPathViews } from '../../src/core/view';
 import { generateBuiltin } from '../../src/core/scenes/builtins';
 import { assemblyScene } from '../../src/core/scenes/assembly-scene';
-import { buildSceneTree, planScene, SCENE_CELL_ORDERS, scenePassOffset, sceneOrderIndices, scenePieceClipPlanes, scenePieceOrderIndices, type SceneTree } from '../../src/core/scene-tree/index';
+import { buildSceneTree, planScene, SCENE_CELL_ORDERS, scenePassOffset, sceneOrderIndices, scenePieceClipPlanes, scenePieceLayout, scenePieceOrderIndices, type SceneTree } from '../../src/core/scene-tree/index';
 import { orbitCamera } from '../../src/core/camera';
 import { Rasterizer } from '../../src/core/reference/rasterize';
 import { mul4, transformPositions } from '../../src/core/reference/render';
@@ -369,28 +369,60 @@ describe('scene tree: raster-neutral drawing of the cut scene (count shading, 4 
     expect(retessDiffers).toBeGreaterThan(0);
   });
 
-  it('lays the piece orders out as the scene\'s: the same triangles at the same places, as piece-stream vertex ids', () => {
-    const retess = sceneOrderIndices(tree), neutral = scenePieceOrderIndices(tree);
+  it('lays the piece orders out as the scene\'s: the same triangles at the same places, as the piece stream draws them', () => {
+    const layout = scenePieceLayout(tree);
+    const retess = sceneOrderIndices(tree), neutral = scenePieceOrderIndices(tree, layout);
     expect(neutral.length).toBe(retess.length);
+    // Some triangles are cut pieces (own 3 vertices), the rest their source whole (shared).
+    expect(layout.pieceCount).toBeGreaterThan(0);
+    expect(layout.pieceCount).toBeLessThan(tree.triangleCount);
+    const pieceTriangle = new Int32Array(layout.pieceCount);
+    layout.piece.forEach((p, t) => { if (p >= 0) pieceTriangle[p] = t; });
+    const originalOf = new Int32Array(layout.vertexCount).fill(-1);
+    layout.shared.forEach((w, v) => { if (w >= 0) originalOf[w] = v; });
+    const P = tree.positions, O = tree.original.positions;
     let bad = 0;
     for (let i = 0; i < neutral.length; i += 3) {
-      const t = neutral[i] / 3;
-      if (!Number.isInteger(t) || neutral[i + 1] !== neutral[i] + 1 || neutral[i + 2] !== neutral[i] + 2) bad++;
-      else if (tree.indices[t * 3] !== retess[i] || tree.indices[t * 3 + 1] !== retess[i + 1] || tree.indices[t * 3 + 2] !== retess[i + 2]) bad++;
+      const v0 = neutral[i];
+      if (v0 < 3 * layout.pieceCount) {
+        // A cut piece: its 3 own vertices, and the scene order's triangle there.
+        const t = pieceTriangle[v0 / 3];
+        if (v0 % 3 !== 0 || neutral[i + 1] !== v0 + 1 || neutral[i + 2] !== v0 + 2) bad++;
+        else if (tree.indices[t * 3] !== retess[i] || tree.indices[t * 3 + 1] !== retess[i + 1] || tree.indices[t * 3 + 2] !== retess[i + 2]) bad++;
+        continue;
+      }
+      // A whole source: shared vertices at the very positions of the scene order's triangle
+      // (its corners maybe rotated: the intersection split may re-emit a triangle whole from
+      // another corner; the source's own order is drawn, as `none` draws it).
+      const same = (w: number, r: number): boolean => {
+        const v = originalOf[w];
+        // To 1e-6: the intersection split hands back a few uncut vertices re-rounded (2.9e-17 -> 0).
+        return w >= 3 * layout.pieceCount && v >= 0 && [0, 1, 2].every((i) => Math.abs(O[v * 3 + i] - P[r * 3 + i]) <= 1e-6);
+      };
+      if (![0, 1, 2].some((rot) => [0, 1, 2].every((k) => same(neutral[i + k], retess[i + (k + rot) % 3])))) {
+        bad++;
+      }
     }
-    expect(bad, 'entries that are not the scene order\'s triangle as 3 piece vertices').toBe(0);
-    // Each order a permutation of its cell's triangles.
+    expect(bad, 'entries that are not the scene order\'s triangle as the piece stream draws it').toBe(0);
+    // Each order lists every cut piece of its cell once.
     let notPermutation = 0;
-    const seen = new Int32Array(tree.triangleCount).fill(-1);
+    const seen = new Int32Array(layout.pieceCount).fill(-1);
     let serial = 0;
     for (const c of tree.cells) {
+      let pieces = 0;
+      for (let t = c.first; t < c.first + c.count; t++) if (layout.piece[t] >= 0) pieces++;
       for (let k = 0; k < SCENE_CELL_ORDERS; k++, serial++) {
         const from = scenePassOffset(c, { octant: k, first: 0, count: 0 });
+        let listed = 0;
         for (let r = 0; r < c.count; r++) {
-          const t = neutral[from + r * 3] / 3;
-          if (t < c.first || t >= c.first + c.count || seen[t] === serial) notPermutation++;
-          seen[t] = serial;
+          const v0 = neutral[from + r * 3];
+          if (v0 >= 3 * layout.pieceCount) continue;
+          const t = pieceTriangle[v0 / 3];
+          if (t < c.first || t >= c.first + c.count || seen[v0 / 3] === serial) notPermutation++;
+          seen[v0 / 3] = serial;
+          listed++;
         }
+        if (listed !== pieces) notPermutation++;
       }
     }
     expect(notPermutation).toBe(0);

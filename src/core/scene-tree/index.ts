@@ -8,4 +8,5 @@ export { planScene, ScenePlan } from './plan';
 export type { SceneTreeObject } from './world-geometry';
 export { scenePassOffset } from './draw-ranges';
 export type { SceneSourceMesh } from './world-geometry';
-export { scenePieceClipPlanes, scenePieceOrderIndices } from './pieces';
+export type { ScenePieceLayout } from './pieces';
+export { scenePieceClipPlanes, scenePieceLayout, scenePieceOrderIndices } from './pieces';

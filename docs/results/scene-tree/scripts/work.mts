@@ -7,7 +7,7 @@ import { mat4 } from 'gl-matrix';
 import { generateBuiltin } from '../../../../src/core/scenes/builtins';
 import { defaultScene } from '../../../../src/core/scenes/default-scene';
 import { assemblyScene } from '../../../../src/core/scenes/assembly-scene';
-import { buildSceneTree, planScene } from '../../../../src/core/scene-tree/index';
+import { buildSceneTree, planScene, scenePieceLayout } from '../../../../src/core/scene-tree/index';
 import { buildFixedOrders, OCTANTS, OUTSIDE_ORDER_COUNT } from '../../../../src/core/orders';
 import { planObject } from '../../../../src/core/octosort-plan';
 import { ObjectMatrices } from '../../../../src/core/object-matrices';
@@ -78,7 +78,9 @@ for (const leaf of leaves) {
   let rasterised = 0, uncut = 0;
   for (let t = 0; t < tree.triangleCount; t++) rasterised += area(tree.source[t]);
   for (let t = 0; t < o.indices.length / 3; t++) uncut += area(t);
-  const pieceBytes = 264 * tree.triangleCount + (OCTANTS + OUTSIDE_ORDER_COUNT) * 3 * tree.triangleCount * (3 * tree.triangleCount <= 65536 ? 2 : 4);
+  // The piece stream: 88 B per vertex (3 per cut piece, shared for a whole source) and its indices.
+  const layout = scenePieceLayout(tree);
+  const pieceBytes = 88 * layout.vertexCount + (OCTANTS + OUTSIDE_ORDER_COUNT) * 3 * tree.triangleCount * (layout.vertexCount <= 65536 ? 2 : 4);
   const sceneBytes = (OCTANTS + OUTSIDE_ORDER_COUNT) * 3 * tree.triangleCount * indexBytesFor(tree.vertexCount);
   console.log(JSON.stringify({
     scene: name, leaf: leaf ?? 'auto', rule: rule ?? 'default', balanceWeight, minSide, sourceTriangles: source, afterIntersections: tree.report.afterIntersections, cutTriangles: tree.triangleCount,
@@ -86,7 +88,7 @@ for (const leaf of leaves) {
     submittedTest: +mean.test.toFixed(3), submittedInside: +mean.inside.toFixed(3), clippedCellsTest: clipped.test, clippedCellsInside: clipped.inside,
     objectSubmittedTest: +objectMean.test.toFixed(3), objectSubmittedInside: +objectMean.inside.toFixed(3),
     indexBytesPerSourceTriangle: +(sceneBytes / source).toFixed(1), objectIndexBytesPerTriangle: +(objectBytes / source).toFixed(1),
-    vertexCount: tree.vertexCount, neutralFragmentsByArea: +(rasterised / uncut).toFixed(3),
+    vertexCount: tree.vertexCount, cutPieces: layout.pieceCount, pieceStreamVertices: layout.vertexCount, neutralFragmentsByArea: +(rasterised / uncut).toFixed(3),
     neutralBytesPerSourceTriangle: +(pieceBytes / source).toFixed(1), retessVertexBytesPerSourceTriangle: +(40 * tree.vertexCount / source).toFixed(1),
   }));
 }
