@@ -428,3 +428,26 @@ describe('scene tree: raster-neutral drawing of the cut scene (count shading, 4 
     expect(notPermutation).toBe(0);
   });
 });
+
+describe('scene tree: the sweep rule (default)', () => {
+  it('splits two separate parts at the gap between them: no triangle cut, where the centroid quantiles cut', () => {
+    // Two spheres side by side, one leaf each: the one plane needed lies in the gap. Unequal
+    // sizes, so the centroid quantiles of 'fewest-cuts' fall inside the larger sphere.
+    const parts = [
+      { mesh: sphere.mesh, modelMatrix: place([-1.2, 0, 0], 1) },
+      { mesh: sphere.mesh, modelMatrix: place([0.9, 0.1, 0], 0.5) },
+      { mesh: sphere.mesh, modelMatrix: place([-1.2, 2.4, 0], 1) },
+    ];
+    const leafTriangles = (sphere.mesh.indices.length / 3) * 2;
+    const sweep = buildSceneTree(parts, { leafTriangles, prepare: 'none' });
+    expect(sweep.cells.length).toBeGreaterThan(1);
+    expect(sweep.report.trianglesCut).toBe(0);
+    expect(sweep.triangleCount).toBe((sphere.mesh.indices.length / 3) * 3);
+    expect(buildSceneTree(parts, { leafTriangles, prepare: 'none', rule: 'fewest-cuts' }).report.trianglesCut).toBeGreaterThan(0);
+  });
+
+  it('rejects a bad balance weight or side bound', () => {
+    expect(() => buildSceneTree(objects, { balanceWeight: -1 })).toThrow(/balanceWeight/);
+    expect(() => buildSceneTree(objects, { minSide: 0.5 })).toThrow(/minSide/);
+  });
+});
