@@ -61,7 +61,9 @@ export interface OctosortOptions {
    *             source cut in k pieces is rasterised k times) and 216 bytes per piece.
    *   'retess'  the re-tessellated mesh as it is: every new vertex snaps to the rasteriser's
    *             grid on its own, so split contour edges move by up to 1/32 pixel.
-   * Unsplit meshes are drawn the same either way.
+   * Unsplit meshes are drawn the same either way. With scope=scene it applies to the scene's
+   * cut mesh (intersection split and plane cuts: each cut triangle drawn as its source
+   * triangle of the uncut scene, 264 bytes per piece).
    */
   raster: 'neutral' | 'retess';
   /**
@@ -78,7 +80,7 @@ export interface OctosortOptions {
    * (WebGL2 only so far).
    */
   scope: 'object' | 'scene';
-  /** scope=scene: the partition's leaf size in triangles (default DEFAULT_LEAF_TRIANGLES). */
+  /** scope=scene: the partition's leaf size in triangles (default defaultLeafTriangles(the scene's triangles)). */
   leafTriangles: number | undefined;
   /** scope=scene: the preprocessing of the whole scene before partitioning (SceneTreeOptions.prepare). */
   scenePrepare: 'none' | 'long' | 'intersections' | 'all';

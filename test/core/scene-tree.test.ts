@@ -5,7 +5,11 @@ import { describe, expect, it } from 'vitest';
 import { cameraForView, seededRandom, testPathViews } from '../../src/core/view';
 import { generateBuiltin } from '../../src/core/scenes/builtins';
 import { assemblyScene } from '../../src/core/scenes/assembly-scene';
-import { buildSceneTree, planScene, scenePassOffset, sceneOrderIndices, type SceneTree } from '../../src/core/scene-tree/index';
+import { buildSceneTree, planScene, SCENE_CELL_ORDERS, scenePassOffset, sceneOrderIndices, scenePieceClipPlanes, scenePieceLayout, scenePieceOrderIndices, type SceneTree } from '../../src/core/scene-tree/index';
+import { orbitCamera } from '../../src/core/camera';
+import { Rasterizer } from '../../src/core/reference/rasterize';
+import { mul4, transformPositions } from '../../src/core/reference/render';
+import { pieceKeeps } from '../../src/core/split/piece-clip';
 import { weldByPosition } from '../../src/core/split/bvh';
 import { totalArea } from '../../src/core/split/index';
 import { compareImages, coverageMask } from '../../src/core/metrics';
@@ -295,5 +299,155 @@ describe('scene tree: the assembly scene against the exact reference (CPU)', () 
     expect(r.crossCell).toBe(0);
     expect(r.crossPass).toBe(0);
     expect(r.samePass).toBeGreaterThan(0);
+  });
+});
+
+describe('scene tree: raster-neutral drawing of the cut scene (count shading, 4 sub-pixel bits)', () => {
+  // The scene drawn uncut, the cut scene drawn as it is, and the cut scene drawn as pieces of
+  // its source triangles (scenePieceClipPlanes: the split's fragment tests, from the reference
+  // coordinates the intersection split and the plane cuts exported), rasterised by the
+  // reference rasteriser as SwiftShader does (4 sub-pixel bits). Views around the scene, so
+  // the plane cuts and the intersection cuts end on contours.
+  const SIZE = 128;
+  const VIEWS = [[20, 25], [110, -30], [200, 50], [290, 10], [0, 89]] as const;
+  const planes = scenePieceClipPlanes(tree);
+  const o = tree.original;
+  const clipOf = (positions: Float32Array, yaw: number, pitch: number): Float64Array => {
+    const cam = orbitCamera({ yaw, pitch, distance: 4 }, 1, 2);
+    return transformPositions(mul4(cam.projection, cam.view), positions);
+  };
+  const counts = (positions: Float32Array, indices: Uint32Array, yaw: number, pitch: number): Uint32Array => {
+    const c = new Uint32Array(SIZE * SIZE);
+    const colour = new Float32Array((positions.length / 3) * 4).fill(1);
+    new Rasterizer(SIZE, SIZE, { push: (px) => { c[px]++; } }, 4).drawTriangles(clipOf(positions, yaw, pitch), colour, indices);
+    return c;
+  };
+  const differing = (a: Uint32Array, b: Uint32Array): number => a.reduce((n, x, i) => n + (x !== b[i] ? 1 : 0), 0);
+
+  it('every source fragment is kept by exactly one piece, and the coverage is the uncut scene\'s pixel for pixel', () => {
+    expect(tree.triangleCount).toBeGreaterThan(o.indices.length / 3);
+    expect(tree.source.length).toBe(tree.triangleCount);
+    // Pieces by source; each source rasterised once with its reference coordinates as colour.
+    const pieces: number[][] = Array.from({ length: o.indices.length / 3 }, () => []);
+    for (let t = 0; t < tree.triangleCount; t++) pieces[tree.source[t]].push(t);
+    const basis = new Float32Array(o.positions.length / 3 * 4);
+    let retessDiffers = 0, fragments = 0, rasterised = 0;
+    for (const [yaw, pitch] of VIEWS) {
+      const truth = counts(o.positions, o.indices, yaw, pitch);
+      const clip = clipOf(o.positions, yaw, pitch);
+      const c = new Uint32Array(SIZE * SIZE);
+      let current: number[] = [], notOne = 0;
+      const ras = new Rasterizer(SIZE, SIZE, {
+        push: (px, _d, _r, u, v) => {
+          let keep = 0;
+          for (const t of current) if (pieceKeeps(planes, t, u, v)) keep++;
+          if (keep !== 1) notOne++;
+          c[px] += keep;
+          fragments++;
+          rasterised += current.length;
+        },
+      }, 4);
+      for (let s = 0; s < pieces.length; s++) {
+        current = pieces[s];
+        if (!current.length) continue;
+        // Corner k gets colour (1,0,0), (0,1,0), (0,0,1): (g, b) interpolate to (u, v).
+        const [a, b, d] = [o.indices[s * 3], o.indices[s * 3 + 1], o.indices[s * 3 + 2]];
+        basis.fill(0, a * 4, a * 4 + 4); basis.fill(0, b * 4, b * 4 + 4); basis.fill(0, d * 4, d * 4 + 4);
+        basis[a * 4] = 1; basis[b * 4 + 1] = 1; basis[d * 4 + 2] = 1;
+        basis[a * 4 + 3] = basis[b * 4 + 3] = basis[d * 4 + 3] = 1;
+        ras.triangle(clip, basis, a, b, d);
+      }
+      expect(notOne, `${yaw}/${pitch}: source fragments not kept by exactly one piece`).toBe(0);
+      expect(differing(c, truth), `${yaw}/${pitch}: raster-neutral coverage against the uncut scene`).toBe(0);
+      retessDiffers += differing(counts(tree.positions, tree.indices, yaw, pitch), truth);
+    }
+    expect(fragments).toBeGreaterThan(20000);
+    // What raster-neutral drawing costs: each source is rasterised once per piece.
+    console.log(`[scene raster-neutral] ${o.indices.length / 3} -> ${tree.triangleCount} triangles; fragments rasterised ${(rasterised / fragments).toFixed(3)}x the uncut scene's; ` +
+      `re-tessellated drawing differs in ${retessDiffers} pixel counts over ${VIEWS.length} views, raster-neutral in 0`);
+    // The cut scene drawn as it is does NOT cover what the uncut scene covers (so the check can fail).
+    expect(retessDiffers).toBeGreaterThan(0);
+  });
+
+  it('lays the piece orders out as the scene\'s: the same triangles at the same places, as the piece stream draws them', () => {
+    const layout = scenePieceLayout(tree);
+    const retess = sceneOrderIndices(tree), neutral = scenePieceOrderIndices(tree, layout);
+    expect(neutral.length).toBe(retess.length);
+    // Some triangles are cut pieces (own 3 vertices), the rest their source whole (shared).
+    expect(layout.pieceCount).toBeGreaterThan(0);
+    expect(layout.pieceCount).toBeLessThan(tree.triangleCount);
+    const pieceTriangle = new Int32Array(layout.pieceCount);
+    layout.piece.forEach((p, t) => { if (p >= 0) pieceTriangle[p] = t; });
+    const originalOf = new Int32Array(layout.vertexCount).fill(-1);
+    layout.shared.forEach((w, v) => { if (w >= 0) originalOf[w] = v; });
+    const P = tree.positions, O = tree.original.positions;
+    let bad = 0;
+    for (let i = 0; i < neutral.length; i += 3) {
+      const v0 = neutral[i];
+      if (v0 < 3 * layout.pieceCount) {
+        // A cut piece: its 3 own vertices, and the scene order's triangle there.
+        const t = pieceTriangle[v0 / 3];
+        if (v0 % 3 !== 0 || neutral[i + 1] !== v0 + 1 || neutral[i + 2] !== v0 + 2) bad++;
+        else if (tree.indices[t * 3] !== retess[i] || tree.indices[t * 3 + 1] !== retess[i + 1] || tree.indices[t * 3 + 2] !== retess[i + 2]) bad++;
+        continue;
+      }
+      // A whole source: shared vertices at the very positions of the scene order's triangle
+      // (its corners maybe rotated: the intersection split may re-emit a triangle whole from
+      // another corner; the source's own order is drawn, as `none` draws it).
+      const same = (w: number, r: number): boolean => {
+        const v = originalOf[w];
+        // To 1e-6: the intersection split hands back a few uncut vertices re-rounded (2.9e-17 -> 0).
+        return w >= 3 * layout.pieceCount && v >= 0 && [0, 1, 2].every((i) => Math.abs(O[v * 3 + i] - P[r * 3 + i]) <= 1e-6);
+      };
+      if (![0, 1, 2].some((rot) => [0, 1, 2].every((k) => same(neutral[i + k], retess[i + (k + rot) % 3])))) {
+        bad++;
+      }
+    }
+    expect(bad, 'entries that are not the scene order\'s triangle as the piece stream draws it').toBe(0);
+    // Each order lists every cut piece of its cell once.
+    let notPermutation = 0;
+    const seen = new Int32Array(layout.pieceCount).fill(-1);
+    let serial = 0;
+    for (const c of tree.cells) {
+      let pieces = 0;
+      for (let t = c.first; t < c.first + c.count; t++) if (layout.piece[t] >= 0) pieces++;
+      for (let k = 0; k < SCENE_CELL_ORDERS; k++, serial++) {
+        const from = scenePassOffset(c, { octant: k, first: 0, count: 0 });
+        let listed = 0;
+        for (let r = 0; r < c.count; r++) {
+          const v0 = neutral[from + r * 3];
+          if (v0 >= 3 * layout.pieceCount) continue;
+          const t = pieceTriangle[v0 / 3];
+          if (t < c.first || t >= c.first + c.count || seen[v0 / 3] === serial) notPermutation++;
+          seen[v0 / 3] = serial;
+          listed++;
+        }
+        if (listed !== pieces) notPermutation++;
+      }
+    }
+    expect(notPermutation).toBe(0);
+  });
+});
+
+describe('scene tree: the sweep rule (default)', () => {
+  it('splits two separate parts at the gap between them: no triangle cut, where the centroid quantiles cut', () => {
+    // Two spheres side by side, one leaf each: the one plane needed lies in the gap. Unequal
+    // sizes, so the centroid quantiles of 'fewest-cuts' fall inside the larger sphere.
+    const parts = [
+      { mesh: sphere.mesh, modelMatrix: place([-1.2, 0, 0], 1) },
+      { mesh: sphere.mesh, modelMatrix: place([0.9, 0.1, 0], 0.5) },
+      { mesh: sphere.mesh, modelMatrix: place([-1.2, 2.4, 0], 1) },
+    ];
+    const leafTriangles = (sphere.mesh.indices.length / 3) * 2;
+    const sweep = buildSceneTree(parts, { leafTriangles, prepare: 'none' });
+    expect(sweep.cells.length).toBeGreaterThan(1);
+    expect(sweep.report.trianglesCut).toBe(0);
+    expect(sweep.triangleCount).toBe((sphere.mesh.indices.length / 3) * 3);
+    expect(buildSceneTree(parts, { leafTriangles, prepare: 'none', rule: 'fewest-cuts' }).report.trianglesCut).toBeGreaterThan(0);
+  });
+
+  it('rejects a bad balance weight or side bound', () => {
+    expect(() => buildSceneTree(objects, { balanceWeight: -1 })).toThrow(/balanceWeight/);
+    expect(() => buildSceneTree(objects, { minSide: 0.5 })).toThrow(/minSide/);
   });
 });

@@ -3,7 +3,7 @@ import { buildFixedOrders, buildOutsideOrders, OCTANTS, OUTSIDE_ORDER_COUNT, typ
 import { conformCuts, cutByPlane, CutRoots, triangleSide, type CutGeometry } from '../split/plane-cut';
 import type { SplitMode } from '../split/index';
 import type { Vec3 } from '../vec';
-import { ATTRIBUTES, MODEL_NORMAL, MODEL_POSITION, worldGeometry, type SceneTreeObject, type WorldGeometryReport } from './world-geometry';
+import { ATTRIBUTES, MODEL_NORMAL, MODEL_POSITION, worldGeometry, type SceneSourceMesh, type SceneTreeObject, type WorldGeometryReport } from './world-geometry';
 
 /**
  * Scene-scale octosort, the build (done once per static scene): a kd-tree over all objects in
@@ -24,17 +24,31 @@ import { ATTRIBUTES, MODEL_NORMAL, MODEL_POSITION, worldGeometry, type SceneTree
  * scene vertex ids (one vertex buffer for the whole scene).
  */
 
-export type SplitRule = 'median' | 'fewest-cuts';
+export type SplitRule = 'median' | 'fewest-cuts' | 'sweep';
 
 export interface SceneTreeOptions {
-  /** A cell is not split further at or below this many triangles. Default DEFAULT_LEAF_TRIANGLES. */
+  /** A cell is not split further at or below this many triangles. Default defaultLeafTriangles(the scene's triangles). */
   readonly leafTriangles?: number;
   /**
-   * How the plane is chosen: 'median': the centroid median along the node's longest
-   * axis; 'fewest-cuts' (default): centroid quantiles 0.3-0.7 on every axis, the one that cuts the fewest
-   * triangles (measured, see the README section).
+   * How the plane is chosen: 'sweep' (default): every plane through a triangle's extreme
+   * coordinate on each axis that leaves minSide of the triangles on each side, the one with
+   * the least cut + balanceWeight |low - high| (finds the gaps between parts and the planes of
+   * axis-aligned faces); 'fewest-cuts': centroid quantiles 0.3-0.7 on every axis, the one that
+   * cuts the fewest triangles; 'median': the centroid median along the node's longest axis
+   * (measured, docs/notes/issue-15.md).
    */
   readonly rule?: SplitRule;
+  /**
+   * Rule 'sweep': the weight of the imbalance against the cut triangles (cost = cut + w |low - high|).
+   * Default DEFAULT_BALANCE_WEIGHT.
+   */
+  readonly balanceWeight?: number;
+  /**
+   * Rule 'sweep': a candidate must leave at least this fraction of the node's triangles on each
+   * side (thin slabs of cells make poor cells: a camera near one sees its box grazing and
+   * draws it in octant passes). Default DEFAULT_MIN_SIDE.
+   */
+  readonly minSide?: number;
   /**
    * The preprocessing of the whole scene before partitioning (split/index.ts, across objects):
    * 'intersections' (default) cuts crossing triangles along their intersections; 'all' also
@@ -50,8 +64,20 @@ export interface SceneTreeOptions {
 /** The stages of a scene build: the whole-scene preprocessing, the plane cuts, the cells' orders. */
 export type SceneBuildStage = 'intersections' | 'partition' | 'orders';
 
-/** Chosen by measurement (docs/notes/issue-15.md: triangle growth from cutting against the camera cell's passes). */
+/** The smallest default leaf (docs/notes/issue-15.md: triangle growth from cutting against the camera cell's passes). */
 export const DEFAULT_LEAF_TRIANGLES = 8192;
+
+/**
+ * The default leaf size for a scene of `triangles` (unsplit): DEFAULT_LEAF_TRIANGLES up to
+ * about 330k triangles, then the power of two nearest triangles / 40 (32768 at 1.34M). Why it
+ * grows: the growth from cutting falls with fewer planes while the camera's cell stays a small
+ * part of a big scene (measured: 1.34M triangles, leaf 8192 1.14x growth, 0.28x inside work;
+ * 32768 1.08x, 0.41x).
+ */
+export function defaultLeafTriangles(triangles: number): number {
+  const target = triangles / 40;
+  return Math.max(DEFAULT_LEAF_TRIANGLES, 2 ** Math.round(Math.log2(Math.max(1, target))));
+}
 
 export interface SceneCell {
   /** First triangle in SceneTree.indices; the cell's triangles are [first, first + count). */
@@ -104,6 +130,14 @@ export interface SceneTree {
   readonly nodes: SceneTreeNodes;
   readonly bounds: Bounds;
   readonly report: SceneTreeReport;
+  /**
+   * Raster-neutral drawing (split/piece-clip.ts): the scene before any cut, and per triangle of
+   * `indices` its source triangle there and its corners' reference coordinates in it (6
+   * float64, as PreparedMesh.reference), through the intersection split and the plane cuts.
+   */
+  readonly original: SceneSourceMesh;
+  readonly source: Uint32Array;
+  readonly reference: Float64Array;
 }
 
 /** Orders per cell in the index layout: 8 octant orders, then 18 outside orders. */
@@ -122,16 +156,20 @@ interface BuildNode {
 /** Builds the partition and every cell's orders (about the cost of the orders of the whole scene, plus the cuts). */
 export function buildSceneTree(objects: readonly SceneTreeObject[], options: SceneTreeOptions = {}): SceneTree {
   const t0 = clock.now();
-  const leaf = options.leafTriangles ?? DEFAULT_LEAF_TRIANGLES;
+  const leaf = options.leafTriangles ?? defaultLeafTriangles(objects.reduce((n, o) => n + o.mesh.indices.length / 3, 0));
   if (!(Number.isInteger(leaf) && leaf >= 1)) throw new RangeError(`scene tree: leafTriangles=${leaf} must be an integer >= 1`);
-  const rule = options.rule ?? 'fewest-cuts';
-  if (rule !== 'median' && rule !== 'fewest-cuts') throw new RangeError(`scene tree: rule '${String(rule)}' must be median or fewest-cuts`);
+  const rule = options.rule ?? 'sweep';
+  if (rule !== 'median' && rule !== 'fewest-cuts' && rule !== 'sweep') throw new RangeError(`scene tree: rule '${String(rule)}' must be median, fewest-cuts or sweep`);
+  const balance = options.balanceWeight ?? DEFAULT_BALANCE_WEIGHT;
+  if (!(balance >= 0 && Number.isFinite(balance))) throw new RangeError(`scene tree: balanceWeight=${balance} must be a number >= 0`);
+  const minSide = options.minSide ?? DEFAULT_MIN_SIDE;
+  if (!(minSide >= 0 && minSide < 0.5)) throw new RangeError(`scene tree: minSide=${minSide} must be in [0, 0.5)`);
   const maxDepth = options.maxDepth ?? 24;
   // planScene's walk keeps at most depth + 1 nodes on its 64-entry stack.
   if (!(Number.isInteger(maxDepth) && maxDepth >= 0 && maxDepth <= 48)) throw new RangeError(`scene tree: maxDepth=${maxDepth} must be an integer in 0..48`);
   const progress = options.onProgress ?? (() => {});
   progress('intersections', 0);
-  const { geometry: g, report: worldReport } = worldGeometry(objects, options.prepare ?? 'intersections');
+  const { geometry: g, original, report: worldReport } = worldGeometry(objects, options.prepare ?? 'intersections');
   progress('intersections', 1);
   progress('partition', 0);
 
@@ -145,7 +183,7 @@ export function buildSceneTree(objects: readonly SceneTreeObject[], options: Sce
   while (stack.length) {
     const [n, ids, depth] = stack.pop()!;
     depthReached = Math.max(depthReached, depth);
-    const plane = ids.length > leaf && depth < maxDepth ? choosePlane(g, ids, rule) : null;
+    const plane = ids.length > leaf && depth < maxDepth ? (rule === 'sweep' ? sweepPlane(g, ids, balance, minSide) : choosePlane(g, ids, rule)) : null;
     if (!plane) { nodes[n].ids = ids; continue; }
     const r = cutByPlane(g, ids, plane.axis, plane.k, roots);
     trianglesCut += r.cut;
@@ -160,7 +198,7 @@ export function buildSceneTree(objects: readonly SceneTreeObject[], options: Sce
   // Edges in a splitting plane, cut on one side only: give the other side the points too.
   for (const node of nodes) if (node.ids) node.ids = conformCuts(g, node.ids, roots);
   progress('partition', 1);
-  return assemble(g, nodes, objects.length, worldReport, { trianglesCut, collapsed, depth: depthReached, t0, progress });
+  return { ...assemble(g, nodes, objects.length, worldReport, { trianglesCut, collapsed, depth: depthReached, t0, progress }), original };
 }
 
 function newNode(nodes: BuildNode[]): number {
@@ -220,10 +258,70 @@ function choosePlane(g: CutGeometry, ids: Uint32Array, rule: SplitRule): { axis:
   return best;
 }
 
+/** Rule 'sweep': weight of |low - high| against one cut triangle (chosen by measurement, docs/notes/issue-15.md). */
+export const DEFAULT_BALANCE_WEIGHT = 0.01;
+/** Rule 'sweep': the least fraction of a node's triangles on each side of its plane. */
+export const DEFAULT_MIN_SIDE = 0.2;
+
+/**
+ * Rule 'sweep': every plane through a triangle's extreme coordinate on each axis is a
+ * candidate (so the gaps between parts, and faces in an axis plane, are found exactly: a plane
+ * there cuts nothing), priced as cut + w |low - high| with the sides counted from the sorted
+ * extents (one binary search each), the cheapest taken. k is a float32 (a vertex coordinate).
+ */
+function sweepPlane(g: CutGeometry, ids: Uint32Array, w: number, minSide: number): { axis: number; k: number } | null {
+  const n = ids.length;
+  const least = Math.max(1, Math.ceil(minSide * n));
+  const lo = new Float64Array(n), hi = new Float64Array(n);
+  let best: { axis: number; k: number } | null = null, bestCost = Infinity;
+  for (let axis = 0; axis < 3; axis++) {
+    const flats: number[] = [];
+    for (let m = 0; m < n; m++) {
+      const t = ids[m];
+      let a = Infinity, b = -Infinity;
+      for (let i = 0; i < 3; i++) {
+        const x = g.positions[g.indices[t * 3 + i] * 3 + axis];
+        if (x < a) a = x;
+        if (x > b) b = x;
+      }
+      lo[m] = a; hi[m] = b;
+      if (a === b) flats.push(a);
+    }
+    const sLo = lo.slice().sort(), sHi = hi.slice().sort(), sFlat = Float64Array.from(flats).sort();
+    const boxMin = sLo[0], boxMax = sHi[n - 1];
+    const price = (k: number): void => {
+      if (!(k > boxMin && k < boxMax)) return;
+      // Low: every corner <= k (max <= k); high: every corner >= k and not all = k.
+      const low = upperBound(sHi, k);
+      const high = n - lowerBound(sLo, k) - (upperBound(sFlat, k) - lowerBound(sFlat, k));
+      if (low < least || high < least) return;
+      const cost = n - low - high + w * Math.abs(low - high);
+      if (cost < bestCost) { bestCost = cost; best = { axis, k }; }
+    };
+    for (let m = 0; m < n; m++) if (m === 0 || sHi[m] !== sHi[m - 1]) price(sHi[m]);
+    for (let m = 0; m < n; m++) if (m === 0 || sLo[m] !== sLo[m - 1]) price(sLo[m]);
+  }
+  return best;
+}
+
+/** First index with a[i] >= x (a sorted ascending). */
+function lowerBound(a: Float64Array, x: number): number {
+  let l = 0, r = a.length;
+  while (l < r) { const m = (l + r) >> 1; if (a[m] < x) l = m + 1; else r = m; }
+  return l;
+}
+
+/** First index with a[i] > x. */
+function upperBound(a: Float64Array, x: number): number {
+  let l = 0, r = a.length;
+  while (l < r) { const m = (l + r) >> 1; if (a[m] <= x) l = m + 1; else r = m; }
+  return l;
+}
+
 function assemble(
   g: CutGeometry, nodes: BuildNode[], objectCount: number, worldReport: WorldGeometryReport,
   s: { trianglesCut: number; collapsed: number; depth: number; t0: number; progress: (stage: SceneBuildStage, fraction: number) => void },
-): SceneTree {
+): Omit<SceneTree, 'original'> {
   const N = nodes.length;
   const flat: SceneTreeNodes = {
     axis: new Int8Array(N), split: new Float32Array(N), low: new Int32Array(N), high: new Int32Array(N),
@@ -232,6 +330,8 @@ function assemble(
   let total = 0;
   for (const n of nodes) if (n.ids) total += n.ids.length;
   const indices = new Uint32Array(total * 3);
+  const source = new Uint32Array(total);
+  const reference = new Float64Array(total * 6);
   // Vertices in use, renumbered in order of first use (the cut tables left unreferenced ones:
   // the corners of the triangles that were cut and are gone).
   const remap = new Int32Array(g.vertexCount).fill(-1);
@@ -247,6 +347,8 @@ function assemble(
     flat.low[n] = cellRanges.length;
     cellRanges.push({ first: at, count: node.ids.length });
     for (const t of node.ids) {
+      source[at] = g.source[t];
+      reference.set(g.reference.subarray(t * 6, t * 6 + 6), at * 6);
       for (let i = 0; i < 3; i++) {
         const v = g.indices[t * 3 + i];
         if (remap[v] < 0) remap[v] = vertexCount++;
@@ -295,7 +397,7 @@ function assemble(
     }
   }
   return {
-    objectCount, vertexCount, triangleCount: total, positions, modelPositions, normals, objectIds, indices, cells, nodes: flat,
+    objectCount, vertexCount, triangleCount: total, positions, modelPositions, normals, objectIds, indices, source, reference, cells, nodes: flat,
     bounds: computeBounds(positions),
     report: {
       ...worldReport, triangles: total, trianglesCut: s.trianglesCut, piecesCollapsed: s.collapsed,
