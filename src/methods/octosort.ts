@@ -182,7 +182,7 @@ export class OctosortMethod implements TransparencyMethod {
       // The plan's matrices are the object's for this frame: no second model-view per object.
       setShadingUniforms(p, frame, plan.view);
       const pieceClip = entry.pieces?.clips ? this.pieceClip0 : null;
-      if (entry.pieces) p.int('uPieceTest', pieceTest ? 1 : 0);
+      if (entry.pieces) p.int('uSkipPieceTest', pieceTest ? 0 : 1);
       if (pieceClip !== null) {
         // The same on-screen margin as the octant planes', for plain plans too (whose plan has none).
         p.float('uPieceMarginPerW', windowToRayMatrix(plan.view.modelView, frame.projection, target.width, target.height, this.options.clipMarginPx, this.rayScratch));
