@@ -50,6 +50,11 @@ export interface ObjectInfo {
    * method built them; 'built': they are built when a method needs them.
    */
   orders: 'baked' | 'built';
+  /**
+   * The model carries its split's pieces (an in-memory split, or a baked file's piece table),
+   * so octosort with raster=neutral draws each piece as its source triangle (WebGL2 page only).
+   */
+  pieces?: boolean;
   /** Present when the model was preprocessed: triangle growth and time. */
   split?: { mode: SplitMode; trianglesIn: number; trianglesOut: number; ms: number; intersectingPairs: number; coplanarPairs: number; longSplit: number };
 }

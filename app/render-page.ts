@@ -6,6 +6,7 @@ import type { PreparedModel } from '../src/core/prepared-model';
 import { cameraForView } from '../src/core/view';
 import { GlContext } from '../src/gl/context';
 import { GpuScene } from '../src/methods/gpu-scene';
+import { piecesOf } from '../src/methods/piece-mesh';
 import { availability, createMethod } from '../src/methods/registry';
 import '../src/methods/all';
 import { renderScene } from '../src/methods/render-scene';
@@ -91,6 +92,7 @@ async function render(req: RenderRequest): Promise<RenderResult> {
         vertices: o.mesh.vertexCount,
         indexType: o.mesh.indexType === gl.UNSIGNED_SHORT ? 'uint16' : 'uint32',
         orders: o.mesh.model.fixedOrders ? 'baked' : 'built',
+        pieces: piecesOf(o.mesh.model) !== null,
         ...splitInfo(o.mesh.model as PreparedModel, req.prepare),
       })),
       counters,

@@ -51,8 +51,9 @@ export { prepareOrders } from './core/prepare-orders';
 export type { SplitMode, SplitReport, PrepareMeshOptions, PreparedMesh } from './core/split/index';
 export { prepareMesh } from './core/split/index';
 export { SPLIT_MODES, parseSplitMode } from './core/prepared-model';
-export type { RasterNeutralGeometry } from './core/split/piece-clip';
-export { PIECE_CLIP_FLOATS, pieceClipPlanes, pieceKeeps, pieceOrderInput, rasterNeutralGeometry } from './core/split/piece-clip';
+export type { RasterNeutralGeometry, SplitPieces } from './core/split/piece-clip';
+export { PIECE_CLIP_FLOATS, pieceClipPlanes, pieceKeeps, pieceOrderInput, pieceVertexStream, rasterNeutralGeometry, splitPiecesGeometry } from './core/split/piece-clip';
+export { PACKED_PIECE_CLIP_FLOATS, packPieceClipPlanes, unpackPieceClipPlanes } from './core/split/piece-clip-pack';
 
 // The per-frame plan
 export type { Pass, PlanInput, PlanOptions } from './core/plan';

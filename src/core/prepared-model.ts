@@ -13,9 +13,10 @@ export interface PreparedModel extends Model {
    * Where the mesh was split: the unsplit mesh and, per output triangle, its source triangle
    * in it (PreparedMesh.source). What a raster-neutral draw needs (core/split/piece-clip.ts):
    * each piece is drawn as its source triangle; `reference` its corners in the source
-   * (PreparedMesh.reference). Absent when nothing was split.
+   * (PreparedMesh.reference), or, for a baked file, `planes`: the fragment tests made from them
+   * (pieceClipPlanes' layout). Absent when nothing was split.
    */
-  readonly pieces?: { readonly original: Mesh; readonly source: Uint32Array; readonly reference: Float64Array };
+  readonly pieces?: { readonly original: Mesh; readonly source: Uint32Array; readonly reference?: Float64Array; readonly planes?: Float32Array };
 }
 
 export function parseSplitMode(text: string): SplitMode {

@@ -40,12 +40,14 @@ import {
   quote,
   type JsonObject,
 } from './json-fields';
+import { PIECE_TABLE_VERSION } from './baked/pieces';
 
 export const DRACO = 'KHR_draco_mesh_compression';
 const QUANTIZATION = 'KHR_mesh_quantization';
 export const MESHOPT = 'EXT_meshopt_compression';
 /** Same text as src/io/baked/extension.ts (not imported: that module pulls in gltf-transform classes). */
 export const FIXED_ORDERS = 'OCTOSORT_fixed_orders';
+
 /**
  * The most a meshopt stream can expand: the attribute codec's densest case, an all-zero byte
  * channel, is 2 header bits per 256 bytes (1024x; the encoder measured 1018x on 4 MiB of
@@ -340,11 +342,55 @@ class SubsetBuilder {
         if (!(error instanceof FieldError)) throw error;
         this.notice(`${FIXED_ORDERS} outside orders of ${label} not used: ${error.message}; the octant orders are`);
       }
+      const pieces = this.pieceTable(def, ep, label, triangles);
       this.usesFixedOrders = true;
-      return { octants, ...(outside.length > 0 ? { outside } : {}), ...(mirrored ? { mirrored } : {}) };
+      return { octants, ...(outside.length > 0 ? { outside } : {}), ...(mirrored ? { mirrored } : {}), ...(pieces ? { pieces } : {}) };
     } catch (error) {
       if (!(error instanceof FieldError)) throw error;
       this.notice(`${FIXED_ORDERS} of ${label} not used: ${error.message}; the orders are built instead`);
+      return undefined;
+    }
+  }
+
+  /**
+   * The extension's piece table (baked/extension.ts PieceTableDef) with its accessors carried,
+   * or undefined when there is none, its version is not this reader's, or it is malformed (a
+   * notice says why; the orders stay, the split mesh is then drawn re-tessellated). Shapes
+   * only: baked/pieces.ts checks the contents.
+   */
+  private pieceTable(def: JsonObject, ep: string, label: string, triangles: number): JsonObject | undefined {
+    const value = own(def, 'pieces');
+    if (value === undefined) return undefined;
+    const pp = `${ep}.pieces`;
+    try {
+      const table = expectObject(value, pp);
+      const version = own(table, 'version');
+      if (version !== PIECE_TABLE_VERSION) {
+        this.notice(`${FIXED_ORDERS} piece table of ${label} not used: version ${describe(version)} is not ${PIECE_TABLE_VERSION}, the one this reader knows; the split mesh is drawn re-tessellated`);
+        return undefined;
+      }
+      const accessor = (key: 'source' | 'sourceIndices' | 'edges'): number => {
+        const a = index(own(table, key), `${pp}.${key}`, this.fileAccessors.length, 'accessors');
+        const read = this.accessorRead(a);
+        const ap = `accessors[${a}]`;
+        if (key === 'edges') {
+          if (read.componentType !== 5126 || (read.type !== 'VEC3' && read.type !== 'VEC4')) throw new FieldError(`${ap}.type`, `is ${read.componentType} (${read.type}); piece edges need VEC3 or VEC4 FLOAT (5126)`);
+          if (read.count !== 3 * triangles) throw new FieldError(`${ap}.count`, `is ${read.count}; the piece edges of ${label} need 3 per triangle (${3 * triangles})`);
+        } else {
+          if (read.type !== 'SCALAR' || (read.componentType !== 5123 && read.componentType !== 5125)) throw new FieldError(`${ap}.componentType`, `is ${read.componentType} (${read.type}); ${key} needs SCALAR UNSIGNED_SHORT (5123) or UNSIGNED_INT (5125)`);
+          if (key === 'source' && read.count !== triangles) throw new FieldError(`${ap}.count`, `is ${read.count}; the piece sources of ${label} need one per triangle (${triangles})`);
+          if (key === 'sourceIndices' && (read.count % 3 !== 0 || read.count === 0)) throw new FieldError(`${ap}.count`, `is ${read.count}; source triangles need 3 indices each`);
+        }
+        if (own(read.json, 'normalized') === true) throw new FieldError(`${ap}.normalized`, 'is true; piece data is stored as it is');
+        if (own(read.json, 'sparse') !== undefined) throw new FieldError(`${ap}.sparse`, 'is present; the piece table must be stored whole');
+        if (own(read.json, 'bufferView') === undefined) throw new FieldError(`${ap}.bufferView`, 'is missing; the piece table must be stored');
+        return a;
+      };
+      const source = accessor('source'), sourceIndices = accessor('sourceIndices'), edges = accessor('edges');
+      return { version, source: this.accessor(source, false), sourceIndices: this.accessor(sourceIndices, false), edges: this.accessor(edges, false) };
+    } catch (error) {
+      if (!(error instanceof FieldError)) throw error;
+      this.notice(`${FIXED_ORDERS} piece table of ${label} not used: ${error.message}; the split mesh is drawn re-tessellated`);
       return undefined;
     }
   }

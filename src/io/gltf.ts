@@ -275,6 +275,7 @@ function transformNormals(n: ArrayLike<number>, m: ArrayLike<number>, out: Float
   }
 }
 
-function determinant3(m: ArrayLike<number>): number {
+/** The determinant of the 3x3 part of a column-major 4x4 matrix (negative: the matrix mirrors). */
+export function determinant3(m: ArrayLike<number>): number {
   return m[0] * (m[5] * m[10] - m[9] * m[6]) - m[4] * (m[1] * m[10] - m[9] * m[2]) + m[8] * (m[1] * m[6] - m[5] * m[2]);
 }

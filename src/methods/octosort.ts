@@ -93,7 +93,7 @@ export class OctosortMethod implements TransparencyMethod {
       const built = pieceMeshOrders(mesh.model.mesh, residency === 'all');
       meshOrders = built.orders;
       m = built.soup;
-      pieces = new PieceVertices(this.ctx, `${label}:pieces`, split.original, mesh.model.mesh, split.source, split.reference);
+      pieces = new PieceVertices(this.ctx, `${label}:pieces`, split, mesh.model.mesh);
       this.pieceProgram ??= new Program(this.ctx, 'octosort:pieces', pieceProgramSource(this.vertexPrelude));
     } else {
       // Rank tables: the drawer gathers the index data from the mesh's triangles while it

@@ -1,7 +1,7 @@
 import type { Mesh } from '../core/mesh';
 import { buildMeshOrders, type MeshOrders } from '../core/mesh-orders';
 import type { PreparedModel } from '../core/prepared-model';
-import { pieceOrderInput, rasterNeutralGeometry } from '../core/split/piece-clip';
+import { pieceOrderInput, splitPiecesGeometry, type SplitPieces } from '../core/split/piece-clip';
 import type { GlContext, Restorable } from '../gl/context';
 import { GpuBuffer } from '../gl/buffer';
 import { ATTRIB } from '../gl/program';
@@ -54,8 +54,8 @@ export class PieceVertices implements Restorable {
   private vao: WebGLVertexArrayObject | null = null;
   readonly byteLength = 0;
 
-  constructor(private readonly ctx: GlContext, readonly label: string, original: Mesh, split: Mesh, source: Uint32Array, reference?: Float64Array) {
-    this.vertices = new GpuBuffer(ctx, `${label}:vertices`, 'vertex', interleavePieceVertices(rasterNeutralGeometry(original, split, source, reference)));
+  constructor(private readonly ctx: GlContext, readonly label: string, pieces: SplitPieces, split: Mesh) {
+    this.vertices = new GpuBuffer(ctx, `${label}:vertices`, 'vertex', interleavePieceVertices(splitPiecesGeometry(pieces, split)));
     this.restore();
     ctx.track(this);
   }

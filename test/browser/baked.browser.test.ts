@@ -1,7 +1,7 @@
 // Baked files (OCTOSORT_fixed_orders) on the GPU path, headless Chromium (SwiftShader): the
 // benchmark and the render page draw them with the file's orders (no order building), with
 // the same work and the same image as the unbaked file; a split bake (prepare=all) draws the
-// image of the in-memory split drawn re-tessellated.
+// image of the in-memory split, raster-neutrally (from the file's piece table).
 import { mkdtempSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
@@ -14,7 +14,15 @@ import { HeadlessSession } from '../../cli/headless';
 import type { SplitMode } from '../../src/core/prepared-model';
 import { bakeModelFile } from '../../src/io/baked/write';
 import { crossingGridsObj } from '../io/baked-helpers';
+import type { ViewSpec } from '../../src/core/view';
 import { coveredPixels, decodePixels } from '../support/browser';
+
+// Views where the cut between the grids and the split's new edges lie on contours.
+const COUNT_VIEWS: ViewSpec[] = [
+  { kind: 'orbit', yaw: 35, pitch: 25, distance: 3.2 },
+  { kind: 'orbit', yaw: 95, pitch: 5, distance: 2.2 },
+  { kind: 'orbit', yaw: 200, pitch: -40, distance: 2.6 },
+];
 
 const dir = mkdtempSync(join(tmpdir(), 'octosort-baked-'));
 const OBJ = crossingGridsObj();
@@ -93,13 +101,15 @@ describe('the render page with a baked file', () => {
     expect(s.errors).toEqual([]);
   });
 
-  // A baked file stores the split triangles, not the source triangle of each piece, so it is
-  // drawn re-tessellated; the in-memory split is drawn raster-neutrally by default, hence retess.
-  it('a split bake (prepare=all) draws the image of the in-memory split (re-tessellated)', async () => {
+  // A split bake carries its piece table (each drawn triangle's source triangle and fragment
+  // test), so octosort draws it raster-neutrally (each piece as its source triangle), as it
+  // draws the in-memory split by default: the same image, and the unsplit mesh's coverage.
+  it('a split bake (prepare=all) draws the image of the in-memory split, raster-neutrally', async () => {
     for (const view of [base.view, { kind: 'orbit' as const, yaw: 120, pitch: 10, distance: 2.4 }]) {
       const b = await render(splitPath, 'octosort', undefined, view);
-      const m = await render(objPath, 'octosort', 'all', view, { raster: 'retess' });
-      expect(b.info.objects.map((o) => o.orders)).toEqual(['baked']);
+      const m = await render(objPath, 'octosort', 'all', view);
+      expect(b.info.objects.map((o) => [o.orders, o.pieces])).toEqual([['baked', true]]);
+      expect(m.info.objects.map((o) => o.pieces)).toEqual([true]);
       expect(m.info.objects[0].split!.trianglesOut).toBeGreaterThan(m.info.objects[0].split!.trianglesIn); // the grids were cut
       // The bake leaves out the split's zero-area pieces (they cover no pixel): a few fewer.
       expect(b.info.objects[0].triangles).toBeLessThanOrEqual(m.info.objects[0].triangles);
@@ -114,6 +124,35 @@ describe('the render page with a baked file', () => {
       }
       expect({ differ, maxDiff }).toEqual({ differ: 0, maxDiff: 0 });
     }
+    expect(s.errors).toEqual([]);
+  });
+
+  // Count shading (each fragment adds 1/255 to red, the octant ray test kept): the baked file
+  // drawn from its pieces covers every pixel exactly as often as the unsplit mesh; drawn
+  // re-tessellated (raster=retess) it does not everywhere, so the test can fail.
+  it('a split bake covers every pixel as often as the unsplit mesh (count shading)', async () => {
+    const count = async (path: string, method: string, view: ViewSpec, methodOptions: RenderRequest['methodOptions'] = {}) => {
+      const { scene, file } = parseBenchFlags(['--scene', path, '--out', dir]).config;
+      const r = await s.render({ ...base, alpha: 1, shading: 'count', width: 256, height: 256, view, method, scene, ...(file ? { file } : {}), methodOptions });
+      const p = decodePixels(r.pixels);
+      return Uint8Array.from({ length: p.length / 4 }, (_, i) => p[i * 4]);
+    };
+    let retessDiffers = 0, covered = 0;
+    for (const view of COUNT_VIEWS) {
+      const plain = await count(objPath, 'none', view);
+      const neutral = await count(splitPath, 'octosort', view, { countKeepsRayTest: true });
+      const retess = await count(splitPath, 'octosort', view, { countKeepsRayTest: true, raster: 'retess' });
+      let differ = 0;
+      for (let i = 0; i < plain.length; i++) {
+        if (plain[i]) covered++;
+        if (plain[i] !== neutral[i]) differ++;
+        if (plain[i] !== retess[i]) retessDiffers++;
+      }
+      expect(differ, JSON.stringify(view)).toBe(0);
+    }
+    console.log(`baked prepare=all, count shading: re-tessellated differs from the unsplit mesh on ${retessDiffers} pixels over ${COUNT_VIEWS.length} views (raster-neutral: 0)`);
+    expect(covered).toBeGreaterThan(5000);
+    expect(retessDiffers).toBeGreaterThan(0);
     expect(s.errors).toEqual([]);
   });
 });

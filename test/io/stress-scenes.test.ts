@@ -15,7 +15,7 @@ describe('stress scene names', () => {
   it('carry the split for raster-neutral drawing when prepared', async () => {
     const m = (await loadScene('stress:boxes', undefined, { prepare: 'all' })).objects[0].model as import('../../src/core/prepared-model').PreparedModel;
     expect(m.pieces?.source.length).toBe(m.mesh.indices.length / 3);
-    expect(m.pieces?.reference.length).toBe(m.mesh.indices.length * 2);
+    expect(m.pieces?.reference?.length).toBe(m.mesh.indices.length * 2);
     expect(m.pieces?.original.indices.length).toBe(24 * 3);
   });
 

@@ -157,7 +157,16 @@ export interface RasterNeutralGeometry {
 
 /** The raster-neutral vertex stream and fragment tests of a split mesh (see RasterNeutralGeometry). */
 export function rasterNeutralGeometry(original: Mesh, split: Mesh, source: Uint32Array, reference?: Float64Array): RasterNeutralGeometry {
+  return pieceVertexStream(original, source, pieceClipPlanes(original, split, source, reference));
+}
+
+/**
+ * The raster-neutral vertex stream from fragment tests already made (pieceClipPlanes' output,
+ * e.g. as a baked file stores them): piece t as its source's corners A, B, C.
+ */
+export function pieceVertexStream(original: Pick<Mesh, 'positions' | 'normals' | 'indices'>, source: Uint32Array, planes: Float32Array): RasterNeutralGeometry {
   const np = source.length;
+  if (planes.length !== np * PIECE_CLIP_FLOATS) throw new RangeError(`raster-neutral geometry: ${planes.length / PIECE_CLIP_FLOATS} piece tests for ${np} pieces`);
   const positions = new Float32Array(np * 9), normals = new Float32Array(np * 9);
   for (let t = 0; t < np; t++) {
     for (let k = 0; k < 3; k++) {
@@ -166,7 +175,7 @@ export function rasterNeutralGeometry(original: Mesh, split: Mesh, source: Uint3
       normals[o] = original.normals[v]; normals[o + 1] = original.normals[v + 1]; normals[o + 2] = original.normals[v + 2];
     }
   }
-  return { positions, normals, planes: pieceClipPlanes(original, split, source, reference) };
+  return { positions, normals, planes };
 }
 
 /**
@@ -188,4 +197,23 @@ export function pieceOrderInput(split: Mesh): { positions: Float32Array; indices
     indices[i] = i;
   }
   return { positions, indices, bounds: split.bounds };
+}
+
+/**
+ * What a model carries of its split for raster-neutral drawing (PreparedModel.pieces): the
+ * unsplit mesh, each drawn triangle's source in it, and either the corners' reference
+ * coordinates (an in-memory split: the tests are made from them) or the tests themselves
+ * (a baked file stores those, 12 floats per piece as pieceClipPlanes makes them).
+ */
+export interface SplitPieces {
+  readonly original: Pick<Mesh, 'positions' | 'normals' | 'indices'>;
+  readonly source: Uint32Array;
+  readonly reference?: Float64Array;
+  readonly planes?: Float32Array;
+}
+
+/** The raster-neutral vertex stream of `split` from the pieces it carries (stored tests first). */
+export function splitPiecesGeometry(pieces: SplitPieces, split: Mesh): RasterNeutralGeometry {
+  if (pieces.planes) return pieceVertexStream(pieces.original, pieces.source, pieces.planes);
+  return rasterNeutralGeometry(pieces.original as Mesh, split, pieces.source, pieces.reference);
 }

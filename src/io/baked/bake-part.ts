@@ -7,6 +7,19 @@
 import { prepareModel, triangleDoubleArea, type Mesh, type Model, type RawGeometry } from '../../core/mesh';
 import { buildFixedOrders, buildOutsideTriangleOrders, OCTANTS } from '../../core/orders';
 import { prepareMesh, type SplitMode, type SplitReport } from '../../core/split/index';
+import { pieceClipPlanes, PIECE_CLIP_FLOATS } from '../../core/split/piece-clip';
+
+/**
+ * A split part's piece table (extension.ts PieceTableDef), in the part's own ids: what
+ * drawing it raster-neutrally needs. The unsplit mesh is the part's first vertices (a split
+ * keeps every vertex it was given, in place, and only appends) with `sourceIndices`.
+ */
+export interface BakedPieces {
+  readonly source: Uint32Array;
+  readonly sourceIndices: Uint32Array;
+  /** 12 floats per drawn triangle, as pieceClipPlanes makes them. */
+  readonly planes: Float32Array;
+}
 
 export interface BakedPart {
   /** Positions in the units of the input (what the file stores), 3 per vertex. */
@@ -25,6 +38,8 @@ export interface BakedPart {
   readonly split?: SplitReport;
   /** Split pieces of zero area in the stored (float32, source-unit) positions: left out, see dropFlat. */
   readonly droppedFlat: number;
+  /** The piece table of a split part (null when nothing was split). */
+  readonly pieces: BakedPieces | null;
 }
 
 export interface BakePartOptions {
@@ -36,20 +51,51 @@ export function bakePart(name: string, raw: RawGeometry, options: BakePartOption
   const loaded = prepareModel(name, name, raw);
   let model: Model = loaded;
   let split: SplitReport | undefined;
+  let pieces: BakedPieces | null = null;
   if (options.prepare !== 'none') {
     const r = prepareMesh(loaded.mesh, { mode: options.prepare });
     model = { ...loaded, mesh: r.mesh };
     split = r.report;
+    if (r.mesh !== loaded.mesh) {
+      keepsSourceVertices(name, loaded.mesh, r.mesh);
+      // The same tests the in-memory split draws with (made before any piece is left out).
+      pieces = { source: r.source, sourceIndices: loaded.mesh.indices, planes: pieceClipPlanes(loaded.mesh, r.mesh, r.source, r.reference) };
+    }
   }
   const stored = toSourceUnits(raw, loaded, model);
-  const { mesh, dropped } = dropFlat(model.mesh, stored.positions);
+  const { mesh, dropped, kept } = dropFlat(model.mesh, stored.positions);
   model = { ...model, mesh };
+  if (pieces && kept) pieces = keepPieces(pieces, kept);
   const T = mesh.indices.length / 3;
   const first = buildFixedOrders(mesh).triangleOrder[0];
   // The 8 orders are views of one 8T buffer (see buildFixedOrders).
   const octants = new Uint32Array(first.buffer, first.byteOffset, OCTANTS * T);
   const outside = options.outside ? buildOutsideTriangleOrders(mesh) : null;
-  return { ...stored, indices: mesh.indices, octants, outside, model, split, droppedFlat: dropped };
+  return { ...stored, indices: mesh.indices, octants, outside, model, split, droppedFlat: dropped, pieces };
+}
+
+/**
+ * The piece table refers to the source's vertices by their ids in the split mesh; that holds
+ * because the split appends vertices and keeps the given ones (positions and normals) in
+ * place. Checked, not assumed: a split that broke it would bake a wrong table.
+ */
+function keepsSourceVertices(name: string, before: Mesh, after: Mesh): void {
+  const n = before.positions.length;
+  for (let i = 0; i < n; i++) {
+    if (after.positions[i] !== before.positions[i] || after.normals[i] !== before.normals[i]) {
+      throw new Error(`${name}: the split moved source vertex ${Math.floor(i / 3)}; its piece table cannot be baked`);
+    }
+  }
+}
+
+/** The piece table of the triangles dropFlat kept (`kept`: their ids in the split). */
+function keepPieces(p: BakedPieces, kept: Uint32Array): BakedPieces {
+  const source = new Uint32Array(kept.length), planes = new Float32Array(kept.length * PIECE_CLIP_FLOATS);
+  kept.forEach((t, i) => {
+    source[i] = p.source[t];
+    planes.set(p.planes.subarray(t * PIECE_CLIP_FLOATS, (t + 1) * PIECE_CLIP_FLOATS), i * PIECE_CLIP_FLOATS);
+  });
+  return { ...p, source, planes };
 }
 
 /**
@@ -58,18 +104,22 @@ export function bakePart(name: string, raw: RawGeometry, options: BakePartOption
  * vertices are rounded to float32 in source units; such a piece draws nothing, but left in,
  * it would make the loaded mesh shorter than its orders. So the bake leaves them out before
  * building the orders: the file's triangles are exactly the ones its loader keeps.
+ * With a piece table, such a piece's part of its source (thinner than float32 resolution of
+ * the stored positions, but not always empty in the float64 reference coordinates its tests
+ * come from) is then kept by no piece: a fragment centre landing exactly in it would be lost.
  */
-function dropFlat(mesh: Mesh, stored: Float32Array): { mesh: Mesh; dropped: number } {
+function dropFlat(mesh: Mesh, stored: Float32Array): { mesh: Mesh; dropped: number; kept: Uint32Array | null } {
   const ix = mesh.indices;
-  const kept = new Uint32Array(ix.length);
+  const out = new Uint32Array(ix.length), kept = new Uint32Array(ix.length / 3);
   let n = 0;
   for (let t = 0; t < ix.length; t += 3) {
     const a = ix[t], b = ix[t + 1], c = ix[t + 2];
     if (a === b || b === c || a === c || triangleDoubleArea(stored, a, b, c) === 0) continue;
-    kept[n++] = a; kept[n++] = b; kept[n++] = c;
+    kept[n / 3] = t / 3;
+    out[n++] = a; out[n++] = b; out[n++] = c;
   }
-  if (n === ix.length) return { mesh, dropped: 0 };
-  return { mesh: { ...mesh, indices: kept.slice(0, n) }, dropped: (ix.length - n) / 3 };
+  if (n === ix.length) return { mesh, dropped: 0, kept: null };
+  return { mesh: { ...mesh, indices: out.slice(0, n) }, dropped: (ix.length - n) / 3, kept: kept.slice(0, n / 3) };
 }
 
 /**

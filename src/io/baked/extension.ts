@@ -15,6 +15,8 @@ import {
   type WriterContext,
 } from '@gltf-transform/core';
 
+import { PIECE_TABLE_VERSION } from './pieces';
+
 export const OCTOSORT_FIXED_ORDERS = 'OCTOSORT_fixed_orders';
 
 /**
@@ -22,6 +24,31 @@ export const OCTOSORT_FIXED_ORDERS = 'OCTOSORT_fixed_orders';
  * (no vertex-attribute or index target, since no draw call reads them as they are).
  */
 const ORDER_USAGE = 'OCTOSORT_ORDER';
+/**
+ * The piece table's accessors likewise get views of their own (no draw call reads them as
+ * they are): ids and edge tests apart, so each view holds one element size (meshopt's
+ * attribute codec compresses a view by its stride).
+ */
+const PIECE_ID_USAGE = 'OCTOSORT_PIECE_IDS', PIECE_EDGE_USAGE = 'OCTOSORT_PIECE_EDGES';
+
+export { PIECE_TABLE_VERSION };
+
+/**
+ * The JSON of the piece table: what drawing a split primitive raster-neutrally needs
+ * (src/core/split/piece-clip.ts). Accessor indices, counts in the primitive's terms (T drawn
+ * triangles, S source triangles):
+ * - source: SCALAR UNSIGNED_SHORT | UNSIGNED_INT, T entries: drawn triangle t's source triangle.
+ * - sourceIndices: SCALAR UNSIGNED_SHORT | UNSIGNED_INT, 3 S entries: the unsplit mesh's
+ *   triangles as ids of the primitive's own vertices (the split keeps every source vertex).
+ * - edges: FLOAT, 3 T entries, VEC3 (a, b, c of each piece edge; the tie flag follows from
+ *   (a, b): core piece-clip-pack.ts) or VEC4 (a, b, c, tie flag: pieceClipPlanes as it is).
+ */
+export interface PieceTableDef {
+  version: number;
+  source: number;
+  sourceIndices: number;
+  edges: number;
+}
 
 /** The JSON of the extension on a primitive, as the specification defines it. */
 export interface FixedOrdersDef {
@@ -31,12 +58,26 @@ export interface FixedOrdersDef {
   outside?: number[];
   /** Only the first half of each list is stored; the rest are their mirrors (mirror.ts). Default false. */
   mirrored?: boolean;
+  /** The split's piece table, for raster-neutral drawing (optional; see PieceTableDef). */
+  pieces?: PieceTableDef;
 }
 
 interface IBakedOrders extends IProperty {
   octants: RefList<Accessor>;
   outside: RefList<Accessor>;
   mirrored: boolean;
+  pieceVersion: number;
+  pieceSource: Accessor;
+  pieceSourceIndices: Accessor;
+  pieceEdges: Accessor;
+}
+
+/** A piece table's accessors as a reader found them (or a writer sets them). */
+export interface BakedPieceAccessors {
+  readonly version: number;
+  readonly source: Accessor;
+  readonly sourceIndices: Accessor;
+  readonly edges: Accessor;
 }
 
 /**
@@ -50,6 +91,8 @@ export class BakedOrders extends ExtensionProperty<IBakedOrders> {
   declare propertyType: 'BakedOrders';
   declare parentTypes: [PropertyType.PRIMITIVE];
   problem: string | null = null;
+  /** Why the piece table is not usable (malformed JSON); the orders may still be. */
+  pieceProblem: string | null = null;
 
   protected override init(): void {
     this.extensionName = OCTOSORT_FIXED_ORDERS;
@@ -58,7 +101,10 @@ export class BakedOrders extends ExtensionProperty<IBakedOrders> {
   }
 
   protected override getDefaults(): Nullable<IBakedOrders> {
-    return Object.assign(super.getDefaults() as IProperty, { octants: new RefList<Accessor>(), outside: new RefList<Accessor>(), mirrored: false });
+    return Object.assign(super.getDefaults() as IProperty, {
+      octants: new RefList<Accessor>(), outside: new RefList<Accessor>(), mirrored: false,
+      pieceVersion: PIECE_TABLE_VERSION, pieceSource: null, pieceSourceIndices: null, pieceEdges: null,
+    });
   }
 
   getMirrored(): boolean { return this.get('mirrored'); }
@@ -68,6 +114,23 @@ export class BakedOrders extends ExtensionProperty<IBakedOrders> {
   listOutside(): Accessor[] { return this.listRefs('outside'); }
   addOctant(accessor: Accessor): this { return this.addRef('octants', accessor, { usage: ORDER_USAGE }); }
   addOutside(accessor: Accessor): this { return this.addRef('outside', accessor, { usage: ORDER_USAGE }); }
+
+  /** The piece table, or null when the primitive has none. */
+  getPieces(): BakedPieceAccessors | null {
+    const source = this.getRef('pieceSource'), sourceIndices = this.getRef('pieceSourceIndices'), edges = this.getRef('pieceEdges');
+    return source && sourceIndices && edges ? { version: this.get('pieceVersion'), source, sourceIndices, edges } : null;
+  }
+  setPieces(p: BakedPieceAccessors): this {
+    this.set('pieceVersion', p.version);
+    this.setRef('pieceSource', p.source, { usage: PIECE_ID_USAGE });
+    this.setRef('pieceSourceIndices', p.sourceIndices, { usage: PIECE_ID_USAGE });
+    return this.setRef('pieceEdges', p.edges, { usage: PIECE_EDGE_USAGE });
+  }
+  /** The piece table's accessors (to dispose of with it). */
+  listPieceAccessors(): Accessor[] {
+    const p = this.getPieces();
+    return p ? [p.source, p.sourceIndices, p.edges] : [];
+  }
 }
 
 export class OctosortFixedOrders extends Extension {
@@ -104,6 +167,7 @@ export class OctosortFixedOrders extends Extension {
           octants.forEach((a) => orders.addOctant(a));
           outside.forEach((a) => orders.addOutside(a));
         }
+        if (def.pieces !== undefined) readPieces(orders, def.pieces, context, `${where}.pieces`);
         context.meshes[m].listPrimitives()[p].setExtension(OCTOSORT_FIXED_ORDERS, orders);
       });
     });
@@ -123,10 +187,26 @@ export class OctosortFixedOrders extends Extension {
         const outside = orders.listOutside();
         if (outside.length) def.outside = outside.map(index);
         if (orders.getMirrored()) def.mirrored = true;
+        const pieces = orders.getPieces();
+        if (pieces) def.pieces = { version: pieces.version, source: index(pieces.source), sourceIndices: index(pieces.sourceIndices), edges: index(pieces.edges) };
         const primDef = meshDef.primitives[p];
         primDef.extensions = { ...primDef.extensions, [OCTOSORT_FIXED_ORDERS]: def };
       });
     }
     return this;
   }
+}
+
+/** The piece table's JSON into `orders`, or its problem (the orders stay usable). */
+function readPieces(orders: BakedOrders, def: unknown, context: ReaderContext, where: string): void {
+  const d = def as Partial<Record<keyof PieceTableDef, unknown>> | null;
+  if (typeof d !== 'object' || d === null) { orders.pieceProblem = `${where} is not an object`; return; }
+  const accessor = (name: 'source' | 'sourceIndices' | 'edges'): Accessor | null => {
+    const a = context.accessors[d[name] as number];
+    if (!Number.isInteger(d[name]) || !a) { orders.pieceProblem = `${where}.${name} = ${JSON.stringify(d[name])} is not an accessor`; return null; }
+    return a;
+  };
+  const source = accessor('source'), sourceIndices = accessor('sourceIndices'), edges = accessor('edges');
+  if (!Number.isInteger(d.version)) { orders.pieceProblem = `${where}.version = ${JSON.stringify(d.version)} is not an integer`; return; }
+  if (source && sourceIndices && edges) orders.setPieces({ version: d.version as number, source, sourceIndices, edges });
 }

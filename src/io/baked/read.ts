@@ -13,13 +13,16 @@
 // which mesh each instance draws with which world matrix, in the order gltf.ts flattens them.
 import { Accessor, Primitive, type Document } from '@gltf-transform/core';
 import type { Model } from '../../core/mesh';
+import type { PreparedModel } from '../../core/prepared-model';
+import { PIECE_CLIP_FLOATS } from '../../core/split/piece-clip';
 import { fixedOrdersFromTriangleOrders, outsideOrdersFromTriangleOrders } from '../../core/orders';
 import { triangleCentroids } from '../../core/sort/triangle-keys';
-import type { GltfReadHooks } from '../gltf';
+import { determinant3, type GltfReadHooks } from '../gltf';
 import type { GltfSubset } from '../gltf-shape';
 import { keyTolerance, OCTANT_SIGNS, OUTSIDE_SIGNS, type StoredOrder } from './check';
 import { BakedOrders, OctosortFixedOrders, OCTOSORT_FIXED_ORDERS } from './extension';
 import { completeStoredOrders, type OrderList } from './stored';
+import { checkStoredPieces, wholePieces, type CheckedPieces, type StoredValues } from './pieces';
 import type { Vec3 } from '../../core/vec';
 
 /** What a glTF read needs to also read the baked orders, and what to do with them after. */
@@ -45,12 +48,18 @@ export function bakedReaderFor(bytes: Uint8Array): BakedReader | null {
     attach: (model, notice) => {
       const done = read as { document: Document; subset: GltfSubset } | null;
       if (!done || !done.subset.usesFixedOrders) return model;
+      let out = model;
       try {
-        return attachOrders(done.document, done.subset, model, notice);
+        out = attachOrders(done.document, done.subset, model, notice);
       } catch (error) {
         // A malformed extension must never stop the mesh from loading.
         notice(`${OCTOSORT_FIXED_ORDERS}: ${error instanceof Error ? error.message : String(error)}; building the orders instead`);
-        return model;
+      }
+      try {
+        return attachPieces(done.document, done.subset, out, notice);
+      } catch (error) {
+        notice(`${OCTOSORT_FIXED_ORDERS} piece table: ${error instanceof Error ? error.message : String(error)}; the split mesh is drawn re-tessellated`);
+        return out;
       }
     },
   };
@@ -124,6 +133,65 @@ function attachOrders(document: Document, subset: GltfSubset, model: Model, noti
   const outside = merged('outside');
   if (typeof outside === 'string') return keepOctants(outside);
   return { ...model, fixedOrders, outsideOrders: outsideOrdersFromTriangleOrders(model.mesh, outside) };
+}
+
+/**
+ * The file's piece tables (a split bake's) on the model as PreparedModel.pieces, so the split
+ * mesh is drawn raster-neutrally (each piece as its source triangle, core piece-clip.ts), as
+ * the in-memory split is. The unsplit mesh is the loaded mesh's vertices with the tables'
+ * source triangles; an unsplit primitive beside split ones is its own source. Pieces do not
+ * depend on the orders (a file whose orders are refused still has its pieces), and any
+ * transform that keeps orientation keeps them (reference coordinates are affine invariants);
+ * a mirroring node flips the loaded triangles' corners, so it costs the pieces, with a notice.
+ */
+function attachPieces(document: Document, subset: GltfSubset, model: Model, notice: (message: string) => void): PreparedModel {
+  const instances = triangleInstances(document, subset);
+  const extensionOf = (i: Instance) => i.primitive.getExtension<BakedOrders>(OCTOSORT_FIXED_ORDERS);
+  const tables = instances.map((i) => extensionOf(i)?.getPieces() ?? null);
+  const problems = instances.map((i) => extensionOf(i)?.pieceProblem).filter((p): p is string => !!p);
+  const skip = (why: string) => { notice(`${OCTOSORT_FIXED_ORDERS} piece table not used: ${why}; the split mesh is drawn re-tessellated`); return model; };
+  if (problems.length) return skip(problems[0]);
+  if (!tables.some((t) => t)) return model;
+  const mesh = model.mesh, T = mesh.indices.length / 3;
+  const fileAccessor = new Map(document.getRoot().listAccessors().map((a, i) => [a, subset.accessorCounts[i]?.file ?? i]));
+  const stored = (a: Accessor, what: string): StoredValues => ({ name: `accessor ${fileAccessor.get(a) ?? '?'} (pieces.${what})`, values: a.getArray() ?? [], components: a.getElementSize() });
+  const parts: CheckedPieces[] = [], vertexBases: number[] = [];
+  let triangles = 0, vertices = 0;
+  for (let k = 0; k < instances.length; k++) {
+    const { primitive, matrix, where } = instances[k];
+    const Tk = primitive.getIndices() ? Math.floor((primitive.getIndices() as Accessor).getCount() / 3) : -1;
+    const Vk = primitive.getAttribute('POSITION')?.getCount() ?? 0;
+    if (primitive.getMode() !== Primitive.Mode.TRIANGLES || Tk < 0) return skip(`${where} is not an indexed TRIANGLES primitive`);
+    if (triangles + Tk > T) return skip(`the file has more triangles than the loaded mesh (degenerate ones were dropped)`);
+    const indices = mesh.indices.subarray(triangles * 3, (triangles + Tk) * 3);
+    const table = tables[k];
+    if (table && determinant3(matrix) < 0) return skip(`a node mirrors ${where}`);
+    const part = table
+      ? checkStoredPieces(mesh.positions, indices, { source: stored(table.source, 'source'), sourceIndices: stored(table.sourceIndices, 'sourceIndices'), edges: stored(table.edges, 'edges') }, vertices, Vk)
+      : wholePieces(indices, vertices);
+    if (typeof part === 'string') return skip(`${where}: ${part}`);
+    parts.push(part);
+    vertexBases.push(vertices);
+    triangles += Tk;
+    vertices += Vk;
+  }
+  if (triangles !== T || vertices * 3 !== mesh.positions.length) return skip(`the file has ${triangles} triangles and ${vertices} vertices, the loaded mesh ${T} and ${mesh.positions.length / 3}`);
+  if (parts.length === 1 && vertexBases[0] === 0) {
+    const [p] = parts;
+    return { ...model, pieces: { original: { ...mesh, indices: p.sourceIndices }, source: p.source, planes: p.planes } };
+  }
+  // One mesh: source triangles back to back (their vertex ids shifted to the instance's), piece sources shifted likewise.
+  const S = parts.reduce((n, p) => n + p.sourceIndices.length / 3, 0);
+  const sourceIndices = new Uint32Array(S * 3), source = new Uint32Array(T), planes = new Float32Array(T * PIECE_CLIP_FLOATS);
+  let s0 = 0, t0 = 0;
+  parts.forEach((p, k) => {
+    for (let i = 0; i < p.sourceIndices.length; i++) sourceIndices[s0 * 3 + i] = p.sourceIndices[i] + vertexBases[k];
+    for (let t = 0; t < p.source.length; t++) source[t0 + t] = p.source[t] + s0;
+    planes.set(p.planes, t0 * PIECE_CLIP_FLOATS);
+    s0 += p.sourceIndices.length / 3;
+    t0 += p.source.length;
+  });
+  return { ...model, pieces: { original: { ...mesh, indices: sourceIndices }, source, planes } };
 }
 
 /**

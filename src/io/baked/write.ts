@@ -16,7 +16,8 @@ import { DRACO, MESHOPT } from '../gltf-shape';
 import { isObject, own, type JsonObject } from '../json-fields';
 import { extensionOf, modelNameOf, parseModelFile } from '../load';
 import { bakePart, type BakedPart } from './bake-part';
-import { OctosortFixedOrders, OCTOSORT_FIXED_ORDERS, type BakedOrders } from './extension';
+import { OctosortFixedOrders, OCTOSORT_FIXED_ORDERS, PIECE_TABLE_VERSION, type BakedOrders } from './extension';
+import { packPieceClipPlanes } from '../../core/split/piece-clip-pack';
 import { getMeshoptDecoder, getMeshoptEncoder } from './meshopt';
 
 export type Compression = 'none' | 'meshopt';
@@ -214,7 +215,7 @@ function replaceGeometry(document: Document, _mesh: GltfMesh, primitive: Primiti
 function dropOldOrders(document: Document, primitive: Primitive): void {
   const old = primitive.getExtension<BakedOrders>(OCTOSORT_FIXED_ORDERS);
   if (!old) return;
-  const accessors = [...old.listOctants(), ...old.listOutside()];
+  const accessors = [...old.listOctants(), ...old.listOutside(), ...old.listPieceAccessors()];
   primitive.setExtension(OCTOSORT_FIXED_ORDERS, null);
   old.dispose();
   for (const a of accessors) if (a.listParents().every((p) => p === document.getRoot())) a.dispose();
@@ -242,7 +243,31 @@ function attachOrders(document: Document, primitive: Primitive, part: BakedPart,
   const octants = mirrored ? OCTANTS / 2 : OCTANTS, outside = mirrored ? OUTSIDE_ORDER_COUNT / 2 : OUTSIDE_ORDER_COUNT;
   for (let o = 0; o < octants; o++) orders.addOctant(accessor(part.octants, o, `octosort octant ${o}`));
   if (part.outside) for (let k = 0; k < outside; k++) orders.addOutside(accessor(part.outside, k, `octosort outside ${k}`));
+  if (part.pieces) orders.setPieces(pieceAccessors(document, part));
   primitive.setExtension(OCTOSORT_FIXED_ORDERS, orders);
+}
+
+/**
+ * The split's piece table (extension.ts PieceTableDef) as accessors: ids in the narrowest
+ * unsigned type, the edge tests packed to 9 floats per piece (36 B) where the tie flags follow
+ * from the lines (core piece-clip-pack.ts: always, for the lines pieceClipPlanes makes, short
+ * of reference coordinates closer than float32's smallest normal), else the 12 floats.
+ * Why the tests and not the corners' reference coordinates they are made from: those are
+ * float64 (6 per piece, 48 B, and glTF has no float64 accessor), and a reader would have to
+ * redo the topology pass to make the tests; float32 coordinates would change the lines' bits,
+ * and the tests' bits are what makes each fragment belong to exactly one piece.
+ */
+function pieceAccessors(document: Document, part: BakedPart) {
+  const p = part.pieces!;
+  const buffer = document.getRoot().listBuffers()[0];
+  const ids = (values: Uint32Array, limit: number) => (limit <= 65536 ? Uint16Array.from(values) : plain(values.slice()));
+  const packed = packPieceClipPlanes(p.planes);
+  return {
+    version: PIECE_TABLE_VERSION,
+    source: document.createAccessor('octosort piece sources').setType('SCALAR').setBuffer(buffer).setArray(ids(p.source, p.sourceIndices.length / 3)),
+    sourceIndices: document.createAccessor('octosort source triangles').setType('SCALAR').setBuffer(buffer).setArray(ids(p.sourceIndices, part.positions.length / 3)),
+    edges: document.createAccessor('octosort piece edges').setType(packed ? 'VEC3' : 'VEC4').setBuffer(buffer).setArray(plain(packed ?? p.planes.slice())),
+  };
 }
 
 /** GLB holds one buffer: a .gltf input with several data: URI buffers is merged into the first. */
@@ -277,14 +302,15 @@ export async function writeBakedGlb(document: Document, compress: Compression): 
  * meshopt's attribute codec needs 4-byte elements; gltf-transform pads 2-byte ones in the
  * compressed data, but a bufferView that no vertex attribute reads may have no byteStride,
  * so readers would then see the padding as values. Orders are therefore written as
- * UNSIGNED_INT under meshopt (the zero high bytes cost almost nothing once compressed).
+ * UNSIGNED_INT under meshopt (the zero high bytes cost almost nothing once compressed); so
+ * are the piece table's ids.
  */
 function widenOrders(document: Document): void {
   for (const mesh of document.getRoot().listMeshes()) {
     for (const primitive of mesh.listPrimitives()) {
       const orders = primitive.getExtension<BakedOrders>(OCTOSORT_FIXED_ORDERS);
       if (!orders) continue;
-      for (const a of [...orders.listOctants(), ...orders.listOutside()]) {
+      for (const a of [...orders.listOctants(), ...orders.listOutside(), ...orders.listPieceAccessors()]) {
         const values = a.getArray();
         if (values instanceof Uint16Array) a.setArray(Uint32Array.from(values));
       }
