@@ -24,6 +24,8 @@ export interface ThreeRenderRequest {
   multiDraw?: 'auto' | 'on' | 'off';
   /** octosort's fragment ray test (off: count what the clip planes let through). */
   rayTest?: boolean;
+  /** octosort/three's `raster` option (a split drawn raster-neutrally or re-tessellated). */
+  raster?: 'neutral' | 'retess';
 }
 
 export interface ThreeRenderResult {
@@ -36,6 +38,8 @@ export interface ThreeRenderResult {
   frameModes: string[];
   /** Triangles of the three meshes drawn (after the adapter's split, if any). */
   meshTriangles: number;
+  /** OctosortMesh.rasterNeutral per object (mode 'octosort'). */
+  rasterNeutral: boolean[];
   /** gl.getError() after the frame. */
   glError: number;
   /** gl.isEnabled(CLIP_DISTANCE0..2) after the frame (null without the extension). */
@@ -63,6 +67,8 @@ export interface GltfCheckRequest {
   corrupt: 'none' | 'octant' | 'outside';
   /** The bake's --compress (meshopt: GLTFLoader gets meshoptimizer's decoder). */
   compress?: 'none' | 'meshopt';
+  /** The bake's --prepare ('all': the file carries its split's piece table). */
+  prepare?: 'none' | 'all';
   views: ViewSpec[];
   size: number;
   alpha: number;
@@ -84,6 +90,8 @@ export interface GltfCheckResult {
   plainMaterial: string;
   /** Per view (RGBA8 rows top to bottom, base64): the plugin's mesh, the adapter's on the plain mesh, the plain mesh by three. */
   views: Array<{ plugin: string; pluginCalls: number; pluginMode: string; adapter: string; plain: string }>;
+  /** The plugin's meshes' OctosortMesh.rasterNeutral. */
+  pluginRasterNeutral: boolean[];
   glError: number;
 }
 

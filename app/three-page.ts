@@ -77,13 +77,13 @@ async function build(req: ThreeRenderRequest): Promise<Built> {
   }
   // The prepare option of the page's scene already split the models (render.html's path):
   // octosort itself gets prepare 'none' here, the split has its own tests.
-  const options = { clip: req.clip, multiDraw: req.multiDraw, prepare: req.adapterPrepare ?? 'none', rayTest: req.rayTest } as const;
+  const options = { clip: req.clip, multiDraw: req.multiDraw, prepare: req.adapterPrepare ?? 'none', rayTest: req.rayTest, ...(req.raster ? { raster: req.raster } : {}) } as const;
   const os = req.mode === 'octosort' ? await Promise.all(meshes.map((m) => octosort(m, options))) : [];
   return { scene, meshes, octosort: os };
 }
 
 function builtFor(req: ThreeRenderRequest): Promise<Built> {
-  const key = [req.scene, req.mode, req.material, req.alpha, req.prepare ?? 'none', req.adapterPrepare ?? 'none', req.clip ?? 'auto', req.multiDraw ?? 'auto', req.rayTest ?? true].join('|');
+  const key = [req.scene, req.mode, req.material, req.alpha, req.prepare ?? 'none', req.adapterPrepare ?? 'none', req.clip ?? 'auto', req.multiDraw ?? 'auto', req.rayTest ?? true, req.raster ?? 'neutral'].join('|');
   let b = built.get(key);
   if (!b) {
     built.set(key, (b = build(req)));
@@ -125,6 +125,7 @@ async function render(req: ThreeRenderRequest): Promise<ThreeRenderResult> {
     triangles: renderer.info.render.triangles,
     programs: renderer.info.programs?.length ?? 0,
     frameModes: b.octosort.map((o) => o.frame.mode),
+    rasterNeutral: b.octosort.map((o) => o.rasterNeutral),
     meshTriangles: b.meshes.reduce((n, m) => n + (m.geometry.index ? m.geometry.drawRange.count : 0) / 3, 0),
     glError: gl.getError(),
     clipEnabled: clipState(),
@@ -370,7 +371,7 @@ async function gltfCheck(req: GltfCheckRequest): Promise<GltfCheckResult> {
   const { OCTOSORT_FIXED_ORDERS } = await import('../src/io/baked/extension');
   const { getMeshoptDecoder } = await import('../src/io/baked/meshopt');
   const { KHRMaterialsUnlit } = await import('@gltf-transform/extensions');
-  const { document } = documentFromGeometry('teapot.obj', { positions: m.positions, indices: m.indices, normals: m.normals });
+  const { document } = documentFromGeometry('teapot.obj', { positions: m.positions, indices: m.indices, normals: m.normals }, { prepare: req.prepare ?? 'none' });
   const primitive = document.getRoot().listMeshes()[0].listPrimitives()[0];
   const positions = primitive.getAttribute('POSITION')!.getArray() as Float32Array;
   primitive.setAttribute('COLOR_0', document.createAccessor().setType('VEC3').setArray(positionColours(positions) as Float32Array<ArrayBuffer>).setBuffer(document.getRoot().listBuffers()[0]));
@@ -419,6 +420,7 @@ async function gltfCheck(req: GltfCheckRequest): Promise<GltfCheckResult> {
   const out: GltfCheckResult = {
     notices, buildsByPlugin, buildsByAdapter: 0,
     fromFile: result ? result.fromFile : -1, octosortMeshes: result ? result.meshes.length : -1,
+    pluginRasterNeutral: result ? result.meshes.map((h) => h.rasterNeutral) : [],
     plainHasOctosort: plain.userData.octosort !== undefined,
     plainIndexCount: plainMesh.geometry.index?.count ?? -1,
     plainTriangles: m.indices.length / 3,

@@ -42,10 +42,15 @@ export interface PreparedOrders {
   readonly split: SplitReport | null;
 }
 
-/** The unsplit mesh and the corner reference coordinates of a split (PreparedOrders.pieces). */
+/**
+ * The unsplit mesh and the corner reference coordinates of a split (PreparedOrders.pieces);
+ * or, where the split was read from a baked file (octosort/three's GLTFLoader plugin), the
+ * fragment tests made from them (`planes`, pieceClipPlanes' layout) instead of `reference`.
+ */
 export interface PreparedPieces {
   readonly original: { readonly positions: Float32Array; readonly normals: Float32Array; readonly indices: Uint32Array };
-  readonly reference: Float64Array;
+  readonly reference?: Float64Array;
+  readonly planes?: Float32Array;
 }
 
 /**

@@ -12,16 +12,17 @@ import type { BufferAttribute, Mesh, Object3D } from 'three';
 import type { GLTF, GLTFLoaderPlugin, GLTFParser } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { computeBounds, indexBytesFor, type Mesh as CoreMesh } from '../core/mesh';
 import type { MeshOrders } from '../core/mesh-orders';
-import { allOutsideOrdersFit, fixedOrdersFromTriangleOrders, outsideOrdersFromTriangleOrders } from '../core/orders';
-import type { PreparedOrders } from '../core/prepare-orders';
+import { allOutsideOrdersFit, orderRanksFromTriangleOrders } from '../core/orders';
+import type { MeshInput, PreparedOrders, PreparedPieces } from '../core/prepare-orders';
 import { triangleCentroids } from '../core/sort/triangle-keys';
 import { keyTolerance, type StoredOrder } from '../io/baked/check';
 import { completeStoredOrders, type OrderList } from '../io/baked/stored';
+import { checkStoredPieces, PIECE_TABLE_VERSION, type StoredPieceTable, type StoredValues } from '../io/baked/pieces';
 import type { OrderBuilder } from './builder';
 import { OctosortMesh, ORDER_SOURCE, type OctosortThreeOptions, type OrderSource } from './octosort-mesh';
 
 const EXTENSION = 'OCTOSORT_fixed_orders';
-const UNSIGNED_SHORT = 5123, UNSIGNED_INT = 5125;
+const UNSIGNED_SHORT = 5123, UNSIGNED_INT = 5125, FLOAT = 5126;
 
 export interface OctosortGLTFPluginOptions extends Omit<OctosortThreeOptions, 'prepare'> {
   /**
@@ -111,7 +112,35 @@ export class OctosortGLTFPlugin implements GLTFLoaderPlugin {
     if (typeof octants === 'string') return octants;
     let outside: StoredOrder[] | string | null = null;
     if (d.outside !== undefined) outside = await this.list(d.outside, 'outside', where);
-    return { octants, outside, mirrored: d.mirrored === true };
+    const pieces = (def as { pieces?: unknown }).pieces === undefined ? null : await this.pieceTable((def as { pieces?: unknown }).pieces, where);
+    return { octants, outside, mirrored: d.mirrored === true, pieces };
+  }
+
+  /** The piece table's accessors' values (shapes checked as octosort/io's reader does), or a message. */
+  private async pieceTable(value: unknown, where: string): Promise<StoredPieceTable | string> {
+    if (typeof value !== 'object' || value === null) return `'pieces' of ${where} is not an object`;
+    const d = value as Record<string, unknown>;
+    if (d.version !== PIECE_TABLE_VERSION) return `'pieces' of ${where} has version ${JSON.stringify(d.version)}, not ${PIECE_TABLE_VERSION}, the one this reader knows`;
+    const accessors = (this.parser.json as { accessors?: Array<Record<string, unknown>> }).accessors ?? [];
+    const read = async (key: 'source' | 'sourceIndices' | 'edges'): Promise<StoredValues | string> => {
+      const index = d[key];
+      const name = `accessor ${String(index)} (pieces.${key})`;
+      const a = Number.isInteger(index) && (index as number) >= 0 ? accessors[index as number] : undefined;
+      if (!a) return `${name} of ${where} is not an accessor of the file`;
+      const ids = a.type === 'SCALAR' && (a.componentType === UNSIGNED_SHORT || a.componentType === UNSIGNED_INT);
+      const edges = (a.type === 'VEC3' || a.type === 'VEC4') && a.componentType === FLOAT;
+      if ((key === 'edges' ? !edges : !ids) || a.normalized === true) return `${name} is not ${key === 'edges' ? 'a VEC3 or VEC4 FLOAT' : 'a SCALAR UNSIGNED_SHORT or UNSIGNED_INT'} accessor`;
+      if (a.sparse !== undefined || a.bufferView === undefined) return `${name} is sparse or has no bufferView (the piece table must be stored whole)`;
+      try {
+        const attribute = (await this.parser.getDependency('accessor', index as number)) as BufferAttribute;
+        return { name, values: attribute.array as ArrayLike<number>, components: attribute.itemSize };
+      } catch (e) {
+        return `${name} cannot be read (${(e as Error).message})`;
+      }
+    };
+    const source = await read('source'), sourceIndices = await read('sourceIndices'), edges = await read('edges');
+    for (const r of [source, sourceIndices, edges]) if (typeof r === 'string') return r;
+    return { source: source as StoredValues, sourceIndices: sourceIndices as StoredValues, edges: edges as StoredValues };
   }
 
   private async list(value: unknown, what: 'octant' | 'outside', where: string): Promise<StoredOrder[] | string> {
@@ -148,6 +177,8 @@ interface StoredLists {
   /** null: the file has none; a message: its list is unusable (the octant orders still are). */
   readonly outside: readonly StoredOrder[] | string | null;
   readonly mirrored: boolean;
+  /** null: the file has none; a message: unusable (the mesh is then drawn as stored). */
+  readonly pieces: StoredPieceTable | string | null;
 }
 
 /**
@@ -174,11 +205,34 @@ function storedBuilder(stored: StoredLists, where: string, fallback: OrderBuilde
     if (wanted && stored.outside !== null) {
       const o = typeof stored.outside === 'string' ? stored.outside : complete('outside', stored.outside);
       if (typeof o === 'string') notice(`${EXTENSION} outside orders not used for ${where}: ${o}; the octant orders are (a camera outside the box draws clipped passes)`);
-      else outside = outsideOrdersFromTriangleOrders(mesh, o);
+      else outside = { triangleCount: T, triangleOrder: o };
     }
-    const orders: MeshOrders = { vertexCount: V, triangleCount: T, bounds, orders: fixedOrdersFromTriangleOrders(mesh, octants), ...(outside ? { outside } : {}) };
+    // Rank tables (no index data): the adapter gathers the index buffer from `triangles`, or
+    // over its piece stream when it draws the file's split raster-neutrally.
+    const orders: MeshOrders = { vertexCount: V, triangleCount: T, bounds, orders: orderRanksFromTriangleOrders(mesh, octants), triangles: input.indices, ...(outside ? { outside } : {}) };
     used();
-    const prepared: PreparedOrders = { positions: input.positions, normals: input.normals ?? null, indices: input.indices, sourceTriangles: null, pieces: null, orders, split: null };
+    const pieces = storedPieces(stored.pieces, input, where, notice);
+    const prepared: PreparedOrders = {
+      positions: input.positions, normals: input.normals ?? null, indices: input.indices,
+      sourceTriangles: pieces?.source ?? null, pieces: pieces?.pieces ?? null, orders, split: null,
+    };
     return prepared;
   };
+}
+
+/**
+ * The file's piece table checked against the geometry three loaded (octosort/io's check), as
+ * the adapter takes a split: each drawn triangle's source and the unsplit mesh (three's
+ * vertices with the table's source triangles), with the stored fragment tests. null, with a
+ * notice, when the table is unusable: the mesh is then drawn as stored (re-tessellated).
+ */
+function storedPieces(table: StoredPieceTable | string | null, input: MeshInput, where: string, notice: (m: string) => void): { source: Uint32Array; pieces: PreparedPieces } | null {
+  if (table === null) return null;
+  const checked = typeof table === 'string' ? table : checkStoredPieces(input.positions, input.indices, table);
+  if (typeof checked === 'string') {
+    notice(`${EXTENSION} piece table not used for ${where}: ${checked}; the split mesh is drawn re-tessellated`);
+    return null;
+  }
+  const normals = input.normals ?? new Float32Array(input.positions.length);
+  return { source: checked.source, pieces: { original: { positions: input.positions, normals, indices: checked.sourceIndices }, planes: checked.planes } };
 }

@@ -1,5 +1,6 @@
 import { DoubleSide, type Material, type WebGLProgramParametersWithUniforms, type WebGLRenderer } from 'three';
 import type { OctosortFeatureOptions, OctosortFeatures } from '../webgl/features';
+import { OctosortThreeError } from './errors';
 import { injectOctosort } from './shader-inject';
 
 type Extensions = { clipCullDistance?: boolean; multiDraw?: boolean };
@@ -14,6 +15,8 @@ interface Patch {
   /** undefined: the material had no `extensions` (built-in materials), else its two flags. */
   readonly extensions: Extensions | undefined;
   readonly forceSinglePass: boolean;
+  /** Patched with the piece chunks (raster-neutral split meshes): its program reads their attributes. */
+  readonly pieces: boolean;
 }
 
 const patches = new WeakMap<Material, Patch>();
@@ -32,10 +35,15 @@ const patches = new WeakMap<Material, Patch>();
  * off (octosort_rayTest is 0 except around octosort's own draws) and clip distances that are
  * not enabled are ignored.
  */
-export function patchMaterial(material: Material, features: (renderer: WebGLRenderer) => OctosortFeatures, options: OctosortFeatureOptions, label: string): void {
+export function patchMaterial(material: Material, features: (renderer: WebGLRenderer) => OctosortFeatures, options: OctosortFeatureOptions, label: string, pieces = false): void {
   const m = material as Patchable;
   const existing = patches.get(m);
   if (existing) {
+    // One program per material: a raster-neutral split mesh's program tests pieces, which a
+    // mesh without a piece stream cannot feed.
+    if (existing.pieces !== pieces) {
+      throw new OctosortThreeError(`${label}: the material '${m.name || m.uuid.slice(0, 8)}' is shared with an octosort mesh that is${pieces ? ' not' : ''} a split drawn raster-neutrally; give ${pieces ? 'this split mesh' : 'this mesh'} a material of its own (material.clone()), or raster: 'retess'`);
+    }
     existing.users++;
     return;
   }
@@ -47,13 +55,14 @@ export function patchMaterial(material: Material, features: (renderer: WebGLRend
     customProgramCacheKey: m.customProgramCacheKey,
     extensions: m.extensions ? { clipCullDistance: m.extensions.clipCullDistance, multiDraw: m.extensions.multiDraw } : undefined,
     forceSinglePass: m.forceSinglePass,
+    pieces,
   };
   patches.set(m, patch);
   const raw = m.isRawShaderMaterial === true;
-  const key = `octosort:${options.clip ?? 'auto'}:${options.multiDraw ?? 'auto'}`;
+  const key = `octosort:${options.clip ?? 'auto'}:${options.multiDraw ?? 'auto'}${pieces ? ':pieces' : ''}`;
   m.onBeforeCompile = function (this: Material, shader: WebGLProgramParametersWithUniforms, renderer: WebGLRenderer) {
     patch.onBeforeCompile.call(this, shader, renderer);
-    injectOctosort(shader, features(renderer), raw, label);
+    injectOctosort(shader, features(renderer), raw, label, pieces);
   };
   m.customProgramCacheKey = function (this: Material) {
     return `${patch.customProgramCacheKey.call(this)}|${key}`;

@@ -1,4 +1,6 @@
-import { BufferAttribute, BufferGeometry, Vector3, Vector4, type Camera, type Material, type Mesh, type Object3D, type WebGLRenderer } from 'three';
+import { BufferAttribute, BufferGeometry, InterleavedBuffer, InterleavedBufferAttribute, Vector3, Vector4, type Camera, type Material, type Mesh, type Object3D, type WebGLRenderer } from 'three';
+import type { Mesh as CoreMesh } from '../core/mesh';
+import { pieceClipPlanes, PIECE_CLIP_FLOATS } from '../core/split/piece-clip';
 import type { MeshOrders } from '../core/mesh-orders';
 import { ALL_OUTSIDE_RESIDENT } from '../core/octosort-plan';
 import { ALL_CULLING } from '../core/plan';
@@ -13,6 +15,7 @@ import { defaultBuilder, mainThreadBuilder, workerBuilder, type OrderBuilder } f
 import { OctosortThreeError } from './errors';
 import { gather, orderIndex, readGeometry, toFloat32 } from './geometry';
 import { patchMaterial, unpatchMaterial } from './material-patch';
+import { PIECE_EDGE_ATTRIBUTES } from './shader-inject';
 import { validateMesh } from './validate';
 
 export interface OctosortThreeOptions extends OctosortFeatureOptions {
@@ -30,6 +33,17 @@ export interface OctosortThreeOptions extends OctosortFeatureOptions {
   readonly onProgress?: (stage: 'prepare' | 'orders', fraction: number) => void;
   /** The fragment ray test in clipped passes (default true; tests switch it off to count the fragments the clip planes let through). */
   readonly rayTest?: boolean;
+  /**
+   * How a split mesh (prepare other than 'none', or a baked file's split) is drawn: 'neutral'
+   * (default) draws each piece as its source triangle with a fragment test that keeps the
+   * piece's part (octosort/webgl's piece chunks), so coverage is the unsplit mesh's exactly;
+   * 'retess' draws the split triangles as they are (their new vertices snap to the raster on
+   * their own: lines along split edges that are contours). 'neutral' costs a vertex stream of
+   * 3 vertices per piece (every attribute, plus 3 vec4 edge tests: 216 B per piece with
+   * position and normal) and the material's own program variant, so a material shared with a
+   * mesh drawn otherwise is refused.
+   */
+  readonly raster?: 'neutral' | 'retess';
 }
 
 /** What octosort submitted for the mesh in its last rendered frame. */
@@ -80,6 +94,8 @@ export class OctosortMesh {
   readonly label: string;
   /** What the last frame submitted (for tests and statistics). */
   readonly frame: OctosortFrameInfo = { mode: 'none', passes: 0, triangles: 0, calls: 0 };
+  /** True once the mesh is drawn from a split's pieces, raster-neutrally (option `raster`). */
+  rasterNeutral = false;
   private readonly original: BufferGeometry;
   private readonly material: Material;
   private geometry: BufferGeometry | null = null;
@@ -159,18 +175,67 @@ export class OctosortMesh {
     const extras = Object.keys(source.attributes).filter((n) => n !== 'position' && n !== 'normal');
     // With a split and attributes to interpolate, the orders are built again for the final
     // vertices (seam vertices may be duplicated), so the first build skips the outside orders.
-    let prepared = await builder(input, { prepare, outside: prepare !== 'none' && extras.length > 0 ? 'off' : outside, ...progress });
+    // Drawn raster-neutrally, a split needs no second build (its pieces take every attribute
+    // from their source's corners); re-tessellated with attributes to interpolate, it does.
+    const neutral = (this.options.raster ?? 'neutral') === 'neutral';
+    if (this.options.raster !== undefined && this.options.raster !== 'neutral' && this.options.raster !== 'retess') {
+      throw new OctosortThreeError(`${this.label}: raster '${String(this.options.raster)}' is not 'neutral' or 'retess'`);
+    }
+    let prepared = await builder(input, { prepare, outside: prepare !== 'none' && extras.length > 0 && !neutral ? 'off' : outside, ...progress });
     if (this.disposed) return;
     const g = new BufferGeometry();
     g.name = source.name ? `${source.name} (octosort)` : 'octosort';
-    if (!prepared.sourceTriangles) {
+    let orders = prepared.orders, pieces = false;
+    // A baked file's split (the GLTFLoader plugin) is the geometry itself: re-tessellated, it is drawn as it is.
+    if (!prepared.sourceTriangles || (!neutral && prepared.positions === input.positions)) {
       for (const name of Object.keys(source.attributes)) g.setAttribute(name, source.attributes[name]);
+    } else if (neutral && prepared.pieces) {
+      orders = this.pieceGeometry(g, prepared);
+      pieces = this.rasterNeutral = true;
     } else {
       prepared = await this.splitGeometry(g, input, prepared, extras, builder, outside);
       if (this.disposed) return;
+      orders = prepared.orders;
     }
-    g.setIndex(orderIndex(prepared.orders));
-    this.attach(g, prepared.orders);
+    g.setIndex(orderIndex(orders));
+    this.attach(g, orders, pieces);
+  }
+
+  /**
+   * A split drawn raster-neutrally (core piece-clip.ts): piece t is vertices 3t..3t+2, its
+   * source triangle's corners A, B, C with every attribute of the user's geometry at them (no
+   * interpolation: the source's own values), plus its three edge tests as vec4 attributes
+   * (PIECE_EDGE_ATTRIBUTES, one interleaved buffer, the same on the piece's 3 vertices). The
+   * orders are the split mesh's (the same rank tables: piece t is split triangle t), their
+   * index data gathered over this stream, so gl_VertexID % 3 is the corner.
+   */
+  private pieceGeometry(g: BufferGeometry, prepared: PreparedOrders): MeshOrders {
+    const source = prepared.sourceTriangles!, p = prepared.pieces!, T = source.length;
+    const own = (name: string, attribute: BufferAttribute | InterleavedBufferAttribute) => {
+      g.setAttribute(name, attribute);
+      this.ownAttributes.add(name);
+    };
+    const vertexOf = new Uint32Array(3 * T);
+    for (let t = 0; t < T; t++) for (let k = 0; k < 3; k++) vertexOf[t * 3 + k] = p.original.indices[source[t] * 3 + k];
+    for (const name of Object.keys(this.original.attributes)) {
+      const a = this.original.getAttribute(name);
+      own(name, new BufferAttribute(gather(toFloat32(a), a.itemSize, vertexOf), a.itemSize));
+    }
+    const split: CoreMesh = { positions: prepared.positions, indices: prepared.indices, normals: prepared.normals ?? new Float32Array(0), bounds: prepared.orders.bounds };
+    const planes = p.planes ?? pieceClipPlanes({ ...p.original, bounds: split.bounds }, split, source, p.reference);
+    const edges = new Float32Array(3 * T * PIECE_CLIP_FLOATS);
+    for (let v = 0; v < 3 * T; v++) edges.set(planes.subarray(((v / 3) | 0) * PIECE_CLIP_FLOATS, (((v / 3) | 0) + 1) * PIECE_CLIP_FLOATS), v * PIECE_CLIP_FLOATS);
+    const buffer = new InterleavedBuffer(edges, PIECE_CLIP_FLOATS);
+    PIECE_EDGE_ATTRIBUTES.forEach((name, k) => own(name, new InterleavedBufferAttribute(buffer, 4, k * 4)));
+    const identity = new Uint32Array(3 * T);
+    for (let i = 0; i < identity.length; i++) identity[i] = i;
+    // Rank tables only (expanded index data would name the split mesh's vertices).
+    const { indices: _expanded, ...ranks } = prepared.orders.orders;
+    const outside = prepared.orders.outside;
+    return {
+      vertexCount: 3 * T, triangleCount: T, bounds: prepared.orders.bounds, orders: ranks, triangles: identity,
+      ...(outside && !outside.indices ? { outside } : {}),
+    };
   }
 
   /** A split's vertices: positions and normals from the split, every other attribute interpolated. */
@@ -196,7 +261,7 @@ export class OctosortMesh {
     return builder({ positions, indices: r.indices }, { prepare: 'none', outside });
   }
 
-  private attach(g: BufferGeometry, orders: MeshOrders): void {
+  private attach(g: BufferGeometry, orders: MeshOrders, pieces: boolean): void {
     const T = (this.triangleCount = orders.triangleCount);
     this.indexBytes = g.index!.array instanceof Uint32Array ? 4 : 2;
     this.settings = {
@@ -218,7 +283,7 @@ export class OctosortMesh {
       g.computeBoundingSphere();
     }
     this.geometry = g;
-    patchMaterial(this.material, (r) => this.features(r), this.featureOptions, this.label);
+    patchMaterial(this.material, (r) => this.features(r), this.featureOptions, this.label, pieces);
     this.hooked = true;
     const mesh = this.mesh, self = this, before = this.previousBefore, after = this.previousAfter;
     mesh.onBeforeRender = function (renderer, scene, camera, geometry, material, group) {

@@ -1,4 +1,5 @@
 import { OCTOSORT_FRAGMENT_CHUNK, OCTOSORT_VERTEX_CHUNK } from '../webgl/chunks';
+import { OCTOSORT_PIECE_FRAGMENT_CHUNK, OCTOSORT_PIECE_VERTEX_CHUNK } from '../webgl/pieces';
 import type { OctosortFeatures } from '../webgl/features';
 import { OctosortThreeError } from './errors';
 
@@ -10,6 +11,12 @@ export interface ShaderSources {
 
 const MAIN = /\bvoid\s+main\s*\(\s*(?:void\s*)?\)/g;
 const USER_MAIN = 'octosort_userMain';
+/**
+ * The piece stream's edge-test attributes (a split mesh drawn raster-neutrally, see
+ * OctosortMesh): the geometry's attributes of these names, vec4 each, the same on a piece's
+ * three vertices.
+ */
+export const PIECE_EDGE_ATTRIBUTES = ['octosortPieceEdge0', 'octosortPieceEdge1', 'octosortPieceEdge2'] as const;
 
 /**
  * Adds octosort's GLSL chunks to a three.js material's shaders, in place, without touching
@@ -26,7 +33,7 @@ const USER_MAIN = 'octosort_userMain';
  * A RawShaderMaterial has only `#define`s before its text, and `#extension` may follow
  * preprocessor lines, so there the whole prelude goes at the top.
  */
-export function injectOctosort(shader: ShaderSources, features: OctosortFeatures, raw: boolean, label: string): void {
+export function injectOctosort(shader: ShaderSources, features: OctosortFeatures, raw: boolean, label: string, pieces = false): void {
   const defines = features.vertexPrelude.split('\n').filter((l) => l.startsWith('#define')).join('\n');
   const vertex = renameMain(shader.vertexShader, 'vertex', label);
   const fragment = renameMain(shader.fragmentShader, 'fragment', label);
@@ -34,8 +41,16 @@ export function injectOctosort(shader: ShaderSources, features: OctosortFeatures
     throw new OctosortThreeError(`${label}: the RawShaderMaterial's vertex shader declares no 'in vec3 position', the model-space position octosort clips with`);
   }
   const prelude = raw ? `${features.vertexPrelude}\n` : '';
-  shader.vertexShader = `${prelude}${vertex}\n${raw ? '' : defines}\n${OCTOSORT_VERTEX_CHUNK}\nvoid main() {\n  ${USER_MAIN}();\n  octosortVertex(position, gl_Position);\n}\n`;
-  shader.fragmentShader = `${fragment}\n${OCTOSORT_FRAGMENT_CHUNK}\nvoid main() {\n  if (!octosortKeepFragment()) discard;\n  ${USER_MAIN}();\n}\n`;
+  // Raster-neutral pieces (octosort/webgl's piece chunks): each piece is drawn as its source
+  // triangle, and the fragment test keeps the piece's part; gl_VertexID % 3 is the corner,
+  // which holds because the order index lists piece t as vertices 3t..3t+2.
+  const [e0, e1, e2] = PIECE_EDGE_ATTRIBUTES;
+  const pieceVertex = pieces ? `in vec4 ${e0};\nin vec4 ${e1};\nin vec4 ${e2};\n${OCTOSORT_PIECE_VERTEX_CHUNK}\n` : '';
+  const pieceCall = pieces ? `\n  octosortPieceVertex(${e0}, ${e1}, ${e2});` : '';
+  shader.vertexShader = `${prelude}${vertex}\n${raw ? '' : defines}\n${OCTOSORT_VERTEX_CHUNK}\n${pieceVertex}void main() {\n  ${USER_MAIN}();\n  octosortVertex(position, gl_Position);${pieceCall}\n}\n`;
+  const pieceFragment = pieces ? `${OCTOSORT_PIECE_FRAGMENT_CHUNK}\n` : '';
+  const pieceTest = pieces ? '\n  if (!octosortPieceKeepsFragment()) discard;' : '';
+  shader.fragmentShader = `${fragment}\n${OCTOSORT_FRAGMENT_CHUNK}\n${pieceFragment}void main() {\n  if (!octosortKeepFragment()) discard;${pieceTest}\n  ${USER_MAIN}();\n}\n`;
 }
 
 function renameMain(source: string, stage: string, label: string): string {

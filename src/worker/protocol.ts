@@ -30,7 +30,9 @@ export function resultTransferables(r: PreparedOrders): ArrayBuffer[] {
   if (r.sourceTriangles) set.add(r.sourceTriangles.buffer);
   if (r.pieces) {
     const o = r.pieces.original;
-    set.add(o.positions.buffer).add(o.normals.buffer).add(o.indices.buffer).add(r.pieces.reference.buffer);
+    set.add(o.positions.buffer).add(o.normals.buffer).add(o.indices.buffer);
+    if (r.pieces.reference) set.add(r.pieces.reference.buffer);
+    if (r.pieces.planes) set.add(r.pieces.planes.buffer);
   }
   addMeshOrdersBuffers(set, r.orders);
   return [...set] as ArrayBuffer[];

@@ -96,9 +96,9 @@ describe('octosort/worker', () => {
     expect(r.pieces?.original.positions).toEqual(input.positions);
     expect(r.pieces?.original.indices).toEqual(input.indices);
     expect(r.pieces?.original.normals.length).toBe(input.positions.length);
-    expect(r.pieces?.reference.length).toBe(2 * r.indices.length);
+    expect(r.pieces?.reference?.length).toBe(2 * r.indices.length);
     // Every corner of a drawn triangle lies in its source triangle (u, v >= 0, u + v <= 1).
-    const ref = r.pieces!.reference;
+    const ref = r.pieces!.reference!;
     for (let i = 0; i < ref.length; i += 2) {
       expect(Math.min(ref[i], ref[i + 1], 1 - ref[i] - ref[i + 1])).toBeGreaterThan(-1e-9);
     }
