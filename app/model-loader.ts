@@ -4,7 +4,7 @@
 // the library's own client (OctosortWorker), as any app would.
 import type { Model } from '../src/core/mesh';
 import type { FixedOrders, OutsideOrders, OutsideRanks } from '../src/core/orders';
-import type { SplitMode } from '../src/core/prepared-model';
+import type { PreparedModel, SplitMode } from '../src/core/prepared-model';
 import type { Scene } from '../src/core/scene';
 import { DEFAULT_MEMORY_BUDGET } from '../src/io/budget';
 import { OctosortWorker } from '../src/worker/client';
@@ -76,7 +76,7 @@ async function withOrders(scene: Scene, orders: OctosortWorker, prepare: SplitMo
         .catch((e: unknown) => {
           throw new Error(`${what}: ${e instanceof Error ? e.message : String(e)}`);
         });
-      model = {
+      const built: PreparedModel = {
         ...o.model,
         mesh: { positions: r.positions, normals: r.normals ?? o.model.mesh.normals, indices: r.indices, bounds: r.orders.bounds },
         // Rank tables (MeshOrders' default form): the index data is made while it is uploaded.
@@ -85,11 +85,26 @@ async function withOrders(scene: Scene, orders: OctosortWorker, prepare: SplitMo
         ...(r.split ? { split: r.split } : {}),
         // The split's pieces (PreparedModel.pieces): method octosort draws each as its source
         // triangle (raster-neutral), as it does for a scene split on the page by loadScene.
-        ...(r.pieces && r.sourceTriangles ? { pieces: { original: { ...r.pieces.original, bounds: o.model.mesh.bounds }, source: r.sourceTriangles, reference: r.pieces.reference } } : {}),
+        pieces: r.pieces && r.sourceTriangles
+          ? { original: { ...r.pieces.original, bounds: o.model.mesh.bounds }, source: r.sourceTriangles, ...(r.pieces.reference ? { reference: r.pieces.reference } : {}) }
+          : keptPieces(o.model as PreparedModel, prepare, r.positions, r.normals),
       };
+      model = built;
       done.set(o.model, model);
     }
     objects.push({ ...o, model });
   }
   return { ...scene, objects };
+}
+
+/**
+ * A baked split whose stored orders were refused (built again in the worker, prepare none)
+ * keeps the file's pieces: the same vertices, whose arrays went to the worker (transferred,
+ * so the model's are detached now) and came back as the result's. Any other build replaces
+ * the mesh, and its pieces with it.
+ */
+function keptPieces(model: PreparedModel, prepare: SplitMode, positions: Float32Array, normals: Float32Array | null): PreparedModel['pieces'] {
+  const p = model.pieces;
+  if (!p || prepare !== 'none' || p.original.positions !== model.mesh.positions) return undefined;
+  return { ...p, original: { ...p.original, positions, normals: p.original.normals === model.mesh.normals && normals ? normals : p.original.normals } };
 }

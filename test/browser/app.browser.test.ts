@@ -293,6 +293,35 @@ describe('demo page', () => {
     expect(s.errors).toEqual([]);
   });
 
+  it('a dropped prepare=all bake is drawn from its pieces (raster-neutral), also when its orders are refused', async () => {
+    await open('?scene=sphere&method=octosort');
+    await settle();
+    const obj = readFileSync(resolve(__dirname, '../../examples/webgl/teapot.obj'));
+    const baked = (await bakeModelFile('teapot.obj', new Uint8Array(obj), { prepare: 'all', outside: true })).glb;
+    const bad = splitGlb(baked);
+    const v = accessorValues(bad.json, bad.bin, orderAccessor(bad.json, 'octants', 2));
+    [v[0], v[v.length - 1]] = [v[v.length - 1], v[0]];
+    const drop = async (name: string, bytes: Uint8Array) => {
+      await s.page.evaluate(([n, b64]) => {
+        const dt = new DataTransfer();
+        dt.items.add(new File([Uint8Array.from(atob(b64), (c) => c.charCodeAt(0))], n));
+        const target = document.getElementById('view')!;
+        for (const type of ['dragenter', 'dragover', 'drop']) target.dispatchEvent(new DragEvent(type, { dataTransfer: dt, bubbles: true, cancelable: true }));
+      }, [name, Buffer.from(bytes).toString('base64')] as const);
+      await expect.poll(async () => (await state()).settings.scene, { timeout: 60_000 }).toBe(name);
+      await settle(2);
+    };
+    await drop('teapot-all.glb', baked);
+    expect(await demo<ReturnType<DemoTestHook['rasterNeutral']>>('rasterNeutral()')).toEqual([{ name: 'teapot-all', pieces: true, drawnAsPieces: true }]);
+    const good = await screenshot();
+    // Orders refused: built in the worker from the transferred vertices; the pieces stay the file's.
+    await drop('teapot-all-bad.glb', joinGlb(bad.json, bad.bin));
+    expect(await demo<ReturnType<DemoTestHook['rasterNeutral']>>('rasterNeutral()')).toEqual([{ name: 'teapot-all-bad', pieces: true, drawnAsPieces: true }]);
+    const box = await s.page.locator('#load-notice').boundingBox();
+    expect(differingPixels(good, await screenshot(), box)).toBe(0);
+    expect(s.errors).toEqual([]);
+  });
+
   it('a malformed file shows its error and the previous scene keeps rendering', async () => {
     await open('?scene=sphere');
     await settle();

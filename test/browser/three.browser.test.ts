@@ -178,7 +178,7 @@ describe('octosort/three', () => {
     expect(session().errors).toEqual([]);
   });
 
-  it("prepare in the adapter's worker: split teapot, vertex colours interpolated, equals the project's split octosort", async () => {
+  it("prepare in the adapter's worker: split teapot (raster-neutral: vertex colours are the sources' own), equals the project's split octosort", async () => {
     const view: ViewSpec = { kind: 'test', frame: 200 };
     const ours = await renderThree({ ...request('teapot', view, 'octosort'), adapterPrepare: 'intersections' });
     const r: RenderResult = await session().render({ method: 'octosort', scene: 'teapot', prepare: 'intersections', view, width: SIZE, height: SIZE, alpha: ALPHA, background: 'dark', shading: 'position' });
