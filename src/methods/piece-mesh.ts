@@ -1,5 +1,5 @@
 import type { Mesh } from '../core/mesh';
-import { rasterNeutralGeometry } from '../core/split/piece-clip';
+import { splitPiecesGeometry, type SplitPieces } from '../core/split/piece-clip';
 import { interleavePieceVertices, pieceMeshOrders, piecesOf, PIECE_VERTEX_LAYOUT } from '../core/split/piece-stream';
 import type { GlContext, Restorable } from '../gl/context';
 import { GpuBuffer } from '../gl/buffer';
@@ -38,10 +38,11 @@ export class PieceVertices implements Restorable {
   /** Per vertex, each piece edge's model-space gradient length (option pieceClip), or null. */
   readonly edgeScales: GpuBuffer | null;
 
-  constructor(private readonly ctx: GlContext, readonly label: string, original: Mesh, split: Mesh, source: Uint32Array, reference?: Float64Array, clip = false) {
-    const g = rasterNeutralGeometry(original, split, source, reference);
+  /** `pieces` as the split carries them (reference coordinates) or a baked file (stored edge tests): splitPiecesGeometry. */
+  constructor(private readonly ctx: GlContext, readonly label: string, pieces: SplitPieces, split: Mesh, clip = false) {
+    const g = splitPiecesGeometry(pieces, split);
     this.vertices = new GpuBuffer(ctx, `${label}:vertices`, 'vertex', interleavePieceVertices(g));
-    this.edgeScales = clip ? new GpuBuffer(ctx, `${label}:edge-scales`, 'vertex', pieceEdgeScales(original, source, g.planes)) : null;
+    this.edgeScales = clip ? new GpuBuffer(ctx, `${label}:edge-scales`, 'vertex', pieceEdgeScales(pieces.original, pieces.source, g.planes)) : null;
     this.restore();
     ctx.track(this);
   }
@@ -99,7 +100,7 @@ export class PieceVertices implements Restorable {
  * (model units per clip w) into the test's own units with it. 0 for a source-boundary edge
  * (the test (0, 0, 1): never clipped).
  */
-export function pieceEdgeScales(original: Mesh, source: Uint32Array, planes: Float32Array): Float32Array {
+export function pieceEdgeScales(original: Pick<Mesh, 'positions' | 'indices'>, source: Uint32Array, planes: Float32Array): Float32Array {
   const p = original.positions, ix = original.indices, out = new Float32Array(source.length * 9);
   for (let q = 0; q < source.length; q++) {
     const t = source[q], A = ix[t * 3] * 3, B = ix[t * 3 + 1] * 3, C = ix[t * 3 + 2] * 3;

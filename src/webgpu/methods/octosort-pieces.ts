@@ -1,5 +1,5 @@
 import type { Mesh } from '../../core/mesh';
-import { rasterNeutralGeometry } from '../../core/split/piece-clip';
+import { splitPiecesGeometry, type SplitPieces } from '../../core/split/piece-clip';
 import { interleavePieceVertices, PIECE_VERTEX_LAYOUT } from '../../core/split/piece-stream';
 import { createBufferWith } from '../buffers';
 import type { DrawUniforms } from '../draw-uniforms';
@@ -67,8 +67,8 @@ export function piecePipelines(device: GPUDevice, draws: DrawUniforms, format: G
 export class WebGpuPieceVertices {
   readonly buffer: GPUBuffer;
 
-  constructor(device: GPUDevice, label: string, original: Mesh, split: Mesh, source: Uint32Array, reference?: Float64Array) {
-    const data = interleavePieceVertices(rasterNeutralGeometry(original, split, source, reference));
+  constructor(device: GPUDevice, label: string, pieces: SplitPieces, split: Mesh) {
+    const data = interleavePieceVertices(splitPiecesGeometry(pieces, split));
     this.buffer = createBufferWith(device, `${label}:pieces`, data, GPUBufferUsage.VERTEX);
   }
 

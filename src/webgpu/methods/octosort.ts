@@ -110,7 +110,7 @@ export class WebGpuOctosortMethod implements WebGpuMethod {
       const outsideOrders = built.orders.outside;
       outsideIndices = () => outsideOrders!.indices!;
       orderMesh = built.soup;
-      pieces = new WebGpuPieceVertices(device, label, split.original, mesh.model.mesh, split.source, split.reference);
+      pieces = new WebGpuPieceVertices(device, label, split, mesh.model.mesh);
       this.pieceDraw ??= piecePipelines(device, this.draws, this.format, this.useClipDistance);
     } else {
       orders = fixedOrdersFor(mesh.model);
