@@ -44,6 +44,7 @@ export {
   outsideRayCosine,
   reachCount,
 } from './core/orders';
+export type { OrderRepairReport } from './core/order-repair';
 
 // Preprocessing and orders in one step (what the worker runs)
 export type { MeshInput, PrepareOrdersOptions, PreparedOrders, PreparedPieces } from './core/prepare-orders';

@@ -1,3 +1,4 @@
+import { repairOctantKeys, type OrderRepairReport } from './order-repair';
 import { computeBounds, indexBytesFor, indexTypeFor, type Bounds } from './mesh';
 import {
   allOutsideOrdersFit,
@@ -41,6 +42,8 @@ export interface MeshOrders {
   readonly triangles?: Uint32Array;
   /** The 18 outside orders (rank tables, or expanded index data), or undefined when they were not built (see BuildMeshOrdersOptions). */
   readonly outside?: OutsideRanks | OutsideOrders;
+  /** With `orders: 'repaired'`: what order repair did to the 8 octant orders (core/order-repair.ts). */
+  readonly repair?: OrderRepairReport;
 }
 
 /** The geometry the orders are built from: 3 floats per vertex, 3 indices per triangle. */
@@ -64,6 +67,14 @@ export interface BuildMeshOrdersOptions {
    * `outside.indices`), as in 0.2.0, for code that reads those arrays itself.
    */
   readonly indexData?: 'ranks' | 'expanded';
+  /**
+   * The 8 octant orders' keys: 'key' (default) s·centroid; 'repaired' moved by at most each
+   * triangle's L1 radius so that every close pair whose true order is the same for all cameras
+   * of the octant (the risk test's constraints) is drawn in it, where that is feasible
+   * (core/order-repair.ts; `MeshOrders.repair` says how many were repaired and how many not).
+   * Costs a BVH self-join over the mesh at build time; the outside orders are not repaired.
+   */
+  readonly orders?: 'key' | 'repaired';
   /**
    * Bytes the build may allocate at its peak (`meshOrdersBuildBytes`); over it the build is
    * refused with a MeshOrdersBudgetError before anything is allocated. Default: no limit.
@@ -138,8 +149,11 @@ export function buildMeshOrders(mesh: OrderInput, options: BuildMeshOrdersOption
   }
   const bounds = mesh.bounds ?? computeBounds(mesh.positions);
   const geometry = { positions: mesh.positions, indices: mesh.indices, normals: new Float32Array(0), bounds };
-  const ranks = buildOrderRanks(geometry);
-  const base = { vertexCount, triangleCount, bounds };
+  const keyMode = options.orders ?? 'key';
+  if (keyMode !== 'key' && keyMode !== 'repaired') throw new RangeError(`octosort: orders '${String(keyMode)}' is not 'key' or 'repaired'`);
+  const repaired = keyMode === 'repaired' ? repairOctantKeys(mesh.positions, mesh.indices) : undefined;
+  const ranks = buildOrderRanks(geometry, repaired ? { octantKeys: repaired.keys } : {});
+  const base = repaired ? { vertexCount, triangleCount, bounds, repair: repaired.report } : { vertexCount, triangleCount, bounds };
   if (mode === 'expanded') {
     const orders = expandFixedOrders(mesh.indices, ranks);
     return wantOutside ? { ...base, orders, outside: outsideOrdersFromTriangleOrders(geometry, buildOutsideTriangleOrders(geometry)) } : { ...base, orders };

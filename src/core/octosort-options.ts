@@ -66,6 +66,12 @@ export interface OctosortOptions {
   leafTriangles: number | undefined;
   /** scope=scene: the preprocessing of the whole scene before partitioning (SceneTreeOptions.prepare). */
   scenePrepare: 'none' | 'long' | 'intersections' | 'all';
+  /**
+   * The 8 octant orders' keys: 'key' (default) s·centroid; 'repaired' moved within each
+   * triangle's radius so close pairs whose true order is fixed for the octant come out right
+   * (core/order-repair.ts; BuildMeshOrdersOptions.orders). Also the scene tree's cell orders.
+   */
+  orders: 'key' | 'repaired';
 }
 
 /** How a mesh keeps its outside orders (see OctosortOptions.outside). */
@@ -114,5 +120,6 @@ export function octosortOptions(o: OptionValues = {}): OctosortOptions {
     scope: pick('scope', ['object', 'scene'] as const, 'object'),
     leafTriangles: leaf,
     scenePrepare: pick('scenePrepare', ['none', 'long', 'intersections', 'all'] as const, 'intersections'),
+    orders: pick('orders', ['key', 'repaired'] as const, 'key'),
   };
 }

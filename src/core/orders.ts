@@ -79,6 +79,12 @@ export interface FixedOrders extends OrderRanks {
 export interface BuildOrdersOptions {
   /** Keep the sort keys (by rank) for inspection; costs 32 B per triangle. Default false. */
   keepKeys?: boolean;
+  /**
+   * Keys to sort by instead of s·centroid, 4T floats: octant o < 4 sorts by octantKeys[o*T + t]
+   * descending, octant 7 - o (sign vector -s) by its negation. What order repair
+   * (core/order-repair.ts, repairOctantKeys) makes; the reach data does not depend on them.
+   */
+  octantKeys?: Float32Array;
 }
 
 /** Sign vector of octant o: +1 where the bit is set (positive side of the camera). */
@@ -121,10 +127,18 @@ export function buildOrderRanks(mesh: Mesh, options: BuildOrdersOptions = {}): O
   const key = new Float32Array(T);
   const orderAll = new Uint32Array(OCTANTS * T);
   const keys = options.keepKeys ? new Float32Array(OCTANTS * T) : undefined;
+  const given = options.octantKeys;
+  if (given && given.length !== 4 * T) throw new RangeError(`fixed orders: ${given.length} octant keys for ${T} triangles, need ${4 * T}`);
   for (let o = 0; o < OCTANTS; o++) {
     const [sx, sy, sz] = octantSign(o);
-    for (let t = 0; t < T; t++) {
-      key[t] = sx * centroids[t * 3] + sy * centroids[t * 3 + 1] + sz * centroids[t * 3 + 2];
+    if (given) {
+      // Octants 0..3 have s_z = -1; 7 - o is the mirror (float32 negation is exact).
+      const base = (o < 4 ? o : 7 - o) * T, sign = o < 4 ? 1 : -1;
+      for (let t = 0; t < T; t++) key[t] = sign * given[base + t];
+    } else {
+      for (let t = 0; t < T; t++) {
+        key[t] = sx * centroids[t * 3] + sy * centroids[t * 3 + 1] + sz * centroids[t * 3 + 2];
+      }
     }
     const order = orderAll.subarray(o * T, (o + 1) * T);
     sorter.sort(key, 'descending', order);

@@ -117,7 +117,7 @@ export class SceneOctosortMethod implements TransparencyMethod {
     this.disposeEntry();
     if (keyed.length > MAX_SCENE_OBJECTS) throw new Error(`octosort:scope=scene: the scene has ${keyed.length} objects, at most ${MAX_SCENE_OBJECTS} are supported`);
     const ordered = keyed.map((k) => k.o);
-    const tree = buildSceneTree(ordered.map((o) => ({ mesh: o.mesh.model.mesh, modelMatrix: o.modelMatrix })), { leafTriangles: this.options.leafTriangles, prepare: this.options.scenePrepare });
+    const tree = buildSceneTree(ordered.map((o) => ({ mesh: o.mesh.model.mesh, modelMatrix: o.modelMatrix })), { leafTriangles: this.options.leafTriangles, prepare: this.options.scenePrepare, orders: this.options.orders });
     const drawer = new SceneDrawer(this.ctx.gl, tree, {
       clip: this.options.clip, multiDraw: this.options.multiDraw,
       culling: { cullByBounds: this.options.cullByBounds, cullByFrustum: this.options.cullByFrustum, rangeLimit: this.options.rangeLimit },

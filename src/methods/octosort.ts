@@ -2,7 +2,8 @@ import { emptyCounters, type FrameCounters } from '../core/counters';
 import type { MeshOrders } from '../core/mesh-orders';
 import { ALL_OUTSIDE_RESIDENT, planObject, type OutsideLookup } from '../core/octosort-plan';
 import { octosortOptions, outsideResidency, type OctosortOptions, type OutsideResidency } from '../core/octosort-options';
-import { allOutsideOrdersFit, OCTANTS, orderRanksFor, OUTSIDE_ORDER_COUNT, outsideRanksFor, type FixedOrders } from '../core/orders';
+import { orderRanksWithKeys } from '../core/order-repair';
+import { allOutsideOrdersFit, OCTANTS, OUTSIDE_ORDER_COUNT, outsideRanksFor, type FixedOrders } from '../core/orders';
 import { PassPlan, type PlanOptions } from '../core/plan';
 import { windowToRayMatrix } from '../core/ray-matrix';
 import { indexBytesFor, type Bounds, type Mesh } from '../core/mesh';
@@ -90,7 +91,7 @@ export class OctosortMethod implements TransparencyMethod {
       // Orders over the piece vertex stream (3 vertices per piece), not over the split mesh's.
       const T = mesh.model.mesh.indices.length / 3;
       residency = outsideResidency(this.options.outside, T, indexBytesFor(3 * T));
-      const built = pieceMeshOrders(mesh.model.mesh, residency === 'all');
+      const built = pieceMeshOrders(mesh.model.mesh, residency === 'all', this.options.orders);
       meshOrders = built.orders;
       m = built.soup;
       pieces = new PieceVertices(this.ctx, `${label}:pieces`, split.original, mesh.model.mesh, split.source, split.reference);
@@ -98,7 +99,7 @@ export class OctosortMethod implements TransparencyMethod {
     } else {
       // Rank tables: the drawer gathers the index data from the mesh's triangles while it
       // uploads, so no copy of the GPU's index buffer stays on the CPU.
-      const orders = orderRanksFor(mesh.model);
+      const orders = orderRanksWithKeys(mesh.model, this.options.orders);
       const T = orders.triangleCount;
       residency = outsideResidency(this.options.outside, T, mesh.indexBytes);
       m = mesh.model.mesh;

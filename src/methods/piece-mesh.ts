@@ -36,11 +36,11 @@ export function piecesOf(model: PreparedModel): PreparedModel['pieces'] | null {
  * so index 3t + k is corner k of piece t, which is the piece vertex stream's numbering.
  * `outside` builds the 18 outside orders too.
  */
-export function pieceMeshOrders(split: Mesh, outside: boolean): { orders: MeshOrders; soup: Mesh } {
+export function pieceMeshOrders(split: Mesh, outside: boolean, keys: 'key' | 'repaired' = 'key'): { orders: MeshOrders; soup: Mesh } {
   const input = pieceOrderInput(split);
   const soup: Mesh = { positions: input.positions, normals: new Float32Array(0), indices: input.indices, bounds: input.bounds };
   // The library's own builder (rank tables: the drawer gathers the index data at upload).
-  const orders = buildMeshOrders(soup, { outside: outside ? 'all' : 'off' });
+  const orders = buildMeshOrders(soup, { outside: outside ? 'all' : 'off', orders: keys });
   return { orders, soup };
 }
 

@@ -1,4 +1,6 @@
 import { computeBounds, type Bounds } from '../mesh';
+import { repairOctantKeys, type OctantOrderKeys } from '../order-repair';
+import { weldByPosition } from '../split/bvh';
 import { buildFixedOrders, buildOutsideOrders, OCTANTS, OUTSIDE_ORDER_COUNT, type FixedOrders, type OutsideOrders } from '../orders';
 import { conformCuts, cutByPlane, CutRoots, triangleSide, type CutGeometry } from '../split/plane-cut';
 import type { SplitMode } from '../split/index';
@@ -43,6 +45,8 @@ export interface SceneTreeOptions {
   readonly prepare?: SplitMode;
   /** Depth bound (default 24). */
   readonly maxDepth?: number;
+  /** The cells' octant orders: 'key' (default) or 'repaired' (core/order-repair.ts). */
+  readonly orders?: OctantOrderKeys;
 }
 
 /** Chosen by measurement (docs/notes/issue-15.md: triangle growth from cutting against the camera cell's passes). */
@@ -150,7 +154,7 @@ export function buildSceneTree(objects: readonly SceneTreeObject[], options: Sce
   }
   // Edges in a splitting plane, cut on one side only: give the other side the points too.
   for (const node of nodes) if (node.ids) node.ids = conformCuts(g, node.ids, roots);
-  return assemble(g, nodes, objects.length, worldReport, { trianglesCut, collapsed, depth: depthReached, t0 });
+  return assemble(g, nodes, objects.length, worldReport, { trianglesCut, collapsed, depth: depthReached, t0 }, options.orders ?? 'key');
 }
 
 function newNode(nodes: BuildNode[]): number {
@@ -212,7 +216,7 @@ function choosePlane(g: CutGeometry, ids: Uint32Array, rule: SplitRule): { axis:
 
 function assemble(
   g: CutGeometry, nodes: BuildNode[], objectCount: number, worldReport: WorldGeometryReport,
-  s: { trianglesCut: number; collapsed: number; depth: number; t0: number },
+  s: { trianglesCut: number; collapsed: number; depth: number; t0: number }, keys: OctantOrderKeys,
 ): SceneTree {
   const N = nodes.length;
   const flat: SceneTreeNodes = {
@@ -266,11 +270,13 @@ function assemble(
     if (l > 0) for (let i = 0; i < 3; i++) normals[w * 3 + i] /= l;
     else normals[w * 3 + 2] = 1;
   }
+  const weld = keys === 'repaired' ? weldByPosition(positions) : undefined;
   const cells: SceneCell[] = cellRanges.map(({ first, count }) => {
     const cellIndices = indices.subarray(first * 3, (first + count) * 3);
     const bounds = boundsOf(positions, cellIndices);
     const mesh = { positions, normals: new Float32Array(0), indices: cellIndices, bounds };
-    return { first, count, bounds, orders: buildFixedOrders(mesh), outside: buildOutsideOrders(mesh) };
+    const octantKeys = weld ? repairOctantKeys(positions, cellIndices, { weld }).keys : undefined;
+    return { first, count, bounds, orders: buildFixedOrders(mesh, octantKeys ? { octantKeys } : {}), outside: buildOutsideOrders(mesh) };
   });
   // Tight node boxes, bottom up (children have larger ids than their parent).
   for (let n = N - 1; n >= 0; n--) {

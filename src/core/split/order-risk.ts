@@ -163,6 +163,22 @@ function separable(p: Float32Array, ix: Uint32Array, far: number, near: number, 
   // Margin: w·h must be below -MARGIN x the pair's extent; float rounding of the corner
   // differences (float32 inputs, exact in float64) and of the clipping stays far below it.
   const margin = MARGIN * scale;
+  // Quick answers before the clipping, each exact for the same strict margin: a convex
+  // combination of the differences in the orthant (their mean) rules separation out; a
+  // simplex vertex or the centre that has every difference below -margin proves it (the
+  // clipped polygon would contain it). Most pairs end here.
+  if (m > 0) {
+    let mx = 0, my = 0, mz = 0, ax = -Infinity, ay = -Infinity, az = -Infinity, as = -Infinity;
+    for (let k = 0; k < m; k++) {
+      const hx = g[k * 3], hy = g[k * 3 + 1], hz = g[k * 3 + 2];
+      mx += hx; my += hy; mz += hz;
+      if (hx > ax) ax = hx; if (hy > ay) ay = hy; if (hz > az) az = hz;
+      const sum = (hx + hy + hz) / 3;
+      if (sum > as) as = sum;
+    }
+    if (mx >= 0 && my >= 0 && mz >= 0) return false;
+    if (ax < -margin || ay < -margin || az < -margin || as < -margin) return true;
+  }
   // The simplex (a, b, c >= 0, a + b + c = 1) as a polygon in barycentric 3-vectors.
   let src = poly, dst = next;
   src.fill(0, 0, 9);
@@ -186,6 +202,18 @@ function separable(p: Float32Array, ix: Uint32Array, far: number, near: number, 
     const swap = src; src = dst; dst = swap;
   }
   return count > 0;
+}
+
+/**
+ * Whether drawing `far` before `near` is right for every camera in octant o (o in 0..3, sign
+ * vector octantSign(o)) and, equivalently, drawing `near` before `far` for every camera in
+ * octant 7 - o: the octant test of `pairAtRisk` for one order of the pair (shared corners'
+ * zero differences left out, margin towards "not separable"). What order repair
+ * (core/order-repair.ts) turns into constraints.
+ */
+export function octantSeparable(p: Float32Array, ix: Uint32Array, far: number, near: number, o: number): boolean {
+  if (!(o >= 0 && o < 4)) throw new RangeError(`octant pair ${o}: expected 0..3 (octant 7 - o is its mirror)`);
+  return separable(p, ix, far, near, OCTANT_RISK_ORDERS[o].cones[0]);
 }
 
 /** Relative margin of `separable` (fraction of the pair's extent). */

@@ -6,7 +6,8 @@ import { windowToRayMatrix } from '../../core/ray-matrix';
 import { OutsideOrderCache } from '../../core/outside-order-cache';
 import { createOutsideOrderSource, type OutsideOrderSource } from '../../methods/outside-order-source';
 import { octosortOptions, outsideResidency, type OctosortOptions } from '../../core/octosort-options';
-import { fixedOrdersFor, OCTANTS, OUTSIDE_ORDER_COUNT, outsideOrdersFor, type FixedOrders } from '../../core/orders';
+import { fixedOrdersWithKeys } from '../../core/order-repair';
+import { OCTANTS, OUTSIDE_ORDER_COUNT, outsideOrdersFor, type FixedOrders } from '../../core/orders';
 import { ALL_CULLING, PassPlan, type PlanOptions } from '../../core/plan';
 import { createBufferWith } from '../buffers';
 import type { WebGpuContext } from '../device';
@@ -84,7 +85,7 @@ export class WebGpuOctosortMethod implements WebGpuMethod {
 
   prepare(mesh: WebGpuMesh): void {
     if (this.meshes.has(mesh)) return;
-    const orders = fixedOrdersFor(mesh.model);
+    const orders = fixedOrdersWithKeys(mesh.model, this.options.orders);
     const T = orders.triangleCount;
     const bytes = mesh.vertexCount <= 65536 ? 2 : 4;
     const residency = outsideResidency(this.options.outside, T, bytes);

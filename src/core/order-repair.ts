@@ -1,0 +1,453 @@
+// Order repair: keys for the 8 octant orders that respect the pairwise order constraints the
+// risk test (split/order-risk.ts) can prove, moved from s·centroid by a bounded amount.
+//
+// Why. Order s sorts by k(t) = s·c_t (c_t the float32 centroid, orders.ts). That is exact for
+// points, but two close layers of triangles larger than the gap come out misordered where the
+// lateral part of s·c outweighs the gap. Yet for such a pair the true order is often the same
+// for every camera of the octant (the risk test's "separable in exactly one direction"): only
+// the key is wrong. Repair moves keys so those pairs come out right, and proves that no pair
+// whose order matters is broken on the way.
+//
+// Notation. r_t = max over corners |v - c_t|_1 (L1 radius about the float32 centroid), so for
+// every point p of t, |s·p - k(t)| <= |p - c_t|_1 <= r_t (|s_i| = 1).
+//
+// Lemma. If a camera in octant s can see Q in front of P (points p in P, q in Q on one ray,
+// p = q + λd, λ > 0, d in the closed orthant O_s: s_i d_i >= 0), then s·(p - q) = |p - q|_1, and
+//   k(P) - k(Q) >= s·p - r_P - s·q - r_Q = |p - q|_1 - (r_P + r_Q)
+//              >= |c_P - c_Q|_1 - 2 (r_P + r_Q)           (triangle inequality on p - q)
+// and also k(P) - k(Q) > -(r_P + r_Q): the key misorders the pair by at most r_P + r_Q.
+// Octant -s negates the keys and the orthant, so the same holds for it with P, Q swapped.
+//
+// Bounded moves. Each triangle gets a key k'(t) in [k(t) - Δ_t, k(t) + Δ_t] with Δ_t = r_t.
+// (Why r_t: by the lemma every single misordered pair needs a relative move below r_P + r_Q,
+// and a two-layer component, where all edges go from one layer to the other, is always
+// feasible with it: push one layer up by Δ, the other down by Δ.) A pair's relative order can
+// change only if |k(X) - k(Y)| <= Δ_X + Δ_Y. So a pair needs attention only when
+//   (a) |k(X) - k(Y)| <= Δ_X + Δ_Y (its order may change; else it is kept, and by the lemma's
+//       second bound the key is then right for it), and
+//   (b) |c_X - c_Y|_1 <= 2 (r_X + r_Y) + Δ_X + Δ_Y = 3 (r_X + r_Y) (else, by the lemma, a pair
+//       that can occlude in s or -s has |k(X) - k(Y)| > Δ_X + Δ_Y, contradicting (a): the pair
+//       never occludes in either octant and its order does not matter).
+// These are the candidate pairs, found with a BVH over boxes of half-size 3 r_t about the
+// centroids (a box overlap on every axis is necessary for (b)). Both bounds get a slack η
+// (2^-16 of the coordinates' magnitude) that covers float32 rounding of keys and centroids.
+//
+// Constraints. For a candidate pair and octant pair (s, -s), o = 0..3, the risk test says
+// whether "X before Y" is right for every camera of octant s (octantSeparable(X, Y)) and
+// whether "Y before X" is. Exactly one: a constraint edge first -> later, k'(first) > k'(later),
+// added whether or not the key already agrees, so the moves of other triangles cannot break
+// it (octant -s needs the same inequality on -k': one solve per octant pair). Both: the pair
+// never occludes in s or -s, no edge. Neither: a conflict (crossing or interleaved triangles,
+// or a margin case), left to the key and to the split; counted. Edge neighbours (two shared
+// corner positions) are left out: their corner differences always hold the shared edge and its
+// reverse, so the risk test can never separate them either way (they would all be conflicts);
+// they are counted apart. Corner neighbours keep the risk test's treatment: the shared
+// corner's zero difference is left out, the contact point itself is never visibly misordered.
+//
+// Pass 1: the wrong edges. A pair the key orders wrong is closer than bound (b): if F is drawn
+// first (k(F) >= k(N)) but a ray of octant s sees F in front of N, the lemma gives
+// 0 >= k(N) - k(F) >= |p_N - p_F|_1 - (r_N + r_F), so |c_N - c_F|_1 <= 2 (r_N + r_F). Pass 1
+// self-joins boxes of half-size 2 r and, per candidate and octant pair, asks whether the
+// key-later triangle first is right for the whole octant and the key order is not (one risk
+// test, a second only when the first says yes; a key tie tests both: a tie puts the lower id
+// first in both s and -s, so it is wrong for any edge).
+//
+// Pass 2: greedy repair, one wrong edge (first -> later, k(first) <= k(later)) at a time: raise
+// first's key and lower later's (each within Δ of its unrepaired key), meeting in the middle
+// when nothing stops them. Raising first from k_f to n_f changes its order only against
+// triangles whose key lies in [k_f, n_f]; of those only a neighbour that must be drawn before
+// first (an edge u -> first) and is now can be broken, so each such neighbour caps n_f at
+// k(u) - ε (and the mirror for later going down). Those neighbours are the bound-(b) candidates
+// of first (a BVH query with boxes of half-size 3 r) whose key is in the swept range; only they
+// get risk tests (cached per pair). Edges of the two that are wrong now may stay wrong. If the
+// caps leave no room (n_f - n_l < ε after rounding to float32, re-checked) the edge stays
+// wrong: counted unrepaired. Up to 3 sweeps over the wrong edges (a later repair can make room
+// for an earlier one). ε = 2^-20 of the coordinates' magnitude keeps edges strict in float32.
+//
+// Soundness: an edge that holds (strictly) never breaks, by induction over the steps: a step
+// moves two keys, and every pair whose order the step changes has one of them and a key in the
+// swept range; those that are constraint edges and hold are caps; the others are conflicts,
+// separable both ways (they never occlude in s or -s) or outside bound (b) (never occlude, by
+// the lemma, as long as every key stays within Δ of its unrepaired value, which each step
+// checks). So the repaired order is right for every pair the key got right and for every
+// repaired one; conflicts are left to the key (a move may still reorder a conflict pair:
+// neither of its orders is right for the whole octant).
+//
+// Why greedy and not one solve per connected component of the constraint graph (difference
+// constraints with box bounds, longest paths on a DAG): tried first. On curved meshes most
+// wrong edges are near-tangent chords between nearby triangles of one surface (a ray grazing a
+// convex patch meets two of its triangles), and the edges link whole layers into one component
+// per octant pair that is infeasible as a whole (cycles), so it repaired nothing; the greedy
+// repairs most of them (numbers in docs/notes/issue-17.md).
+//
+// Reach data (orders.ts) is the suffix maximum along the final order, whatever the keys were,
+// so range limiting stays conservative; nothing downstream assumes the keys are s·centroid
+// except baked files (their reader checks the key order within a tolerance of 2^-16 and makes
+// mirrored orders by reversing runs of equal s·centroid keys), so repaired orders are not baked.
+
+import type { Mesh } from './mesh';
+import { buildOrderRanks, expandFixedOrders, fixedOrdersFor, orderRanksFor, roundUpToFloat32, type FixedOrders, type OrderRanks } from './orders';
+import { buildBvh, overlappingPairs, queryBox, weldByPosition } from './split/bvh';
+import { octantSeparable } from './split/order-risk';
+import { triangleCentroids } from './sort/triangle-keys';
+
+/** What order repair found and did, summed over the 4 octant pairs (s, -s). */
+export interface OrderRepairReport {
+  /** (pair, octant pair) tests that passed both bounds in pass 1. */
+  readonly candidatePairs: number;
+  /** Pairs sharing an edge, within the bounds: left to the key (see the module comment). */
+  readonly edgeNeighbours: number;
+  /** Constraint edges the key orders wrong (or ties), found in pass 1. */
+  readonly wrongUnderKey: number;
+  /** Of those, edges right after repair. */
+  readonly repaired: number;
+  /** Of those, edges still wrong (their component stayed infeasible and kept its keys). */
+  readonly unrepaired: number;
+  /** Constraint edges of the moved triangles (pass 2), all of which hold in the final order. */
+  readonly constraints: number;
+  /** Candidate pairs separable in neither direction (left to the key): key ties always, the others only with `countConflicts`. */
+  readonly conflicts: number;
+  /** Greedy steps that moved keys (one per wrong edge repaired by moving its own two triangles). */
+  readonly steps: number;
+  /** Triangle keys changed (summed over the octant pairs). */
+  readonly movedKeys: number;
+}
+
+/** One octant pair's constraint edges (with `keepConstraints`). */
+export interface OrderConstraints {
+  /** (first, later) triangle ids back to back: first must be drawn before later in order o (later before first in 7 - o). */
+  readonly pairs: Uint32Array;
+  /** 1 where the final keys draw first before later (strictly). */
+  readonly held: Uint8Array;
+}
+
+export interface RepairedOctantKeys {
+  /**
+   * keys[o*T + t], o = 0..3 (the octants with s_z = -1): the key of triangle t in order o;
+   * order 7 - o (sign vector -s) sorts by -keys[o*T + t]. Float32 s·centroid where unrepaired.
+   */
+  readonly keys: Float32Array;
+  readonly report: OrderRepairReport;
+  /**
+   * Per octant pair o = 0..3, only with `keepConstraints`: the wrong edges of pass 1 and every
+   * edge of a solved component, with whether it holds.
+   */
+  readonly constraints?: readonly OrderConstraints[];
+}
+
+export interface OrderRepairOptions {
+  /** Return the constraint edges and whether each holds (tests, reports). Default false. */
+  readonly keepConstraints?: boolean;
+  /** Count the conflicts among the candidate pairs (one more risk test per pair). Default false. */
+  readonly countConflicts?: boolean;
+  /** weldByPosition(positions), when the caller has it (the scene tree's cells share one vertex array). */
+  readonly weld?: Uint32Array;
+}
+
+/** Growable list of uint32 pairs. */
+class PairList {
+  data = new Uint32Array(256);
+  length = 0; // in pairs
+  push(a: number, b: number): void {
+    if (this.length * 2 + 2 > this.data.length) { const d = new Uint32Array(this.data.length * 2); d.set(this.data); this.data = d; }
+    this.data[this.length * 2] = a; this.data[this.length * 2 + 1] = b;
+    this.length++;
+  }
+}
+
+/** The mesh's data every pass reads. */
+interface RepairGeometry {
+  readonly p: Float32Array;
+  readonly ix: Uint32Array;
+  readonly T: number;
+  readonly c: Float32Array;
+  readonly radius: Float64Array;
+  readonly canon: Uint32Array;
+  /** The keys being repaired (4T, as RepairedOctantKeys.keys). */
+  readonly keys: Float32Array;
+  /** The unrepaired keys: the move bounds and bound (a) are about these. */
+  readonly original: Float32Array;
+  readonly eta: number;
+  readonly eps: number;
+}
+
+/**
+ * Whether (t, u) passes bound (b) (centroids within factor x the sum of radii, L1) and is not
+ * an edge-neighbour pair: 0 = no, 1 = candidate, 2 = edge neighbours (left out).
+ */
+function nearPair(g: RepairGeometry, t: number, u: number, factor: number): 0 | 1 | 2 {
+  const { c, radius, canon, ix, eta } = g;
+  const l1 = Math.abs(c[t * 3] - c[u * 3]) + Math.abs(c[t * 3 + 1] - c[u * 3 + 1]) + Math.abs(c[t * 3 + 2] - c[u * 3 + 2]);
+  if (l1 > factor * (radius[t] + radius[u]) + 2 * eta) return 0;
+  let shared = 0;
+  for (let a = 0; a < 3; a++) for (let b = 0; b < 3; b++) if (canon[ix[t * 3 + a]] === canon[ix[u * 3 + b]]) shared++;
+  return shared >= 2 ? 2 : 1;
+}
+
+/** Bound (a) for octant pair o: the pair's relative order can change under the moves. */
+function mayReorder(g: RepairGeometry, t: number, u: number, o: number): boolean {
+  return Math.abs(g.original[o * g.T + t] - g.original[o * g.T + u]) <= g.radius[t] + g.radius[u] + g.eta;
+}
+
+/**
+ * Keys for the 8 octant orders (4 octant pairs) repaired as described in the module comment:
+ * sort order o (o < 4) by `keys` descending and order 7 - o by their negation (buildOrderRanks'
+ * `octantKeys`). Costs a BVH self-join over boxes of 3 L1 radii and one risk test per
+ * candidate pair and octant pair, more near the wrong pairs.
+ */
+export function repairOctantKeys(positions: Float32Array, indices: Uint32Array, options: OrderRepairOptions = {}): RepairedOctantKeys {
+  const T = indices.length / 3;
+  const p = positions, ix = indices;
+  const c = triangleCentroids({ positions, indices });
+  const radius = new Float64Array(T);
+  let magnitude = 0;
+  for (let t = 0; t < T; t++) {
+    let r = 0;
+    for (let k = 0; k < 3; k++) {
+      const v = ix[t * 3 + k] * 3;
+      r = Math.max(r, Math.abs(p[v] - c[t * 3]) + Math.abs(p[v + 1] - c[t * 3 + 1]) + Math.abs(p[v + 2] - c[t * 3 + 2]));
+    }
+    radius[t] = r;
+    magnitude = Math.max(magnitude, Math.abs(c[t * 3]) + Math.abs(c[t * 3 + 1]) + Math.abs(c[t * 3 + 2]) + r);
+  }
+  // The same float64 expression as buildOrderRanks, stored as float32: unrepaired keys are its keys.
+  const keys = new Float32Array(4 * T);
+  for (let o = 0; o < 4; o++) {
+    const sx = o & 1 ? 1 : -1, sy = o & 2 ? 1 : -1, sz = -1;
+    for (let t = 0; t < T; t++) keys[o * T + t] = sx * c[t * 3] + sy * c[t * 3 + 1] + sz * c[t * 3 + 2];
+  }
+  const scale = magnitude > 0 ? magnitude : 1;
+  const g: RepairGeometry = { p, ix, T, c, radius, canon: options.weld ?? weldByPosition(p), keys, original: keys.slice(), eta: scale * 2 ** -16, eps: scale * 2 ** -20 };
+
+  // Candidate search: boxes of half-size f r about the centroids, rounded outwards to float32
+  // (f = 3 for bound (b), f = 2 for pass 1's wrong pairs, see the module comment).
+  const ids: number[] = [];
+  for (let t = 0; t < T; t++) if (radius[t] > 0) ids.push(t); // all corners at one point: nothing to see
+  const centroidBoxes = (f: number): Float32Array => {
+    const boxes = new Float32Array(T * 6);
+    for (const t of ids) {
+      const h = (f * radius[t] + g.eta) * (1 + 1e-6);
+      for (let k = 0; k < 3; k++) {
+        boxes[t * 6 + k] = -roundUpToFloat32(-(c[t * 3 + k] - h));
+        boxes[t * 6 + 3 + k] = roundUpToFloat32(c[t * 3 + k] + h);
+      }
+    }
+    return boxes;
+  };
+  const boxes = centroidBoxes(3);
+  const wrong = [0, 1, 2, 3].map(() => new PairList()); // (first, later) wrong under the key
+  let candidatePairs = 0, edgeNeighbours = 0, conflicts = 0;
+  const bvh = ids.length > 1 ? buildBvh(boxes, Uint32Array.from(ids)) : null;
+  // Pass 1: the wrong edges.
+  if (bvh) {
+    overlappingPairs(buildBvh(centroidBoxes(2), Uint32Array.from(ids)), (pairs, count) => {
+      for (let i = 0; i < count; i++) {
+        const t = pairs[i * 2], u = pairs[i * 2 + 1];
+        const near = nearPair(g, t, u, 2);
+        if (near === 0) continue;
+        if (near === 2) { edgeNeighbours++; continue; }
+        for (let o = 0; o < 4; o++) {
+          if (!mayReorder(g, t, u, o)) continue;
+          candidatePairs++;
+          const kt = keys[o * T + t], ku = keys[o * T + u];
+          if (kt === ku) {
+            const tFirst = octantSeparable(p, ix, t, u, o), uFirst = octantSeparable(p, ix, u, t, o);
+            if (tFirst !== uFirst) wrong[o].push(tFirst ? t : u, tFirst ? u : t);
+            else if (!tFirst) conflicts++;
+            continue;
+          }
+          const F = kt > ku ? t : u, N = kt > ku ? u : t;
+          if (octantSeparable(p, ix, N, F, o)) {
+            if (!octantSeparable(p, ix, F, N, o)) wrong[o].push(N, F);
+          } else if (options.countConflicts && !octantSeparable(p, ix, F, N, o)) conflicts++;
+        }
+      }
+    });
+  }
+
+  let wrongUnderKey = 0, repaired = 0, unrepaired = 0, steps = 0, movedKeys = 0, constraints = 0;
+  const kept: OrderConstraints[] = [];
+  const original = g.original;
+  const scratch = { stack: new Int32Array(256) };
+  let found = new Uint32Array(256);
+  // Bound (b)'s neighbours of a triangle (any octant pair), found once.
+  const nearCache = new Map<number, Uint32Array>();
+  const nearOf = (t: number): Uint32Array => {
+    let list = nearCache.get(t);
+    if (list || !bvh) return list ?? new Uint32Array(0);
+    let count = queryBox(bvh, boxes, t * 6, found, scratch);
+    while (count === found.length) { found = new Uint32Array(found.length * 2); count = queryBox(bvh, boxes, t * 6, found, scratch); }
+    const out: number[] = [];
+    for (let i = 0; i < count; i++) if (found[i] !== t && nearPair(g, t, found[i], 3) === 1) out.push(found[i]);
+    list = Uint32Array.from(out);
+    nearCache.set(t, list);
+    return list;
+  };
+  for (let o = 0; o < 4; o++) {
+    wrongUnderKey += wrong[o].length;
+    if (wrong[o].length === 0 || !bvh) {
+      if (options.keepConstraints) kept.push({ pairs: new Uint32Array(0), held: new Uint8Array(0) });
+      continue;
+    }
+    // Pass 2, lazily: each moved triangle's candidate neighbours in octant pair o (ids only),
+    // and the risk tests of a pair only when a move sweeps its key past the neighbour's.
+    const neighbourCache = new Map<number, Uint32Array>();
+    const neighboursOf = (t: number): Uint32Array => {
+      let list = neighbourCache.get(t);
+      if (list) return list;
+      const near = nearOf(t), out: number[] = [];
+      for (let i = 0; i < near.length; i++) if (mayReorder(g, t, near[i], o)) out.push(near[i]);
+      list = Uint32Array.from(out);
+      neighbourCache.set(t, list);
+      return list;
+    };
+    const directions = new Map<number, number>();
+    /** +1: t must be drawn before u in order o for the whole octant; -1: u before t; 0: neither constraint. */
+    const direction = (t: number, u: number): number => {
+      const id = t < u ? t * T + u : u * T + t;
+      let d = directions.get(id);
+      if (d === undefined) {
+        const lo = t < u ? t : u, hi = t < u ? u : t;
+        const loFirst = octantSeparable(p, ix, lo, hi, o), hiFirst = octantSeparable(p, ix, hi, lo, o);
+        d = loFirst === hiFirst ? 0 : loFirst ? 1 : -1;
+        directions.set(id, d);
+        if (d !== 0) constraints++;
+      }
+      return t < u ? d : -d;
+    };
+    // Greedy repair, one wrong edge at a time (sweeps until no progress, at most 3).
+    const w = wrong[o];
+    const done = new Uint8Array(w.length);
+    for (let sweep = 0, progress = true; sweep < 3 && progress; sweep++) {
+      progress = false;
+      for (let i = 0; i < w.length; i++) {
+        if (done[i]) continue;
+        const first = w.data[i * 2], later = w.data[i * 2 + 1];
+        if (keys[o * T + first] > keys[o * T + later]) { done[i] = 1; continue; }
+        const moved = repairEdge(g, o, first, later, neighboursOf, direction, original);
+        if (moved > 0) { done[i] = 1; progress = true; movedKeys += moved; steps++; }
+      }
+    }
+    // Wrong edges: repaired when the final keys order them right (strictly).
+    let bad = 0;
+    for (let i = 0; i < w.length; i++) if (!(keys[o * T + w.data[i * 2]] > keys[o * T + w.data[i * 2 + 1]])) bad++;
+    repaired += w.length - bad;
+    unrepaired += bad;
+    if (options.keepConstraints) {
+      const all = new PairList();
+      for (let i = 0; i < w.length; i++) all.push(w.data[i * 2], w.data[i * 2 + 1]);
+      for (const [id, d] of directions) {
+        const lo = Math.floor(id / T), hi = id - lo * T;
+        if (d > 0) all.push(lo, hi); else if (d < 0) all.push(hi, lo);
+      }
+      const pairs = all.data.slice(0, all.length * 2);
+      const held = new Uint8Array(all.length);
+      for (let i = 0; i < all.length; i++) held[i] = keys[o * T + pairs[i * 2]] > keys[o * T + pairs[i * 2 + 1]] ? 1 : 0;
+      kept.push({ pairs, held });
+    }
+  }
+  const report: OrderRepairReport = {
+    candidatePairs, edgeNeighbours, wrongUnderKey, repaired, unrepaired, constraints, conflicts, steps, movedKeys,
+  };
+  return options.keepConstraints ? { keys, report, constraints: kept } : { keys, report };
+}
+
+/**
+ * One greedy step (module comment): move `first` up and `later` down (their keys only, each
+ * within its radius of its unrepaired key) so that first is drawn before later in order o,
+ * keeping every constraint edge that holds now. Moving first from kf up to nf can only change
+ * its order against neighbours whose key lies in [kf, nf] (the others stay on their side), and
+ * of those only a neighbour that must be drawn before it and is now can be broken: it caps nf.
+ * Likewise for later moving down. Edges that are wrong now may stay wrong. Returns the number
+ * of keys changed (0: not possible, nothing changed).
+ */
+function repairEdge(
+  g: RepairGeometry, o: number, first: number, later: number,
+  neighboursOf: (t: number) => Uint32Array, direction: (t: number, u: number) => number, original: Float32Array,
+): number {
+  const key = g.keys, base = o * g.T, { radius, eps, eta } = g;
+  const kf = key[base + first], kl = key[base + later];
+  if (kf > kl) return 0;
+  const mid = (kf + kl) / 2;
+  // Move bounds: first only up, later only down, each within its radius of its unrepaired key.
+  let hiF = original[base + first] + radius[first];
+  let loL = original[base + later] - radius[later];
+  if (hiF < kf || loL > kl) return 0;
+  // The neighbours swept: caps from the edges that hold now.
+  const cap = (t: number, kt: number, to: number, up: boolean): number => {
+    const list = neighboursOf(t);
+    let bound = to;
+    for (let i = 0; i < list.length; i++) {
+      const u = list[i];
+      if (u === first || u === later) continue;
+      const ku = key[base + u];
+      if (up ? !(ku >= kt && ku <= bound + eps) : !(ku <= kt && ku >= bound - eps)) continue;
+      const d = direction(t, u);
+      // Up: u must be drawn first (d < 0) and is (ku > kt): stay below ku. Down: the mirror.
+      if (up && d < 0 && ku > kt) bound = Math.min(bound, ku - eps);
+      if (!up && d > 0 && ku < kt) bound = Math.max(bound, ku + eps);
+    }
+    return bound;
+  };
+  hiF = cap(first, kf, hiF, true);
+  loL = cap(later, kl, loL, false);
+  if (!(hiF >= kf && loL <= kl)) return 0;
+  // Meet in the middle if the caps allow, else as far as they allow.
+  let nf = Math.min(hiF, Math.max(kf, mid + eps / 2)), nl = Math.max(loL, Math.min(kl, mid - eps / 2));
+  if (!(nf - nl >= eps)) {
+    // One of the two is capped: the other goes the rest of the way, if its own cap allows.
+    if (nf >= hiF) nl = Math.max(loL, nf - eps); else nf = Math.min(hiF, nl + eps);
+  }
+  const f32f = Math.fround(nf), f32l = Math.fround(nl);
+  if (!(f32f > f32l) || f32f < kf || f32l > kl) return 0;
+  if (Math.abs(f32f - original[base + first]) > radius[first] + eta / 4 || Math.abs(f32l - original[base + later]) > radius[later] + eta / 4) return 0;
+  // Re-check after rounding: nothing that held in the swept ranges breaks.
+  const breaks = (t: number, kt: number, to: number, up: boolean): boolean => {
+    const list = neighboursOf(t);
+    for (let i = 0; i < list.length; i++) {
+      const u = list[i];
+      if (u === first || u === later) continue;
+      const ku = key[base + u];
+      if (up ? ku > kt && ku <= to && direction(t, u) < 0 : ku < kt && ku >= to && direction(t, u) > 0) return true;
+    }
+    return false;
+  };
+  if (breaks(first, kf, f32f, true) || breaks(later, kl, f32l, false)) return 0;
+  const moved = (f32f !== kf ? 1 : 0) + (f32l !== kl ? 1 : 0);
+  key[base + first] = f32f;
+  key[base + later] = f32l;
+  return moved;
+}
+
+/** How the 8 octant orders are keyed: s·centroid, or repaired (this module). */
+export type OctantOrderKeys = 'key' | 'repaired';
+
+/** The 8 octant orders of a mesh with repaired keys (rank tables and range data, as buildOrderRanks). */
+export function buildRepairedOrderRanks(mesh: Mesh, options: OrderRepairOptions = {}): OrderRanks & { readonly repair: OrderRepairReport } {
+  const repaired = repairOctantKeys(mesh.positions, mesh.indices, options);
+  return { ...buildOrderRanks(mesh, { octantKeys: repaired.keys }), repair: repaired.report };
+}
+
+const repairedRanks = new WeakMap<Mesh, OrderRanks>();
+
+/**
+ * orderRanksFor (orders.ts) with the key mode: 'repaired' builds the repaired orders once per
+ * mesh and shares them; orders a model arrives with (`fixedOrders`, `orderRanks`) are used as
+ * they are either way (they were built, or baked, by whoever made them).
+ */
+export function orderRanksWithKeys(model: { readonly mesh: Mesh; readonly fixedOrders?: OrderRanks; readonly orderRanks?: OrderRanks }, keys: OctantOrderKeys): OrderRanks {
+  if (keys === 'key' || model.fixedOrders || model.orderRanks) return orderRanksFor(model);
+  let ranks = repairedRanks.get(model.mesh);
+  if (!ranks) {
+    ranks = buildRepairedOrderRanks(model.mesh);
+    repairedRanks.set(model.mesh, ranks);
+  }
+  return ranks;
+}
+
+/** fixedOrdersFor (orders.ts) with the key mode (see orderRanksWithKeys): the index data too. */
+export function fixedOrdersWithKeys(model: { readonly mesh: Mesh; readonly fixedOrders?: OrderRanks; readonly orderRanks?: OrderRanks }, keys: OctantOrderKeys): FixedOrders {
+  if (keys === 'key' || model.fixedOrders || model.orderRanks) return fixedOrdersFor(model);
+  const ranks = orderRanksWithKeys(model, keys);
+  return ranks.indices ? (ranks as FixedOrders) : expandFixedOrders(model.mesh.indices, ranks);
+}
