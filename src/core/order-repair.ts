@@ -431,12 +431,13 @@ export function buildRepairedOrderRanks(mesh: Mesh, options: OrderRepairOptions 
 const repairedRanks = new WeakMap<Mesh, OrderRanks>();
 
 /**
- * orderRanksFor (orders.ts) with the key mode: 'repaired' builds the repaired orders once per
- * mesh and shares them; orders a model arrives with (`fixedOrders`, `orderRanks`) are used as
- * they are either way (they were built, or baked, by whoever made them).
+ * orderRanksFor (orders.ts) with the key mode: 'key' is orderRanksFor itself (orders a model
+ * arrives with are used as they are); 'repaired' builds the repaired orders once per mesh and
+ * shares them, also when the model arrived with orders (the app's loader builds key orders in
+ * its worker, a baked file stores key orders: asking for repair means rebuilding them).
  */
 export function orderRanksWithKeys(model: { readonly mesh: Mesh; readonly fixedOrders?: OrderRanks; readonly orderRanks?: OrderRanks }, keys: OctantOrderKeys): OrderRanks {
-  if (keys === 'key' || model.fixedOrders || model.orderRanks) return orderRanksFor(model);
+  if (keys === 'key') return orderRanksFor(model);
   let ranks = repairedRanks.get(model.mesh);
   if (!ranks) {
     ranks = buildRepairedOrderRanks(model.mesh);
@@ -447,7 +448,7 @@ export function orderRanksWithKeys(model: { readonly mesh: Mesh; readonly fixedO
 
 /** fixedOrdersFor (orders.ts) with the key mode (see orderRanksWithKeys): the index data too. */
 export function fixedOrdersWithKeys(model: { readonly mesh: Mesh; readonly fixedOrders?: OrderRanks; readonly orderRanks?: OrderRanks }, keys: OctantOrderKeys): FixedOrders {
-  if (keys === 'key' || model.fixedOrders || model.orderRanks) return fixedOrdersFor(model);
+  if (keys === 'key') return fixedOrdersFor(model);
   const ranks = orderRanksWithKeys(model, keys);
   return ranks.indices ? (ranks as FixedOrders) : expandFixedOrders(model.mesh.indices, ranks);
 }

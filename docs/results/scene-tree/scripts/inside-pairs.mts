@@ -15,7 +15,8 @@ import { sceneDrawRanks, type DrawRankReport } from '../../../../test/support/sc
 const [sizeArg = '256', viewsArg = '8', seedArg = '11', outsideArg = 'on'] = process.argv.slice(2);
 const size = Number(sizeArg);
 const scene = assemblyScene({ sponge: generateBuiltin('sponge'), sphere: generateBuiltin('sphere'), teapot: generateBuiltin('teapot'), bunny: generateBuiltin('bunny') });
-const tree = buildSceneTree(scene.objects.map((o) => ({ mesh: o.model.mesh, modelMatrix: o.modelMatrix })));
+// ORDERS=repaired builds the cells' octant orders with order repair (core/order-repair.ts).
+const tree = buildSceneTree(scene.objects.map((o) => ({ mesh: o.model.mesh, modelMatrix: o.modelMatrix })), { orders: process.env.ORDERS === 'repaired' ? 'repaired' : 'key' });
 const objectOf = (t: number): number => tree.objectIds[tree.indices[t * 3]];
 let allBad = 0, allCovered = 0;
 

@@ -22,7 +22,9 @@ import type { Mesh } from '../../../../src/core/mesh';
 const [out, size, views, ...scenes] = process.argv.slice(2);
 mkdirSync(out, { recursive: true });
 const n = Number(size);
-const METHODS = ['octosort', 'octosort:prepare=all', 'octosort:prepare=all/raster=retess'];
+// METHODS (comma-separated method specs) replaces the default list, e.g. to compare order repair:
+// METHODS=octosort,octosort:orders=repaired,octosort:prepare=all,octosort:prepare=all/orders=repaired
+const METHODS = process.env.METHODS ? process.env.METHODS.split(',') : ['octosort', 'octosort:prepare=all', 'octosort:prepare=all/raster=retess'];
 
 function area(m: Mesh, t: number): number {
   const p = m.positions, i = m.indices;
