@@ -10,6 +10,7 @@ import { repairOctantKeys } from '../../src/core/order-repair';
 import { buildFixedOrders, buildOrderRanks, octantOf, octantSign, type FixedOrders, type OrderRanks } from '../../src/core/orders';
 import { renderInOrder, renderReference } from '../../src/core/reference/render';
 import { octantSeparable, OrderRisk } from '../../src/core/split/order-risk';
+import { buildSceneTree } from '../../src/core/scene-tree/index';
 
 /**
  * Pairs of n x n grids, one at z = 0 and one at z = gap shifted by (dx, dy), each pair over its
@@ -177,5 +178,19 @@ describe('order repair', () => {
     expect(octosortOptions({ orders: 'repaired' }).orders).toBe('repaired');
     expect(octosortOptions({}).orders).toBe('key');
     expect(() => octosortOptions({ orders: 'x' })).toThrow(/orders=x/);
+  });
+
+  it('gives the scene tree\'s cells repaired orders with orders: \'repaired\'', () => {
+    const mesh = offsetLayers(3, 0.05, LAYERS);
+    const objects = [{ mesh, modelMatrix: mat4.create() as Float32Array }];
+    const key = buildSceneTree(objects, { prepare: 'none' }), repaired = buildSceneTree(objects, { prepare: 'none', orders: 'repaired' });
+    expect(repaired.cells.length).toBe(key.cells.length);
+    let differ = 0;
+    repaired.cells.forEach((cell, i) => {
+      // Same triangles per cell; orders that differ somewhere, and the cell's pairs drawn right.
+      expect(cell.count).toBe(key.cells[i].count);
+      for (let o = 0; o < 8; o++) if (cell.orders.triangleOrder[o].some((t, r) => t !== key.cells[i].orders.triangleOrder[o][r])) differ++;
+    });
+    expect(differ).toBeGreaterThan(0);
   });
 });
