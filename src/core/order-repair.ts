@@ -173,15 +173,37 @@ interface RepairGeometry {
 
 /**
  * Whether (t, u) passes bound (b) (centroids within factor x the sum of radii, L1) and is not
- * an edge-neighbour pair: 0 = no, 1 = candidate, 2 = edge neighbours (left out).
+ * an edge-neighbour pair: 0 = no, 1 = candidate, 2 = edge neighbours (order kept), 3 = coplanar
+ * (they never occlude: left out, neighbours or not).
  */
-function nearPair(g: RepairGeometry, t: number, u: number, factor: number): 0 | 1 | 2 {
+function nearPair(g: RepairGeometry, t: number, u: number, factor: number): 0 | 1 | 2 | 3 {
   const { c, radius, canon, ix, eta } = g;
   const l1 = Math.abs(c[t * 3] - c[u * 3]) + Math.abs(c[t * 3 + 1] - c[u * 3 + 1]) + Math.abs(c[t * 3 + 2] - c[u * 3 + 2]);
   if (l1 > factor * (radius[t] + radius[u]) + 2 * eta) return 0;
   let shared = 0;
   for (let a = 0; a < 3; a++) for (let b = 0; b < 3; b++) if (canon[ix[t * 3 + a]] === canon[ix[u * 3 + b]]) shared++;
-  return shared >= 2 ? 2 : 1;
+  if (coplanar(g, t, u)) return 3;
+  return shared < 2 ? 1 : 2;
+}
+
+/**
+ * Whether every corner of u lies in the plane of t (orientation determinant exactly 0 in float64
+ * on the float32 corners). Coplanar triangles never occlude each other (a ray meets their
+ * common plane in one point or lies in it), so a move may reorder them. Exactly 0 only: a
+ * determinant that rounds to 0 for a non-coplanar pair would be off by far less than a
+ * float32 step, a pair no rasteriser sees at two depths.
+ */
+function coplanar(g: RepairGeometry, t: number, u: number): boolean {
+  const { p, ix } = g;
+  const a = ix[t * 3] * 3, b = ix[t * 3 + 1] * 3, c = ix[t * 3 + 2] * 3;
+  const ux = p[b] - p[a], uy = p[b + 1] - p[a + 1], uz = p[b + 2] - p[a + 2];
+  const vx = p[c] - p[a], vy = p[c + 1] - p[a + 1], vz = p[c + 2] - p[a + 2];
+  const nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
+  for (let k = 0; k < 3; k++) {
+    const d = ix[u * 3 + k] * 3;
+    if ((p[d] - p[a]) * nx + (p[d + 1] - p[a + 1]) * ny + (p[d + 2] - p[a + 2]) * nz !== 0) return false;
+  }
+  return true;
 }
 
 /** Bound (a) for octant pair o: the pair's relative order can change under the moves. */
@@ -245,6 +267,7 @@ export function repairOctantKeys(positions: Float32Array, indices: Uint32Array, 
         const t = pairs[i * 2], u = pairs[i * 2 + 1];
         const near = nearPair(g, t, u, 2);
         if (near === 0) continue;
+        if (near === 3) continue;
         if (near === 2) { edgeNeighbours++; continue; }
         for (let o = 0; o < 4; o++) {
           if (!mayReorder(g, t, u, o)) continue;
@@ -271,15 +294,20 @@ export function repairOctantKeys(positions: Float32Array, indices: Uint32Array, 
   const scratch = { stack: new Int32Array(256) };
   let found = new Uint32Array(256);
   // Bound (b)'s neighbours of a triangle (any octant pair), found once.
-  const nearCache = new Map<number, Uint32Array>();
-  const nearOf = (t: number): Uint32Array => {
+  const nearCache = new Map<number, Int32Array>();
+  const nearOf = (t: number): Int32Array => {
     let list = nearCache.get(t);
-    if (list || !bvh) return list ?? new Uint32Array(0);
+    if (list || !bvh) return list ?? new Int32Array(0);
     let count = queryBox(bvh, boxes, t * 6, found, scratch);
     while (count === found.length) { found = new Uint32Array(found.length * 2); count = queryBox(bvh, boxes, t * 6, found, scratch); }
     const out: number[] = [];
-    for (let i = 0; i < count; i++) if (found[i] !== t && nearPair(g, t, found[i], 3) === 1) out.push(found[i]);
-    list = Uint32Array.from(out);
+    // Edge neighbours come along as ~u: a move must not reorder them (see repairEdge).
+    for (let i = 0; i < count; i++) {
+      if (found[i] === t) continue;
+      const near = nearPair(g, t, found[i], 3);
+      if (near === 1 || near === 2) out.push(near === 1 ? found[i] : ~found[i]);
+    }
+    list = Int32Array.from(out);
     nearCache.set(t, list);
     return list;
   };
@@ -291,29 +319,32 @@ export function repairOctantKeys(positions: Float32Array, indices: Uint32Array, 
     }
     // Pass 2, lazily: each moved triangle's candidate neighbours in octant pair o (ids only),
     // and the risk tests of a pair only when a move sweeps its key past the neighbour's.
-    const neighbourCache = new Map<number, Uint32Array>();
-    const neighboursOf = (t: number): Uint32Array => {
+    const neighbourCache = new Map<number, Int32Array>();
+    const neighboursOf = (t: number): Int32Array => {
       let list = neighbourCache.get(t);
       if (list) return list;
       const near = nearOf(t), out: number[] = [];
-      for (let i = 0; i < near.length; i++) if (mayReorder(g, t, near[i], o)) out.push(near[i]);
-      list = Uint32Array.from(out);
+      for (let i = 0; i < near.length; i++) if (mayReorder(g, t, near[i] < 0 ? ~near[i] : near[i], o)) out.push(near[i]);
+      list = Int32Array.from(out);
       neighbourCache.set(t, list);
       return list;
     };
     const directions = new Map<number, number>();
-    /** +1: t must be drawn before u in order o for the whole octant; -1: u before t; 0: neither constraint. */
+    /**
+     * +1: t must be drawn before u in order o for the whole octant; -1: u before t; 2: either
+     * (they never occlude in s or -s); 0: a conflict (neither order is right for the whole octant).
+     */
     const direction = (t: number, u: number): number => {
       const id = t < u ? t * T + u : u * T + t;
       let d = directions.get(id);
       if (d === undefined) {
         const lo = t < u ? t : u, hi = t < u ? u : t;
         const loFirst = octantSeparable(p, ix, lo, hi, o), hiFirst = octantSeparable(p, ix, hi, lo, o);
-        d = loFirst === hiFirst ? 0 : loFirst ? 1 : -1;
+        d = loFirst === hiFirst ? (loFirst ? 2 : 0) : loFirst ? 1 : -1;
         directions.set(id, d);
-        if (d !== 0) constraints++;
+        if (d === 1 || d === -1) constraints++;
       }
-      return t < u ? d : -d;
+      return t < u || d === 0 || d === 2 ? d : -d;
     };
     // Greedy repair, one wrong edge at a time (sweeps until no progress, at most 3).
     const w = wrong[o];
@@ -338,7 +369,7 @@ export function repairOctantKeys(positions: Float32Array, indices: Uint32Array, 
       for (let i = 0; i < w.length; i++) all.push(w.data[i * 2], w.data[i * 2 + 1]);
       for (const [id, d] of directions) {
         const lo = Math.floor(id / T), hi = id - lo * T;
-        if (d > 0) all.push(lo, hi); else if (d < 0) all.push(hi, lo);
+        if (d === 1) all.push(lo, hi); else if (d === -1) all.push(hi, lo);
       }
       const pairs = all.data.slice(0, all.length * 2);
       const held = new Uint8Array(all.length);
@@ -363,7 +394,7 @@ export function repairOctantKeys(positions: Float32Array, indices: Uint32Array, 
  */
 function repairEdge(
   g: RepairGeometry, o: number, first: number, later: number,
-  neighboursOf: (t: number) => Uint32Array, direction: (t: number, u: number) => number, original: Float32Array,
+  neighboursOf: (t: number) => Int32Array, direction: (t: number, u: number) => number, original: Float32Array,
 ): number {
   const key = g.keys, base = o * g.T, { radius, eps, eta } = g;
   const kf = key[base + first], kl = key[base + later];
@@ -378,14 +409,16 @@ function repairEdge(
     const list = neighboursOf(t);
     let bound = to;
     for (let i = 0; i < list.length; i++) {
-      const u = list[i];
+      const edge = list[i] < 0, u = edge ? ~list[i] : list[i];
       if (u === first || u === later) continue;
       const ku = key[base + u];
       if (up ? !(ku >= kt && ku <= bound + eps) : !(ku <= kt && ku >= bound - eps)) continue;
-      const d = direction(t, u);
-      // Up: u must be drawn first (d < 0) and is (ku > kt): stay below ku. Down: the mirror.
-      if (up && d < 0 && ku > kt) bound = Math.min(bound, ku - eps);
-      if (!up && d > 0 && ku < kt) bound = Math.max(bound, ku + eps);
+      const d = edge ? 0 : direction(t, u);
+      if (d === 2) continue;
+      // Up: u must be drawn first (d < 0) and is (ku > kt), or u is a conflict or an edge
+      // neighbour (its order is kept, a tie included): stay below ku. Down: the mirror.
+      if (up && ((d < 0 && ku > kt) || d === 0)) bound = Math.min(bound, ku - eps);
+      if (!up && ((d > 0 && ku < kt) || d === 0)) bound = Math.max(bound, ku + eps);
     }
     return bound;
   };
@@ -405,10 +438,13 @@ function repairEdge(
   const breaks = (t: number, kt: number, to: number, up: boolean): boolean => {
     const list = neighboursOf(t);
     for (let i = 0; i < list.length; i++) {
-      const u = list[i];
+      const edge = list[i] < 0, u = edge ? ~list[i] : list[i];
       if (u === first || u === later) continue;
       const ku = key[base + u];
-      if (up ? ku > kt && ku <= to && direction(t, u) < 0 : ku < kt && ku >= to && direction(t, u) > 0) return true;
+      if (up ? !(ku >= kt && ku <= to) : !(ku <= kt && ku >= to)) continue;
+      const d = edge ? 0 : direction(t, u);
+      if (d === 2) continue;
+      if (d === 0 || (up ? d < 0 && ku > kt : d > 0 && ku < kt)) return true;
     }
     return false;
   };
@@ -452,3 +488,4 @@ export function fixedOrdersWithKeys(model: { readonly mesh: Mesh; readonly fixed
   const ranks = orderRanksWithKeys(model, keys);
   return ranks.indices ? (ranks as FixedOrders) : expandFixedOrders(model.mesh.indices, ranks);
 }
+

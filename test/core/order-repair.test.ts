@@ -97,7 +97,7 @@ describe('order repair', () => {
     for (let o = 0; o < 8; o++) expect(Array.from(after.triangleOrder[o])).toEqual(Array.from(plain.triangleOrder[o]));
   });
 
-  it('keeps every right constraint right, reports held edges truly, reorders only pairs within the bounds, and keeps reach conservative', () => {
+  it('keeps every right constraint right, reports held edges truly, reorders only pairs within the bounds and never a conflict, and keeps reach conservative', () => {
     // Random stacks of small jittered layers: many close pairs, some wrong under the key.
     const meshArb = fc.record({
       seed: fc.integer({ min: 1, max: 1e6 }),
@@ -147,8 +147,14 @@ describe('order repair', () => {
             if ((po[t] < po[u]) === (ro[t] < ro[u])) continue;
             expect(Math.abs(k(t) - k(u))).toBeLessThanOrEqual((r[t] + r[u]) * (1 + 1e-5) + 1e-4);
             const l1 = Math.abs(c[t * 3] - c[u * 3]) + Math.abs(c[t * 3 + 1] - c[u * 3 + 1]) + Math.abs(c[t * 3 + 2] - c[u * 3 + 2]);
+            const tu = octantSeparable(mesh.positions, mesh.indices, t, u, o), ut = octantSeparable(mesh.positions, mesh.indices, u, t, o);
             if (l1 > 3 * (r[t] + r[u]) + 1e-4) {
-              expect(octantSeparable(mesh.positions, mesh.indices, t, u, o) && octantSeparable(mesh.positions, mesh.indices, u, t, o)).toBe(true);
+              expect(tu && ut).toBe(true);
+            } else if (!(tu && ut)) {
+              // Near and able to occlude: only a constraint pair may change, and only to its right order
+              // (a conflict, neither order right for the octant, keeps the key's order).
+              expect(tu !== ut).toBe(true);
+              expect(tu ? ro[t] < ro[u] : ro[u] < ro[t]).toBe(true);
             }
           }
         }

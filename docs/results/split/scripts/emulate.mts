@@ -37,6 +37,7 @@ import { positionColours } from '../../../../src/core/reference/shading';
 import { toUnorm8 } from '../../../../src/core/reference/fragments';
 import { prepareMesh, type SplitMode } from '../../../../src/core/split/index';
 import { buildFixedOrders, OUTSIDE_DIRECTIONS, outsideDirection } from '../../../../src/core/orders';
+import { buildRepairedOrderRanks } from '../../../../src/core/order-repair';
 import { triangleCentroids } from '../../../../src/core/sort/triangle-keys';
 import { backToFront, type Scene } from '../../../../src/core/scene';
 import type { Mesh } from '../../../../src/core/mesh';
@@ -73,7 +74,8 @@ function prepare(cfg: string): Prepared {
     return m;
   });
   // rank[o][t]: position of triangle t in fixed order o (0 = farthest, drawn first).
-  const ranks = meshes.map((m) => buildFixedOrders(m).triangleOrder.map((ord) => {
+  // env ORDERS=repaired: the octant orders with order repair (core/order-repair.ts).
+  const ranks = meshes.map((m) => (process.env.ORDERS === 'repaired' ? buildRepairedOrderRanks(m) : buildFixedOrders(m)).triangleOrder.map((ord) => {
     const r = new Uint32Array(ord.length);
     for (let i = 0; i < ord.length; i++) r[ord[i]] = i;
     return r;
