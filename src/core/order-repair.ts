@@ -38,10 +38,11 @@
 // added whether or not the key already agrees, so the moves of other triangles cannot break
 // it (octant -s needs the same inequality on -k': one solve per octant pair). Both: the pair
 // never occludes in s or -s, no edge. Neither: a conflict (crossing or interleaved triangles,
-// or a margin case), left to the key and to the split; counted. Edge neighbours (two shared
-// corner positions) are left out: their corner differences always hold the shared edge and its
-// reverse, so the risk test can never separate them either way (they would all be conflicts);
-// they are counted apart. Corner neighbours keep the risk test's treatment: the shared
+// or a margin case), left to the key and to the split. Edge neighbours (two shared corner
+// positions) are not tested: their corner differences always hold the shared edge and its
+// reverse, so the risk test can never separate them either way; they are treated as conflicts
+// (order kept) unless coplanar. Coplanar pairs (every corner of one in the other's plane,
+// exactly) never occlude and are left out. Corner neighbours keep the risk test's treatment: the shared
 // corner's zero difference is left out, the contact point itself is never visibly misordered.
 //
 // Pass 1: the wrong edges. A pair the key orders wrong is closer than bound (b): if F is drawn
@@ -64,14 +65,16 @@
 // wrong: counted unrepaired. Up to 3 sweeps over the wrong edges (a later repair can make room
 // for an earlier one). ε = 2^-20 of the coordinates' magnitude keeps edges strict in float32.
 //
-// Soundness: an edge that holds (strictly) never breaks, by induction over the steps: a step
-// moves two keys, and every pair whose order the step changes has one of them and a key in the
-// swept range; those that are constraint edges and hold are caps; the others are conflicts,
-// separable both ways (they never occlude in s or -s) or outside bound (b) (never occlude, by
-// the lemma, as long as every key stays within Δ of its unrepaired value, which each step
-// checks). So the repaired order is right for every pair the key got right and for every
-// repaired one; conflicts are left to the key (a move may still reorder a conflict pair:
-// neither of its orders is right for the whole octant).
+// Soundness: a step changes the order of a pair only if the pair holds one of the two moved
+// triangles and the other's key lies in the swept range (bound (a) with the unrepaired keys
+// keeps everything else on its side, since every key stays within Δ of its unrepaired value,
+// which each step checks). Of those, a constraint edge that holds caps the move; a conflict
+// (separable neither way) and a non-coplanar edge-neighbour pair cap it too (their key order is
+// kept: neither order is provably right, so the key's stays); only a constraint edge that is
+// wrong now, a pair separable both ways, a coplanar pair (never occlude) or a pair outside
+// bound (b) (never occludes, by the lemma) may be reordered. By induction the final order
+// differs from the key's only on pairs it puts in their provably right order, or on pairs
+// whose order cannot be seen: per pair, never worse than the key (the property test).
 //
 // Why greedy and not one solve per connected component of the constraint graph (difference
 // constraints with box bounds, longest paths on a DAG): tried first. On curved meshes most
