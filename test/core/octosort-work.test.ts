@@ -251,6 +251,7 @@ describe('octosortOptions', () => {
       scope: 'object',
       leafTriangles: undefined,
       scenePrepare: 'intersections',
+      orders: 'key',
     });
     expect(octosortOptions({ scope: 'scene', leafTriangles: '2048' })).toMatchObject({ scope: 'scene', leafTriangles: 2048 });
     expect(() => octosortOptions({ scope: 'world' })).toThrow(/scope=world is not one of object, scene/);
