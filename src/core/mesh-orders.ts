@@ -72,7 +72,9 @@ export interface BuildMeshOrdersOptions {
    * triangle's L1 radius so that every close pair whose true order is the same for all cameras
    * of the octant (the risk test's constraints) is drawn in it, where that is feasible
    * (core/order-repair.ts; `MeshOrders.repair` says how many were repaired and how many not).
-   * Costs a BVH self-join over the mesh at build time; the outside orders are not repaired.
+   * Costs a BVH self-join over the mesh at build time (0.4-10 ms per triangle measured: far
+   * slower than the sort) and scratch that `meshOrdersBuildBytes` does not count (boxes, two
+   * BVHs, per-pair caches: a few hundred bytes per triangle); the outside orders are not repaired.
    */
   readonly orders?: 'key' | 'repaired';
   /**
