@@ -97,6 +97,12 @@ export interface OctosortOptions {
    * phones.
    */
   sceneBudgetMB: number;
+  /**
+   * The 8 octant orders' keys: 'key' (default) s·centroid; 'repaired' moved within each
+   * triangle's radius so close pairs whose true order is fixed for the octant come out right
+   * (core/order-repair.ts; BuildMeshOrdersOptions.orders). Also the scene tree's cell orders.
+   */
+  orders: 'key' | 'repaired';
 }
 
 /** How a mesh keeps its outside orders (see OctosortOptions.outside). */
@@ -151,5 +157,6 @@ export function octosortOptions(o: OptionValues = {}): OctosortOptions {
     scenePrepare: pick('scenePrepare', ['none', 'long', 'intersections', 'all'] as const, 'intersections'),
     sceneBuild: pick('sceneBuild', ['thread', 'worker'] as const, 'thread'),
     sceneBudgetMB: sceneBudget,
+    orders: pick('orders', ['key', 'repaired'] as const, 'key'),
   };
 }

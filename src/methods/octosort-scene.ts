@@ -168,7 +168,7 @@ export class SceneOctosortMethod implements TransparencyMethod {
     this.forgetScene();
     const set = new SceneSet(objects);
     const input: SceneTreeObject[] = set.meshes.map((m, k) => ({ mesh: m.model.mesh, modelMatrix: set.matrix(k) }));
-    const treeOptions = { leafTriangles: this.options.leafTriangles, prepare: this.options.scenePrepare };
+    const treeOptions = { leafTriangles: this.options.leafTriangles, prepare: this.options.scenePrepare, orders: this.options.orders };
     const limits = { maxObjects: MAX_SCENE_OBJECTS, memoryBudget: this.options.sceneBudgetMB * 1e6 };
     const triangles = input.reduce((n, o) => n + o.mesh.indices.length / 3, 0);
     if (this.options.sceneBuild === 'thread') {

@@ -255,6 +255,7 @@ describe('octosortOptions', () => {
       scenePrepare: 'intersections',
       sceneBuild: 'thread',
       sceneBudgetMB: 4096,
+      orders: 'key',
     });
     expect(() => octosortOptions({ sceneBudgetMB: 0 })).toThrow(/sceneBudgetMB=0 is not a number > 0/);
     expect(octosortOptions({ sceneBuild: 'worker' }).sceneBuild).toBe('worker');

@@ -1,4 +1,6 @@
 import { computeBounds, type Bounds } from '../mesh';
+import { repairOctantKeys, type OctantOrderKeys } from '../order-repair';
+import { weldByPosition } from '../split/bvh';
 import { buildFixedOrders, buildOutsideOrders, OCTANTS, OUTSIDE_ORDER_COUNT, type FixedOrders, type OutsideOrders } from '../orders';
 import { conformCuts, cutByPlane, CutRoots, triangleSide, type CutGeometry } from '../split/plane-cut';
 import type { SplitMode } from '../split/index';
@@ -59,6 +61,8 @@ export interface SceneTreeOptions {
   readonly maxDepth?: number;
   /** Called as the build goes: each stage with 0 first and 1 last (octosort/worker posts it to the page). */
   readonly onProgress?: (stage: SceneBuildStage, fraction: number) => void;
+  /** The cells' octant orders: 'key' (default) or 'repaired' (core/order-repair.ts). */
+  readonly orders?: OctantOrderKeys;
 }
 
 /** The stages of a scene build: the whole-scene preprocessing, the plane cuts, the cells' orders. */
@@ -198,7 +202,7 @@ export function buildSceneTree(objects: readonly SceneTreeObject[], options: Sce
   // Edges in a splitting plane, cut on one side only: give the other side the points too.
   for (const node of nodes) if (node.ids) node.ids = conformCuts(g, node.ids, roots);
   progress('partition', 1);
-  return { ...assemble(g, nodes, objects.length, worldReport, { trianglesCut, collapsed, depth: depthReached, t0, progress }), original };
+  return { ...assemble(g, nodes, objects.length, worldReport, { trianglesCut, collapsed, depth: depthReached, t0, progress }, options.orders ?? 'key'), original };
 }
 
 function newNode(nodes: BuildNode[]): number {
@@ -320,7 +324,7 @@ function upperBound(a: Float64Array, x: number): number {
 
 function assemble(
   g: CutGeometry, nodes: BuildNode[], objectCount: number, worldReport: WorldGeometryReport,
-  s: { trianglesCut: number; collapsed: number; depth: number; t0: number; progress: (stage: SceneBuildStage, fraction: number) => void },
+  s: { trianglesCut: number; collapsed: number; depth: number; t0: number; progress: (stage: SceneBuildStage, fraction: number) => void }, keys: OctantOrderKeys,
 ): Omit<SceneTree, 'original'> {
   const N = nodes.length;
   const flat: SceneTreeNodes = {
@@ -379,11 +383,13 @@ function assemble(
     else normals[w * 3 + 2] = 1;
   }
   s.progress('orders', 0);
+  const weld = keys === 'repaired' ? weldByPosition(positions) : undefined;
   const cells: SceneCell[] = cellRanges.map(({ first, count }, k) => {
     const cellIndices = indices.subarray(first * 3, (first + count) * 3);
     const bounds = boundsOf(positions, cellIndices);
     const mesh = { positions, normals: new Float32Array(0), indices: cellIndices, bounds };
-    const cell = { first, count, bounds, orders: buildFixedOrders(mesh), outside: buildOutsideOrders(mesh) };
+    const octantKeys = weld ? repairOctantKeys(positions, cellIndices, { weld }).keys : undefined;
+    const cell = { first, count, bounds, orders: buildFixedOrders(mesh, octantKeys ? { octantKeys } : {}), outside: buildOutsideOrders(mesh) };
     if (k + 1 < cellRanges.length) s.progress('orders', (k + 1) / cellRanges.length);
     return cell;
   });

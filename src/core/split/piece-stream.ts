@@ -49,11 +49,12 @@ export function piecesOf(model: PreparedModel): PreparedModel['pieces'] | null {
  * The orders of a raster-neutral draw: built from the split mesh unwelded (pieceOrderInput),
  * so index 3t + k is corner k of piece t, which is the piece vertex stream's numbering.
  * `outside` builds the 18 outside orders too; `indexData` as buildMeshOrders' (rank tables
- * for WebGL2's drawer, expanded index data for WebGPU's buffers: the same orders either way).
+ * for WebGL2's drawer, expanded index data for WebGPU's buffers: the same orders either way);
+ * `keys` the octant orders' keys (key or repaired, core/order-repair.ts).
  */
-export function pieceMeshOrders(split: Mesh, outside: boolean, indexData: 'ranks' | 'expanded' = 'ranks'): { orders: MeshOrders; soup: Mesh } {
+export function pieceMeshOrders(split: Mesh, outside: boolean, indexData: 'ranks' | 'expanded' = 'ranks', keys: 'key' | 'repaired' = 'key'): { orders: MeshOrders; soup: Mesh } {
   const input = pieceOrderInput(split);
   const soup: Mesh = { positions: input.positions, normals: new Float32Array(0), indices: input.indices, bounds: input.bounds };
-  const orders = buildMeshOrders(soup, { outside: outside ? 'all' : 'off', indexData });
+  const orders = buildMeshOrders(soup, { outside: outside ? 'all' : 'off', indexData, orders: keys });
   return { orders, soup };
 }

@@ -6,7 +6,8 @@ import { windowToRayMatrix } from '../../core/ray-matrix';
 import { OutsideOrderCache } from '../../core/outside-order-cache';
 import { createOutsideOrderSource, type OutsideOrderSource } from '../../methods/outside-order-source';
 import { octosortOptions, outsideResidency, type OctosortOptions } from '../../core/octosort-options';
-import { fixedOrdersFor, OCTANTS, OUTSIDE_ORDER_COUNT, outsideOrdersFor, type FixedOrders } from '../../core/orders';
+import { fixedOrdersWithKeys } from '../../core/order-repair';
+import { OCTANTS, OUTSIDE_ORDER_COUNT, outsideOrdersFor, type FixedOrders } from '../../core/orders';
 import { ALL_CULLING, PassPlan, type PlanOptions } from '../../core/plan';
 import type { PreparedModel } from '../../core/prepared-model';
 import { pieceMeshOrders, piecesOf } from '../../core/split/piece-stream';
@@ -105,7 +106,7 @@ export class WebGpuOctosortMethod implements WebGpuMethod {
       const T = mesh.model.mesh.indices.length / 3;
       vertexCount = 3 * T;
       residency = outsideResidency(this.options.outside, T, indexBytesFor(vertexCount));
-      const built = pieceMeshOrders(mesh.model.mesh, residency === 'all', 'expanded');
+      const built = pieceMeshOrders(mesh.model.mesh, residency === 'all', 'expanded', this.options.orders);
       orders = built.orders.orders as FixedOrders;
       const outsideOrders = built.orders.outside;
       outsideIndices = () => outsideOrders!.indices!;
@@ -113,7 +114,7 @@ export class WebGpuOctosortMethod implements WebGpuMethod {
       pieces = new WebGpuPieceVertices(device, label, split, mesh.model.mesh);
       this.pieceDraw ??= piecePipelines(device, this.draws, this.format, this.useClipDistance);
     } else {
-      orders = fixedOrdersFor(mesh.model);
+      orders = fixedOrdersWithKeys(mesh.model, this.options.orders);
       vertexCount = mesh.vertexCount;
       residency = outsideResidency(this.options.outside, orders.triangleCount, indexBytesFor(vertexCount));
       outsideIndices = () => outsideOrdersFor(mesh.model).indices;

@@ -32,7 +32,8 @@ import type { Mesh } from '../../../../src/core/mesh';
 const [out, size, views, ...scenes] = process.argv.slice(2);
 mkdirSync(out, { recursive: true });
 const n = Number(size);
-// METHODS=a,b,c (env) replaces the default set, e.g. to leave the re-tessellated drawing out.
+// METHODS (comma-separated method specs) replaces the default list, e.g. to compare order repair:
+// METHODS=octosort,octosort:orders=repaired,octosort:prepare=all,octosort:prepare=all/orders=repaired
 const METHODS = process.env.METHODS?.split(',') ?? ['octosort', 'octosort:prepare=all', 'octosort:prepare=all/raster=retess'];
 const backend = process.env.BACKEND === 'webgpu' ? 'webgpu' : 'webgl';
 
