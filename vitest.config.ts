@@ -26,6 +26,8 @@ export default defineConfig({
           testTimeout: 180_000,
           hookTimeout: 180_000,
           fileParallelism: false,
+          // One dev server for every browser file (test/support/dev-server.global.ts).
+          globalSetup: ['test/support/dev-server.global.ts'],
         },
       },
     ],

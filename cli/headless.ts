@@ -50,16 +50,16 @@ export class HeadlessSession {
    * `extraArgs` are Chromium flags beyond CHROMIUM_FLAGS (e.g. WEBGPU_CANVAS_FLAGS).
    */
   static async start(options: { initScript?: string; extraArgs?: string[] } = {}): Promise<HeadlessSession> {
-    const { url, server } = await startServer();
+    const { url, close } = await devServer();
     let launched: LaunchedBrowser | null = null;
     try {
       launched = await launchChromium(options.extraArgs);
       const page = await launched.browser.newPage();
       if (options.initScript) await page.addInitScript(options.initScript);
-      return new HeadlessSession(url, () => server.close(), launched, page, options.initScript);
+      return new HeadlessSession(url, close, launched, page, options.initScript);
     } catch (e) {
       await launched?.close();
-      await server.close();
+      await close();
       throw e;
     }
   }
@@ -104,3 +104,19 @@ export class HeadlessSession {
     await this.closeServer();
   }
 }
+
+/**
+ * The dev server a session talks to: the one named by $OCTOSORT_DEV_SERVER_URL when set (the
+ * browser tests' global setup starts one for the whole run, so each test file neither pays a
+ * server start nor re-transforms the same ~200 modules), else a fresh one owned and closed by
+ * the session. The shared one is closed by whoever started it, never by a session.
+ */
+async function devServer(): Promise<{ url: string; close: () => Promise<void> }> {
+  const shared = process.env[DEV_SERVER_URL_ENV];
+  if (shared) return { url: shared, close: async () => {} };
+  const { url, server } = await startServer();
+  return { url, close: () => server.close() };
+}
+
+/** The environment variable naming an already running dev server of this project. */
+export const DEV_SERVER_URL_ENV = 'OCTOSORT_DEV_SERVER_URL';

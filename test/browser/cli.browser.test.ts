@@ -8,14 +8,18 @@ import { describe, expect, it } from 'vitest';
 import type { RenderInfo } from '../../app/render-api';
 import { readPng } from '../../src/io/png';
 import { PROJECT_ROOT } from '../../cli/server';
+import { DEV_SERVER_URL_ENV } from '../../cli/headless';
 
 const run = promisify(execFile);
 const cli = join(PROJECT_ROOT, 'bin', 'octosort.js');
 const dir = mkdtempSync(join(tmpdir(), 'octosort-cli-'));
+// The CLI as a user runs it: its own dev server, not the test run's shared one.
+const env = { ...process.env };
+delete env[DEV_SERVER_URL_ENV];
 
 async function octosort(args: string[]): Promise<{ code: number; stdout: string; stderr: string }> {
   try {
-    const { stdout, stderr } = await run(process.execPath, [cli, ...args], { cwd: PROJECT_ROOT, timeout: 150_000 });
+    const { stdout, stderr } = await run(process.execPath, [cli, ...args], { cwd: PROJECT_ROOT, env, timeout: 150_000 });
     return { code: 0, stdout, stderr };
   } catch (e) {
     const err = e as { code?: number; stdout?: string; stderr?: string };
