@@ -1,3 +1,4 @@
+import { availableParallelism } from 'node:os';
 import { defineConfig } from 'vitest/config';
 
 // Two projects chosen by file name, not by a hand-kept list:
@@ -15,6 +16,9 @@ export default defineConfig({
           exclude: ['test/**/*.browser.test.ts', 'node_modules/**'],
           environment: 'node',
           testTimeout: 60_000,
+          // Vitest's default is one worker fewer than the cores: a single worker on a 2-core CI
+          // machine, leaving a core idle through these CPU-bound files. Two at least.
+          maxWorkers: Math.max(2, availableParallelism() - 1),
         },
       },
       {
@@ -26,6 +30,12 @@ export default defineConfig({
           testTimeout: 180_000,
           hookTimeout: 180_000,
           fileParallelism: false,
+          // One worker runs every browser file in turn, so playwright-core and the sources the
+          // tests import are loaded once, not once per file. Nothing in those modules holds
+          // state between files: each file starts and closes its own Chromium.
+          isolate: false,
+          // Its own group, after the node files: a group's projects must share one worker count.
+          sequence: { groupOrder: 1 },
           // One dev server for every browser file (test/support/dev-server.global.ts).
           globalSetup: ['test/support/dev-server.global.ts'],
         },
