@@ -114,7 +114,9 @@ const red = (r: RenderResult) => {
 function fragments(r: RenderResult): number {
   let n = 0;
   for (const v of red(r)) {
-    expect(v, 'a pixel counted 255 fragments (saturated): use a smaller scene or view').toBeLessThan(255);
+    // The same assertion on every pixel, but expect() only where it fails: one expect() per
+    // pixel cost more than the render (about 20k calls per frame).
+    if (!(v < 255)) expect(v, 'a pixel counted 255 fragments (saturated): use a smaller scene or view').toBeLessThan(255);
     n += v;
   }
   return n;
@@ -266,7 +268,7 @@ describe('method octosort: exactly one pass per pixel', () => {
     const oct = red(await render({ ...base, method: 'octosort', methodOptions: { countKeepsRayTest: true, ...methodOptions } }));
     let double = 0, hole = 0, nonzero = 0;
     for (let i = 0; i < none.length; i++) {
-      expect(none[i]).toBeLessThan(255);
+      if (!(none[i] < 255)) expect(none[i]).toBeLessThan(255); // expect() on a failing pixel only (see fragments)
       if (none[i]) nonzero++;
       if (oct[i] > none[i]) double++;
       if (oct[i] < none[i]) hole++;
