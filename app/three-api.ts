@@ -97,10 +97,16 @@ export interface SceneCheckRequest {
   alpha: number;
   /** false: build the tree on the page's thread. */
   worker?: boolean;
+  /** Modes 'scene' and 'basic': the OctosortScene's raster, one scene per entry over ONE tree build (default ['neutral']); `shots` are the first's. */
+  rasters?: Array<'neutral' | 'retess'>;
 }
 
+export interface SceneShot { pixels: string; calls: number; cellsDrawn: number; clippedCells: number; triangles: number }
+
 export interface SceneCheckResult {
-  shots: Array<{ pixels: string; calls: number; cellsDrawn: number; clippedCells: number; triangles: number }>;
+  shots: SceneShot[];
+  /** Per entry of the request's rasters, its shots (the first is `shots`). */
+  rasterShots: Partial<Record<'neutral' | 'retess', SceneShot[]>>;
   glError: number;
   clipEnabled: boolean[] | null;
   /** An element buffer bound after the frames (three binds none outside its vertex arrays). */

@@ -9,7 +9,8 @@ import { loadScene } from '../src/io/scenes';
 import { octosort, octosortScene, type OctosortMesh, type OctosortScene } from '../src/three/index';
 import { bytesToBase64 } from './base64';
 import { positionMaterial, setCameraMatrices, threeMeshOf } from './three-scene';
-import type { SceneCheckRequest, SceneCheckResult } from './three-api';
+import type { OctosortWorker } from '../src/worker/client';
+import type { SceneCheckRequest, SceneCheckResult, SceneShot } from './three-api';
 
 /** The project's `position` shading as a scene material: clamp(p * 0.5 + 0.5) of the model-space position, premultiplied. */
 function positionSceneMaterial(alpha: number): THREE.ShaderMaterial {
@@ -39,28 +40,46 @@ export async function sceneCheck(renderer: THREE.WebGLRenderer, req: SceneCheckR
     group.add(mesh);
     return mesh;
   });
-  let sceneObject: OctosortScene | null = null;
-  let perMesh: OctosortMesh[] = [];
-  const t0 = performance.now();
-  if (req.mode === 'scene') sceneObject = await octosortScene(group, { material: positionSceneMaterial(req.alpha), ...(req.worker === false ? { worker: false } : {}) });
-  else if (req.mode === 'basic') sceneObject = await octosortScene(group);
-  else if (req.mode === 'objects') perMesh = await Promise.all(meshes.map((m) => octosort(m)));
-  const buildMs = performance.now() - t0;
   renderer.setSize(req.size, req.size, false);
   const camera = new THREE.PerspectiveCamera();
-  const shots: SceneCheckResult['shots'] = [];
-  for (const view of req.views) {
+  const shoot = (sceneObject: OctosortScene | null): SceneShot[] => req.views.map((view) => {
     setCameraMatrices(camera, cameraForView(view, ps.radius, 1));
     renderer.render(scene, camera);
     const pixels = new Uint8Array(req.size * req.size * 4);
     gl.readPixels(0, 0, req.size, req.size, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
     flipRows(pixels, req.size, req.size);
     const f = sceneObject?.frame;
-    shots.push({ pixels: bytesToBase64(pixels), calls: renderer.info.render.calls, cellsDrawn: f?.cellsDrawn ?? 0, clippedCells: f?.clippedCells ?? 0, triangles: renderer.info.render.triangles });
+    return { pixels: bytesToBase64(pixels), calls: renderer.info.render.calls, cellsDrawn: f?.cellsDrawn ?? 0, clippedCells: f?.clippedCells ?? 0, triangles: renderer.info.render.triangles };
+  });
+  let sceneObject: OctosortScene | null = null;
+  let perMesh: OctosortMesh[] = [];
+  const rasterShots: SceneCheckResult['rasterShots'] = {};
+  let shots: SceneShot[] = [];
+  const t0 = performance.now();
+  let buildMs = 0;
+  if (req.mode === 'scene' || req.mode === 'basic') {
+    // One tree for every raster: the later scenes take the first one's (a builder that hands it
+    // back), so a check of both rasters costs one build. Each scene is disposed before the next
+    // is made (a live one's object would be a mesh of the group).
+    const rasters = req.rasters ?? ['neutral'];
+    for (const [i, raster] of rasters.entries()) {
+      const tree = sceneObject?.sceneTree;
+      sceneObject?.dispose();
+      const worker = tree ? { worker: { buildScene: () => Promise.resolve(tree) } as unknown as OctosortWorker } : req.worker === false ? { worker: false as const } : {};
+      sceneObject = await octosortScene(group, { ...(req.mode === 'scene' ? { material: positionSceneMaterial(req.alpha) } : {}), raster, ...worker });
+      if (i === 0) buildMs = performance.now() - t0;
+      rasterShots[raster] = shoot(sceneObject);
+      if (i === 0) shots = rasterShots[raster];
+    }
+  } else {
+    if (req.mode === 'objects') perMesh = await Promise.all(meshes.map((m) => octosort(m)));
+    buildMs = performance.now() - t0;
+    shots = shoot(null);
   }
   const ext = gl.getExtension('WEBGL_clip_cull_distance');
   const result: SceneCheckResult = {
     shots,
+    rasterShots,
     glError: gl.getError(),
     clipEnabled: ext ? [0, 1, 2].map((i) => gl.isEnabled(ext.CLIP_DISTANCE0_WEBGL + i)) : null,
     elementBufferAfter: gl.getParameter(gl.ELEMENT_ARRAY_BUFFER_BINDING) !== null,

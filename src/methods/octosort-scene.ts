@@ -145,6 +145,10 @@ export class SceneOctosortMethod implements TransparencyMethod {
       p.use();
       setShadingUniforms(p, frame, { modelView: IDENTITY });
       gl.uniformMatrix4fv(p.loc('uObjectModelView'), false, mv);
+      // octosort-piece.frag's piece test is behind uPieceTest, which is 0 until set (method
+      // octosort sets it per frame); without it the camera's cell drew every piece as its whole
+      // source triangle (21% of the assembly's inside view off peel). Plain cells always test.
+      if (this.pieces && p === this.clippedProgram) p.int('uPieceTest', 1);
     };
     entry.vao.bind();
     counters.drawCalls += entry.drawer.draw(plan, { rayTest, beforePlain: use(this.plainProgram), beforeClipped: use(this.clippedProgram) });

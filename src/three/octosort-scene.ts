@@ -1,11 +1,13 @@
-import { BufferAttribute, BufferGeometry, Mesh, Vector4, type Camera, type Group, type Material, type Object3D, type ShaderMaterial, type WebGLRenderer } from 'three';
+import { BufferAttribute, BufferGeometry, InterleavedBuffer, InterleavedBufferAttribute, Mesh, Vector4, type Camera, type Group, type Material, type Object3D, type ShaderMaterial, type WebGLRenderer } from 'three';
 import { ObjectView } from '../core/object-view';
 import type { SceneTree, SplitRule } from '../core/scene-tree/build';
 import type { SceneBuildStage } from '../core/scene-tree/build';
+import { scenePieceLayout, type ScenePieceLayout } from '../core/scene-tree/pieces';
 import type { SceneTreeObject } from '../core/scene-tree/world-geometry';
 import type { SplitMode } from '../core/split/index';
 import type { OctosortFeatureOptions } from '../webgl/features';
 import { SceneDrawer } from '../webgl/scene-drawer';
+import { SCENE_PIECE_VERTEX_LAYOUT, scenePieceVertexData } from '../webgl/scene-pieces';
 import type { OctosortWorker } from '../worker/client';
 import { mainThreadSceneBuilder, workerSceneBuilder, type SceneTreeBuilder } from '../worker/scene-builder';
 import { createDefaultWorker } from './default-worker';
@@ -24,9 +26,19 @@ export interface OctosortSceneOptions extends OctosortFeatureOptions {
    * prelude (shaders/scene-prelude.*.glsl: `position`/`normal` in each mesh's model space,
    * `octosortObjectIndex()`, `octosortClipPosition()`, `octosortModelView[]` in the vertex
    * stage, `octosortObjectId` and `octosortColor[]` in the fragment stage). By default a
-   * basic one: each mesh's material.color and opacity, unlit.
+   * basic one: each mesh's material.color and opacity, unlit. With raster 'neutral' the
+   * piece test is added to it as the octant clipping is (nothing to write for it; see raster).
    */
   readonly material?: ShaderMaterial;
+  /**
+   * How the cut scene is rasterised, as octosort:scope=scene's option of that name: 'neutral'
+   * (default) draws every piece of a cut triangle as its whole source triangle with an exact
+   * per-fragment edge test (octosort/webgl's scenePieceVertexData and piece chunks, added to the
+   * material by the adapter), so the coverage is the uncut meshes' exactly (no seams or double
+   * blends along the cuts); 'retess' draws the cut triangles as they are (fewer vertex bytes,
+   * no per-fragment test, but rasterised edges along every cut).
+   */
+  readonly raster?: 'neutral' | 'retess';
   /** Where the tree is built: an OctosortWorker of yours, false for this thread, or by default one shared module worker. */
   readonly worker?: OctosortWorker | false;
   /** The tree's leaf size, split rule and preprocessing (SceneTreeOptions). */
@@ -76,6 +88,10 @@ let sharedBuilder: SceneTreeBuilder | null = null;
  * model-space position and normal); all meshes' materials must agree on transparent,
  * blending, premultipliedAlpha, depthTest, depthWrite and side (one draw state for the
  * scene). At most 48 meshes. Perspective cameras only.
+ *
+ * Raster-neutral by default (option raster): the cut pieces are drawn as their meshes'
+ * source triangles with octosort/webgl's piece test, so the coverage is exactly that of the
+ * meshes drawn uncut; the adapter adds the piece attributes and chunks to the material.
  */
 export class OctosortScene {
   /** Resolves once the scene draws (the tree built); rejects with the build's error (the meshes stay as they were). */
@@ -86,6 +102,9 @@ export class OctosortScene {
   readonly meshes: readonly Mesh[];
   readonly frame: OctosortSceneFrameInfo = { cellsDrawn: 0, clippedCells: 0, triangles: 0, calls: 0 };
   private tree: SceneTree | null = null;
+  /** raster 'neutral': the piece stream's layout (the vertex data and the drawer's index data share it). */
+  private pieceLayout: ScenePieceLayout | undefined;
+  private readonly pieces: boolean;
   private drawer: SceneDrawer | null = null;
   private readonly uniforms: SceneUniforms;
   private readonly matrices: Float32Array[];
@@ -115,6 +134,9 @@ export class OctosortScene {
     }
     const margin = options.clipMarginPx ?? 0.25;
     if (!(margin >= 0) || !Number.isFinite(margin)) throw new OctosortThreeError(`${this.label}: clipMarginPx=${margin} is not a number >= 0`);
+    const raster = options.raster ?? 'neutral';
+    if (raster !== 'neutral' && raster !== 'retess') throw new OctosortThreeError(`${this.label}: raster '${String(raster)}' must be 'neutral' or 'retess'`);
+    this.pieces = raster === 'neutral';
     this.meshes = meshes;
     this.features = { ...(options.clip ? { clip: options.clip } : {}), ...(options.multiDraw ? { multiDraw: options.multiDraw } : {}) };
     group.updateMatrixWorld(true);
@@ -122,7 +144,7 @@ export class OctosortScene {
     this.uniforms = sceneUniforms(meshes.length);
     this.ownMaterial = !options.material;
     const material = options.material ?? basicSceneMaterial(first);
-    makeSceneMaterial(material, this.uniforms, meshes.length, (r) => featuresOf(r, this.features), this.features, this.label);
+    makeSceneMaterial(material, this.uniforms, meshes.length, this.pieces, (r) => featuresOf(r, this.features), this.features, this.label);
     this.object = new Mesh(new BufferGeometry(), material);
     this.object.name = 'octosort scene';
     const builder = options.worker === false ? mainThreadSceneBuilder
@@ -153,10 +175,25 @@ export class OctosortScene {
   private attach(tree: SceneTree): void {
     this.tree = tree;
     const g = this.object.geometry;
-    g.setAttribute('position', new BufferAttribute(tree.modelPositions, 3));
-    g.setAttribute('normal', new BufferAttribute(tree.normals, 3));
-    g.setAttribute('octosortWorld', new BufferAttribute(tree.positions, 3));
-    g.setAttribute('octosortObject', new BufferAttribute(Float32Array.from(tree.objectIds), 1));
+    if (this.pieces) {
+      // One interleaved buffer in octosort/webgl's piece layout (the method's vertex buffer).
+      const layout = (this.pieceLayout = scenePieceLayout(tree));
+      const L = SCENE_PIECE_VERTEX_LAYOUT;
+      const data = new InterleavedBuffer(scenePieceVertexData(tree, layout), L.floats);
+      const at = (size: number, offset: number) => new InterleavedBufferAttribute(data, size, offset);
+      g.setAttribute('position', at(3, L.position));
+      g.setAttribute('normal', at(3, L.normal));
+      g.setAttribute('octosortWorld', at(3, L.world));
+      g.setAttribute('octosortObject', at(1, L.object));
+      g.setAttribute('octosortPieceEdge0', at(4, L.edge0));
+      g.setAttribute('octosortPieceEdge1', at(4, L.edge1));
+      g.setAttribute('octosortPieceEdge2', at(4, L.edge2));
+    } else {
+      g.setAttribute('position', new BufferAttribute(tree.modelPositions, 3));
+      g.setAttribute('normal', new BufferAttribute(tree.normals, 3));
+      g.setAttribute('octosortWorld', new BufferAttribute(tree.positions, 3));
+      g.setAttribute('octosortObject', new BufferAttribute(Float32Array.from(tree.objectIds), 1));
+    }
     g.setDrawRange(0, 0);
     const obj = this.object;
     // The scene's vertices are in each mesh's space and the world: the object itself is never moved.
@@ -215,7 +252,10 @@ export class OctosortScene {
   private makeDrawer(renderer: WebGLRenderer, tree: SceneTree): void {
     this.releaseDrawer();
     const gl = renderer.getContext() as WebGL2RenderingContext;
-    const drawer = new SceneDrawer(gl, tree, { ...this.features, clipMarginPx: this.options.clipMarginPx ?? 0.25, label: this.label });
+    const drawer = new SceneDrawer(gl, tree, {
+      ...this.features, clipMarginPx: this.options.clipMarginPx ?? 0.25, label: this.label,
+      raster: this.pieces ? 'neutral' : 'retess', ...(this.pieceLayout ? { pieceLayout: this.pieceLayout } : {}),
+    });
     const restore = () => drawer.restore();
     renderer.domElement.addEventListener('webglcontextrestored', restore);
     this.drawer = drawer;

@@ -1,5 +1,6 @@
 import { GLSL3, ShaderMaterial, type Material, type WebGLProgramParametersWithUniforms, type WebGLRenderer } from 'three';
 import { OCTOSORT_FRAGMENT_CHUNK, OCTOSORT_VERTEX_CHUNK } from '../webgl/chunks';
+import { OCTOSORT_PIECE_FRAGMENT_CHUNK, OCTOSORT_PIECE_VERTEX_CHUNK } from '../webgl/pieces';
 import type { OctosortFeatureOptions, OctosortFeatures } from '../webgl/features';
 import { OctosortThreeError } from './errors';
 import { renameMain, USER_MAIN } from './shader-inject';
@@ -46,25 +47,34 @@ export function basicSceneMaterial(like: Material): ShaderMaterial {
  * for meshes) in one that sets the object id for the fragment stage, runs it, and then calls
  * octosortVertex with the WORLD position (the scene's orders and clip planes are in world
  * space). The uniforms object is shared with the OctosortScene, which fills it every frame.
+ *
+ * With `pieces` (raster 'neutral') the piece chunks of octosort/webgl go in the same way, as
+ * the method octosort:scope=scene adds them: the vertex main ends with octosortPieceVertex on
+ * the prelude's edge-test attributes, and the fragment main discards what the piece test
+ * rejects before the material's code runs. The material's own shaders need nothing for it.
  */
-export function makeSceneMaterial(m: ShaderMaterial, uniforms: SceneUniforms, objects: number, features: (r: WebGLRenderer) => OctosortFeatures, options: OctosortFeatureOptions, label: string): void {
+export function makeSceneMaterial(m: ShaderMaterial, uniforms: SceneUniforms, objects: number, pieces: boolean, features: (r: WebGLRenderer) => OctosortFeatures, options: OctosortFeatureOptions, label: string): void {
   const x = m as ShaderMaterial & { isRawShaderMaterial?: boolean };
   if (!(m as { isShaderMaterial?: boolean }).isShaderMaterial || x.isRawShaderMaterial) throw new OctosortThreeError(`${label}: the scene's material must be a THREE.ShaderMaterial (three's prefix declares position, projectionMatrix and the output)`);
   if (m.glslVersion !== GLSL3) throw new OctosortThreeError(`${label}: the scene's ShaderMaterial needs glslVersion: THREE.GLSL3 (octosort's chunks are GLSL ES 3.00)`);
   Object.assign(m.uniforms, uniforms);
-  m.defines = { ...m.defines, OCTOSORT_OBJECTS: objects };
+  m.defines = { ...m.defines, OCTOSORT_OBJECTS: objects, ...(pieces ? { OCTOSORT_SCENE_PIECES: 1 } : {}) };
   const own = m.onBeforeCompile;
   m.onBeforeCompile = function (this: Material, shader: WebGLProgramParametersWithUniforms, renderer: WebGLRenderer) {
     own.call(this, shader, renderer);
     const defines = features(renderer).vertexPrelude.split('\n').filter((l) => l.startsWith('#define')).join('\n');
     const vertex = renameMain(shader.vertexShader, 'vertex', label);
     const fragment = renameMain(shader.fragmentShader, 'fragment', label);
-    shader.vertexShader = `${defines}\n${preludeVert}\n${vertex}\n${OCTOSORT_VERTEX_CHUNK}\nvoid main() {\n  octosortObjectId = octosortObjectIndex();\n  ${USER_MAIN}();\n  octosortVertex(octosortWorld, gl_Position);\n}\n`;
-    shader.fragmentShader = `${preludeFrag}\n${fragment}\n${OCTOSORT_FRAGMENT_CHUNK}\nvoid main() {\n  if (!octosortKeepFragment()) discard;\n  ${USER_MAIN}();\n}\n`;
+    const pieceVertex = pieces ? `${OCTOSORT_PIECE_VERTEX_CHUNK}\n` : '';
+    const pieceCall = pieces ? '  octosortPieceVertex(octosortPieceEdge0, octosortPieceEdge1, octosortPieceEdge2);\n' : '';
+    const pieceFragment = pieces ? `${OCTOSORT_PIECE_FRAGMENT_CHUNK}\n` : '';
+    const pieceTest = pieces ? '  if (!octosortPieceKeepsFragment()) discard;\n' : '';
+    shader.vertexShader = `${defines}\n${preludeVert}\n${vertex}\n${OCTOSORT_VERTEX_CHUNK}\n${pieceVertex}void main() {\n  octosortObjectId = octosortObjectIndex();\n  ${USER_MAIN}();\n  octosortVertex(octosortWorld, gl_Position);\n${pieceCall}}\n`;
+    shader.fragmentShader = `${preludeFrag}\n${fragment}\n${OCTOSORT_FRAGMENT_CHUNK}\n${pieceFragment}void main() {\n  if (!octosortKeepFragment()) discard;\n${pieceTest}  ${USER_MAIN}();\n}\n`;
   };
   const key = m.customProgramCacheKey;
   m.customProgramCacheKey = function (this: Material) {
-    return `${key.call(this)}|octosort-scene:${objects}:${options.clip ?? 'auto'}:${options.multiDraw ?? 'auto'}`;
+    return `${key.call(this)}|octosort-scene:${objects}:${pieces ? 'neutral' : 'retess'}:${options.clip ?? 'auto'}:${options.multiDraw ?? 'auto'}`;
   };
   m.extensions = { ...m.extensions, clipCullDistance: options.clip !== 'discard', multiDraw: options.multiDraw !== 'off' };
   m.needsUpdate = true;

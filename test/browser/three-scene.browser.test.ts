@@ -1,6 +1,7 @@
 // octosort/three's OctosortScene (scene scope) in headless Chromium (SwiftShader), three r187,
 // 256x256: the built-in assembly as a THREE.Group of 4 meshes drawn as ONE scene-scale
-// octosort object matches the project's WebGL2 octosort:scope=scene, and is far closer to it
+// octosort object matches the project's WebGL2 octosort:scope=scene with either raster
+// (neutral, the default of both, and retess; one tree for both), and is far closer to it
 // than octosort per mesh (three ordering the meshes by their centres) from inside the housing.
 import type { Page } from 'playwright-core';
 import { beforeAll, describe, expect, it } from 'vitest';
@@ -47,8 +48,8 @@ function shareOver(a: RgbaImage, b: RgbaImage): number {
   return over / n;
 }
 
-async function project(view: ViewSpec, method = 'octosort'): Promise<RgbaImage> {
-  const r: RenderResult = await session().render({ method, ...(method === 'octosort' ? { methodOptions: { scope: 'scene' } } : {}), scene: 'assembly', view, width: SIZE, height: SIZE, alpha: ALPHA, background: 'dark', shading: 'position' });
+async function project(view: ViewSpec, method = 'octosort', raster: 'neutral' | 'retess' = 'neutral'): Promise<RgbaImage> {
+  const r: RenderResult = await session().render({ method, ...(method === 'octosort' ? { methodOptions: { scope: 'scene', ...(raster === 'retess' ? { raster } : {}) } } : {}), scene: 'assembly', view, width: SIZE, height: SIZE, alpha: ALPHA, background: 'dark', shading: 'position' });
   return image(r.pixels);
 }
 
@@ -57,8 +58,10 @@ describe('octosort/three: OctosortScene', () => {
   // Outside (Test path), and inside the housing in the core sphere's box: scope=object is wrong there.
   const views: ViewSpec[] = [testPathViews(24)[5], insideViews(assembly, 4, 3)[1]];
 
-  it('the assembly as one scene object equals the project\'s scope=scene; per-mesh octosort is far worse from inside', async () => {
-    const scene = await sceneCheck({ scene: 'assembly', mode: 'scene', views, size: SIZE, alpha: ALPHA });
+  it('the assembly as one scene object equals the project\'s scope=scene (raster neutral and retess); per-mesh octosort is far worse from inside', async () => {
+    const scene = await sceneCheck({ scene: 'assembly', mode: 'scene', views, size: SIZE, alpha: ALPHA, rasters: ['neutral', 'retess'] });
+    const retess = scene.rasterShots.retess!;
+    expect(scene.rasterShots.neutral).toEqual(scene.shots);
     const objects = await sceneCheck({ scene: 'assembly', mode: 'objects', views, size: SIZE, alpha: ALPHA });
     const figures: string[] = [];
     for (const [i, view] of views.entries()) {
@@ -68,10 +71,15 @@ describe('octosort/three: OctosortScene', () => {
       // Against the exact truth (peel), the adapter holds the project's own level (0.2% outside, 2% inside: octosort-scene.browser.test.ts).
       const peel = await project(view, 'peel');
       const sp = shareOver(peel, image(scene.shots[i].pixels)), op = shareOver(peel, image(objects.shots[i].pixels));
-      figures.push(`view ${i}: scene ${(100 * s).toFixed(4)}%, per mesh ${(100 * o).toFixed(3)}% off the project's scope=scene; against peel scene ${(100 * sp).toFixed(3)}%, per mesh ${(100 * op).toFixed(3)}%`);
+      // raster=retess: the cut triangles as they are, against the project's raster=retess.
+      const truthRetess = await project(view, 'octosort', 'retess');
+      const r = shareOver(truthRetess, image(retess[i].pixels));
+      const nr = shareOver(truth, truthRetess);
+      figures.push(`view ${i}: scene ${(100 * s).toFixed(4)}% (retess ${(100 * r).toFixed(4)}%; the project's neutral vs retess ${(100 * nr).toFixed(4)}%), per mesh ${(100 * o).toFixed(3)}% off the project's scope=scene; against peel scene ${(100 * sp).toFixed(3)}%, per mesh ${(100 * op).toFixed(3)}%, the project's ${(100 * shareOver(peel, truth)).toFixed(3)}%`);
       expect(sp, figures.at(-1)).toBeLessThanOrEqual(i === 0 ? 0.002 : 0.02);
       console.log(figures.at(-1));
       expect(s, figures.at(-1)).toBeLessThanOrEqual(0.001);
+      expect(r, figures.at(-1)).toBeLessThanOrEqual(0.001);
       if (i === 1) {
         expect(o, figures.at(-1)).toBeGreaterThan(0.01);
         expect(o, figures.at(-1)).toBeGreaterThan(10 * Math.max(s, 1e-4));
@@ -82,6 +90,7 @@ describe('octosort/three: OctosortScene', () => {
     expect(scene.shots[0].clippedCells).toBe(0);
     expect(scene.shots[0].calls).toBe(2);
     expect(scene.shots[0].triangles).toBe(scene.sceneTriangles);
+    for (const [i, shot] of retess.entries()) expect({ ...shot, pixels: '' }, `retess view ${i}`).toEqual({ ...scene.shots[i], pixels: '' });
     // Inside: the camera's cell clipped, cells behind the camera culled.
     expect(scene.shots[1].clippedCells).toBeGreaterThanOrEqual(1);
     expect(scene.shots[1].cellsDrawn).toBeLessThan(scene.cells);

@@ -2,7 +2,9 @@
 // changes, what it does to the group once its tree is built (on this thread), and dispose().
 import * as THREE from 'three';
 import { describe, expect, it } from 'vitest';
+import { scenePieceLayout } from '../../src/core/scene-tree/pieces';
 import { MAX_SCENE_MESHES, OctosortScene, octosortScene } from '../../src/three/index';
+import { SCENE_PIECE_VERTEX_LAYOUT } from '../../src/webgl/scene-pieces';
 
 function box(x: number, material?: THREE.Material): THREE.Mesh {
   const m = new THREE.Mesh(new THREE.BoxGeometry(1, 1, 1, 2, 2, 2), material ?? new THREE.MeshBasicMaterial({ color: 0xff0000, transparent: true, opacity: 0.5, depthWrite: false }));
@@ -24,12 +26,28 @@ describe('OctosortScene', () => {
     // No index on three's side: SceneDrawer owns the orders' index buffer; three draws 0 vertices.
     expect(s.object.geometry.index).toBeNull();
     expect(s.object.geometry.drawRange.count).toBe(0);
-    expect(s.object.geometry.getAttribute('octosortObject').count).toBe(s.sceneTree!.vertexCount);
+    // Raster-neutral by default: the piece stream (scenePieceVertexData's layout), edge tests included.
+    const layout = scenePieceLayout(s.sceneTree!);
+    expect(layout.pieceCount).toBeGreaterThan(0);
+    const g = s.object.geometry;
+    expect(g.getAttribute('octosortObject').count).toBe(layout.vertexCount);
+    for (const name of ['position', 'normal', 'octosortWorld', 'octosortObject', 'octosortPieceEdge0', 'octosortPieceEdge1', 'octosortPieceEdge2']) {
+      const a = g.getAttribute(name) as THREE.InterleavedBufferAttribute;
+      expect(a.isInterleavedBufferAttribute, name).toBe(true);
+      expect(a.data.stride, name).toBe(SCENE_PIECE_VERTEX_LAYOUT.floats);
+    }
     expect(s.object.material.defines.OCTOSORT_OBJECTS).toBe(3);
+    expect(s.object.material.defines.OCTOSORT_SCENE_PIECES).toBe(1);
     s.dispose();
     s.dispose();
     expect(group.children).not.toContain(s.object);
     expect(group.children.every((m) => m.visible)).toBe(true);
+    // raster 'retess': the cut triangles' own vertices, no piece attributes or define.
+    const r = await octosortScene(group, { worker: false, leafTriangles: 64, raster: 'retess' });
+    expect(r.object.geometry.getAttribute('octosortObject').count).toBe(r.sceneTree!.vertexCount);
+    expect(r.object.geometry.getAttribute('octosortPieceEdge0')).toBeUndefined();
+    expect(r.object.material.defines.OCTOSORT_SCENE_PIECES).toBeUndefined();
+    r.dispose();
   });
 
   it('refuses what it cannot draw, with the reason, before anything changes', async () => {
@@ -43,6 +61,7 @@ describe('OctosortScene', () => {
     const raw = new THREE.Group();
     raw.add(box(0));
     expect(() => new OctosortScene(raw, { worker: false, material: new THREE.ShaderMaterial() })).toThrow(/needs glslVersion: THREE.GLSL3/);
+    expect(() => new OctosortScene(raw, { worker: false, raster: 'exact' as 'neutral' })).toThrow(/raster 'exact' must be 'neutral' or 'retess'/);
     const bad = new THREE.Group();
     const b = box(0);
     (b.geometry.getAttribute('position').array as Float32Array)[4] = NaN;

@@ -19,3 +19,13 @@ int octosortObjectIndex() {
 vec4 octosortClipPosition() {
     return projectionMatrix * (octosortModelView[octosortObjectIndex()] * vec4(position, 1.0));
 }
+
+// Raster-neutral drawing (OctosortScene's raster 'neutral', the default): the vertex buffer is
+// octosort/webgl's scenePieceVertexData, each cut piece drawn as its SOURCE triangle (the same
+// corners, so the coverage is the uncut scene's) with its three edge tests, which the adapter
+// hands to octosortPieceVertex (OCTOSORT_PIECE_VERTEX_CHUNK) after the material's own main.
+#ifdef OCTOSORT_SCENE_PIECES
+in vec4 octosortPieceEdge0;
+in vec4 octosortPieceEdge1;
+in vec4 octosortPieceEdge2;
+#endif
