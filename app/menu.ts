@@ -86,7 +86,7 @@ export class Menu {
     this.statsContainer = stats.$children;
 
     // The benchmark, and the examples that use only the published package (npm start serves them).
-    for (const [href, text] of [['bench.html', 'Benchmark'], ['examples/three/', 'three.js example'], ['examples/webgl/', 'Raw WebGL2 example']]) {
+    for (const [href, text] of [['bench.html', 'Benchmark'], ['examples/three/', 'three.js example'], ['examples/three-scene/', 'three.js scene example'], ['examples/webgl/', 'Raw WebGL2 example']]) {
       const link = document.createElement('a');
       link.className = 'menu-link';
       link.href = href;
