@@ -14,6 +14,7 @@ import { Program } from '../gl/program';
 import { applyPassState, premultipliedOver } from '../gl/state';
 import shadeGlsl from '../gl/shaders/shade.glsl?raw';
 import sceneVert from '../gl/shaders/scene.vert?raw';
+import pieceClipDistancesGlsl from '../gl/shaders/piece-clip-distances.glsl?raw';
 import colorFrag from '../gl/shaders/color.frag?raw';
 import octosortFrag from '../gl/shaders/octosort.frag?raw';
 import octosortPieceFrag from '../gl/shaders/octosort-piece.frag?raw';
@@ -23,7 +24,7 @@ import { OCTOSORT_FRAGMENT_CHUNK, OCTOSORT_VERTEX_CHUNK } from '../webgl/chunks'
 import { octosortFeatures } from '../webgl/features';
 import { OCTOSORT_PIECE_FRAGMENT_CHUNK, OCTOSORT_PIECE_VERTEX_CHUNK } from '../webgl/pieces';
 import { SCENE_VERTEX_FLOATS, SceneDrawer, sceneVertexData } from '../webgl/scene-drawer';
-import { SCENE_PIECE_VERTEX_LAYOUT, scenePieceVertexData } from '../webgl/scene-pieces';
+import { SCENE_PIECE_VERTEX_LAYOUT, scenePieceEdgeScales, scenePieceVertexData } from '../webgl/scene-pieces';
 import type { GpuMesh } from '../gl/gpu-mesh';
 import { bindTarget } from './mesh-indices';
 import { setShadingUniforms } from './object-uniforms';
@@ -87,23 +88,27 @@ export class SceneOctosortMethod implements TransparencyMethod {
 
   /** raster=neutral: the cut scene drawn as pieces of its source triangles (scenePieceVertexData). */
   private readonly pieces: boolean;
+  /** Option pieceClip with raster=neutral, where clip distances exist: each source clipped to its piece (SceneDrawer pieceClip). */
+  private readonly pieceClip: boolean;
 
   constructor(private readonly ctx: GlContext, private readonly options: OctosortOptions) {
     const features = octosortFeatures(ctx.gl, { clip: options.clip, multiDraw: options.multiDraw });
     this.pieces = options.raster === 'neutral';
+    this.pieceClip = this.pieces && options.pieceClip && features.clipDistance0 !== null;
     const defines = [`#define OCTOSORT_SCENE_OBJECTS ${MAX_SCENE_OBJECTS}`, ...(this.pieces ? ['#define OCTOSORT_SCENE_PIECES 1'] : [])];
     // The piece chunks (octosort/webgl) beside the scene's own stages, as an app would add them.
-    const pieceVertex = this.pieces ? `${OCTOSORT_PIECE_VERTEX_CHUNK}\n` : '';
+    const pieceVertex = this.pieces ? `${OCTOSORT_PIECE_VERTEX_CHUNK}\n${pieceClipDistancesGlsl}\n` : '';
     const pieceFragment = this.pieces ? `${OCTOSORT_PIECE_FRAGMENT_CHUNK}\n` : '';
     const fragmentPlain = `${shadeFragmentGlsl}\n${pieceFragment}${this.pieces ? scenePieceFrag : colorFrag}`;
-    this.plainProgram = new Program(ctx, 'octosort:scene:plain', { vertex: `${shadeGlsl}\n${pieceVertex}${sceneVert}`, fragment: fragmentPlain, defines });
+    this.plainProgram = new Program(ctx, 'octosort:scene:plain', { vertex: `${this.pieceClip ? `${features.vertexPrelude}\n` : ''}${shadeGlsl}\n${pieceVertex}${sceneVert}`, fragment: fragmentPlain, defines });
     const vertex = `${features.vertexPrelude}\n#define OCTOSORT_SCENE_CLIPPED 1\n${shadeGlsl}\n${OCTOSORT_VERTEX_CHUNK}\n${pieceVertex}${sceneVert}`;
     const fragment = `${shadeFragmentGlsl}\nprecision highp int;\n${OCTOSORT_FRAGMENT_CHUNK}\n${pieceFragment}${this.pieces ? octosortPieceFrag : octosortFrag}`;
     this.clippedProgram = new Program(ctx, 'octosort:scene:clipped', { vertex, fragment, defines });
   }
 
   get byteLength(): number {
-    return (this.entry ? this.entry.drawer.byteLength + this.entry.vertices.byteLength : 0) + (this.fallback?.byteLength ?? 0);
+    const e = this.entry;
+    return (e ? e.drawer.byteLength + e.vertices.byteLength + (e.edgeScales?.byteLength ?? 0) : 0) + (this.fallback?.byteLength ?? 0);
   }
 
   /** Where the partition stands (sceneBuild=worker: building, ready, or failed and why). */
@@ -141,9 +146,11 @@ export class SceneOctosortMethod implements TransparencyMethod {
     for (let k = 0; k < entry.set.size; k++) mv.set(this.view.update(entry.set.matrix(k), frame.view, frame.projection).modelView, k * 16);
     const plan = entry.drawer.plan({ viewMatrix: frame.view, projectionMatrix: frame.projection, viewport: this.viewport });
     const rayTest = frame.shading !== 'count' || this.options.countKeepsRayTest;
+    const skipPieceTest = frame.shading === 'count' && !this.options.countKeepsPieceTest ? 1 : 0;
     const use = (p: Program) => () => {
       p.use();
       setShadingUniforms(p, frame, { modelView: IDENTITY });
+      if (this.pieces) p.int('uSkipPieceTest', skipPieceTest);
       gl.uniformMatrix4fv(p.loc('uObjectModelView'), false, mv);
     };
     entry.vao.bind();
@@ -223,12 +230,13 @@ export class SceneOctosortMethod implements TransparencyMethod {
       clip: this.options.clip, multiDraw: this.options.multiDraw,
       culling: { cullByBounds: this.options.cullByBounds, cullByFrustum: this.options.cullByFrustum, rangeLimit: this.options.rangeLimit },
       clipMarginPx: this.options.clipMarginPx, plainSinglePass: this.options.plainSinglePass, outside: this.options.outside !== 'off',
-      raster: this.pieces ? 'neutral' : 'retess', pieceLayout,
+      raster: this.pieces ? 'neutral' : 'retess', pieceLayout, pieceClip: this.pieceClip,
     });
     const vertices = new GpuBuffer(this.ctx, 'octosort:scene:vertices', 'vertex', pieceLayout ? scenePieceVertexData(tree, pieceLayout) : sceneVertexData(tree));
-    const vao = new SceneVertexArray(this.ctx, vertices, this.pieces);
+    const edgeScales = pieceLayout && this.pieceClip ? new GpuBuffer(this.ctx, 'octosort:scene:edge-scales', 'vertex', scenePieceEdgeScales(tree, pieceLayout)) : null;
+    const vao = new SceneVertexArray(this.ctx, vertices, this.pieces, edgeScales);
     const restorable = this.ctx.track({ label: 'octosort:scene:indices', get byteLength() { return drawer.byteLength; }, restore: () => drawer.restore() });
-    return { set, drawer, vertices, vao, restorable, modelViews: new Float32Array(16 * set.size) };
+    return { set, drawer, vertices, edgeScales, vao, restorable, modelViews: new Float32Array(16 * set.size) };
   }
 
   /** Drops the partition (and any build in flight): the next frame starts over. */
@@ -246,6 +254,7 @@ export class SceneOctosortMethod implements TransparencyMethod {
     this.ctx.untrack(e.restorable);
     e.vao.dispose();
     e.vertices.dispose();
+    e.edgeScales?.dispose();
   }
 
   dispose(): void {
@@ -262,18 +271,20 @@ interface SceneEntry {
   readonly set: SceneSet;
   readonly drawer: SceneDrawer;
   readonly vertices: GpuBuffer;
+  /** pieceClip: scenePieceEdgeScales at location 7, else null. */
+  readonly edgeScales: GpuBuffer | null;
   readonly vao: SceneVertexArray;
   readonly restorable: Restorable;
   readonly modelViews: Float32Array;
 }
 
-/** The vertex array over sceneVertexData's layout (locations 0-3 as in scene.vert), or scenePieceVertexData's (0-6). */
+/** The vertex array over sceneVertexData's layout (locations 0-3 as in scene.vert), or scenePieceVertexData's (0-6; with pieceClip, scenePieceEdgeScales at 7). */
 class SceneVertexArray implements Restorable {
   vao!: WebGLVertexArrayObject;
   readonly label = 'octosort:scene:vao';
   readonly byteLength = 0;
 
-  constructor(private readonly ctx: GlContext, private readonly vertices: GpuBuffer, private readonly pieces: boolean) {
+  constructor(private readonly ctx: GlContext, private readonly vertices: GpuBuffer, private readonly pieces: boolean, private readonly edgeScales: GpuBuffer | null) {
     this.restore();
     ctx.track(this);
   }
@@ -294,6 +305,11 @@ class SceneVertexArray implements Restorable {
       gl.vertexAttribPointer(location, size, gl.FLOAT, false, stride, offset);
       offset += size * 4;
     });
+    if (this.edgeScales) {
+      gl.bindBuffer(gl.ARRAY_BUFFER, this.edgeScales.buffer);
+      gl.enableVertexAttribArray(7);
+      gl.vertexAttribPointer(7, 3, gl.FLOAT, false, 12, 0);
+    }
     gl.bindVertexArray(null);
     gl.bindBuffer(gl.ARRAY_BUFFER, null);
   }

@@ -1,5 +1,6 @@
 import type { Mesh } from '../core/mesh';
 import { splitPiecesGeometry, type SplitPieces } from '../core/split/piece-clip';
+import { pieceEdgeScales } from '../core/split/piece-edge-scales';
 import { interleavePieceVertices, pieceMeshOrders, piecesOf, PIECE_VERTEX_LAYOUT } from '../core/split/piece-stream';
 import type { GlContext, Restorable } from '../gl/context';
 import { GpuBuffer } from '../gl/buffer';
@@ -7,6 +8,7 @@ import { ATTRIB } from '../gl/program';
 import shadeGlsl from '../gl/shaders/shade.glsl?raw';
 import shadeFragmentGlsl from '../gl/shaders/shade-fragment.glsl?raw';
 import pieceVert from '../gl/shaders/octosort-piece.vert?raw';
+import pieceClipDistancesGlsl from '../gl/shaders/piece-clip-distances.glsl?raw';
 import pieceFrag from '../gl/shaders/octosort-piece.frag?raw';
 import { OCTOSORT_FRAGMENT_CHUNK, OCTOSORT_VERTEX_CHUNK } from '../webgl/chunks';
 import { OCTOSORT_PIECE_FRAGMENT_CHUNK, OCTOSORT_PIECE_VERTEX_CHUNK } from '../webgl/pieces';
@@ -18,7 +20,7 @@ import { OCTOSORT_PIECE_FRAGMENT_CHUNK, OCTOSORT_PIECE_VERTEX_CHUNK } from '../w
 /** The octosort program with the piece test, from the same chunks an app includes. */
 export function pieceProgramSource(vertexPrelude: string): { vertex: string; fragment: string } {
   return {
-    vertex: `${vertexPrelude}\n${shadeGlsl}\n${OCTOSORT_VERTEX_CHUNK}\n${OCTOSORT_PIECE_VERTEX_CHUNK}\n${pieceVert}`,
+    vertex: `${vertexPrelude}\n${shadeGlsl}\n${OCTOSORT_VERTEX_CHUNK}\n${OCTOSORT_PIECE_VERTEX_CHUNK}\n${pieceClipDistancesGlsl}\n${pieceVert}`,
     fragment: `${shadeFragmentGlsl}\nprecision highp int;\n${OCTOSORT_FRAGMENT_CHUNK}\n${OCTOSORT_PIECE_FRAGMENT_CHUNK}\n${pieceFrag}`,
   };
 }
@@ -91,31 +93,4 @@ export class PieceVertices implements Restorable {
     this.edgeScales?.dispose();
     this.ctx.untrack(this);
   }
-}
-
-/**
- * For option pieceClip: per piece vertex (3 per piece, the same value on each), the length
- * of each edge test's gradient in model space, |g| with g in the source's plane, g·(B - A) =
- * a and g·(C - A) = b for the test a u + b v + c. The vertex shader turns the on-screen margin
- * (model units per clip w) into the test's own units with it. 0 for a source-boundary edge
- * (the test (0, 0, 1): never clipped).
- */
-export function pieceEdgeScales(original: Pick<Mesh, 'positions' | 'indices'>, source: Uint32Array, planes: Float32Array): Float32Array {
-  const p = original.positions, ix = original.indices, out = new Float32Array(source.length * 9);
-  for (let q = 0; q < source.length; q++) {
-    const t = source[q], A = ix[t * 3] * 3, B = ix[t * 3 + 1] * 3, C = ix[t * 3 + 2] * 3;
-    const e1 = [p[B] - p[A], p[B + 1] - p[A + 1], p[B + 2] - p[A + 2]];
-    const e2 = [p[C] - p[A], p[C + 1] - p[A + 1], p[C + 2] - p[A + 2]];
-    const g11 = e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2];
-    const g12 = e1[0] * e2[0] + e1[1] * e2[1] + e1[2] * e2[2];
-    const g22 = e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2];
-    const det = g11 * g22 - g12 * g12;
-    for (let i = 0; i < 3; i++) {
-      const a = planes[q * 12 + i * 4], b = planes[q * 12 + i * 4 + 1];
-      // |g|^2 = (a, b) G^-1 (a, b)^T with G the Gram matrix of (B - A, C - A).
-      const s = det > 0 ? Math.sqrt(Math.max(0, (a * a * g22 - 2 * a * b * g12 + b * b * g11) / det)) : 0;
-      for (let k = 0; k < 3; k++) out[q * 9 + k * 3 + i] = s;
-    }
-  }
-  return out;
 }

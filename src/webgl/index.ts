@@ -16,4 +16,4 @@ export type { MultiDrawExtension, OctosortFeatureOptions, OctosortFeatures } fro
 export { OctosortFeatureError, octosortFeatures } from './features';
 export type { SceneDrawOptions, SceneDrawerOptions, SceneDrawView } from './scene-drawer';
 export { SCENE_VERTEX_FLOATS, SceneDrawPlan, SceneDrawer, sceneVertexData } from './scene-drawer';
-export { SCENE_PIECE_VERTEX_LAYOUT, scenePieceVertexData } from './scene-pieces';
+export { SCENE_PIECE_VERTEX_LAYOUT, scenePieceEdgeScales, scenePieceVertexData } from './scene-pieces';

@@ -31,6 +31,16 @@ export interface SceneDrawerOptions extends OctosortFeatureOptions {
   readonly raster?: 'neutral' | 'retess';
   /** raster 'neutral': the piece stream's layout (core scenePieceLayout), when the app has made it for scenePieceVertexData already. */
   readonly pieceLayout?: ScenePieceLayout;
+  /**
+   * raster 'neutral' only (experimental, default false): clip each source triangle to its
+   * piece plus a band of clipMarginPx with CLIP_DISTANCE3..5 (0..2 are the octant planes), so
+   * a cut source is no longer rasterised whole once per piece; the piece test still decides
+   * in the band. Needs WEBGL_clip_cull_distance (without it the drawer draws as without the
+   * option), the app's vertex shader writing gl_ClipDistance[3..5] (scene.vert's
+   * octosortPieceClipDistances) from scenePieceEdgeScales and the uniform
+   * `uPieceMarginPerW`, which the drawer sets.
+   */
+  readonly pieceClip?: boolean;
   readonly label?: string;
 }
 
@@ -100,6 +110,8 @@ export class SceneDrawer {
   private counts: Int32Array;
   private offsets: Int32Array;
   private disposed = false;
+  private readonly pieceClipWanted: boolean;
+  private readonly pieceMarginLocations = new WeakMap<WebGLProgram, WebGLUniformLocation | null>();
 
   constructor(private readonly gl: WebGL2RenderingContext, readonly tree: SceneTree, private readonly options: SceneDrawerOptions = {}) {
     this.triangleCount = tree.triangleCount;
@@ -111,6 +123,8 @@ export class SceneDrawer {
     this.features = octosortFeatures(gl, options);
     const raster = options.raster ?? 'retess';
     if (raster !== 'neutral' && raster !== 'retess') throw new RangeError(`${this.label}: raster '${String(raster)}' must be neutral or retess`);
+    this.pieceClipWanted = options.pieceClip ?? false;
+    if (this.pieceClipWanted && raster !== 'neutral') throw new RangeError(`${this.label}: pieceClip needs raster 'neutral'`);
     this.data = raster === 'neutral' ? scenePieceOrderIndices(tree, options.pieceLayout) : sceneOrderIndices(tree);
     this.indexBytes = this.data.BYTES_PER_ELEMENT as 2 | 4;
     this.indexType = this.indexBytes === 4 ? gl.UNSIGNED_INT : gl.UNSIGNED_SHORT;
@@ -133,13 +147,19 @@ export class SceneDrawer {
     return this.features.vertexPrelude;
   }
 
+  /** Whether draws clip each source to its piece (option pieceClip and the extension exists). */
+  get pieceClip(): boolean {
+    return this.pieceClipWanted && this.features.clipDistance0 !== null;
+  }
+
   /** Plans a frame: cells back to front, culled, each cell's passes. Allocates nothing; the plan is reused. */
   plan(view: SceneDrawView): SceneDrawPlan {
     const out = this.current;
     const v: ObjectView = out.clip.view.update(IDENTITY, view.viewMatrix, view.projectionMatrix);
     planScene(this.tree, { camera: v.cameraModel, viewProjection: v.mvp, options: this.planOptions, plainSinglePass: this.plainSinglePass, outside: this.options.outside ?? true }, out.scene);
     out.clip.clipped = out.scene.clippedCells > 0;
-    if (out.clip.clipped) {
+    // pieceClip pushes its clip distances out by the same on-screen margin, in plain cells too.
+    if (out.clip.clipped || this.pieceClip) {
       const vp = view.viewport;
       out.clip.clipMarginPerW = windowToRayMatrix(v.modelView, view.projectionMatrix, vp[2], vp[3], this.clipMarginPx, out.clip.windowToRay, vp[0], vp[1]);
     }
@@ -155,6 +175,15 @@ export class SceneDrawer {
     const previousElements = gl.getParameter(gl.ELEMENT_ARRAY_BUFFER_BINDING) as WebGLBuffer | null;
     gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, this.buffer);
     let calls = 0;
+    // pieceClip: CLIP_DISTANCE3..5 on for the whole draw, each put back as the app had it.
+    const piece0 = this.pieceClip ? (this.features.clipDistance0 as number) + 3 : -1;
+    let pieceWasEnabled = 0;
+    if (piece0 >= 0) {
+      for (let i = 0; i < 3; i++) {
+        if (gl.isEnabled(piece0 + i)) pieceWasEnabled |= 1 << i;
+        else gl.enable(piece0 + i);
+      }
+    }
     try {
       let i = 0;
       while (i < s.count) {
@@ -174,10 +203,11 @@ export class SceneDrawer {
           n++;
         }
         options.beforePlain?.();
-        calls += this.drawPlainRun(n);
+        calls += this.drawPlainRun(n, plan);
       }
     } finally {
       gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, previousElements);
+      if (piece0 >= 0) for (let i = 0; i < 3; i++) if (!(pieceWasEnabled & (1 << i))) gl.disable(piece0 + i);
     }
     return calls;
   }
@@ -189,11 +219,23 @@ export class SceneDrawer {
     return p;
   }
 
-  private drawPlainRun(n: number): number {
+  /** pieceClip: the margin uniform of the program in use (its clip distances need it in plain and clipped cells). */
+  private setPieceMargin(program: WebGLProgram, plan: SceneDrawPlan): void {
+    if (!this.pieceClip) return;
+    let loc = this.pieceMarginLocations.get(program);
+    if (loc === undefined) {
+      loc = this.gl.getUniformLocation(program, 'uPieceMarginPerW');
+      this.pieceMarginLocations.set(program, loc);
+    }
+    if (loc) this.gl.uniform1f(loc, plan.clip.clipMarginPerW);
+  }
+
+  private drawPlainRun(n: number, plan: SceneDrawPlan): number {
     const gl = this.gl;
     const program = gl.getParameter(gl.CURRENT_PROGRAM) as WebGLProgram | null;
     if (!program) throw new Error(`${this.label}: draw needs the app's program in use (gl.useProgram)`);
     const loc = this.locations.of(gl, program);
+    this.setPieceMargin(program, plan);
     if (loc.rayTest) gl.uniform1i(loc.rayTest, 0);
     const multi = this.features.multiDrawExtension;
     if (multi && n > 1) {
@@ -209,6 +251,7 @@ export class SceneDrawer {
     const program = gl.getParameter(gl.CURRENT_PROGRAM) as WebGLProgram | null;
     if (!program) throw new Error(`${this.label}: draw needs the app's program in use (gl.useProgram)`);
     const loc = this.locations.of(gl, program);
+    this.setPieceMargin(program, plan);
     const cellPlan: PassPlan = plan.scene.plans[cell];
     const c = this.tree.cells[cell];
     // PassDraws lays a plan's passes out from a base offset: the cell's block.
