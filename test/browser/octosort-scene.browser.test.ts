@@ -135,4 +135,39 @@ describe('octosort:scope=scene drawn raster-neutrally: fragment counts equal the
       expect(session().errors).toEqual([]);
     });
   }
+
+  // pieceClip: each source clipped to its piece plus a band of clipMarginPx (clip distances
+  // 3..5), the piece test deciding in the band. Images: count shading equals `none`'s pixel for
+  // pixel (coverage unchanged). Cost: count shading with the piece test skipped
+  // (countKeepsPieceTest=false) counts every fragment rasterised; its excess over `none`
+  // must shrink to under half (measured over these views at 256x256, SwiftShader: default
+  // 1.113x -> 1.013x, assembly 1.518x -> 1.033x; docs/notes/issue-15.md has more views).
+  for (const [scene, views] of [
+    ['default', (): ViewSpec[] => [testPathViews(24)[9], { kind: 'look', eye: [-2.0, 0.1, 2.3], target: [-1.2, -0.2, 1.5] }]],
+    ['assembly', (): ViewSpec[] => [testPathViews(24)[5], insideViews(assembly, 4, 3)[3]]],
+  ] as const) {
+    it(`${scene}: pieceClip counts none's fragments pixel for pixel and rasterises far fewer`, async () => {
+      let none = 0, whole = 0, clipped = 0, below = 0;
+      const sum = (a: Uint8Array): number => a.reduce((n, x) => n + x, 0);
+      for (const view of views()) {
+        const opts = { scope: 'scene', countKeepsRayTest: true };
+        const plain = await counts(scene, view, 'none', {});
+        const kept = await counts(scene, view, 'octosort', { ...opts, pieceClip: true });
+        expect(differing(plain, kept), `${scene} ${formatViewSpec(view)}`).toBe(0);
+        const all = await counts(scene, view, 'octosort', { ...opts, countKeepsPieceTest: false });
+        const clip = await counts(scene, view, 'octosort', { ...opts, countKeepsPieceTest: false, pieceClip: true });
+        expect(all.reduce((m, c) => Math.max(m, c), 0)).toBeLessThan(255);
+        for (let i = 0; i < plain.length; i++) if (clip[i] < plain[i]) below++;
+        none += sum(plain);
+        whole += sum(all);
+        clipped += sum(clip);
+      }
+      const cost = `${scene}: without pieceClip ${(whole / none).toFixed(3)}x none, with ${(clipped / none).toFixed(3)}x`;
+      // Without the clip every piece rasterises its whole source (fails if uSkipPieceTest is not applied: equal sums).
+      expect(whole, cost).toBeGreaterThan(1.04 * none);
+      expect(below, cost).toBe(0);
+      expect(clipped - none, cost).toBeLessThan((whole - none) / 2);
+      expect(session().errors).toEqual([]);
+    });
+  }
 });
