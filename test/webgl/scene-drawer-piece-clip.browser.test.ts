@@ -1,0 +1,102 @@
+// SceneDrawer's pieceClip (octosort/webgl) leaves the app's GL state as it found it: the
+// clip-distance enables CLIP_DISTANCE3..5 it turns on for the draw are off again afterwards,
+// one the app had switched on stays on, the element buffer binding is the app's, also when a
+// clipped cell's draw throws (a program without the octosort chunks). pieceClip without
+// raster 'neutral' is a clear error. (The images and counts: test/browser/octosort-scene.)
+import { describe, expect, it } from 'vitest';
+import { mat4 } from 'gl-matrix';
+import { useRenderPage } from '../support/browser';
+
+interface Report {
+  extension: boolean;
+  pieceClip: boolean;
+  pieces: number;
+  calls: number;
+  afterPlain: boolean[];
+  appKept: boolean[];
+  afterError: boolean[];
+  errorMessage: string;
+  elementsKept: boolean;
+  glError: number;
+  retessError: string;
+}
+
+const SCRIPT = `async (m) => {
+  const core = await import('/src/index.ts');
+  const webgl = await import('/src/webgl/index.ts');
+  const canvas = document.createElement('canvas');
+  canvas.width = 32; canvas.height = 32;
+  const gl = canvas.getContext('webgl2', { antialias: false });
+  const ext = gl.getExtension('WEBGL_clip_cull_distance');
+  const box = (c, h) => {
+    const p = [];
+    for (let i = 0; i < 8; i++) p.push(c[0] + (i & 1 ? h : -h), c[1] + (i & 2 ? h : -h), c[2] + (i & 4 ? h : -h));
+    const positions = new Float32Array(p);
+    const indices = new Uint32Array([0,2,1, 1,2,3, 4,5,6, 5,7,6, 0,1,4, 1,5,4, 2,6,3, 3,6,7, 0,4,2, 2,4,6, 1,3,5, 3,7,5]);
+    return { positions, indices, normals: core.computeVertexNormals(positions, indices) };
+  };
+  const I = [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1];
+  // Two interpenetrating boxes: the intersection cut makes pieces.
+  const tree = core.buildSceneTree([{ mesh: box([0, 0, 0], 1), modelMatrix: I }, { mesh: box([0.7, 0.5, 0.3], 0.8), modelMatrix: I }], { leafTriangles: 16 });
+  const layout = core.scenePieceLayout(tree);
+  const drawer = new webgl.SceneDrawer(gl, tree, { raster: 'neutral', pieceLayout: layout, pieceClip: true });
+  const bare = (() => {
+    const p = gl.createProgram();
+    for (const [t, s] of [[gl.VERTEX_SHADER, '#version 300 es\\nlayout(location=0) in vec3 aPosition; void main() { gl_Position = vec4(aPosition * 0.1, 1.0); }'],
+      [gl.FRAGMENT_SHADER, '#version 300 es\\nprecision highp float; out vec4 o; void main() { o = vec4(1.0); }']]) {
+      const sh = gl.createShader(t); gl.shaderSource(sh, s); gl.compileShader(sh); gl.attachShader(p, sh);
+    }
+    gl.linkProgram(p);
+    return p;
+  })();
+  const vao = gl.createVertexArray();
+  gl.bindVertexArray(vao);
+  const vb = gl.createBuffer();
+  gl.bindBuffer(gl.ARRAY_BUFFER, vb);
+  gl.bufferData(gl.ARRAY_BUFFER, webgl.scenePieceVertexData(tree, layout), gl.STATIC_DRAW);
+  gl.enableVertexAttribArray(0);
+  gl.vertexAttribPointer(0, 3, gl.FLOAT, false, webgl.SCENE_PIECE_VERTEX_LAYOUT.floats * 4, 0);
+  const appElements = gl.createBuffer();
+  gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, appElements);
+  gl.useProgram(bare);
+  const c0 = ext ? ext.CLIP_DISTANCE0_WEBGL : 0;
+  const enables = () => ext ? [3, 4, 5].map((i) => gl.isEnabled(c0 + i)) : [];
+  const frame = (viewMatrix) => ({ viewMatrix: new Float32Array(viewMatrix), projectionMatrix: new Float32Array(m.projection), viewport: new Int32Array([0, 0, 32, 32]) });
+  const plan = drawer.plan(frame(m.outside));
+  const calls = drawer.draw(plan);
+  const afterPlain = enables();
+  let appKept = [];
+  if (ext) { gl.enable(c0 + 4); drawer.draw(plan); appKept = enables(); gl.disable(c0 + 4); }
+  let errorMessage = '';
+  const inside = drawer.plan(frame(m.inside));
+  try { drawer.draw(inside); } catch (e) { errorMessage = String(e.message); }
+  const afterError = enables();
+  const elementsKept = gl.getParameter(gl.ELEMENT_ARRAY_BUFFER_BINDING) === appElements;
+  const glError = gl.getError();
+  let retessError = '';
+  try { new webgl.SceneDrawer(gl, tree, { pieceClip: true }); } catch (e) { retessError = String(e.message); }
+  drawer.dispose();
+  return { extension: !!ext, pieceClip: drawer.pieceClip, pieces: layout.pieceCount, calls, afterPlain, appKept, afterError, errorMessage, elementsKept, glError, retessError };
+}`;
+
+describe('octosort/webgl SceneDrawer pieceClip: the app\'s GL state', () => {
+  const page = useRenderPage();
+  it('puts CLIP_DISTANCE3..5 back as found, after plain cells and after a failing clipped cell', async () => {
+    const look = (eye: [number, number, number]): number[] => Array.from(mat4.lookAt(mat4.create(), eye, [0.3, 0.2, 0.1], [0, 1, 0]));
+    // Outside both boxes (every cell plain) and inside them (the camera's cell clipped).
+    const m = { projection: Array.from(mat4.perspective(mat4.create(), 1, 1, 0.01, 100)), outside: look([6, 4, 5]), inside: look([0.1, 0.05, 0.02]) };
+    const r = await page.session().page.evaluate(`(${SCRIPT})(${JSON.stringify(m)})`) as Report;
+    expect(r.extension).toBe(true);
+    expect(r.pieceClip).toBe(true);
+    expect(r.pieces).toBeGreaterThan(0);
+    expect(r.calls).toBeGreaterThan(0);
+    expect(r.afterPlain).toEqual([false, false, false]);
+    expect(r.appKept).toEqual([false, true, false]);
+    expect(r.errorMessage).toMatch(/octosort_windowToRay|OCTOSORT_VERTEX_CHUNK/);
+    expect(r.afterError).toEqual([false, false, false]);
+    expect(r.elementsKept).toBe(true);
+    expect(r.glError).toBe(0);
+    expect(r.retessError).toMatch(/pieceClip needs raster 'neutral'/);
+    expect(page.session().errors).toEqual([]);
+  });
+});
