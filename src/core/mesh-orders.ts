@@ -1,4 +1,5 @@
-import { repairOctantKeys, type OrderRepairReport } from './order-repair';
+import { buildRepairedOutsideRanks, repairOctantKeys, type OrderRepairReport } from './order-repair';
+import { weldByPosition } from './split/bvh';
 import { computeBounds, indexBytesFor, indexTypeFor, type Bounds } from './mesh';
 import {
   allOutsideOrdersFit,
@@ -44,6 +45,8 @@ export interface MeshOrders {
   readonly outside?: OutsideRanks | OutsideOrders;
   /** With `orders: 'repaired'`: what order repair did to the 8 octant orders (core/order-repair.ts). */
   readonly repair?: OrderRepairReport;
+  /** With `orders: 'repaired'` and the outside orders built: what order repair did to the 18 outside orders (9 pairs). */
+  readonly outsideRepair?: OrderRepairReport;
 }
 
 /** The geometry the orders are built from: 3 floats per vertex, 3 indices per triangle. */
@@ -74,7 +77,8 @@ export interface BuildMeshOrdersOptions {
    * (core/order-repair.ts; `MeshOrders.repair` says how many were repaired and how many not).
    * Costs a BVH self-join over the mesh at build time (0.4-10 ms per triangle measured: far
    * slower than the sort) and scratch that `meshOrdersBuildBytes` does not count (boxes, two
-   * BVHs, per-pair caches: a few hundred bytes per triangle); the outside orders are not repaired.
+   * BVHs, per-pair caches: a few hundred bytes per triangle); and the 18 outside orders (when built) repaired the same way over their view cones
+   * (`MeshOrders.outsideRepair`), which costs several times the octant repair.
    */
   readonly orders?: 'key' | 'repaired';
   /**
@@ -153,16 +157,22 @@ export function buildMeshOrders(mesh: OrderInput, options: BuildMeshOrdersOption
   const geometry = { positions: mesh.positions, indices: mesh.indices, normals: new Float32Array(0), bounds };
   const keyMode = options.orders ?? 'key';
   if (keyMode !== 'key' && keyMode !== 'repaired') throw new RangeError(`octosort: orders '${String(keyMode)}' is not 'key' or 'repaired'`);
-  const repaired = keyMode === 'repaired' ? repairOctantKeys(mesh.positions, mesh.indices) : undefined;
+  const weld = keyMode === 'repaired' ? weldByPosition(mesh.positions) : undefined;
+  const repaired = weld ? repairOctantKeys(mesh.positions, mesh.indices, { weld }) : undefined;
   const ranks = buildOrderRanks(geometry, repaired ? { octantKeys: repaired.keys } : {});
-  const base = repaired ? { vertexCount, triangleCount, bounds, repair: repaired.report } : { vertexCount, triangleCount, bounds };
+  // The outside orders: repaired the same way when the octant orders are (one option, all 26).
+  const outsideRepaired = weld && wantOutside ? buildRepairedOutsideRanks(geometry, { weld }) : undefined;
+  const outsideOrder = (): Uint32Array => outsideRepaired?.triangleOrder ?? buildOutsideTriangleOrders(geometry);
+  const base = repaired
+    ? { vertexCount, triangleCount, bounds, repair: repaired.report, ...(outsideRepaired ? { outsideRepair: outsideRepaired.repair } : {}) }
+    : { vertexCount, triangleCount, bounds };
   if (mode === 'expanded') {
     const orders = expandFixedOrders(mesh.indices, ranks);
-    return wantOutside ? { ...base, orders, outside: outsideOrdersFromTriangleOrders(geometry, buildOutsideTriangleOrders(geometry)) } : { ...base, orders };
+    return wantOutside ? { ...base, orders, outside: outsideOrdersFromTriangleOrders(geometry, outsideOrder()) } : { ...base, orders };
   }
   const triangles = mesh.indices;
   return wantOutside
-    ? { ...base, orders: ranks, triangles, outside: { triangleCount, triangleOrder: buildOutsideTriangleOrders(geometry) } }
+    ? { ...base, orders: ranks, triangles, outside: { triangleCount, triangleOrder: outsideOrder() } }
     : { ...base, orders: ranks, triangles };
 }
 

@@ -89,10 +89,33 @@
 // mirrored orders by reversing runs of equal s·centroid keys), so repaired orders are not baked.
 
 import type { Mesh } from './mesh';
-import { buildOrderRanks, expandFixedOrders, fixedOrdersFor, orderRanksFor, roundUpToFloat32, type FixedOrders, type OrderRanks } from './orders';
+import {
+  buildOrderRanks, expandFixedOrders, fixedOrdersFor, orderRanksFor, OUTSIDE_DIRECTIONS, OUTSIDE_ORDER_COUNT, outsideOrdersFor, outsideOrdersFromTriangleOrders, outsideRanksFor,
+  roundUpToFloat32, type FixedOrders, type OrderRanks, type OutsideOrders, type OutsideRanks,
+} from './orders';
 import { buildBvh, overlappingPairs, queryBox, weldByPosition } from './split/bvh';
-import { octantSeparable } from './split/order-risk';
+import { octantSeparable, OUTSIDE_PAIR_KEYS, OUTSIDE_REACH_FACTOR, outsideSeparable } from './split/order-risk';
+import { RadixSorter } from './sort/radix';
 import { triangleCentroids } from './sort/triangle-keys';
+
+/**
+ * A family of order pairs (s, -s) repaired together: their key vectors, the risk test of one
+ * pair (far before near right for every view direction s serves), and the reach factor F of
+ * the lemma (1 for octants: s·d = |d|_1; OUTSIDE_REACH_FACTOR for the outside cones).
+ */
+interface OrderFamily {
+  readonly keys: readonly (readonly [number, number, number])[];
+  readonly reach: number;
+  readonly separable: (p: Float32Array, ix: Uint32Array, far: number, near: number, o: number) => boolean;
+}
+
+const OCTANT_FAMILY: OrderFamily = {
+  keys: [0, 1, 2, 3].map((o) => [o & 1 ? 1 : -1, o & 2 ? 1 : -1, -1] as const),
+  reach: 1,
+  separable: octantSeparable,
+};
+
+const OUTSIDE_FAMILY: OrderFamily = { keys: OUTSIDE_PAIR_KEYS, reach: OUTSIDE_REACH_FACTOR, separable: outsideSeparable };
 
 /** What order repair found and did, summed over the 4 octant pairs (s, -s). */
 export interface OrderRepairReport {
@@ -221,7 +244,23 @@ function mayReorder(g: RepairGeometry, t: number, u: number, o: number): boolean
  * candidate pair and octant pair, more near the wrong pairs.
  */
 export function repairOctantKeys(positions: Float32Array, indices: Uint32Array, options: OrderRepairOptions = {}): RepairedOctantKeys {
+  return repairKeys(positions, indices, OCTANT_FAMILY, options);
+}
+
+/**
+ * Keys for the 18 outside orders (9 pairs (s, -s), OUTSIDE_PAIR_KEYS), repaired the same way
+ * with the outside view cones (module comment, "Outside orders"): pair o sorts by `keys[o*T + t]`
+ * descending for the key s = OUTSIDE_PAIR_KEYS[o] and by their negation for -s
+ * (see outsideTriangleOrdersFromKeys). Costlier than the octants: 9 pairs, 2 cones each, and
+ * candidate boxes larger by the reach factor.
+ */
+export function repairOutsideKeys(positions: Float32Array, indices: Uint32Array, options: OrderRepairOptions = {}): RepairedOctantKeys {
+  return repairKeys(positions, indices, OUTSIDE_FAMILY, options);
+}
+
+function repairKeys(positions: Float32Array, indices: Uint32Array, family: OrderFamily, options: OrderRepairOptions): RepairedOctantKeys {
   const T = indices.length / 3;
+  const P = family.keys.length, reach = family.reach, separable = family.separable;
   const p = positions, ix = indices;
   const c = triangleCentroids({ positions, indices });
   const radius = new Float64Array(T);
@@ -236,9 +275,9 @@ export function repairOctantKeys(positions: Float32Array, indices: Uint32Array, 
     magnitude = Math.max(magnitude, Math.abs(c[t * 3]) + Math.abs(c[t * 3 + 1]) + Math.abs(c[t * 3 + 2]) + r);
   }
   // The same float64 expression as buildOrderRanks, stored as float32: unrepaired keys are its keys.
-  const keys = new Float32Array(4 * T);
-  for (let o = 0; o < 4; o++) {
-    const sx = o & 1 ? 1 : -1, sy = o & 2 ? 1 : -1, sz = -1;
+  const keys = new Float32Array(P * T);
+  for (let o = 0; o < P; o++) {
+    const [sx, sy, sz] = family.keys[o];
     for (let t = 0; t < T; t++) keys[o * T + t] = sx * c[t * 3] + sy * c[t * 3 + 1] + sz * c[t * 3 + 2];
   }
   const scale = magnitude > 0 ? magnitude : 1;
@@ -259,33 +298,33 @@ export function repairOctantKeys(positions: Float32Array, indices: Uint32Array, 
     }
     return boxes;
   };
-  const boxes = centroidBoxes(3);
-  const wrong = [0, 1, 2, 3].map(() => new PairList()); // (first, later) wrong under the key
+  const boxes = centroidBoxes(1 + 2 * reach);
+  const wrong = Array.from({ length: P }, () => new PairList()); // (first, later) wrong under the key
   let candidatePairs = 0, edgeNeighbours = 0, conflicts = 0;
   const bvh = ids.length > 1 ? buildBvh(boxes, Uint32Array.from(ids)) : null;
   // Pass 1: the wrong edges.
   if (bvh) {
-    overlappingPairs(buildBvh(centroidBoxes(2), Uint32Array.from(ids)), (pairs, count) => {
+    overlappingPairs(buildBvh(centroidBoxes(1 + reach), Uint32Array.from(ids)), (pairs, count) => {
       for (let i = 0; i < count; i++) {
         const t = pairs[i * 2], u = pairs[i * 2 + 1];
-        const near = nearPair(g, t, u, 2);
+        const near = nearPair(g, t, u, 1 + reach);
         if (near === 0) continue;
         if (near === 3) continue;
         if (near === 2) { edgeNeighbours++; continue; }
-        for (let o = 0; o < 4; o++) {
+        for (let o = 0; o < P; o++) {
           if (!mayReorder(g, t, u, o)) continue;
           candidatePairs++;
           const kt = keys[o * T + t], ku = keys[o * T + u];
           if (kt === ku) {
-            const tFirst = octantSeparable(p, ix, t, u, o), uFirst = octantSeparable(p, ix, u, t, o);
+            const tFirst = separable(p, ix, t, u, o), uFirst = separable(p, ix, u, t, o);
             if (tFirst !== uFirst) wrong[o].push(tFirst ? t : u, tFirst ? u : t);
             else if (!tFirst) conflicts++;
             continue;
           }
           const F = kt > ku ? t : u, N = kt > ku ? u : t;
-          if (octantSeparable(p, ix, N, F, o)) {
-            if (!octantSeparable(p, ix, F, N, o)) wrong[o].push(N, F);
-          } else if (options.countConflicts && !octantSeparable(p, ix, F, N, o)) conflicts++;
+          if (separable(p, ix, N, F, o)) {
+            if (!separable(p, ix, F, N, o)) wrong[o].push(N, F);
+          } else if (options.countConflicts && !separable(p, ix, F, N, o)) conflicts++;
         }
       }
     });
@@ -307,14 +346,14 @@ export function repairOctantKeys(positions: Float32Array, indices: Uint32Array, 
     // Edge neighbours come along as ~u: a move must not reorder them (see repairEdge).
     for (let i = 0; i < count; i++) {
       if (found[i] === t) continue;
-      const near = nearPair(g, t, found[i], 3);
+      const near = nearPair(g, t, found[i], 1 + 2 * reach);
       if (near === 1 || near === 2) out.push(near === 1 ? found[i] : ~found[i]);
     }
     list = Int32Array.from(out);
     nearCache.set(t, list);
     return list;
   };
-  for (let o = 0; o < 4; o++) {
+  for (let o = 0; o < P; o++) {
     wrongUnderKey += wrong[o].length;
     if (wrong[o].length === 0 || !bvh) {
       if (options.keepConstraints) kept.push({ pairs: new Uint32Array(0), held: new Uint8Array(0) });
@@ -342,7 +381,7 @@ export function repairOctantKeys(positions: Float32Array, indices: Uint32Array, 
       let d = directions.get(id);
       if (d === undefined) {
         const lo = t < u ? t : u, hi = t < u ? u : t;
-        const loFirst = octantSeparable(p, ix, lo, hi, o), hiFirst = octantSeparable(p, ix, hi, lo, o);
+        const loFirst = separable(p, ix, lo, hi, o), hiFirst = separable(p, ix, hi, lo, o);
         d = loFirst === hiFirst ? (loFirst ? 2 : 0) : loFirst ? 1 : -1;
         directions.set(id, d);
         if (d === 1 || d === -1) constraints++;
@@ -492,3 +531,84 @@ export function fixedOrdersWithKeys(model: { readonly mesh: Mesh; readonly fixed
   return ranks.indices ? (ranks as FixedOrders) : expandFixedOrders(model.mesh.indices, ranks);
 }
 
+
+/** Outside order k (OUTSIDE_DIRECTIONS) as its pair in OUTSIDE_PAIR_KEYS and the sign of its key (+1: s, -1: -s). */
+const OUTSIDE_PAIR_OF: readonly { readonly pair: number; readonly sign: 1 | -1 }[] = OUTSIDE_DIRECTIONS.map((s) => {
+  for (let o = 0; o < OUTSIDE_PAIR_KEYS.length; o++) {
+    const q = OUTSIDE_PAIR_KEYS[o];
+    if (q[0] === s[0] && q[1] === s[1] && q[2] === s[2]) return { pair: o, sign: 1 as const };
+    if (q[0] === -s[0] && q[1] === -s[1] && q[2] === -s[2]) return { pair: o, sign: -1 as const };
+  }
+  throw new Error(`order repair: outside direction ${s} has no risk-test pair`);
+});
+
+/**
+ * Outside order k as rank -> triangle id from the 9T pair keys of repairOutsideKeys: the same
+ * stable descending sort as outsideTriangleOrder (orders.ts), of the keys or their negation
+ * (unrepaired keys give exactly the key order, ties in id order in both s and -s).
+ */
+export function outsideTriangleOrderFromKeys(keys: Float32Array, k: number, sorter: RadixSorter): Uint32Array {
+  if (!(k >= 0 && k < OUTSIDE_ORDER_COUNT)) throw new RangeError(`outside order ${k}: expected 0..${OUTSIDE_ORDER_COUNT - 1}`);
+  const T = keys.length / OUTSIDE_PAIR_KEYS.length;
+  const { pair, sign } = OUTSIDE_PAIR_OF[k];
+  const key = keys.slice(pair * T, (pair + 1) * T);
+  if (sign < 0) for (let t = 0; t < T; t++) key[t] = -key[t];
+  return sorter.sort(key, 'descending', new Uint32Array(T));
+}
+
+/** The 18 outside orders with repaired keys, as rank tables (buildOutsideTriangleOrders' layout) and the report. */
+export function buildRepairedOutsideRanks(mesh: Mesh, options: OrderRepairOptions = {}): OutsideRanks & { readonly repair: OrderRepairReport } {
+  const T = mesh.indices.length / 3;
+  const repaired = repairOutsideKeys(mesh.positions, mesh.indices, options);
+  const sorter = new RadixSorter(T);
+  const triangleOrder = new Uint32Array(OUTSIDE_ORDER_COUNT * T);
+  for (let k = 0; k < OUTSIDE_ORDER_COUNT; k++) triangleOrder.set(outsideTriangleOrderFromKeys(repaired.keys, k, sorter), k * T);
+  return { triangleCount: T, triangleOrder, repair: repaired.report };
+}
+
+const repairedOutside = new WeakMap<Mesh, OutsideRanks>();
+const repairedOutsideOrders = new WeakMap<Mesh, OutsideOrders>();
+
+type OutsideModel = { readonly mesh: Mesh; readonly outsideOrders?: OutsideOrders; readonly outsideRanks?: OutsideRanks };
+
+/**
+ * outsideRanksFor (orders.ts) with the key mode, as orderRanksWithKeys for the octant orders:
+ * 'repaired' builds the repaired outside orders once per mesh (ignoring orders the model
+ * arrived with, which are key orders).
+ */
+export function outsideRanksWithKeys(model: OutsideModel, keys: OctantOrderKeys): OutsideRanks | OutsideOrders {
+  if (keys === 'key') return outsideRanksFor(model);
+  let ranks = repairedOutside.get(model.mesh);
+  if (!ranks) {
+    ranks = buildRepairedOutsideRanks(model.mesh);
+    repairedOutside.set(model.mesh, ranks);
+  }
+  return ranks;
+}
+
+/** outsideOrdersFor (orders.ts) with the key mode (see outsideRanksWithKeys): the index data too. */
+export function outsideOrdersWithKeys(model: OutsideModel, keys: OctantOrderKeys): OutsideOrders {
+  if (keys === 'key') return outsideOrdersFor(model);
+  let orders = repairedOutsideOrders.get(model.mesh);
+  if (!orders) {
+    orders = outsideOrdersFromTriangleOrders(model.mesh, (outsideRanksWithKeys(model, keys) as OutsideRanks).triangleOrder);
+    repairedOutsideOrders.set(model.mesh, orders);
+  }
+  return orders;
+}
+
+/**
+ * One repaired outside order's 3T indices (a fresh array), for octosort's resident slots
+ * (`outside=slots`): the repair covers all 18 at once, so it is built once per mesh on the
+ * caller's thread and each slot gathers its order from the shared rank tables.
+ */
+export function repairedOutsideOrder(model: OutsideModel, k: number): Uint32Array {
+  const ranks = outsideRanksWithKeys(model, 'repaired') as OutsideRanks;
+  const T = ranks.triangleCount, ix = model.mesh.indices, out = new Uint32Array(3 * T);
+  const order = ranks.triangleOrder.subarray(k * T, (k + 1) * T);
+  for (let r = 0; r < T; r++) {
+    const t = order[r];
+    out[r * 3] = ix[t * 3]; out[r * 3 + 1] = ix[t * 3 + 1]; out[r * 3 + 2] = ix[t * 3 + 2];
+  }
+  return out;
+}

@@ -2,8 +2,8 @@ import { emptyCounters, type FrameCounters } from '../core/counters';
 import type { MeshOrders } from '../core/mesh-orders';
 import { ALL_OUTSIDE_RESIDENT, planObject, type OutsideLookup } from '../core/octosort-plan';
 import { octosortOptions, outsideResidency, type OctosortOptions, type OutsideResidency } from '../core/octosort-options';
-import { orderRanksWithKeys } from '../core/order-repair';
-import { allOutsideOrdersFit, OCTANTS, OUTSIDE_ORDER_COUNT, outsideRanksFor, type FixedOrders } from '../core/orders';
+import { orderRanksWithKeys, outsideRanksWithKeys, repairedOutsideOrder } from '../core/order-repair';
+import { allOutsideOrdersFit, OCTANTS, OUTSIDE_ORDER_COUNT, type FixedOrders } from '../core/orders';
 import { PassPlan, type PlanOptions } from '../core/plan';
 import { windowToRayMatrix } from '../core/ray-matrix';
 import { indexBytesFor, type Bounds, type Mesh } from '../core/mesh';
@@ -113,7 +113,7 @@ export class OctosortMethod implements TransparencyMethod {
         bounds: m.bounds,
         orders,
         triangles: m.indices,
-        ...(residency === 'all' ? { outside: outsideRanksFor(mesh.model) } : {}),
+        ...(residency === 'all' ? { outside: outsideRanksWithKeys(mesh.model, this.options.orders) } : {}),
       };
     }
     let outsideSlots: OutsideSlotsOption | undefined;
@@ -121,7 +121,8 @@ export class OctosortMethod implements TransparencyMethod {
       const source = (this.outsideSource ??= createOutsideOrderSource());
       outsideSlots = {
         count: this.options.outsideSlots,
-        build: (k) => source.build(mesh.id, m, k),
+        // Repaired outside orders come from one repair of all 18 (page thread, once per mesh).
+        build: this.options.orders === 'repaired' ? (k) => Promise.resolve().then(() => repairedOutsideOrder({ mesh: m }, k)) : (k) => source.build(mesh.id, m, k),
         onError: (message) => console.warn(`octosort: ${mesh.model.name}: ${message}`),
       };
     }

@@ -1,7 +1,7 @@
 import { computeBounds, type Bounds } from '../mesh';
-import { repairOctantKeys, type OctantOrderKeys } from '../order-repair';
+import { buildRepairedOutsideRanks, repairOctantKeys, type OctantOrderKeys } from '../order-repair';
 import { weldByPosition } from '../split/bvh';
-import { buildFixedOrders, buildOutsideOrders, OCTANTS, OUTSIDE_ORDER_COUNT, type FixedOrders, type OutsideOrders } from '../orders';
+import { buildFixedOrders, buildOutsideOrders, OCTANTS, OUTSIDE_ORDER_COUNT, outsideOrdersFromTriangleOrders, type FixedOrders, type OutsideOrders } from '../orders';
 import { conformCuts, cutByPlane, CutRoots, triangleSide, type CutGeometry } from '../split/plane-cut';
 import type { SplitMode } from '../split/index';
 import type { Vec3 } from '../vec';
@@ -61,7 +61,7 @@ export interface SceneTreeOptions {
   readonly maxDepth?: number;
   /** Called as the build goes: each stage with 0 first and 1 last (octosort/worker posts it to the page). */
   readonly onProgress?: (stage: SceneBuildStage, fraction: number) => void;
-  /** The cells' octant orders: 'key' (default) or 'repaired' (core/order-repair.ts). */
+  /** The cells' octant and outside orders: 'key' (default) or 'repaired' (core/order-repair.ts). */
   readonly orders?: OctantOrderKeys;
 }
 
@@ -389,7 +389,7 @@ function assemble(
     const bounds = boundsOf(positions, cellIndices);
     const mesh = { positions, normals: new Float32Array(0), indices: cellIndices, bounds };
     const octantKeys = weld ? repairOctantKeys(positions, cellIndices, { weld }).keys : undefined;
-    const cell = { first, count, bounds, orders: buildFixedOrders(mesh, octantKeys ? { octantKeys } : {}), outside: buildOutsideOrders(mesh) };
+    const cell = { first, count, bounds, orders: buildFixedOrders(mesh, octantKeys ? { octantKeys } : {}), outside: weld ? outsideOrdersFromTriangleOrders(mesh, buildRepairedOutsideRanks(mesh, { weld }).triangleOrder) : buildOutsideOrders(mesh) };
     if (k + 1 < cellRanges.length) s.progress('orders', (k + 1) / cellRanges.length);
     return cell;
   });

@@ -278,3 +278,18 @@ export class OrderRisk {
     return false;
   }
 }
+
+/** The key vectors of the 9 outside order pairs (s, -s) the risk test uses, in its order: 3 faces, then 6 edges. */
+export const OUTSIDE_PAIR_KEYS: readonly (readonly [number, number, number])[] = OUTSIDE_RISK_ORDERS.map((r) => r.key);
+
+/**
+ * Whether drawing `far` before `near` is right for every view direction the outside order with
+ * key OUTSIDE_PAIR_KEYS[o] serves (both of its simplicial cones), and so `near` before `far`
+ * for the order with the negated key: outsideSeparable is to the outside pairs what
+ * octantSeparable is to the octant pairs (what order repair turns into constraints).
+ */
+export function outsideSeparable(p: Float32Array, ix: Uint32Array, far: number, near: number, o: number): boolean {
+  if (!(o >= 0 && o < OUTSIDE_RISK_ORDERS.length)) throw new RangeError(`outside pair ${o}: expected 0..${OUTSIDE_RISK_ORDERS.length - 1}`);
+  for (const M of OUTSIDE_RISK_ORDERS[o].cones) if (!separable(p, ix, far, near, M)) return false;
+  return true;
+}

@@ -6,7 +6,7 @@ import { windowToRayMatrix } from '../../core/ray-matrix';
 import { OutsideOrderCache } from '../../core/outside-order-cache';
 import { createOutsideOrderSource, type OutsideOrderSource } from '../../methods/outside-order-source';
 import { octosortOptions, outsideResidency, type OctosortOptions } from '../../core/octosort-options';
-import { fixedOrdersWithKeys } from '../../core/order-repair';
+import { fixedOrdersWithKeys, outsideOrdersWithKeys, repairedOutsideOrder } from '../../core/order-repair';
 import { OCTANTS, OUTSIDE_ORDER_COUNT, outsideOrdersFor, type FixedOrders } from '../../core/orders';
 import { ALL_CULLING, PassPlan, type PlanOptions } from '../../core/plan';
 import type { PreparedModel } from '../../core/prepared-model';
@@ -117,7 +117,7 @@ export class WebGpuOctosortMethod implements WebGpuMethod {
       orders = fixedOrdersWithKeys(mesh.model, this.options.orders);
       vertexCount = mesh.vertexCount;
       residency = outsideResidency(this.options.outside, orders.triangleCount, indexBytesFor(vertexCount));
-      outsideIndices = () => outsideOrdersFor(mesh.model).indices;
+      outsideIndices = () => outsideOrdersWithKeys(mesh.model, this.options.orders).indices;
       orderMesh = mesh.model.mesh;
     }
     const T = orders.triangleCount;
@@ -139,7 +139,8 @@ export class WebGpuOctosortMethod implements WebGpuMethod {
       const source = (this.outsideSource ??= createOutsideOrderSource());
       const c = new OutsideOrderCache(
         this.options.outsideSlots,
-        (k) => source.build(mesh.id, orderMesh, k),
+        // Repaired outside orders come from one repair of all 18 (page thread, once per mesh).
+        this.options.orders === 'repaired' ? (k) => Promise.resolve().then(() => repairedOutsideOrder({ mesh: orderMesh }, k)) : (k) => source.build(mesh.id, orderMesh, k),
         (slot, order) => {
           const narrow = narrowIndices(order, vertexCount);
           // stride keeps the offset 4-byte aligned; an odd 16-bit length is padded with one index.
