@@ -487,6 +487,9 @@ function repairEdge(
       const d = edge ? 0 : direction(t, u);
       if (d === 2) continue;
       if (d === 0 || (up ? d < 0 && ku > kt : d > 0 && ku < kt)) return true;
+      // Landing exactly on a neighbour's key makes a tie, which draws the lower id first in
+      // both s and -s: wrong in one of them for a pair whose order matters.
+      if (ku === to) return true;
     }
     return false;
   };
