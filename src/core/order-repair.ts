@@ -64,6 +64,9 @@
 // caps leave no room (n_f - n_l < ε after rounding to float32, re-checked) the edge stays
 // wrong: counted unrepaired. Up to 3 sweeps over the wrong edges (a later repair can make room
 // for an earlier one). ε = 2^-20 of the coordinates' magnitude keeps edges strict in float32.
+// A move never lands exactly on the key of a swept neighbour whose order matters: a tie draws
+// the lower id first in both s and -s, so it is wrong in one of them (found by the outside
+// property test; the octant test had not hit it).
 //
 // Soundness: a step changes the order of a pair only if the pair holds one of the two moved
 // triangles and the other's key lies in the swept range (bound (a) with the unrepaired keys
@@ -82,6 +85,29 @@
 // convex patch meets two of its triangles), and the edges link whole layers into one component
 // per octant pair that is infeasible as a whole (cycles), so it repaired nothing; the greedy
 // repairs most of them (numbers in docs/notes/issue-17.md).
+//
+// Outside orders (repairOutsideKeys). A camera in a face or edge region outside the box draws
+// one order with key k(t) = s·c_t, s with one or two zero components (orders.ts,
+// OUTSIDE_DIRECTIONS). The view directions d it serves lie in the flat-sided cone K_s of
+// split/order-risk.ts (face e_i: |d_j|, |d_k| <= a d_i, a = sqrt 3; edge s_i e_i + s_j e_j:
+// s_i d_i, s_j d_j >= 0, |d_k| <= b s·d, b = sqrt 3.5), and in K_s
+//   s·d >= |d|_1 / F,  F = 1 + 2a  (face: |d|_1 <= d_i + 2a d_i; edge: |d|_1 = s·d + |d_k|
+//                                    <= (1 + b) s·d, and 1 + b < 1 + 2a),
+// F = OUTSIDE_REACH_FACTOR (it carries a small slack). |s·x| <= |x|_1 still holds (|s_i| <= 1), so
+// |s·p - k(t)| <= r_t as before, and for p, q on a ray of K_s (p behind q):
+//   k(P) - k(Q) >= s·(p - q) - (r_P + r_Q) >= |p - q|_1 / F - (r_P + r_Q)
+//              >= (|c_P - c_Q|_1 - (r_P + r_Q)) / F - (r_P + r_Q),
+// and k(P) - k(Q) > -(r_P + r_Q) (s·(p - q) > 0): the key error bound is the octants' and the
+// moves stay Δ_t = r_t (bound (a) unchanged). With R = r_X + r_Y:
+//   (b) a pair with |k(X) - k(Y)| <= R that can occlude has (|c_X - c_Y|_1 - R) / F - R <= R,
+//       i.e. |c_X - c_Y|_1 <= (1 + 2F) R (3R for the octants, F = 1);
+//   wrong pairs: 0 >= k(N) - k(F) gives |c_N - c_F|_1 <= (1 + F) R (2R for the octants).
+// So the candidate boxes grow to half-size (1 + 2F) r and pass 1's to (1 + F) r, and the pair's
+// constraints come from the cone test (outsideSeparable: both simplicial cones of K_s) instead
+// of the orthant test; everything else (the greedy, the caps, the soundness argument) is the
+// same, over the 9 pairs (s, -s): order -s negates keys and cone, which gives the same test.
+// The candidate search is (1 + 2F)^2 / 9 ~ 11x larger per pair on a surface, 9 pairs instead
+// of 4, 2 cones each: the outside repair costs about 10x the octant repair (measured).
 //
 // Reach data (orders.ts) is the suffix maximum along the final order, whatever the keys were,
 // so range limiting stays conservative; nothing downstream assumes the keys are s·centroid
@@ -117,7 +143,7 @@ const OCTANT_FAMILY: OrderFamily = {
 
 const OUTSIDE_FAMILY: OrderFamily = { keys: OUTSIDE_PAIR_KEYS, reach: OUTSIDE_REACH_FACTOR, separable: outsideSeparable };
 
-/** What order repair found and did, summed over the 4 octant pairs (s, -s). */
+/** What order repair found and did, summed over the order pairs (s, -s) repaired: the 4 octant pairs, or the 9 outside pairs. */
 export interface OrderRepairReport {
   /** (pair, octant pair) tests that passed both bounds in pass 1. */
   readonly candidatePairs: number;
