@@ -98,9 +98,10 @@ export interface OctosortOptions {
    */
   sceneBudgetMB: number;
   /**
-   * The 8 octant orders' keys: 'key' (default) s·centroid; 'repaired' moved within each
-   * triangle's radius so close pairs whose true order is fixed for the octant come out right
-   * (core/order-repair.ts; BuildMeshOrdersOptions.orders). Also the scene tree's cell orders.
+   * The orders' keys: 'key' (default) s·centroid; 'repaired' moved within each triangle's
+   * radius so close pairs whose true order is fixed for the octant (or for the view cone of an
+   * outside order: all 26 orders are repaired) come out right (core/order-repair.ts;
+   * BuildMeshOrdersOptions.orders). Also the scene tree's cell orders.
    */
   orders: 'key' | 'repaired';
 }
