@@ -64,6 +64,9 @@
 // caps leave no room (n_f - n_l < ε after rounding to float32, re-checked) the edge stays
 // wrong: counted unrepaired. Up to 3 sweeps over the wrong edges (a later repair can make room
 // for an earlier one). ε = 2^-20 of the coordinates' magnitude keeps edges strict in float32.
+// A move never lands exactly on the key of a swept neighbour whose order matters: a tie draws
+// the lower id first in both s and -s, so it is wrong in one of them (found by the outside
+// property test; the octant test had not hit it).
 //
 // Soundness: a step changes the order of a pair only if the pair holds one of the two moved
 // triangles and the other's key lies in the swept range (bound (a) with the unrepaired keys
@@ -83,18 +86,64 @@
 // per octant pair that is infeasible as a whole (cycles), so it repaired nothing; the greedy
 // repairs most of them (numbers in docs/notes/issue-17.md).
 //
+// Outside orders (repairOutsideKeys). A camera in a face or edge region outside the box draws
+// one order with key k(t) = s·c_t, s with one or two zero components (orders.ts,
+// OUTSIDE_DIRECTIONS). The view directions d it serves lie in the flat-sided cone K_s of
+// split/order-risk.ts (face e_i: |d_j|, |d_k| <= a d_i, a = sqrt 3; edge s_i e_i + s_j e_j:
+// s_i d_i, s_j d_j >= 0, |d_k| <= b s·d, b = sqrt 3.5), and in K_s
+//   s·d >= |d|_1 / F,  F = 1 + 2a  (face: |d|_1 <= d_i + 2a d_i; edge: |d|_1 = s·d + |d_k|
+//                                    <= (1 + b) s·d, and 1 + b < 1 + 2a),
+// F = OUTSIDE_REACH_FACTOR (it carries a small slack). |s·x| <= |x|_1 still holds (|s_i| <= 1), so
+// |s·p - k(t)| <= r_t as before, and for p, q on a ray of K_s (p behind q):
+//   k(P) - k(Q) >= s·(p - q) - (r_P + r_Q) >= |p - q|_1 / F - (r_P + r_Q)
+//              >= (|c_P - c_Q|_1 - (r_P + r_Q)) / F - (r_P + r_Q),
+// and k(P) - k(Q) > -(r_P + r_Q) (s·(p - q) > 0): the key error bound is the octants' and the
+// moves stay Δ_t = r_t (bound (a) unchanged). With R = r_X + r_Y:
+//   (b) a pair with |k(X) - k(Y)| <= R that can occlude has (|c_X - c_Y|_1 - R) / F - R <= R,
+//       i.e. |c_X - c_Y|_1 <= (1 + 2F) R (3R for the octants, F = 1);
+//   wrong pairs: 0 >= k(N) - k(F) gives |c_N - c_F|_1 <= (1 + F) R (2R for the octants).
+// So the candidate boxes grow to half-size (1 + 2F) r and pass 1's to (1 + F) r, and the pair's
+// constraints come from the cone test (outsideSeparable: both simplicial cones of K_s) instead
+// of the orthant test; everything else (the greedy, the caps, the soundness argument) is the
+// same, over the 9 pairs (s, -s): order -s negates keys and cone, which gives the same test.
+// The candidate search is (1 + 2F)^2 / 9 ~ 11x larger per pair on a surface, 9 pairs instead
+// of 4, 2 cones each: the outside repair costs about 10x the octant repair (measured).
+//
 // Reach data (orders.ts) is the suffix maximum along the final order, whatever the keys were,
 // so range limiting stays conservative; nothing downstream assumes the keys are s·centroid
 // except baked files (their reader checks the key order within a tolerance of 2^-16 and makes
 // mirrored orders by reversing runs of equal s·centroid keys), so repaired orders are not baked.
 
 import type { Mesh } from './mesh';
-import { buildOrderRanks, expandFixedOrders, fixedOrdersFor, orderRanksFor, roundUpToFloat32, type FixedOrders, type OrderRanks } from './orders';
+import {
+  buildOrderRanks, expandFixedOrders, fixedOrdersFor, orderRanksFor, OUTSIDE_DIRECTIONS, OUTSIDE_ORDER_COUNT, outsideOrdersFor, outsideOrdersFromTriangleOrders, outsideRanksFor,
+  roundUpToFloat32, type FixedOrders, type OrderRanks, type OutsideOrders, type OutsideRanks,
+} from './orders';
 import { buildBvh, overlappingPairs, queryBox, weldByPosition } from './split/bvh';
-import { octantSeparable } from './split/order-risk';
+import { octantSeparable, OUTSIDE_PAIR_KEYS, OUTSIDE_REACH_FACTOR, outsideSeparable } from './split/order-risk';
+import { RadixSorter } from './sort/radix';
 import { triangleCentroids } from './sort/triangle-keys';
 
-/** What order repair found and did, summed over the 4 octant pairs (s, -s). */
+/**
+ * A family of order pairs (s, -s) repaired together: their key vectors, the risk test of one
+ * pair (far before near right for every view direction s serves), and the reach factor F of
+ * the lemma (1 for octants: s·d = |d|_1; OUTSIDE_REACH_FACTOR for the outside cones).
+ */
+interface OrderFamily {
+  readonly keys: readonly (readonly [number, number, number])[];
+  readonly reach: number;
+  readonly separable: (p: Float32Array, ix: Uint32Array, far: number, near: number, o: number) => boolean;
+}
+
+const OCTANT_FAMILY: OrderFamily = {
+  keys: [0, 1, 2, 3].map((o) => [o & 1 ? 1 : -1, o & 2 ? 1 : -1, -1] as const),
+  reach: 1,
+  separable: octantSeparable,
+};
+
+const OUTSIDE_FAMILY: OrderFamily = { keys: OUTSIDE_PAIR_KEYS, reach: OUTSIDE_REACH_FACTOR, separable: outsideSeparable };
+
+/** What order repair found and did, summed over the order pairs (s, -s) repaired: the 4 octant pairs, or the 9 outside pairs. */
 export interface OrderRepairReport {
   /** (pair, octant pair) tests that passed both bounds in pass 1. */
   readonly candidatePairs: number;
@@ -221,7 +270,23 @@ function mayReorder(g: RepairGeometry, t: number, u: number, o: number): boolean
  * candidate pair and octant pair, more near the wrong pairs.
  */
 export function repairOctantKeys(positions: Float32Array, indices: Uint32Array, options: OrderRepairOptions = {}): RepairedOctantKeys {
+  return repairKeys(positions, indices, OCTANT_FAMILY, options);
+}
+
+/**
+ * Keys for the 18 outside orders (9 pairs (s, -s), OUTSIDE_PAIR_KEYS), repaired the same way
+ * with the outside view cones (module comment, "Outside orders"): pair o sorts by `keys[o*T + t]`
+ * descending for the key s = OUTSIDE_PAIR_KEYS[o] and by their negation for -s
+ * (see outsideTriangleOrdersFromKeys). Costlier than the octants: 9 pairs, 2 cones each, and
+ * candidate boxes larger by the reach factor.
+ */
+export function repairOutsideKeys(positions: Float32Array, indices: Uint32Array, options: OrderRepairOptions = {}): RepairedOctantKeys {
+  return repairKeys(positions, indices, OUTSIDE_FAMILY, options);
+}
+
+function repairKeys(positions: Float32Array, indices: Uint32Array, family: OrderFamily, options: OrderRepairOptions): RepairedOctantKeys {
   const T = indices.length / 3;
+  const P = family.keys.length, reach = family.reach, separable = family.separable;
   const p = positions, ix = indices;
   const c = triangleCentroids({ positions, indices });
   const radius = new Float64Array(T);
@@ -236,9 +301,9 @@ export function repairOctantKeys(positions: Float32Array, indices: Uint32Array, 
     magnitude = Math.max(magnitude, Math.abs(c[t * 3]) + Math.abs(c[t * 3 + 1]) + Math.abs(c[t * 3 + 2]) + r);
   }
   // The same float64 expression as buildOrderRanks, stored as float32: unrepaired keys are its keys.
-  const keys = new Float32Array(4 * T);
-  for (let o = 0; o < 4; o++) {
-    const sx = o & 1 ? 1 : -1, sy = o & 2 ? 1 : -1, sz = -1;
+  const keys = new Float32Array(P * T);
+  for (let o = 0; o < P; o++) {
+    const [sx, sy, sz] = family.keys[o];
     for (let t = 0; t < T; t++) keys[o * T + t] = sx * c[t * 3] + sy * c[t * 3 + 1] + sz * c[t * 3 + 2];
   }
   const scale = magnitude > 0 ? magnitude : 1;
@@ -259,33 +324,33 @@ export function repairOctantKeys(positions: Float32Array, indices: Uint32Array, 
     }
     return boxes;
   };
-  const boxes = centroidBoxes(3);
-  const wrong = [0, 1, 2, 3].map(() => new PairList()); // (first, later) wrong under the key
+  const boxes = centroidBoxes(1 + 2 * reach);
+  const wrong = Array.from({ length: P }, () => new PairList()); // (first, later) wrong under the key
   let candidatePairs = 0, edgeNeighbours = 0, conflicts = 0;
   const bvh = ids.length > 1 ? buildBvh(boxes, Uint32Array.from(ids)) : null;
   // Pass 1: the wrong edges.
   if (bvh) {
-    overlappingPairs(buildBvh(centroidBoxes(2), Uint32Array.from(ids)), (pairs, count) => {
+    overlappingPairs(buildBvh(centroidBoxes(1 + reach), Uint32Array.from(ids)), (pairs, count) => {
       for (let i = 0; i < count; i++) {
         const t = pairs[i * 2], u = pairs[i * 2 + 1];
-        const near = nearPair(g, t, u, 2);
+        const near = nearPair(g, t, u, 1 + reach);
         if (near === 0) continue;
         if (near === 3) continue;
         if (near === 2) { edgeNeighbours++; continue; }
-        for (let o = 0; o < 4; o++) {
+        for (let o = 0; o < P; o++) {
           if (!mayReorder(g, t, u, o)) continue;
           candidatePairs++;
           const kt = keys[o * T + t], ku = keys[o * T + u];
           if (kt === ku) {
-            const tFirst = octantSeparable(p, ix, t, u, o), uFirst = octantSeparable(p, ix, u, t, o);
+            const tFirst = separable(p, ix, t, u, o), uFirst = separable(p, ix, u, t, o);
             if (tFirst !== uFirst) wrong[o].push(tFirst ? t : u, tFirst ? u : t);
             else if (!tFirst) conflicts++;
             continue;
           }
           const F = kt > ku ? t : u, N = kt > ku ? u : t;
-          if (octantSeparable(p, ix, N, F, o)) {
-            if (!octantSeparable(p, ix, F, N, o)) wrong[o].push(N, F);
-          } else if (options.countConflicts && !octantSeparable(p, ix, F, N, o)) conflicts++;
+          if (separable(p, ix, N, F, o)) {
+            if (!separable(p, ix, F, N, o)) wrong[o].push(N, F);
+          } else if (options.countConflicts && !separable(p, ix, F, N, o)) conflicts++;
         }
       }
     });
@@ -307,14 +372,14 @@ export function repairOctantKeys(positions: Float32Array, indices: Uint32Array, 
     // Edge neighbours come along as ~u: a move must not reorder them (see repairEdge).
     for (let i = 0; i < count; i++) {
       if (found[i] === t) continue;
-      const near = nearPair(g, t, found[i], 3);
+      const near = nearPair(g, t, found[i], 1 + 2 * reach);
       if (near === 1 || near === 2) out.push(near === 1 ? found[i] : ~found[i]);
     }
     list = Int32Array.from(out);
     nearCache.set(t, list);
     return list;
   };
-  for (let o = 0; o < 4; o++) {
+  for (let o = 0; o < P; o++) {
     wrongUnderKey += wrong[o].length;
     if (wrong[o].length === 0 || !bvh) {
       if (options.keepConstraints) kept.push({ pairs: new Uint32Array(0), held: new Uint8Array(0) });
@@ -342,7 +407,7 @@ export function repairOctantKeys(positions: Float32Array, indices: Uint32Array, 
       let d = directions.get(id);
       if (d === undefined) {
         const lo = t < u ? t : u, hi = t < u ? u : t;
-        const loFirst = octantSeparable(p, ix, lo, hi, o), hiFirst = octantSeparable(p, ix, hi, lo, o);
+        const loFirst = separable(p, ix, lo, hi, o), hiFirst = separable(p, ix, hi, lo, o);
         d = loFirst === hiFirst ? (loFirst ? 2 : 0) : loFirst ? 1 : -1;
         directions.set(id, d);
         if (d === 1 || d === -1) constraints++;
@@ -448,6 +513,9 @@ function repairEdge(
       const d = edge ? 0 : direction(t, u);
       if (d === 2) continue;
       if (d === 0 || (up ? d < 0 && ku > kt : d > 0 && ku < kt)) return true;
+      // Landing exactly on a neighbour's key makes a tie, which draws the lower id first in
+      // both s and -s: wrong in one of them for a pair whose order matters.
+      if (ku === to) return true;
     }
     return false;
   };
@@ -492,3 +560,84 @@ export function fixedOrdersWithKeys(model: { readonly mesh: Mesh; readonly fixed
   return ranks.indices ? (ranks as FixedOrders) : expandFixedOrders(model.mesh.indices, ranks);
 }
 
+
+/** Outside order k (OUTSIDE_DIRECTIONS) as its pair in OUTSIDE_PAIR_KEYS and the sign of its key (+1: s, -1: -s). */
+const OUTSIDE_PAIR_OF: readonly { readonly pair: number; readonly sign: 1 | -1 }[] = OUTSIDE_DIRECTIONS.map((s) => {
+  for (let o = 0; o < OUTSIDE_PAIR_KEYS.length; o++) {
+    const q = OUTSIDE_PAIR_KEYS[o];
+    if (q[0] === s[0] && q[1] === s[1] && q[2] === s[2]) return { pair: o, sign: 1 as const };
+    if (q[0] === -s[0] && q[1] === -s[1] && q[2] === -s[2]) return { pair: o, sign: -1 as const };
+  }
+  throw new Error(`order repair: outside direction ${s} has no risk-test pair`);
+});
+
+/**
+ * Outside order k as rank -> triangle id from the 9T pair keys of repairOutsideKeys: the same
+ * stable descending sort as outsideTriangleOrder (orders.ts), of the keys or their negation
+ * (unrepaired keys give exactly the key order, ties in id order in both s and -s).
+ */
+export function outsideTriangleOrderFromKeys(keys: Float32Array, k: number, sorter: RadixSorter): Uint32Array {
+  if (!(k >= 0 && k < OUTSIDE_ORDER_COUNT)) throw new RangeError(`outside order ${k}: expected 0..${OUTSIDE_ORDER_COUNT - 1}`);
+  const T = keys.length / OUTSIDE_PAIR_KEYS.length;
+  const { pair, sign } = OUTSIDE_PAIR_OF[k];
+  const key = keys.slice(pair * T, (pair + 1) * T);
+  if (sign < 0) for (let t = 0; t < T; t++) key[t] = -key[t];
+  return sorter.sort(key, 'descending', new Uint32Array(T));
+}
+
+/** The 18 outside orders with repaired keys, as rank tables (buildOutsideTriangleOrders' layout) and the report. */
+export function buildRepairedOutsideRanks(mesh: Mesh, options: OrderRepairOptions = {}): OutsideRanks & { readonly repair: OrderRepairReport } {
+  const T = mesh.indices.length / 3;
+  const repaired = repairOutsideKeys(mesh.positions, mesh.indices, options);
+  const sorter = new RadixSorter(T);
+  const triangleOrder = new Uint32Array(OUTSIDE_ORDER_COUNT * T);
+  for (let k = 0; k < OUTSIDE_ORDER_COUNT; k++) triangleOrder.set(outsideTriangleOrderFromKeys(repaired.keys, k, sorter), k * T);
+  return { triangleCount: T, triangleOrder, repair: repaired.report };
+}
+
+const repairedOutside = new WeakMap<Mesh, OutsideRanks>();
+const repairedOutsideOrders = new WeakMap<Mesh, OutsideOrders>();
+
+type OutsideModel = { readonly mesh: Mesh; readonly outsideOrders?: OutsideOrders; readonly outsideRanks?: OutsideRanks };
+
+/**
+ * outsideRanksFor (orders.ts) with the key mode, as orderRanksWithKeys for the octant orders:
+ * 'repaired' builds the repaired outside orders once per mesh (ignoring orders the model
+ * arrived with, which are key orders).
+ */
+export function outsideRanksWithKeys(model: OutsideModel, keys: OctantOrderKeys): OutsideRanks | OutsideOrders {
+  if (keys === 'key') return outsideRanksFor(model);
+  let ranks = repairedOutside.get(model.mesh);
+  if (!ranks) {
+    ranks = buildRepairedOutsideRanks(model.mesh);
+    repairedOutside.set(model.mesh, ranks);
+  }
+  return ranks;
+}
+
+/** outsideOrdersFor (orders.ts) with the key mode (see outsideRanksWithKeys): the index data too. */
+export function outsideOrdersWithKeys(model: OutsideModel, keys: OctantOrderKeys): OutsideOrders {
+  if (keys === 'key') return outsideOrdersFor(model);
+  let orders = repairedOutsideOrders.get(model.mesh);
+  if (!orders) {
+    orders = outsideOrdersFromTriangleOrders(model.mesh, (outsideRanksWithKeys(model, keys) as OutsideRanks).triangleOrder);
+    repairedOutsideOrders.set(model.mesh, orders);
+  }
+  return orders;
+}
+
+/**
+ * One repaired outside order's 3T indices (a fresh array), for octosort's resident slots
+ * (`outside=slots`): the repair covers all 18 at once, so it is built once per mesh on the
+ * caller's thread and each slot gathers its order from the shared rank tables.
+ */
+export function repairedOutsideOrder(model: OutsideModel, k: number): Uint32Array {
+  const ranks = outsideRanksWithKeys(model, 'repaired') as OutsideRanks;
+  const T = ranks.triangleCount, ix = model.mesh.indices, out = new Uint32Array(3 * T);
+  const order = ranks.triangleOrder.subarray(k * T, (k + 1) * T);
+  for (let r = 0; r < T; r++) {
+    const t = order[r];
+    out[r * 3] = ix[t * 3]; out[r * 3 + 1] = ix[t * 3 + 1]; out[r * 3 + 2] = ix[t * 3 + 2];
+  }
+  return out;
+}
