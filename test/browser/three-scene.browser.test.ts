@@ -3,8 +3,7 @@
 // octosort object matches the project's WebGL2 octosort:scope=scene with either raster
 // (neutral, the default of both, and retess; one tree for both), and is far closer to it
 // than octosort per mesh (three ordering the meshes by their centres) from inside the housing.
-import type { Page } from 'playwright-core';
-import { beforeAll, describe, expect, it } from 'vitest';
+import { describe, expect, it } from 'vitest';
 import type { RenderResult } from '../../app/render-api';
 import type { SceneCheckRequest, SceneCheckResult, ThreePageApi } from '../../app/three-api';
 import type { RgbaImage } from '../../src/core/image';
@@ -12,25 +11,14 @@ import { coverageMask } from '../../src/core/metrics';
 import { assemblyScene } from '../../src/core/scenes/assembly-scene';
 import { generateBuiltin } from '../../src/core/scenes/builtins';
 import { insideViews, testPathViews, type ViewSpec } from '../../src/core/view';
-import { decodePixels, useRenderPage } from '../support/browser';
+import { decodePixels, useRenderPage, useThreePage } from '../support/browser';
 
 const { session } = useRenderPage();
-let three: Page;
+const { page: threePage } = useThreePage(session);
 const SIZE = 256;
 const ALPHA = 0.5;
 
-beforeAll(async () => {
-  const s = session();
-  const browser = s.page.context().browser();
-  if (!browser) throw new Error('no browser behind the session page');
-  three = await (await browser.newContext({ viewport: { width: 300, height: 300 } })).newPage();
-  three.on('console', (m) => { if (m.type() === 'error') s.errors.push(`three.html: ${m.text()}`); });
-  three.on('pageerror', (e) => s.errors.push(`three.html: ${String(e)}`));
-  await three.goto(`${s.url}/three.html`);
-  await three.waitForFunction(() => /ready/.test(document.title), undefined, { timeout: 120_000 });
-});
-
-const sceneCheck = (r: SceneCheckRequest) => three.evaluate((req) => (window as unknown as { octosortThree: ThreePageApi }).octosortThree.sceneCheck(req), r) as Promise<SceneCheckResult>;
+const sceneCheck = (r: SceneCheckRequest) => threePage().evaluate((req) => (window as unknown as { octosortThree: ThreePageApi }).octosortThree.sceneCheck(req), r) as Promise<SceneCheckResult>;
 const image = (b64: string): RgbaImage => ({ width: SIZE, height: SIZE, data: decodePixels(b64) }) as RgbaImage;
 
 /** Share (0..1) of the covered pixels whose largest RGB difference exceeds 1/255. */

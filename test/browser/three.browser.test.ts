@@ -2,34 +2,19 @@
 // image equals the project's own octosort and peel, three's DoubleSide is measurably worse,
 // and the adapter's promises about three's draws and state hold (one call outside the box,
 // one program over 100 frames, clip distances off after a frame, no GL error, context loss).
-import type { Page } from 'playwright-core';
-import { beforeAll, describe, expect, it } from 'vitest';
-import type { GltfCheckRequest, GltfCheckResult, ShadowCheckResult, ThreePageApi, ThreeRenderRequest, ThreeRenderResult } from '../../app/three-api';
+import { describe, expect, it } from 'vitest';
+import type { GltfCheckRequest, GltfCheckResult, ShadowCheckResult, ThreeRenderRequest, ThreeRenderResult } from '../../app/three-api';
 import type { RenderResult } from '../../app/render-api';
 import { coverageMask } from '../../src/core/metrics';
 import type { RgbaImage } from '../../src/core/image';
 import { insideViews, type ViewSpec } from '../../src/core/view';
-import { decodePixels, useRenderPage } from '../support/browser';
+import { decodePixels, useRenderPage, useThreePage } from '../support/browser';
 
 const { session } = useRenderPage();
-let three: Page;
+const { page: threePage, call } = useThreePage(session);
 const SIZE = 256;
 const ALPHA = 0.5;
 
-beforeAll(async () => {
-  const s = session();
-  const browser = s.page.context().browser();
-  if (!browser) throw new Error("no browser behind the session page");
-  three = await (await browser.newContext({ viewport: { width: 300, height: 300 } })).newPage();
-  three.on('console', (m) => { if (m.type() === 'error') s.errors.push(`three.html: ${m.text()}`); });
-  three.on('pageerror', (e) => s.errors.push(`three.html: ${String(e)}`));
-  await three.goto(`${s.url}/three.html`);
-  await three.waitForFunction(() => /ready/.test(document.title), undefined, { timeout: 120_000 });
-});
-
-function call<T>(fn: (api: ThreePageApi, arg: never) => Promise<T>, arg?: unknown): Promise<T> {
-  return three.evaluate(`(${fn.toString()})(window.octosortThree, ${JSON.stringify(arg ?? null)})`) as Promise<T>;
-}
 const renderThree = (r: ThreeRenderRequest) => call<ThreeRenderResult>((api, req: ThreeRenderRequest) => api.render(req), r);
 
 function image(b64: string): RgbaImage {
