@@ -10,6 +10,8 @@ export interface OctosortLocations {
   readonly octants: WebGLUniformLocation | null;
   readonly windowToRay: WebGLUniformLocation | null;
   readonly rayTest: WebGLUniformLocation | null;
+  /** The piece clip distances' margin (scene.vert's octosortPieceClipDistances; SceneDrawer's pieceClip), null where the program has none. */
+  readonly pieceMarginPerW: WebGLUniformLocation | null;
 }
 
 /** Uniform locations per program, looked up once (programs are new objects after context loss). */
@@ -26,6 +28,7 @@ export class LocationCache {
         octants: at(OCTOSORT_UNIFORMS.octants),
         windowToRay: at(OCTOSORT_UNIFORMS.windowToRay),
         rayTest: at(OCTOSORT_UNIFORMS.rayTest),
+        pieceMarginPerW: at('uPieceMarginPerW'),
       };
       this.map.set(program, loc);
     }

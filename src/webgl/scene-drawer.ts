@@ -111,7 +111,6 @@ export class SceneDrawer {
   private offsets: Int32Array;
   private disposed = false;
   private readonly pieceClipWanted: boolean;
-  private readonly pieceMarginLocations = new WeakMap<WebGLProgram, WebGLUniformLocation | null>();
 
   constructor(private readonly gl: WebGL2RenderingContext, readonly tree: SceneTree, private readonly options: SceneDrawerOptions = {}) {
     this.triangleCount = tree.triangleCount;
@@ -219,23 +218,13 @@ export class SceneDrawer {
     return p;
   }
 
-  /** pieceClip: the margin uniform of the program in use (its clip distances need it in plain and clipped cells). */
-  private setPieceMargin(program: WebGLProgram, plan: SceneDrawPlan): void {
-    if (!this.pieceClip) return;
-    let loc = this.pieceMarginLocations.get(program);
-    if (loc === undefined) {
-      loc = this.gl.getUniformLocation(program, 'uPieceMarginPerW');
-      this.pieceMarginLocations.set(program, loc);
-    }
-    if (loc) this.gl.uniform1f(loc, plan.clip.clipMarginPerW);
-  }
-
   private drawPlainRun(n: number, plan: SceneDrawPlan): number {
     const gl = this.gl;
     const program = gl.getParameter(gl.CURRENT_PROGRAM) as WebGLProgram | null;
     if (!program) throw new Error(`${this.label}: draw needs the app's program in use (gl.useProgram)`);
     const loc = this.locations.of(gl, program);
-    this.setPieceMargin(program, plan);
+    // pieceClip: the piece clip distances need the margin in plain and clipped cells alike.
+    if (this.pieceClip && loc.pieceMarginPerW) gl.uniform1f(loc.pieceMarginPerW, plan.clip.clipMarginPerW);
     if (loc.rayTest) gl.uniform1i(loc.rayTest, 0);
     const multi = this.features.multiDrawExtension;
     if (multi && n > 1) {
@@ -251,7 +240,8 @@ export class SceneDrawer {
     const program = gl.getParameter(gl.CURRENT_PROGRAM) as WebGLProgram | null;
     if (!program) throw new Error(`${this.label}: draw needs the app's program in use (gl.useProgram)`);
     const loc = this.locations.of(gl, program);
-    this.setPieceMargin(program, plan);
+    // pieceClip: the piece clip distances need the margin in plain and clipped cells alike.
+    if (this.pieceClip && loc.pieceMarginPerW) gl.uniform1f(loc.pieceMarginPerW, plan.clip.clipMarginPerW);
     const cellPlan: PassPlan = plan.scene.plans[cell];
     const c = this.tree.cells[cell];
     // PassDraws lays a plan's passes out from a base offset: the cell's block.
