@@ -2,7 +2,8 @@ import { emptyCounters, type FrameCounters } from '../core/counters';
 import { ObjectView } from '../core/object-view';
 import type { OctosortOptions } from '../core/octosort-options';
 import { buildSceneTree, type SceneBuildStage, type SceneTree } from '../core/scene-tree/build';
-import { checkSceneObjects } from '../core/scene-tree/check-input';
+import { checkSceneObjects, MAX_SCENE_OBJECTS } from '../core/scene-tree/check-input';
+import { sceneFrameExtra } from '../core/scene-tree/counters';
 import type { SceneTreeObject } from '../core/scene-tree/world-geometry';
 import { workerSceneBuilder, type SceneTreeBuilder } from '../worker/scene-builder';
 import { OctosortMethod } from './octosort';
@@ -30,11 +31,8 @@ import { bindTarget } from './mesh-indices';
 import { setShadingUniforms } from './object-uniforms';
 import type { Frame, RenderObject, RenderTarget, TransparencyMethod } from './types';
 
-/**
- * Objects one scene may hold: each takes a mat4 of the vertex stage's uniforms (4 of the 256
- * vectors WebGL2 guarantees), and the rest is shade.glsl's and octosort's.
- */
-export const MAX_SCENE_OBJECTS = 48;
+// The objects one scene may hold: core (check-input.ts), shared with WebGPU's scope=scene.
+export { MAX_SCENE_OBJECTS } from '../core/scene-tree/check-input';
 
 const IDENTITY = new Float32Array([1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]);
 
@@ -76,7 +74,7 @@ export class SceneOctosortMethod implements TransparencyMethod {
   private readonly clippedProgram: Program;
   private entry: SceneEntry | null = null;
   /** The objects the current (or pending) partition is for. */
-  private set: SceneSet | null = null;
+  private set: SceneSet<GpuMesh> | null = null;
   /** Bumped by every new build: a tree arriving for an older set is dropped. */
   private generation = 0;
   private status: SceneBuildStatus = { state: 'none', stage: null, fraction: 0, message: null, triangles: 0 };
@@ -156,14 +154,10 @@ export class SceneOctosortMethod implements TransparencyMethod {
     entry.vao.bind();
     counters.drawCalls += entry.drawer.draw(plan, { rayTest, beforePlain: use(this.plainProgram), beforeClipped: use(this.clippedProgram) });
     gl.bindVertexArray(null);
-    const s = plan.scene;
     counters.triangles += plan.triangles;
-    let passes = 0;
-    for (let i = 0; i < s.count; i++) passes += s.plans[s.cells[i]].passes.length;
     counters.passes = 1;
     counters.extra = {
-      scope: 'scene', cells: entry.drawer.tree.cells.length, cellsDrawn: s.count, culledCells: s.culledCells,
-      clippedCells: s.clippedCells, cellPasses: passes, sceneTriangles: entry.drawer.tree.triangleCount,
+      ...sceneFrameExtra(entry.drawer.tree, plan.scene),
       multiDraw: entry.drawer.features.multiDraw, clip: entry.drawer.features.clipDistance ? 'distance' : 'discard',
     };
     return counters;
@@ -224,7 +218,7 @@ export class SceneOctosortMethod implements TransparencyMethod {
     return counters;
   }
 
-  private makeEntry(set: SceneSet, tree: SceneTree): SceneEntry {
+  private makeEntry(set: SceneSet<GpuMesh>, tree: SceneTree): SceneEntry {
     const pieceLayout = this.pieces ? scenePieceLayout(tree) : undefined;
     const drawer = new SceneDrawer(this.ctx.gl, tree, {
       clip: this.options.clip, multiDraw: this.options.multiDraw,
@@ -268,7 +262,7 @@ export class SceneOctosortMethod implements TransparencyMethod {
 }
 
 interface SceneEntry {
-  readonly set: SceneSet;
+  readonly set: SceneSet<GpuMesh>;
   readonly drawer: SceneDrawer;
   readonly vertices: GpuBuffer;
   /** pieceClip: scenePieceEdgeScales at location 7, else null. */

@@ -1,4 +1,8 @@
-import type { RenderObject } from './types';
+/** What a scene partition is built from: a mesh handle (compared by identity) and its placement. */
+export interface SceneSetObject<M> {
+  readonly mesh: M;
+  readonly modelMatrix: ArrayLike<number>;
+}
 
 /**
  * The set of objects a scene partition was built for: each object's mesh and a COPY of its
@@ -8,13 +12,13 @@ import type { RenderObject } from './types';
  * static scene, is one pass; another order falls back to matching each object to an unused
  * equal one, at most 48 x 48 comparisons).
  */
-export class SceneSet {
-  readonly meshes: ReadonlyArray<RenderObject['mesh']>;
+export class SceneSet<M> {
+  readonly meshes: readonly M[];
   /** 16 floats per object, in `meshes` order (the tree's object ids). */
   readonly matrices: Float32Array;
   private readonly used: Uint8Array;
 
-  constructor(objects: readonly RenderObject[]) {
+  constructor(objects: readonly SceneSetObject<M>[]) {
     this.meshes = objects.map((o) => o.mesh);
     this.matrices = new Float32Array(16 * objects.length);
     objects.forEach((o, k) => this.matrices.set(o.modelMatrix, 16 * k));
@@ -30,7 +34,7 @@ export class SceneSet {
     return this.matrices.subarray(16 * k, 16 * k + 16);
   }
 
-  matches(objects: readonly RenderObject[]): boolean {
+  matches(objects: readonly SceneSetObject<M>[]): boolean {
     const n = this.meshes.length;
     if (objects.length !== n) return false;
     let inOrder = true;
@@ -46,7 +50,7 @@ export class SceneSet {
     return true;
   }
 
-  private same(k: number, o: RenderObject): boolean {
+  private same(k: number, o: SceneSetObject<M>): boolean {
     if (this.meshes[k] !== o.mesh) return false;
     const m = o.modelMatrix, base = 16 * k;
     // Compared as float32, the precision the copy holds (a float64 matrix rounds the same way each frame).

@@ -278,25 +278,5 @@ export class SceneDrawer {
   }
 }
 
-/**
- * The scene's vertex data interleaved as SceneDrawer's documentation suggests, 10 floats per
- * vertex: model-space position (3), model-space normal (3), world position (3), object id (1,
- * exact as a float up to 2^24). Stride 40 bytes.
- */
-export function sceneVertexData(tree: SceneTree): Float32Array {
-  const n = tree.vertexCount;
-  const out = new Float32Array(n * SCENE_VERTEX_FLOATS);
-  for (let v = 0; v < n; v++) {
-    const o = v * SCENE_VERTEX_FLOATS;
-    for (let i = 0; i < 3; i++) {
-      out[o + i] = tree.modelPositions[v * 3 + i];
-      out[o + 3 + i] = tree.normals[v * 3 + i];
-      out[o + 6 + i] = tree.positions[v * 3 + i];
-    }
-    out[o + 9] = tree.objectIds[v];
-  }
-  return out;
-}
-
-/** Floats per vertex of sceneVertexData. */
-export const SCENE_VERTEX_FLOATS = 10;
+// The vertex data is pure (no GL): core, shared with octosort/webgpu's scope=scene.
+export { SCENE_VERTEX_FLOATS, sceneVertexData } from '../core/scene-tree/vertex-data';

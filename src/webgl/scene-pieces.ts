@@ -1,7 +1,9 @@
 import type { SceneTree } from '../core/scene-tree/build';
 import { scenePieceLayout, type ScenePieceLayout } from '../core/scene-tree/pieces';
-import { PIECE_CLIP_FLOATS } from '../core/split/piece-clip';
 import { pieceEdgeScales } from '../core/split/piece-edge-scales';
+
+// The vertex data is pure (no GL): core, shared with octosort/webgpu's scope=scene.
+export { SCENE_PIECE_VERTEX_LAYOUT, scenePieceVertexData } from '../core/scene-tree/vertex-data';
 
 // Raster-neutral drawing of a scene tree with octosort/webgl (the GPU half of
 // core/scene-tree/pieces.ts): the vertex buffer an app uploads for a SceneDrawer made with
@@ -10,48 +12,6 @@ import { pieceEdgeScales } from '../core/split/piece-edge-scales';
 // for the octant clip planes, object id) and the piece's three edge tests. The app's program
 // adds the piece chunks (OCTOSORT_PIECE_VERTEX_CHUNK: `octosortPieceVertex(e0, e1, e2)`,
 // OCTOSORT_PIECE_FRAGMENT_CHUNK: discard where `octosortPieceKeepsFragment()` is false).
-
-/**
- * Interleaved layout of scenePieceVertexData, in floats per vertex (22 floats, 88 bytes; a cut
- * piece owns 3 vertices, 264 bytes): model position at 0, model normal at 3, world position at
- * 6, object id at 9 (as sceneVertexData), then the piece's edge tests (vec4 each) at 10, 14, 18,
- * the same on the 3 vertices of a piece ("always keep" on a shared vertex).
- */
-export const SCENE_PIECE_VERTEX_LAYOUT = { floats: 22, position: 0, normal: 3, world: 6, object: 9, edge0: 10, edge1: 14, edge2: 18 } as const;
-
-/** Edge test that keeps every fragment (a side of the source: the rasteriser decides). */
-const ALWAYS = [0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1, 1];
-
-/**
- * The piece stream of a scene tree (SCENE_PIECE_VERTEX_LAYOUT, ordered as core's
- * ScenePieceLayout, which SceneDrawer's index data with raster 'neutral' uses too): cut piece p
- * as vertices 3p..3p+2, the corners A, B, C of its source (SceneTree.original), so
- * gl_VertexID mod 3 is the corner, as the piece chunk expects; then the shared vertices of the
- * triangles that are their source whole. The normals are the objects' own (not renormalised),
- * so a fragment is shaded exactly as when its object is drawn alone.
- */
-export function scenePieceVertexData(tree: SceneTree, layout: ScenePieceLayout = scenePieceLayout(tree)): Float32Array {
-  const L = SCENE_PIECE_VERTEX_LAYOUT, F = L.floats;
-  const o = tree.original;
-  const out = new Float32Array(layout.vertexCount * F);
-  const put = (w: number, v: number, edges: ArrayLike<number>): void => {
-    for (let i = 0; i < 3; i++) {
-      out[w + L.position + i] = o.modelPositions[v * 3 + i];
-      out[w + L.normal + i] = o.normals[v * 3 + i];
-      out[w + L.world + i] = o.positions[v * 3 + i];
-    }
-    out[w + L.object] = o.objectIds[v];
-    out.set(edges, w + L.edge0);
-  };
-  for (let t = 0; t < tree.triangleCount; t++) {
-    const p = layout.piece[t];
-    if (p < 0) continue;
-    const edges = layout.planes.subarray(t * PIECE_CLIP_FLOATS, (t + 1) * PIECE_CLIP_FLOATS);
-    for (let k = 0; k < 3; k++) put((3 * p + k) * F, o.indices[tree.source[t] * 3 + k], edges);
-  }
-  for (let v = 0; v < layout.shared.length; v++) if (layout.shared[v] >= 0) put(layout.shared[v] * F, v, ALWAYS);
-  return out;
-}
 
 /**
  * For SceneDrawer's `pieceClip`: a second vertex buffer beside scenePieceVertexData's, 3 floats

@@ -24,6 +24,7 @@ export type { WebGpuMethod, WebGpuMethodDescriptor, WebGpuObject, WebGpuTarget, 
 export { WEBGPU_METHODS, createWebGpuMethod } from './registry';
 export { WebGpuUnsortedMethod, webGpuNoneMethod } from './methods/none';
 export { WebGpuOctosortMethod, webGpuOctosortMethod } from './methods/octosort';
+export { WebGpuSceneOctosortMethod } from './methods/octosort-scene';
 export { WebGpuSortMethod, webGpuSortMethod } from './methods/gpusort';
 export { WebGpuABufferMethod, webGpuABufferMethod, parseABufferOptions, NODE_BYTES, ABUFFER_MAX_LAYERS, type ABufferOptions } from './methods/abuffer';
 export { renderWebGpuScene, createTarget, readTarget } from './render-scene';

@@ -9,6 +9,14 @@ export class SceneTreeInputError extends RangeError {
   }
 }
 
+/**
+ * Objects one scope=scene partition may hold, on every backend: each object's model-view is a
+ * mat4 of the vertex stage's uniforms (WebGL2: 4 of the 256 vectors it guarantees, the rest is
+ * shade.glsl's and octosort's; WebGPU: one uniform array of the same size, so a scene that
+ * draws on one backend draws on the other).
+ */
+export const MAX_SCENE_OBJECTS = 48;
+
 export interface SceneInputLimits {
   /** Refuse more objects than this (a renderer's per-object uniform arrays bound it; scope=scene's is 48). */
   readonly maxObjects?: number;

@@ -8,6 +8,7 @@ import shadeWgsl from '../shaders/shade.wgsl?raw';
 import octantWgsl from '../shaders/octosort-octant.wgsl?raw';
 import octosortWgsl from '../shaders/octosort.wgsl?raw';
 import pieceWgsl from '../shaders/octosort-piece.wgsl?raw';
+import pieceEdgeWgsl from '../shaders/piece-edge.wgsl?raw';
 
 // WebGPU octosort's raster-neutral drawing of a split mesh (option raster=neutral), the twin
 // of src/methods/piece-mesh.ts: the same piece vertex stream (core/split/piece-stream.ts) and
@@ -29,11 +30,12 @@ export const PIECE_VERTEX_BUFFERS: GPUVertexBufferLayout[] = [
 ];
 
 /**
- * An octosort shader module: shade.wgsl, the octant functions and `body` (octosort.wgsl or
- * octosort-piece.wgsl), with the //#clip lines kept where `clip`.
+ * An octosort shader module: shade.wgsl, the octant functions and `body` (octosort.wgsl,
+ * octosort-piece.wgsl or octosort-scene.wgsl), with the //#clip lines kept where `clip` (and
+ * the lines of any other `flags`, as pipelines.ts `specialise`).
  */
-export function octosortModule(device: GPUDevice, label: string, body: string, clip: boolean): GPUShaderModule {
-  const code = specialise(`${shadeWgsl}\n${octantWgsl}\n${body}`, { clip });
+export function octosortModule(device: GPUDevice, label: string, body: string, clip: boolean, flags: Record<string, boolean> = {}): GPUShaderModule {
+  const code = specialise(`${shadeWgsl}\n${octantWgsl}\n${body}`, { ...flags, clip });
   // enable directives must come first in a module: shade.wgsl has none, so move it up.
   const ordered = code.includes('enable clip_distances;') ? `enable clip_distances;\n${code.replace('enable clip_distances;', '')}` : code;
   return device.createShaderModule({ label, code: ordered });
@@ -51,8 +53,9 @@ export function octosortMeshModule(device: GPUDevice, clip: boolean): GPUShaderM
  * of a piece stream needs it.
  */
 export function piecePipelines(device: GPUDevice, draws: DrawUniforms, format: GPUTextureFormat, clip: boolean): { clipped: GPURenderPipeline; plain: GPURenderPipeline } {
-  const clipped = octosortModule(device, 'octosort:pieces', pieceWgsl, clip);
-  const plain = clip ? octosortModule(device, 'octosort:pieces:plain', pieceWgsl, false) : clipped;
+  const body = `${pieceEdgeWgsl}\n${pieceWgsl}`;
+  const clipped = octosortModule(device, 'octosort:pieces', body, clip);
+  const plain = clip ? octosortModule(device, 'octosort:pieces:plain', body, false) : clipped;
   return {
     clipped: meshPipeline(device, 'octosort:pieces', clipped, [draws.layout], format, undefined, undefined, PIECE_VERTEX_BUFFERS),
     plain: meshPipeline(device, 'octosort:pieces:plain', plain, [draws.layout], format, undefined, undefined, PIECE_VERTEX_BUFFERS),

@@ -19,6 +19,7 @@ import { meshPipeline, overTarget } from '../pipelines';
 import type { Frame, MethodOptions, WebGpuMethod, WebGpuMethodDescriptor, WebGpuObject, WebGpuTarget } from '../types';
 import { plainPipeline, targetFormat } from './none';
 import { octosortMeshModule, piecePipelines, WebGpuPieceVertices } from './octosort-pieces';
+import { WebGpuSceneOctosortMethod } from './octosort-scene';
 
 interface OrderedMesh {
   readonly orders: FixedOrders;
@@ -249,12 +250,12 @@ export class WebGpuOctosortMethod implements WebGpuMethod {
 export const webGpuOctosortMethod: WebGpuMethodDescriptor = {
   id: 'octosort',
   label: 'octosort (fixed orders, culled, clipped), WebGPU',
-  description: 'The eight precomputed orders and the outside orders; per frame the planned passes, clipped with clip distances where the device has them.',
+  description: 'The eight precomputed orders and the outside orders; per frame the planned passes, clipped with clip distances where the device has them. With scope=scene: the whole static scene as one kd-tree partition (exact across objects).',
   create: (ctx, options: MethodOptions = {}) => {
     const { format, ...rest } = options;
     const o = octosortOptions(rest);
-    // Scene-scale octosort (core/scene-tree) has a WebGL2 drawer only so far.
-    if (o.scope === 'scene') throw new Error('octosort: scope=scene is not available on WebGPU yet (use the WebGL2 method)');
+    // Scene-scale octosort (core/scene-tree): one partition of the whole scene (octosort-scene.ts).
+    if (o.scope === 'scene') return new WebGpuSceneOctosortMethod(ctx, o, targetFormat({ format }));
     return new WebGpuOctosortMethod(ctx, o, targetFormat({ format }));
   },
 };

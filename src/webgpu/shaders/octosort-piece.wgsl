@@ -1,5 +1,5 @@
 // Method octosort on WebGPU drawing a split mesh raster-neutrally (option raster=neutral),
-// appended to shade.wgsl and octosort-octant.wgsl: the WGSL twin of octosort/webgl's piece
+// appended to shade.wgsl, octosort-octant.wgsl and piece-edge.wgsl: the WGSL twin of octosort/webgl's piece
 // chunks (src/webgl/shaders/octosort-piece-vertex.glsl and -fragment.glsl) and of the CPU's
 // pieceKeeps (src/core/split/piece-clip.ts). Each piece is drawn as its source triangle (the
 // very same three vertices, so the rasteriser snaps and covers exactly what it covers
@@ -62,16 +62,6 @@ fn vs_main(v: PieceVertexIn, @builtin(vertex_index) id: u32, @builtin(instance_i
 //#clip   let d = octantClipDistances(octant, v.position, out.position.w);
 //#clip   out.clip = array<f32, 3>(d.x, d.y, d.z);
   return out;
-}
-
-// Keep where a u + b v + c > 0, or = 0 when w = 1 (pieceKeeps' rule). A source-boundary edge
-// is (0, 0, 1, 1): always kept, the rasteriser's own coverage decides. The two pieces on
-// either side of an internal cut hold the same float32 line with opposite signs (negation is
-// exact and rounding symmetric, so they evaluate exactly opposite values at the same (u, v)),
-// and only one of them keeps the tie: every fragment of the source is kept by exactly one piece.
-fn pieceEdgeKeeps(edge: vec4f, r: vec2f) -> bool {
-  let e = edge.x * r.x + edge.y * r.y + edge.z;
-  return e > 0.0 || (e == 0.0 && edge.w > 0.5);
 }
 
 @fragment

@@ -33,6 +33,12 @@ struct Draw {
 @group(0) @binding(0) var<uniform> draw: Draw;
 
 fn shadeVertexPremult(p: vec3f, n: vec3f) -> vec4f {
+  return shadeVertexPremultWith(p, n, draw.modelView);
+}
+
+// As shadeVertexPremult with the vertex's own model-view (octosort scope=scene: one draw holds
+// many objects, each vertex picks its object's matrix; shade.glsl's shadeVertexPremultWith).
+fn shadeVertexPremultWith(p: vec3f, n: vec3f, modelView: mat4x4f) -> vec4f {
   let baseColor = clamp(p * 0.5 + 0.5, vec3f(0.0), vec3f(1.0));
   if (draw.shading == 2u) {
     return vec4f(1.0 / 255.0, 0.0, 0.0, 0.0);
@@ -42,10 +48,10 @@ fn shadeVertexPremult(p: vec3f, n: vec3f) -> vec4f {
   }
   let lightVector = normalize(vec4f(-1.0, 3.0, 1.0, 0.0));
   let normVector = vec4f(n, 0.0);
-  let normView = normalize(draw.modelView * normVector);
+  let normView = normalize(modelView * normVector);
   let edgeShade = 1.0 - pow(1.0 - abs(normView.z), 2.0) * 0.7 + 0.3;
   let reflectionVector = reflect(lightVector, normVector);
-  let reflectionView = normalize(draw.modelView * reflectionVector);
+  let reflectionView = normalize(modelView * reflectionVector);
   let specularLight = pow(max(0.0, -reflectionView.z), 30.0) * 0.5;
   return vec4f(min(baseColor * edgeShade, vec3f(1.0)) * draw.alpha + specularLight, draw.alpha);
 }
@@ -58,7 +64,11 @@ fn shadeVertexPremult(p: vec3f, n: vec3f) -> vec4f {
 // none, against 5000-8000 edge pixels in WebGPU's own orientation, where a pixel centre
 // on an edge falls to the other side of the fill rule).
 fn transformVertex(p: vec3f) -> vec4f {
-  let c = draw.projection * (draw.modelView * vec4f(p, 1.0));
+  return transformVertexWith(p, draw.modelView);
+}
+
+fn transformVertexWith(p: vec3f, modelView: mat4x4f) -> vec4f {
+  let c = draw.projection * (modelView * vec4f(p, 1.0));
   return vec4f(c.x, -draw.windowYScale * c.y, 0.5 * (c.z + c.w), c.w);
 }
 

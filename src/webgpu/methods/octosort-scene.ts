@@ -1,0 +1,239 @@
+import { emptyCounters, type FrameCounters } from '../../core/counters';
+import { ObjectMatrices } from '../../core/object-matrices';
+import { ObjectView } from '../../core/object-view';
+import type { OctosortOptions } from '../../core/octosort-options';
+import { ALL_CULLING, type PlanOptions } from '../../core/plan';
+import { windowToRayMatrix } from '../../core/ray-matrix';
+import { buildSceneTree, sceneOrderIndices, type SceneTree } from '../../core/scene-tree/build';
+import { checkSceneObjects, MAX_SCENE_OBJECTS } from '../../core/scene-tree/check-input';
+import { sceneFrameExtra } from '../../core/scene-tree/counters';
+import { scenePassOffset } from '../../core/scene-tree/draw-ranges';
+import { scenePieceLayout, scenePieceOrderIndices } from '../../core/scene-tree/pieces';
+import { ScenePlan, planScene } from '../../core/scene-tree/plan';
+import { SCENE_PIECE_VERTEX_LAYOUT, SCENE_VERTEX_FLOATS, scenePieceVertexData, sceneVertexData } from '../../core/scene-tree/vertex-data';
+import type { SceneTreeObject } from '../../core/scene-tree/world-geometry';
+import { SceneSet } from '../../methods/scene-set';
+import { createBufferWith } from '../buffers';
+import type { WebGpuContext } from '../device';
+import { DrawUniforms } from '../draw-uniforms';
+import type { WebGpuMesh } from '../mesh';
+import { meshPipeline, overTarget } from '../pipelines';
+import pieceEdgeWgsl from '../shaders/piece-edge.wgsl?raw';
+import sceneWgsl from '../shaders/octosort-scene.wgsl?raw';
+import type { Frame, WebGpuMethod, WebGpuObject, WebGpuTarget } from '../types';
+import { octosortModule } from './octosort-pieces';
+
+const IDENTITY = new Float32Array([1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]);
+/** Bytes of the per-object model-view array (octosort-scene.wgsl's sceneObjects). */
+const OBJECTS_BYTES = MAX_SCENE_OBJECTS * 64;
+
+/**
+ * The scene's vertex buffer as octosort-scene.wgsl reads it: core/scene-tree/vertex-data.ts's
+ * layouts, the first 10 floats shared (model position, model normal, world position, object
+ * id), the piece stream's edge tests after them.
+ */
+function sceneVertexBuffers(pieces: boolean): GPUVertexBufferLayout[] {
+  const L = SCENE_PIECE_VERTEX_LAYOUT;
+  const attributes: GPUVertexAttribute[] = [
+    { shaderLocation: 0, offset: L.position * 4, format: 'float32x3' },
+    { shaderLocation: 1, offset: L.normal * 4, format: 'float32x3' },
+    { shaderLocation: 2, offset: L.world * 4, format: 'float32x3' },
+    { shaderLocation: 3, offset: L.object * 4, format: 'float32' },
+  ];
+  if (pieces) {
+    attributes.push(
+      { shaderLocation: 4, offset: L.edge0 * 4, format: 'float32x4' },
+      { shaderLocation: 5, offset: L.edge1 * 4, format: 'float32x4' },
+      { shaderLocation: 6, offset: L.edge2 * 4, format: 'float32x4' },
+    );
+  }
+  return [{ arrayStride: (pieces ? L.floats : SCENE_VERTEX_FLOATS) * 4, attributes }];
+}
+
+/** A partition on the device: the tree, its index data (26 orders per cell) and vertex stream. */
+interface SceneEntry {
+  readonly set: SceneSet<WebGpuMesh>;
+  readonly tree: SceneTree;
+  readonly indices: GPUBuffer;
+  readonly format: GPUIndexFormat;
+  readonly vertices: GPUBuffer;
+  /** 16 floats per object, in the tree's object-id order, written every frame. */
+  readonly modelViews: Float32Array;
+}
+
+/**
+ * WebGPU `octosort:scope=scene`, the twin of src/methods/octosort-scene.ts on the same core:
+ * the scene's kd-tree partition (core buildSceneTree: intersection split, plane cuts, 26 orders
+ * per cell), the same per-frame plan (core planScene: cells back to front by walking the tree,
+ * frustum culling, a plain range of an outside or corner order for every cell the camera is
+ * outside of, clipped octant passes for the camera's cell), the same index data and vertex
+ * bytes (sceneOrderIndices / scenePieceOrderIndices, sceneVertexData / scenePieceVertexData:
+ * raster=neutral by default, each piece drawn as its source triangle with the piece test) and
+ * the same per-object colours by object id (each vertex picks its object's model-view).
+ *
+ * WebGPU has no multi-draw: every planned range is one drawIndexed, in plan order (a plain
+ * cell one, a clipped cell one per octant pass, its octant in firstInstance, clipped with
+ * clip distances where the device has `clip-distances`, else by the ray test's discard, as
+ * WebGPU octosort does).
+ *
+ * The tree is built on the page's thread in the first frame that shows a set of objects
+ * (meshes and model matrices) and kept while the set stays the same (seconds for 100k
+ * triangles: a static scene). After a device loss the method is made again, and the tree with it.
+ * Not on WebGPU: option pieceClip (drawn as without it, as WebGL2 without the extension) and
+ * sceneBuild=worker (a clear error).
+ */
+export class WebGpuSceneOctosortMethod implements WebGpuMethod {
+  readonly id = 'octosort';
+  readonly useClipDistance: boolean;
+  private readonly pieces: boolean;
+  private readonly draws: DrawUniforms;
+  private readonly plain: GPURenderPipeline;
+  private readonly clipped: GPURenderPipeline;
+  private readonly objectsLayout: GPUBindGroupLayout;
+  private readonly objects: GPUBuffer;
+  private readonly objectsGroup: GPUBindGroup;
+  private readonly planOptions: PlanOptions;
+  /** The frame's world-space view (model = identity): the camera and the clipped cells' ray test. */
+  private readonly world = new ObjectMatrices();
+  /** Per object's model-view, computed as WebGL2's scope=scene computes it. */
+  private readonly objectView = new ObjectView();
+  private readonly plan = new ScenePlan();
+  private readonly windowToRay = new Float32Array(9);
+  private entry: SceneEntry | null = null;
+  private destroyed = false;
+
+  constructor(private readonly ctx: WebGpuContext, private readonly options: OctosortOptions, format: GPUTextureFormat) {
+    if (options.clip === 'distance' && !ctx.caps.clipDistances) throw new Error('octosort (WebGPU): clip=distance needs the clip-distances feature');
+    if (options.sceneBuild === 'worker') throw new Error('octosort (WebGPU): scope=scene builds its tree on the page thread; sceneBuild=worker is WebGL2 only');
+    this.useClipDistance = options.clip !== 'discard' && ctx.caps.clipDistances;
+    this.pieces = options.raster === 'neutral';
+    this.planOptions = { ...ALL_CULLING, cullByBounds: options.cullByBounds, cullByFrustum: options.cullByFrustum, rangeLimit: options.rangeLimit };
+    const device = ctx.device;
+    this.draws = new DrawUniforms(device, 'octosort:scene');
+    this.objectsLayout = device.createBindGroupLayout({
+      label: 'octosort:scene:objects-layout',
+      entries: [{ binding: 0, visibility: GPUShaderStage.VERTEX, buffer: { type: 'uniform', minBindingSize: OBJECTS_BYTES } }],
+    });
+    this.objects = device.createBuffer({ label: 'octosort:scene:objects', size: OBJECTS_BYTES, usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST });
+    this.objectsGroup = device.createBindGroup({ layout: this.objectsLayout, entries: [{ binding: 0, resource: { buffer: this.objects } }] });
+    const body = `${pieceEdgeWgsl}\nconst SCENE_OBJECTS: u32 = ${MAX_SCENE_OBJECTS}u;\n${sceneWgsl}`;
+    const flags = { pieces: this.pieces };
+    const clippedModule = octosortModule(device, 'octosort:scene', body, this.useClipDistance, flags);
+    const plainModule = this.useClipDistance ? octosortModule(device, 'octosort:scene:plain', body, false, flags) : clippedModule;
+    const layouts = [this.draws.layout, this.objectsLayout];
+    const buffers = sceneVertexBuffers(this.pieces);
+    this.clipped = meshPipeline(device, 'octosort:scene', clippedModule, layouts, format, undefined, undefined, buffers);
+    this.plain = meshPipeline(device, 'octosort:scene:plain', plainModule, layouts, format, undefined, undefined, buffers);
+  }
+
+  get byteLength(): number {
+    const e = this.entry;
+    return this.draws.byteLength + this.objects.size + (e ? e.indices.size + e.vertices.size : 0);
+  }
+
+  /** The partition in use (tests read its report), null before the first frame. */
+  get tree(): SceneTree | null {
+    return this.entry?.tree ?? null;
+  }
+
+  prepare(_mesh: WebGpuMesh): void {}
+
+  release(mesh: WebGpuMesh): void {
+    // A mesh going away changes the scene: the next frame rebuilds.
+    if (this.entry?.set.meshes.includes(mesh)) this.dropEntry();
+  }
+
+  async render(frame: Frame, objects: readonly WebGpuObject[], target: WebGpuTarget): Promise<FrameCounters> {
+    const counters = emptyCounters();
+    if (this.destroyed) throw new Error('octosort:scope=scene (WebGPU): render after destroy');
+    if (objects.length === 0) return counters;
+    const device = this.ctx.device;
+    const entry = this.entryFor(objects);
+    const mv = entry.modelViews;
+    for (let k = 0; k < entry.set.size; k++) mv.set(this.objectView.update(entry.set.matrix(k), frame.view, frame.projection).modelView, k * 16);
+    device.queue.writeBuffer(this.objects, 0, mv.buffer as ArrayBuffer, mv.byteOffset, mv.byteLength);
+
+    // The plan exactly as SceneDrawer.plan makes it (world view, model = identity).
+    const w = this.world.update(IDENTITY, frame.view, frame.projection);
+    const s = planScene(entry.tree, { camera: w.cameraModel, viewProjection: w.mvp, options: this.planOptions, plainSinglePass: this.options.plainSinglePass, outside: this.options.outside !== 'off' }, this.plan);
+    this.draws.begin();
+    const plainRecord = this.draws.push(frame, w, target);
+    let clippedRecord = -1;
+    if (s.clippedCells > 0) {
+      const margin = windowToRayMatrix(w.modelView, frame.projection, target.width, target.height, this.options.clipMarginPx, this.windowToRay);
+      const rayTest = frame.shading !== 'count' || this.options.countKeepsRayTest;
+      clippedRecord = this.draws.push(frame, w, target, { windowToRay: this.windowToRay, clipMarginPerW: margin, rayTest });
+    }
+    const group = this.draws.upload();
+
+    const encoder = device.createCommandEncoder({ label: 'octosort:scene' });
+    const pass = overTarget(encoder, target.view, 'octosort:scene');
+    pass.setBindGroup(1, this.objectsGroup);
+    pass.setVertexBuffer(0, entry.vertices);
+    pass.setIndexBuffer(entry.indices, entry.format);
+    let current: GPURenderPipeline | null = null;
+    for (let i = 0; i < s.count; i++) {
+      const c = s.cells[i];
+      const cell = entry.tree.cells[c];
+      const passes = s.plans[c].passes;
+      const clipped = s.clipped[c] === 1;
+      const pipeline = clipped ? this.clipped : this.plain;
+      if (pipeline !== current) {
+        pass.setPipeline((current = pipeline));
+        pass.setBindGroup(0, group, [clipped ? clippedRecord : plainRecord]);
+      }
+      // A plain cell is one range of one order (SceneDrawer draws its passes[0] too).
+      const n = clipped ? passes.length : 1;
+      for (let k = 0; k < n; k++) {
+        const p = passes[k];
+        // firstInstance = the octant of a clipped pass (octosort-octant.wgsl); plain draws carry 0.
+        pass.drawIndexed(p.count * 3, 1, scenePassOffset(cell, p), 0, clipped ? p.octant : 0);
+        counters.drawCalls++;
+        counters.triangles += p.count;
+      }
+    }
+    pass.end();
+    device.queue.submit([encoder.finish()]);
+    counters.passes = 1;
+    counters.extra = { ...sceneFrameExtra(entry.tree, s), multiDraw: false, clip: this.useClipDistance ? 'distance' : 'discard' };
+    return counters;
+  }
+
+  /** The partition for these objects: kept while the set matches, else built (page thread). */
+  private entryFor(objects: readonly WebGpuObject[]): SceneEntry {
+    if (this.entry?.set.matches(objects)) return this.entry;
+    this.dropEntry();
+    const set = new SceneSet<WebGpuMesh>(objects);
+    const input: SceneTreeObject[] = set.meshes.map((m, k) => ({ mesh: m.model.mesh, modelMatrix: set.matrix(k) }));
+    checkSceneObjects(input, { maxObjects: MAX_SCENE_OBJECTS, memoryBudget: this.options.sceneBudgetMB * 1e6 });
+    const tree = buildSceneTree(input, { leafTriangles: this.options.leafTriangles, prepare: this.options.scenePrepare, orders: this.options.orders });
+    const layout = this.pieces ? scenePieceLayout(tree) : null;
+    const indexData = layout ? scenePieceOrderIndices(tree, layout) : sceneOrderIndices(tree);
+    const vertexData = layout ? scenePieceVertexData(tree, layout) : sceneVertexData(tree);
+    const device = this.ctx.device;
+    const max = device.limits.maxBufferSize;
+    for (const [what, bytes] of [['index data (26 orders per cell)', indexData.byteLength], ['vertex data', vertexData.byteLength]] as const) {
+      if (bytes > max) throw new RangeError(`octosort:scope=scene (WebGPU): the scene's ${what} needs ${bytes.toLocaleString('en-US')} bytes, over this device's maxBufferSize (${max.toLocaleString('en-US')}); try fewer triangles or scope=object`);
+    }
+    const indices = createBufferWith(device, 'octosort:scene:orders', indexData, GPUBufferUsage.INDEX);
+    const vertices = createBufferWith(device, 'octosort:scene:vertices', vertexData, GPUBufferUsage.VERTEX);
+    this.entry = { set, tree, indices, format: indexData.BYTES_PER_ELEMENT === 2 ? 'uint16' : 'uint32', vertices, modelViews: new Float32Array(16 * set.size) };
+    return this.entry;
+  }
+
+  private dropEntry(): void {
+    const e = this.entry;
+    if (!e) return;
+    this.entry = null;
+    e.indices.destroy();
+    e.vertices.destroy();
+  }
+
+  destroy(): void {
+    if (this.destroyed) return;
+    this.destroyed = true;
+    this.dropEntry();
+    this.objects.destroy();
+    this.draws.destroy();
+  }
+}

@@ -1,0 +1,102 @@
+// WebGPU octosort:scope=scene against WebGL2 octosort:scope=scene, rendering the same requests
+// in one browser (render.html and webgpu.html side by side, SwiftShader on both, 256x256): the
+// same tree, plan, piece stream and per-object colours, so the same pixels and the same work;
+// and WebGPU's per-object order (scope=object) is measurably wrong on the assembly where the
+// scene path is right, so the scene path is the one drawn.
+//
+// Each method instance builds its tree on the first frame of a scene (seconds per scene on
+// SwiftShader's machine), so the requests go scene by scene.
+import { beforeAll, describe, expect, it } from 'vitest';
+import type { RenderRequest, RenderResult } from '../../app/render-api';
+import type { Scene } from '../../src/core/scene';
+import { assemblyScene } from '../../src/core/scenes/assembly-scene';
+import { generateBuiltin } from '../../src/core/scenes/builtins';
+import { formatViewSpec, insideViews, testPathViews, type ViewSpec } from '../../src/core/view';
+import { decodePixels } from '../support/browser';
+import { useWebGpuPages } from '../support/webgpu';
+import { agreement } from './compare';
+
+const { session, gpu } = useWebGpuPages();
+let assembly: Scene;
+
+beforeAll(() => {
+  assembly = assemblyScene({ sponge: generateBuiltin('sponge'), sphere: generateBuiltin('sphere'), teapot: generateBuiltin('teapot'), bunny: generateBuiltin('bunny') });
+});
+
+const SCENE = { scope: 'scene' } as const;
+function request(scene: string, view: ViewSpec, methodOptions?: RenderRequest['methodOptions']): RenderRequest {
+  return { scene, view, method: 'octosort', ...(methodOptions ? { methodOptions } : {}), width: 256, height: 256, alpha: 0.5, background: 'dark', shading: 'position' };
+}
+
+/** The per-frame figures both backends take from core (sceneFrameExtra): equal when the plan is. */
+const PLAN_FIELDS = ['scope', 'cells', 'cellsDrawn', 'culledCells', 'clippedCells', 'cellPasses', 'sceneTriangles'];
+
+/** WebGPU's frame against WebGL2's: every covered pixel within 1/255, the same plan and triangles. */
+async function sameAsWebGl(req: RenderRequest): Promise<{ gl: RenderResult; wg: RenderResult }> {
+  const label = `${req.scene} ${formatViewSpec(req.view)} ${JSON.stringify(req.methodOptions)}`;
+  const gl = await session().render(req);
+  const wg = await gpu().render(req);
+  const a = agreement(gl, wg);
+  expect(a.covered, label).toBeGreaterThan(1000);
+  expect(a.coveredWithin, `${label} ${JSON.stringify(a)}`).toBe(a.covered);
+  expect(wg.info.counters.triangles, label).toBe(gl.info.counters.triangles);
+  for (const k of PLAN_FIELDS) expect(wg.info.counters.extra?.[k], `${label} ${k}`).toBe(gl.info.counters.extra?.[k]);
+  // No multi-draw on WebGPU: one drawIndexed per planned range.
+  expect(wg.info.counters.drawCalls, label).toBe(wg.info.counters.extra?.cellPasses);
+  expect(wg.info.counters.extra).toMatchObject({ multiDraw: false, clip: 'distance' });
+  return { gl, wg };
+}
+
+/** Covered pixels (lit in either image) whose largest RGB difference exceeds 1/255, as a fraction. */
+function offFraction(a: RenderResult, b: RenderResult): number {
+  const pa = decodePixels(a.pixels), pb = decodePixels(b.pixels);
+  let covered = 0, off = 0;
+  for (let i = 0; i < pa.length; i += 4) {
+    if (!(pa[i] || pa[i + 1] || pa[i + 2] || pb[i] || pb[i + 1] || pb[i + 2])) continue;
+    covered++;
+    if (Math.max(Math.abs(pa[i] - pb[i]), Math.abs(pa[i + 1] - pb[i + 1]), Math.abs(pa[i + 2] - pb[i + 2])) > 1) off++;
+  }
+  return off / covered;
+}
+
+describe('WebGPU octosort:scope=scene equals WebGL2 octosort:scope=scene', () => {
+  it('assembly: outside and inside views, raster=neutral; scope=object visibly wrong where scope=scene is not', async () => {
+    const outside = testPathViews(24)[5];
+    const inside = insideViews(assembly, 4, 3)[3];
+    const { gl: glOut, wg: out } = await sameAsWebGl(request('assembly', outside, SCENE));
+    expect(out.info.counters.extra?.clippedCells).toBe(0);
+    const { wg: ins } = await sameAsWebGl(request('assembly', inside, SCENE));
+    // From inside: the camera's cell as clipped octant passes (one draw each), cells behind culled.
+    expect(ins.info.counters.extra?.clippedCells).toBeGreaterThanOrEqual(1);
+    expect(Number(ins.info.counters.extra?.cellPasses)).toBeGreaterThan(Number(ins.info.counters.extra?.cellsDrawn));
+    expect(ins.info.counters.extra?.culledCells).toBeGreaterThan(0);
+    // Against the exact truth (WebGL2 peel): the scene path within the WebGL2 level, per-object
+    // order on WebGPU at least one point worse (measured: docs/notes/issue-15.md).
+    const truth = await session().render({ ...request('assembly', outside), method: 'peel' });
+    const scene = offFraction(truth, out);
+    const object = offFraction(truth, await gpu().render(request('assembly', outside)));
+    expect(scene, `scope=scene ${scene}`).toBeLessThanOrEqual(0.002);
+    expect(scene).toBe(offFraction(truth, glOut));
+    expect(object - scene, `scope=object ${object}, scope=scene ${scene}`).toBeGreaterThanOrEqual(0.01);
+    expect((await gpu().status()).errors).toEqual([]);
+  });
+
+  it('default scene: outside and inside views (raster=neutral), and raster=retess', async () => {
+    const look: ViewSpec = { kind: 'look', eye: [-2.0, 0.1, 2.3], target: [-1.2, -0.2, 1.5] };
+    await sameAsWebGl(request('default', testPathViews(24)[9], SCENE));
+    const { wg } = await sameAsWebGl(request('default', look, SCENE));
+    expect(wg.info.counters.extra?.clippedCells).toBeGreaterThanOrEqual(1);
+    // The cut scene drawn as it is (its own vertex stream, sceneVertexData): the same plan and ranges.
+    const retess = await sameAsWebGl(request('default', look, { ...SCENE, raster: 'retess' }));
+    expect(retess.wg.info.counters.triangles).toBe(wg.info.counters.triangles);
+    expect((await gpu().status()).errors).toEqual([]);
+  });
+
+  it('refuses what it cannot draw with the existing clear errors', async () => {
+    const tri = { positions: [0, 0, 0, 1, 0, 0, 0, 1, 0], indices: [0, 1, 2] };
+    const inline = { radius: 2, models: Array.from({ length: 49 }, (_, k) => ({ name: `t${k}`, ...tri, modelMatrix: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0.01 * k, 1] })) };
+    await expect(gpu().render({ ...request('inline', testPathViews(24)[0], SCENE), inline })).rejects.toThrow(/49 objects, at most 48/);
+    await expect(gpu().render(request('default', testPathViews(24)[0], { scope: 'world' }))).rejects.toThrow(/scope=world/);
+    await expect(gpu().render(request('default', testPathViews(24)[0], { ...SCENE, sceneBuild: 'worker' }))).rejects.toThrow(/sceneBuild=worker is WebGL2 only/);
+  });
+});
