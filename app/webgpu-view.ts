@@ -22,8 +22,8 @@ import presentWgsl from './shaders/webgpu-present.wgsl?raw';
 /** Demo method ids of the WebGPU methods: `webgpu:` and a bench-style method spec. */
 export const WEBGPU_PREFIX = 'webgpu:';
 
-/** The WebGPU entries of the demo's menu, in menu order (gpusort per object and batched). */
-export const WEBGPU_DEMO_METHODS = ['none', 'octosort', 'gpusort', 'gpusort:batch=on', 'abuffer'].map((s) => WEBGPU_PREFIX + s);
+/** The WebGPU entries of the demo's menu, in menu order (octosort per object and per scene, gpusort per object and batched). */
+export const WEBGPU_DEMO_METHODS = ['none', 'octosort', 'octosort:scope=scene', 'gpusort', 'gpusort:batch=on', 'abuffer'].map((s) => WEBGPU_PREFIX + s);
 
 export function isWebGpuMethod(id: string): boolean {
   return id.startsWith(WEBGPU_PREFIX);
@@ -31,8 +31,9 @@ export function isWebGpuMethod(id: string): boolean {
 
 /** The WebGL2 method showing the same thing, for falling back when WebGPU goes away. */
 export function webGlTwin(id: string): string {
-  const base = parseMethodSpec(id.slice(WEBGPU_PREFIX.length)).id;
-  return ({ none: 'none', octosort: 'octosort', gpusort: 'sort', abuffer: 'peel' } as Record<string, string>)[base] ?? 'octosort';
+  const spec = parseMethodSpec(id.slice(WEBGPU_PREFIX.length));
+  if (spec.id === 'octosort' && spec.options.scope === 'scene') return 'octosort:scope=scene';
+  return ({ none: 'none', octosort: 'octosort', gpusort: 'sort', abuffer: 'peel' } as Record<string, string>)[spec.id] ?? 'octosort';
 }
 
 /** Menu entries; `reason` (no navigator.gpu, no adapter) disables every one of them. */
@@ -41,9 +42,10 @@ export function webGpuChoices(reason: string | null): MethodChoice[] {
     const spec = parseMethodSpec(id.slice(WEBGPU_PREFIX.length));
     const d = WEBGPU_METHODS.find((m) => m.id === spec.id)!;
     const batched = spec.options.batch === true || spec.options.batch === 'on';
+    const scene = spec.options.scope === 'scene';
     return {
       id,
-      label: `WebGPU ${d.label}${batched ? ' (one batched sort)' : ''}`,
+      label: `WebGPU ${d.label}${batched ? ' (one batched sort)' : ''}${scene ? ' (scope=scene: the whole scene as one kd-tree, built on the first frame)' : ''}`,
       description: d.description,
       reason,
     };

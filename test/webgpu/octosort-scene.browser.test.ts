@@ -11,6 +11,7 @@ import type { RenderRequest, RenderResult } from '../../app/render-api';
 import type { Scene } from '../../src/core/scene';
 import { assemblyScene } from '../../src/core/scenes/assembly-scene';
 import { generateBuiltin } from '../../src/core/scenes/builtins';
+import { sphereModel } from '../../src/core/scenes/sphere';
 import { formatViewSpec, insideViews, testPathViews, type ViewSpec } from '../../src/core/view';
 import { decodePixels } from '../support/browser';
 import { useWebGpuPages } from '../support/webgpu';
@@ -81,14 +82,25 @@ describe('WebGPU octosort:scope=scene equals WebGL2 octosort:scope=scene', () =>
     expect((await gpu().status()).errors).toEqual([]);
   });
 
-  it('default scene: outside and inside views (raster=neutral), and raster=retess', async () => {
-    const look: ViewSpec = { kind: 'look', eye: [-2.0, 0.1, 2.3], target: [-1.2, -0.2, 1.5] };
+  it('default scene: outside and inside views, raster=neutral', async () => {
     await sameAsWebGl(request('default', testPathViews(24)[9], SCENE));
-    const { wg } = await sameAsWebGl(request('default', look, SCENE));
+    const { wg } = await sameAsWebGl(request('default', { kind: 'look', eye: [-2.0, 0.1, 2.3], target: [-1.2, -0.2, 1.5] }, SCENE));
     expect(wg.info.counters.extra?.clippedCells).toBeGreaterThanOrEqual(1);
-    // The cut scene drawn as it is (its own vertex stream, sceneVertexData): the same plan and ranges.
-    const retess = await sameAsWebGl(request('default', look, { ...SCENE, raster: 'retess' }));
-    expect(retess.wg.info.counters.triangles).toBe(wg.info.counters.triangles);
+    expect((await gpu().status()).errors).toEqual([]);
+  });
+
+  it('raster=retess (the cut scene drawn as it is): two interpenetrating spheres, outside and inside', async () => {
+    // A small hand-made scene (an inline scene is rebuilt for every request: 2 x 1,472 triangles
+    // build in well under a second), cut into several cells and along its intersection.
+    const sphere = sphereModel(32, 24).mesh;
+    const model = (name: string, dx: number) => ({ name, positions: Array.from(sphere.positions), indices: Array.from(sphere.indices), modelMatrix: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, dx, 0, 0, 1] });
+    const inline = { radius: 1.5, models: [model('left', -0.3), model('right', 0.3)] };
+    const options = { ...SCENE, raster: 'retess', leafTriangles: 512 };
+    const outside = await sameAsWebGl({ ...request('inline', testPathViews(24)[5], options), inline });
+    expect(Number(outside.wg.info.counters.extra?.sceneTriangles)).toBeGreaterThan(sphere.indices.length / 3 * 2);
+    expect(Number(outside.wg.info.counters.extra?.cells)).toBeGreaterThan(2);
+    const inside = await sameAsWebGl({ ...request('inline', { kind: 'look', eye: [0.05, 0.1, 0.2], target: [1, -0.2, 0.4] }, options), inline });
+    expect(inside.wg.info.counters.extra?.clippedCells).toBeGreaterThanOrEqual(1);
     expect((await gpu().status()).errors).toEqual([]);
   });
 
