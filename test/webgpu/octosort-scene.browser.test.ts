@@ -89,7 +89,7 @@ describe('WebGPU octosort:scope=scene equals WebGL2 octosort:scope=scene', () =>
     expect((await gpu().status()).errors).toEqual([]);
   });
 
-  it('raster=retess (the cut scene drawn as it is): two interpenetrating spheres, outside and inside', async () => {
+  it('raster=retess (the cut scene drawn as it is): two interpenetrating spheres, outside and inside; a lost device recovers', async () => {
     // A small hand-made scene (an inline scene is rebuilt for every request: 2 x 1,472 triangles
     // build in well under a second), cut into several cells and along its intersection.
     const sphere = sphereModel(32, 24).mesh;
@@ -101,6 +101,12 @@ describe('WebGPU octosort:scope=scene equals WebGL2 octosort:scope=scene', () =>
     expect(Number(outside.wg.info.counters.extra?.cells)).toBeGreaterThan(2);
     const inside = await sameAsWebGl({ ...request('inline', { kind: 'look', eye: [0.05, 0.1, 0.2], target: [1, -0.2, 0.4] }, options), inline });
     expect(inside.wg.info.counters.extra?.clippedCells).toBeGreaterThanOrEqual(1);
+    // A lost device is reported; the next render makes the method (and its tree) again on the
+    // restored device and draws the same image.
+    const lost = await gpu().destroyDevice();
+    expect(lost.losses.at(-1)?.reason).toBe('destroyed');
+    const again = await gpu().render({ ...request('inline', { kind: 'look', eye: [0.05, 0.1, 0.2], target: [1, -0.2, 0.4] }, options), inline });
+    expect(again.pixels).toBe(inside.wg.pixels);
     expect((await gpu().status()).errors).toEqual([]);
   });
 
