@@ -11,7 +11,11 @@ import type { Scene } from '../src/core/scene';
 import { piecesOf } from '../src/core/split/piece-stream';
 import { parseMethodSpec, type MethodSpec } from '../src/methods/method-spec';
 import type { WebGpuContext } from '../src/webgpu/device';
+import { octosortOptions } from '../src/core/octosort-options';
+import { sceneBuilder } from '../src/methods/octosort-scene';
 import { WebGpuOctosortMethod } from '../src/webgpu/methods/octosort';
+import { WebGpuSceneOctosortMethod } from '../src/webgpu/methods/octosort-scene';
+import { DEFAULT_TARGET_FORMAT } from '../src/webgpu/pipelines';
 import { createWebGpuMethod, WEBGPU_METHODS } from '../src/webgpu/registry';
 import { createTarget, readTarget, renderWebGpuScene } from '../src/webgpu/render-scene';
 import { WebGpuScene } from '../src/webgpu/scene';
@@ -50,6 +54,19 @@ export function webGpuChoices(reason: string | null): MethodChoice[] {
       reason,
     };
   });
+}
+
+/**
+ * The method for a menu spec. scope=scene builds its tree in the page's octosort/worker (as the
+ * WebGL2 entry does): the page keeps running and the WebGPU canvas shows the last frame until
+ * the tree arrives. Every other spec as the CLI makes it.
+ */
+function makeMethod(spec: MethodSpec, ctx: WebGpuContext): WebGpuMethod {
+  if (spec.id === 'octosort' && spec.options.scope === 'scene') {
+    const options = octosortOptions({ sceneBuild: 'worker', ...spec.options });
+    return new WebGpuSceneOctosortMethod(ctx, options, DEFAULT_TARGET_FORMAT, sceneBuilder());
+  }
+  return createWebGpuMethod(spec.id, ctx, spec.options);
 }
 
 export class WebGpuView {
@@ -132,7 +149,7 @@ export class WebGpuView {
     }
     if (!this.method) {
       const spec = this.spec;
-      this.method = await ctx.scoped(`create WebGPU ${spec.label}`, () => createWebGpuMethod(spec.id, ctx, spec.options));
+      this.method = await ctx.scoped(`create WebGPU ${spec.label}`, () => makeMethod(spec, ctx));
       this.scene.prepare(this.method);
     }
     if (!this.target || this.target.width !== width || this.target.height !== height) {

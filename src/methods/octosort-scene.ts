@@ -50,7 +50,8 @@ export interface SceneBuildStatus {
 
 /** One module worker (octosort/worker) for every scope=scene method of the page, made on first use. */
 let sharedBuilder: SceneTreeBuilder | null = null;
-function sceneBuilder(): SceneTreeBuilder {
+/** The page's scene builder in octosort/worker (shared with the demo's WebGPU scope=scene, app/webgpu-view.ts). */
+export function sceneBuilder(): SceneTreeBuilder {
   return (sharedBuilder ??= workerSceneBuilder(() => new Worker(new URL('../worker/worker.ts', import.meta.url), { type: 'module', name: 'octosort:scene' }), 'octosort:scope=scene'));
 }
 

@@ -106,6 +106,34 @@ describe('demo with WebGPU (SwiftShader adapter)', () => {
     expect(s.errors).toEqual([]);
   });
 
+  it('WebGPU octosort:scope=scene builds its tree in the worker and shows WebGL2 scope=scene\'s image and work', async () => {
+    const d = demoOf(s);
+    type Stats = { triangles: number; extra: Record<string, number | string | boolean> | null };
+    // Both entries build the tree in octosort/worker: wait for the scene path's own counters.
+    const sceneFrame = async (multiDraw: boolean): Promise<Stats> => {
+      await s.page.waitForFunction((md) => {
+        const e = (window as unknown as { octosortDemo: DemoTestHook }).octosortDemo.stats().extra;
+        return e?.scope === 'scene' && typeof e.cells === 'number' && e.multiDraw === md;
+      }, multiDraw, { timeout: 120_000 });
+      await d.settle(2);
+      return d.call<Stats>('stats()');
+    };
+    // The sphere (9,800 triangles): a quick build; the scenes that need the tree are
+    // compared pixel for pixel in octosort-scene.browser.test.ts.
+    await d.open('?method=octosort:scope=scene&camera=orbit&scene=sphere');
+    const glStats = await sceneFrame(true);
+    const glShot = await d.screenshot();
+    expect(await d.call<boolean>(`change('method', 'webgpu:octosort:scope=scene')`)).toBe(true);
+    const gpuStats = await sceneFrame(false);
+    const a = agreement(glShot, await d.screenshot());
+    expect(a.lit).toBeGreaterThan(5000);
+    expect(a.within).toBeGreaterThanOrEqual(0.999);
+    expect(gpuStats.triangles).toBe(glStats.triangles);
+    for (const k of ['cells', 'cellsDrawn', 'clippedCells', 'sceneTriangles']) expect(gpuStats.extra?.[k], k).toBe(glStats.extra?.[k]);
+    expect((await d.state()).error).toBeNull();
+    expect(s.errors).toEqual([]);
+  });
+
   it('WebGPU octosort draws prepare=all raster-neutrally, with WebGL2 octosort\'s image', async () => {
     const d = demoOf(s);
     await d.open('?method=octosort&camera=orbit&scene=teapot&prepare=all');

@@ -115,6 +115,6 @@ describe('WebGPU octosort:scope=scene equals WebGL2 octosort:scope=scene', () =>
     const inline = { radius: 2, models: Array.from({ length: 49 }, (_, k) => ({ name: `t${k}`, ...tri, modelMatrix: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0.01 * k, 1] })) };
     await expect(gpu().render({ ...request('inline', testPathViews(24)[0], SCENE), inline })).rejects.toThrow(/49 objects, at most 48/);
     await expect(gpu().render(request('default', testPathViews(24)[0], { scope: 'world' }))).rejects.toThrow(/scope=world/);
-    await expect(gpu().render(request('default', testPathViews(24)[0], { ...SCENE, sceneBuild: 'worker' }))).rejects.toThrow(/sceneBuild=worker is WebGL2 only/);
+    await expect(gpu().render(request('default', testPathViews(24)[0], { ...SCENE, sceneBuild: 'worker' }))).rejects.toThrow(/sceneBuild=worker needs a scene builder/);
   });
 });

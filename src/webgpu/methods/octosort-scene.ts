@@ -13,6 +13,7 @@ import { ScenePlan, planScene } from '../../core/scene-tree/plan';
 import { SCENE_PIECE_VERTEX_LAYOUT, SCENE_VERTEX_FLOATS, scenePieceVertexData, sceneVertexData } from '../../core/scene-tree/vertex-data';
 import type { SceneTreeObject } from '../../core/scene-tree/world-geometry';
 import { SceneSet } from '../../methods/scene-set';
+import type { SceneTreeBuilder } from '../../worker/scene-builder';
 import { createBufferWith } from '../buffers';
 import type { WebGpuContext } from '../device';
 import { DrawUniforms } from '../draw-uniforms';
@@ -76,11 +77,13 @@ interface SceneEntry {
  * clip distances where the device has `clip-distances`, else by the ray test's discard, as
  * WebGPU octosort does).
  *
- * The tree is built on the page's thread in the first frame that shows a set of objects
- * (meshes and model matrices) and kept while the set stays the same (seconds for 100k
- * triangles: a static scene). After a device loss the method is made again, and the tree with it.
- * Not on WebGPU: option pieceClip (drawn as without it, as WebGL2 without the extension) and
- * sceneBuild=worker (a clear error).
+ * The tree is built for the first frame that shows a set of objects (meshes and model
+ * matrices) and kept while the set stays the same (seconds for 100k triangles: a static
+ * scene): on the page's thread by default; with `sceneBuild=worker` by the `builder` given
+ * (e.g. an OctosortWorker's `buildScene`, octosort/worker), and that frame's `render` resolves
+ * once the tree has arrived (the page keeps running meanwhile). After a device loss the method
+ * is made again, and the tree with it. Not on WebGPU: option pieceClip (drawn as without it,
+ * as WebGL2 draws without the extension).
  */
 export class WebGpuSceneOctosortMethod implements WebGpuMethod {
   readonly id = 'octosort';
@@ -100,11 +103,17 @@ export class WebGpuSceneOctosortMethod implements WebGpuMethod {
   private readonly plan = new ScenePlan();
   private readonly windowToRay = new Float32Array(9);
   private entry: SceneEntry | null = null;
+  /** A build in flight (sceneBuild=worker) and the set it is for. */
+  private pending: { readonly set: SceneSet<WebGpuMesh>; readonly tree: Promise<SceneTree> } | null = null;
   private destroyed = false;
 
-  constructor(private readonly ctx: WebGpuContext, private readonly options: OctosortOptions, format: GPUTextureFormat) {
+  /**
+   * `builder`: where the tree is built with `sceneBuild=worker` (required then; e.g.
+   * `(objects, o) => worker.buildScene(objects, o)` with an OctosortWorker); unused otherwise.
+   */
+  constructor(private readonly ctx: WebGpuContext, private readonly options: OctosortOptions, format: GPUTextureFormat, private readonly builder?: SceneTreeBuilder) {
     if (options.clip === 'distance' && !ctx.caps.clipDistances) throw new Error('octosort (WebGPU): clip=distance needs the clip-distances feature');
-    if (options.sceneBuild === 'worker') throw new Error('octosort (WebGPU): scope=scene builds its tree on the page thread; sceneBuild=worker is WebGL2 only');
+    if (options.sceneBuild === 'worker' && !builder) throw new Error('octosort (WebGPU): sceneBuild=worker needs a scene builder (an OctosortWorker\'s buildScene) passed to WebGpuSceneOctosortMethod; the method spec alone builds on the page thread (sceneBuild=thread)');
     this.useClipDistance = options.clip !== 'discard' && ctx.caps.clipDistances;
     this.pieces = options.raster === 'neutral';
     this.planOptions = { ...ALL_CULLING, cullByBounds: options.cullByBounds, cullByFrustum: options.cullByFrustum, rangeLimit: options.rangeLimit };
@@ -141,14 +150,16 @@ export class WebGpuSceneOctosortMethod implements WebGpuMethod {
   release(mesh: WebGpuMesh): void {
     // A mesh going away changes the scene: the next frame rebuilds.
     if (this.entry?.set.meshes.includes(mesh)) this.dropEntry();
+    if (this.pending?.set.meshes.includes(mesh)) this.pending = null;
   }
 
   async render(frame: Frame, objects: readonly WebGpuObject[], target: WebGpuTarget): Promise<FrameCounters> {
     const counters = emptyCounters();
     if (this.destroyed) throw new Error('octosort:scope=scene (WebGPU): render after destroy');
     if (objects.length === 0) return counters;
+    const entry = await this.entryFor(objects);
+    if (this.destroyed) return counters;
     const device = this.ctx.device;
-    const entry = this.entryFor(objects);
     const mv = entry.modelViews;
     for (let k = 0; k < entry.set.size; k++) mv.set(this.objectView.update(entry.set.matrix(k), frame.view, frame.projection).modelView, k * 16);
     device.queue.writeBuffer(this.objects, 0, mv.buffer as ArrayBuffer, mv.byteOffset, mv.byteLength);
@@ -199,14 +210,36 @@ export class WebGpuSceneOctosortMethod implements WebGpuMethod {
     return counters;
   }
 
-  /** The partition for these objects: kept while the set matches, else built (page thread). */
-  private entryFor(objects: readonly WebGpuObject[]): SceneEntry {
+  /** The partition for these objects: kept while the set matches, else built (page thread, or awaited from the builder). */
+  private async entryFor(objects: readonly WebGpuObject[]): Promise<SceneEntry> {
     if (this.entry?.set.matches(objects)) return this.entry;
     this.dropEntry();
-    const set = new SceneSet<WebGpuMesh>(objects);
+    const pending = this.pending?.set.matches(objects) ? this.pending : (this.pending = this.startBuild(new SceneSet<WebGpuMesh>(objects)));
+    let tree: SceneTree;
+    try {
+      tree = await pending.tree;
+    } finally {
+      // The next frame builds again after a failure (a bad scene throws on every frame, as on WebGL2).
+      if (this.pending === pending) this.pending = null;
+    }
+    // Another frame may have made the entry for the same set while this one waited.
+    if (this.entry?.set === pending.set) return this.entry;
+    this.dropEntry();
+    return (this.entry = this.upload(pending.set, tree));
+  }
+
+  private startBuild(set: SceneSet<WebGpuMesh>): { set: SceneSet<WebGpuMesh>; tree: Promise<SceneTree> } {
     const input: SceneTreeObject[] = set.meshes.map((m, k) => ({ mesh: m.model.mesh, modelMatrix: set.matrix(k) }));
-    checkSceneObjects(input, { maxObjects: MAX_SCENE_OBJECTS, memoryBudget: this.options.sceneBudgetMB * 1e6 });
-    const tree = buildSceneTree(input, { leafTriangles: this.options.leafTriangles, prepare: this.options.scenePrepare, orders: this.options.orders });
+    const limits = { maxObjects: MAX_SCENE_OBJECTS, memoryBudget: this.options.sceneBudgetMB * 1e6 };
+    const treeOptions = { leafTriangles: this.options.leafTriangles, prepare: this.options.scenePrepare, orders: this.options.orders };
+    if (this.options.sceneBuild === 'worker') return { set, tree: this.builder!(input, { ...treeOptions, ...limits }) };
+    // On this thread: checked and built before render returns its promise.
+    checkSceneObjects(input, limits);
+    return { set, tree: Promise.resolve(buildSceneTree(input, treeOptions)) };
+  }
+
+  /** The tree's index and vertex data on the device (the bytes WebGL2's scope=scene uploads). */
+  private upload(set: SceneSet<WebGpuMesh>, tree: SceneTree): SceneEntry {
     const layout = this.pieces ? scenePieceLayout(tree) : null;
     const indexData = layout ? scenePieceOrderIndices(tree, layout) : sceneOrderIndices(tree);
     const vertexData = layout ? scenePieceVertexData(tree, layout) : sceneVertexData(tree);
@@ -217,8 +250,7 @@ export class WebGpuSceneOctosortMethod implements WebGpuMethod {
     }
     const indices = createBufferWith(device, 'octosort:scene:orders', indexData, GPUBufferUsage.INDEX);
     const vertices = createBufferWith(device, 'octosort:scene:vertices', vertexData, GPUBufferUsage.VERTEX);
-    this.entry = { set, tree, indices, format: indexData.BYTES_PER_ELEMENT === 2 ? 'uint16' : 'uint32', vertices, modelViews: new Float32Array(16 * set.size) };
-    return this.entry;
+    return { set, tree, indices, format: indexData.BYTES_PER_ELEMENT === 2 ? 'uint16' : 'uint32', vertices, modelViews: new Float32Array(16 * set.size) };
   }
 
   private dropEntry(): void {
