@@ -89,12 +89,13 @@ describe('WebGPU octosort:scope=scene equals WebGL2 octosort:scope=scene', () =>
     expect((await gpu().status()).errors).toEqual([]);
   });
 
-  it('raster=retess (the cut scene drawn as it is): two interpenetrating spheres, outside and inside; a lost device recovers', async () => {
+  it('raster=retess (the cut scene drawn as it is): two interpenetrating spheres, outside and inside, lit, without clip-distances; a lost device recovers', async () => {
     // A small hand-made scene (an inline scene is rebuilt for every request: 2 x 1,472 triangles
     // build in well under a second), cut into several cells and along its intersection.
     const sphere = sphereModel(32, 24).mesh;
-    const model = (name: string, dx: number) => ({ name, positions: Array.from(sphere.positions), indices: Array.from(sphere.indices), modelMatrix: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, dx, 0, 0, 1] });
-    const inline = { radius: 1.5, models: [model('left', -0.3), model('right', 0.3)] };
+    // The right one turned a quarter about z: its normals (lit shading) need its own model-view.
+    const model = (name: string, m: number[]) => ({ name, positions: Array.from(sphere.positions), indices: Array.from(sphere.indices), modelMatrix: m });
+    const inline = { radius: 1.5, models: [model('left', [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -0.3, 0, 0, 1]), model('right', [0, 1, 0, 0, -1, 0, 0, 0, 0, 0, 1, 0, 0.3, 0, 0, 1])] };
     const options = { ...SCENE, raster: 'retess', leafTriangles: 512 };
     const outside = await sameAsWebGl({ ...request('inline', testPathViews(24)[5], options), inline });
     expect(Number(outside.wg.info.counters.extra?.sceneTriangles)).toBeGreaterThan(sphere.indices.length / 3 * 2);
@@ -107,6 +108,20 @@ describe('WebGPU octosort:scope=scene equals WebGL2 octosort:scope=scene', () =>
     expect(lost.losses.at(-1)?.reason).toBe('destroyed');
     const again = await gpu().render({ ...request('inline', { kind: 'look', eye: [0.05, 0.1, 0.2], target: [1, -0.2, 0.4] }, options), inline });
     expect(again.pixels).toBe(inside.wg.pixels);
+    // Lit shading: each vertex's object's model-view in shade.wgsl's lighting, as shade.glsl's.
+    const lookInside: ViewSpec = { kind: 'look', eye: [0.05, 0.1, 0.2], target: [1, -0.2, 0.4] };
+    const lit = { ...request('inline', lookInside, options), inline, shading: 'lit' as const };
+    const litAgreement = agreement(await session().render(lit), await gpu().render(lit));
+    expect(litAgreement.covered).toBeGreaterThan(1000);
+    expect(litAgreement.coveredWithin, JSON.stringify(litAgreement)).toBe(litAgreement.covered);
+    // Without clip-distances the clipped cell's passes discard by the ray test: WebGL2 clip=discard's image.
+    expect((await gpu().restart(['clip-distances'])).caps?.clipDistances).toBe(false);
+    const req = { ...request('inline', lookInside, options), inline };
+    const discard = await gpu().render(req);
+    expect(discard.info.counters.extra?.clip).toBe('discard');
+    const d = agreement(await session().render({ ...req, methodOptions: { ...options, clip: 'discard' } }), discard);
+    expect(d.coveredWithin, JSON.stringify(d)).toBe(d.covered);
+    await gpu().restart([]);
     expect((await gpu().status()).errors).toEqual([]);
   });
 
