@@ -111,8 +111,10 @@
 //
 // Reach data (orders.ts) is the suffix maximum along the final order, whatever the keys were,
 // so range limiting stays conservative; nothing downstream assumes the keys are s·centroid
-// except baked files (their reader checks the key order within a tolerance of 2^-16 and makes
-// mirrored orders by reversing runs of equal s·centroid keys), so repaired orders are not baked.
+// except baked files: a file stores repaired orders with `repaired: true`, and its reader checks
+// them against the move bounds of this module (core/repaired-key-bounds.ts: |k' - k| <= r_t + η/4
+// is the contract) instead of the key order; the writer mirrors them only where reversing runs
+// of equal s·centroid keys gives exactly the repaired pair (io/baked/write.ts).
 
 import type { Mesh } from './mesh';
 import {
@@ -540,11 +542,13 @@ const repairedRanks = new WeakMap<Mesh, OrderRanks>();
 /**
  * orderRanksFor (orders.ts) with the key mode: 'key' is orderRanksFor itself (orders a model
  * arrives with are used as they are); 'repaired' builds the repaired orders once per mesh and
- * shares them, also when the model arrived with orders (the app's loader builds key orders in
- * its worker, a baked file stores key orders: asking for repair means rebuilding them).
+ * shares them, also when the model arrived with key orders (the app's loader builds key orders
+ * in its worker, a baked file stores key orders unless it says `repaired`: asking for repair
+ * means rebuilding those); orders that arrived marked `repaired` are used as they are.
  */
 export function orderRanksWithKeys(model: { readonly mesh: Mesh; readonly fixedOrders?: OrderRanks; readonly orderRanks?: OrderRanks }, keys: OctantOrderKeys): OrderRanks {
-  if (keys === 'key') return orderRanksFor(model);
+  // Orders that arrived repaired (a baked file that says so, checked by its reader) are used.
+  if (keys === 'key' || (model.fixedOrders ?? model.orderRanks)?.repaired) return orderRanksFor(model);
   let ranks = repairedRanks.get(model.mesh);
   if (!ranks) {
     ranks = buildRepairedOrderRanks(model.mesh);
@@ -602,11 +606,11 @@ type OutsideModel = { readonly mesh: Mesh; readonly outsideOrders?: OutsideOrder
 
 /**
  * outsideRanksFor (orders.ts) with the key mode, as orderRanksWithKeys for the octant orders:
- * 'repaired' builds the repaired outside orders once per mesh (ignoring orders the model
- * arrived with, which are key orders).
+ * 'repaired' builds the repaired outside orders once per mesh (ignoring key orders the model
+ * arrived with; orders marked `repaired`, from a baked file, are used).
  */
 export function outsideRanksWithKeys(model: OutsideModel, keys: OctantOrderKeys): OutsideRanks | OutsideOrders {
-  if (keys === 'key') return outsideRanksFor(model);
+  if (keys === 'key' || (model.outsideOrders ?? model.outsideRanks)?.repaired) return outsideRanksFor(model);
   let ranks = repairedOutside.get(model.mesh);
   if (!ranks) {
     ranks = buildRepairedOutsideRanks(model.mesh);
@@ -617,7 +621,7 @@ export function outsideRanksWithKeys(model: OutsideModel, keys: OctantOrderKeys)
 
 /** outsideOrdersFor (orders.ts) with the key mode (see outsideRanksWithKeys): the index data too. */
 export function outsideOrdersWithKeys(model: OutsideModel, keys: OctantOrderKeys): OutsideOrders {
-  if (keys === 'key') return outsideOrdersFor(model);
+  if (keys === 'key' || (model.outsideOrders ?? model.outsideRanks)?.repaired) return outsideOrdersFor(model);
   let orders = repairedOutsideOrders.get(model.mesh);
   if (!orders) {
     orders = outsideOrdersFromTriangleOrders(model.mesh, (outsideRanksWithKeys(model, keys) as OutsideRanks).triangleOrder);

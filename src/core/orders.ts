@@ -68,6 +68,12 @@ export interface OrderRanks {
   readonly keys?: Float32Array;
   /** The expanded index data, when present (FixedOrders); absent in rank-table form. */
   readonly indices?: Uint32Array;
+  /**
+   * True when these orders are repaired (core/order-repair.ts), e.g. read from a baked file
+   * that says so (checked against core/repaired-key-bounds.ts): `orders: 'repaired'` then draws
+   * them as they are instead of repairing again. Absent: sorted by s·centroid, or unknown.
+   */
+  readonly repaired?: boolean;
 }
 
 /** OrderRanks with the expanded index data of all 8 orders (96 B per triangle more). */
@@ -401,6 +407,8 @@ export interface OutsideOrders {
   readonly triangleCount: number;
   /** 18 index buffers back to back: order k (OUTSIDE_DIRECTIONS[k]) is [k*3T, (k+1)*3T). */
   readonly indices: Uint32Array;
+  /** As OrderRanks.repaired. */
+  readonly repaired?: boolean;
 }
 
 /**
@@ -412,6 +420,8 @@ export interface OutsideRanks {
   readonly triangleOrder: Uint32Array;
   /** Never present: lets `outside.indices` be read (as undefined) on either form. */
   readonly indices?: undefined;
+  /** As OrderRanks.repaired. */
+  readonly repaired?: boolean;
 }
 
 /**

@@ -313,6 +313,7 @@ class SubsetBuilder {
     try {
       const def = expectObject(own(extensions, FIXED_ORDERS), ep);
       const mirrored = optionalBoolean(own(def, 'mirrored'), `${ep}.mirrored`);
+      const repaired = optionalBoolean(own(def, 'repaired'), `${ep}.repaired`);
       const list = (key: 'octants' | 'outside'): number[] => {
         const value = own(def, key);
         if (value === undefined && key === 'outside') return [];
@@ -344,7 +345,7 @@ class SubsetBuilder {
       }
       const pieces = this.pieceTable(def, ep, label, triangles);
       this.usesFixedOrders = true;
-      return { octants, ...(outside.length > 0 ? { outside } : {}), ...(mirrored ? { mirrored } : {}), ...(pieces ? { pieces } : {}) };
+      return { octants, ...(outside.length > 0 ? { outside } : {}), ...(mirrored ? { mirrored } : {}), ...(repaired ? { repaired } : {}), ...(pieces ? { pieces } : {}) };
     } catch (error) {
       if (!(error instanceof FieldError)) throw error;
       this.notice(`${FIXED_ORDERS} of ${label} not used: ${error.message}; the orders are built instead`);

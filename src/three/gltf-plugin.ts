@@ -17,6 +17,7 @@ import type { MeshInput, PreparedOrders, PreparedPieces } from '../core/prepare-
 import { triangleCentroids } from '../core/sort/triangle-keys';
 import { keyTolerance, type StoredOrder } from '../io/baked/check';
 import { completeStoredOrders, type OrderList } from '../io/baked/stored';
+import { repairedKeyBounds } from '../core/repaired-key-bounds';
 import { checkStoredPieces, PIECE_TABLE_VERSION, type StoredPieceTable, type StoredValues } from '../io/baked/pieces';
 import type { OrderBuilder } from './builder';
 import { OctosortMesh, ORDER_SOURCE, type OctosortThreeOptions, type OrderSource } from './octosort-mesh';
@@ -106,14 +107,15 @@ export class OctosortGLTFPlugin implements GLTFLoaderPlugin {
   /** The extension's accessors' values by list, or a message. */
   private async storedOrders(def: unknown, where: string): Promise<StoredLists | string> {
     if (typeof def !== 'object' || def === null || Array.isArray(def)) return `the extension of ${where} is not an object`;
-    const d = def as { octants?: unknown; outside?: unknown; mirrored?: unknown };
+    const d = def as { octants?: unknown; outside?: unknown; mirrored?: unknown; repaired?: unknown };
     if (d.mirrored !== undefined && typeof d.mirrored !== 'boolean') return `'mirrored' of ${where} is not a boolean`;
+    if (d.repaired !== undefined && typeof d.repaired !== 'boolean') return `'repaired' of ${where} is not a boolean`;
     const octants = await this.list(d.octants, 'octant', where);
     if (typeof octants === 'string') return octants;
     let outside: StoredOrder[] | string | null = null;
     if (d.outside !== undefined) outside = await this.list(d.outside, 'outside', where);
     const pieces = (def as { pieces?: unknown }).pieces === undefined ? null : await this.pieceTable((def as { pieces?: unknown }).pieces, where);
-    return { octants, outside, mirrored: d.mirrored === true, pieces };
+    return { octants, outside, mirrored: d.mirrored === true, repaired: d.repaired === true, pieces };
   }
 
   /** The piece table's accessors' values (shapes checked as octosort/io's reader does), or a message. */
@@ -177,6 +179,8 @@ interface StoredLists {
   /** null: the file has none; a message: its list is unusable (the octant orders still are). */
   readonly outside: readonly StoredOrder[] | string | null;
   readonly mirrored: boolean;
+  /** The orders are repaired: checked within core/repaired-key-bounds.ts's bounds. */
+  readonly repaired: boolean;
   /** null: the file has none; a message: unusable (the mesh is then drawn as stored). */
   readonly pieces: StoredPieceTable | string | null;
 }
@@ -193,7 +197,8 @@ function storedBuilder(stored: StoredLists, where: string, fallback: OrderBuilde
     const mesh: CoreMesh = { positions: input.positions, indices: input.indices, normals: input.normals ?? new Float32Array(0), bounds };
     const centroids = triangleCentroids(mesh);
     const tolerance = keyTolerance(mesh);
-    const complete = (list: OrderList, orders: readonly StoredOrder[]) => completeStoredOrders(mesh, list, orders, stored.mirrored, tolerance, centroids, where);
+    const keyBounds = stored.repaired ? repairedKeyBounds(mesh, centroids, tolerance) : undefined;
+    const complete = (list: OrderList, orders: readonly StoredOrder[]) => completeStoredOrders(mesh, list, orders, stored.mirrored, tolerance, centroids, where, keyBounds);
     const octants = complete('octants', stored.octants);
     if (typeof octants === 'string') {
       notice(`${EXTENSION} not used for ${where}: ${octants}; building the orders instead`);

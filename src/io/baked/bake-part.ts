@@ -5,7 +5,8 @@
 // orders an in-memory build gives. Normalising is a translation and a positive uniform scale,
 // which keeps every key order (up to float32 rounding, which the reader's check tolerates).
 import { prepareModel, triangleDoubleArea, type Mesh, type Model, type RawGeometry } from '../../core/mesh';
-import { buildFixedOrders, buildOutsideTriangleOrders, OCTANTS } from '../../core/orders';
+import { buildMeshOrders } from '../../core/mesh-orders';
+import { buildFixedOrders, buildOutsideTriangleOrders, OCTANTS, type OutsideRanks } from '../../core/orders';
 import { prepareMesh, type SplitMode, type SplitReport } from '../../core/split/index';
 import { pieceClipPlanes, PIECE_CLIP_FLOATS } from '../../core/split/piece-clip';
 
@@ -31,6 +32,8 @@ export interface BakedPart {
   readonly octants: Uint32Array;
   /** The 18 outside orders likewise, or null. */
   readonly outside: Uint32Array | null;
+  /** The orders are repaired (core/order-repair.ts), not sorted by s·centroid. */
+  readonly repaired: boolean;
   /** True when the vertices are the input's own (no split added any): other attributes still fit. */
   readonly sameVertices: boolean;
   /** The normalised model the orders were built on (what the loader will make of the part). */
@@ -45,6 +48,8 @@ export interface BakedPart {
 export interface BakePartOptions {
   readonly prepare: SplitMode;
   readonly outside: boolean;
+  /** 'repaired': all orders built by order repair (buildMeshOrders' `orders`), as octosort:orders=repaired draws them. */
+  readonly orders: 'key' | 'repaired';
 }
 
 export function bakePart(name: string, raw: RawGeometry, options: BakePartOptions): BakedPart {
@@ -67,11 +72,15 @@ export function bakePart(name: string, raw: RawGeometry, options: BakePartOption
   model = { ...model, mesh };
   if (pieces && kept) pieces = keepPieces(pieces, kept);
   const T = mesh.indices.length / 3;
-  const first = buildFixedOrders(mesh).triangleOrder[0];
-  // The 8 orders are views of one 8T buffer (see buildFixedOrders).
+  const repaired = options.orders === 'repaired';
+  // Repaired: the one build the methods use (buildMeshOrders with orders: 'repaired'), on the
+  // very mesh the loader will make of the part, so the file holds the orders drawn in memory.
+  const built = repaired ? buildMeshOrders(mesh, { orders: 'repaired', outside: options.outside ? 'all' : 'off' }) : null;
+  const first = (built ? built.orders : buildFixedOrders(mesh)).triangleOrder[0];
+  // The 8 orders are views of one 8T buffer (see buildOrderRanks).
   const octants = new Uint32Array(first.buffer, first.byteOffset, OCTANTS * T);
-  const outside = options.outside ? buildOutsideTriangleOrders(mesh) : null;
-  return { ...stored, indices: mesh.indices, octants, outside, model, split, droppedFlat: dropped, pieces };
+  const outside = !options.outside ? null : built ? (built.outside as OutsideRanks).triangleOrder : buildOutsideTriangleOrders(mesh);
+  return { ...stored, indices: mesh.indices, octants, outside, repaired, model, split, droppedFlat: dropped, pieces };
 }
 
 /**

@@ -4,6 +4,12 @@
 // a wrong image, so each is refused with a message naming the accessor, and the caller
 // builds the orders itself. Cost: one centroid pass, then per order one pass over T ranks
 // (a mark array for the permutation test, one gathered key per rank): no sort.
+//
+// Repaired orders (the file's `keys: "repaired"`) are sorted by keys that order repair moved
+// within per-triangle bounds of s·centroid (core/repaired-key-bounds.ts). The key check is then
+// "some keys within the bounds sort the order": the same running-minimum pass, with each rank
+// allowed down to its key minus its bound, and each rank's key plus its bound as the ceiling
+// it sets for the ranks after it.
 import type { Mesh } from '../../core/mesh';
 import { OUTSIDE_DIRECTIONS, octantSign } from '../../core/orders';
 import { triangleCentroids } from '../../core/sort/triangle-keys';
@@ -33,13 +39,15 @@ export function keyTolerance(mesh: Mesh, magnitude = 1): number {
 /**
  * Null when every order is a permutation of the mesh's T triangles sorted by descending key
  * s·centroid (within `tolerance`), with s = signs[i] for order i; otherwise the first
- * problem found, naming the order.
+ * problem found, naming the order. With `bounds` (repairedKeyBounds: the orders are repaired),
+ * the key order holds when some keys within bounds[t] of each s·centroid sort the order.
  */
 export function checkOrders(
   mesh: Mesh, orders: readonly StoredOrder[], signs: readonly Vec3[], tolerance: number,
   centroids = triangleCentroids(mesh),
   /** When given, keysOut[i][r] receives order i's float32 key at rank r (what mirroring needs). */
   keysOut?: readonly Float32Array[],
+  bounds?: ArrayLike<number>,
 ): string | null {
   const T = mesh.indices.length / 3;
   if (orders.length !== signs.length) return `expected ${signs.length} orders, found ${orders.length}`;
@@ -51,7 +59,10 @@ export function checkOrders(
     const stamp = i + 1;
     // Against the running minimum, not the previous rank: steps each inside the tolerance
     // must not add up to an order that climbs (a reversed order of a dense mesh would).
-    let lowest = Infinity;
+    // `ceiling` is the largest key rank r may have: the smallest (key + allowance) so far,
+    // which is the greedy assignment of the largest feasible key to every rank (so a rank
+    // whose lowest possible key is above it cannot be placed by any keys within the bounds).
+    let ceiling = Infinity;
     for (let r = 0; r < T; r++) {
       const t = values[r];
       if (!(t < T)) return `${name}[${r}] = ${t} is not a triangle of the primitive (0..${T - 1})`;
@@ -59,10 +70,13 @@ export function checkOrders(
       seen[t] = stamp;
       const key = sx * centroids[t * 3] + sy * centroids[t * 3 + 1] + sz * centroids[t * 3 + 2];
       if (keysOut) keysOut[i][r] = key;
-      if (key > lowest + tolerance) {
-        return `${name} is not sorted farthest first: rank ${r} (triangle ${t}) has key ${key}, above the key ${lowest} of an earlier rank`;
+      const up = bounds ? bounds[t] : tolerance, down = bounds ? bounds[t] : 0;
+      if (key - down > ceiling) {
+        return bounds
+          ? `${name} is not a repaired order: rank ${r} (triangle ${t}) has key ${key}, more than its bound ${down} above the bound ${ceiling} set by an earlier rank`
+          : `${name} is not sorted farthest first: rank ${r} (triangle ${t}) has key ${key}, above the key ${ceiling - tolerance} of an earlier rank`;
       }
-      if (key < lowest) lowest = key;
+      if (key + up < ceiling) ceiling = key + up;
     }
   }
   return null;

@@ -58,6 +58,12 @@ export interface FixedOrdersDef {
   outside?: number[];
   /** Only the first half of each list is stored; the rest are their mirrors (mirror.ts). Default false. */
   mirrored?: boolean;
+  /**
+   * The orders are repaired (core/order-repair.ts): sorted by keys moved from s·centroid within
+   * each triangle's bound (core/repaired-key-bounds.ts), and checked against those bounds.
+   * Default false: sorted by s·centroid.
+   */
+  repaired?: boolean;
   /** The split's piece table, for raster-neutral drawing (optional; see PieceTableDef). */
   pieces?: PieceTableDef;
 }
@@ -66,6 +72,7 @@ interface IBakedOrders extends IProperty {
   octants: RefList<Accessor>;
   outside: RefList<Accessor>;
   mirrored: boolean;
+  repaired: boolean;
   pieceVersion: number;
   pieceSource: Accessor;
   pieceSourceIndices: Accessor;
@@ -102,13 +109,16 @@ export class BakedOrders extends ExtensionProperty<IBakedOrders> {
 
   protected override getDefaults(): Nullable<IBakedOrders> {
     return Object.assign(super.getDefaults() as IProperty, {
-      octants: new RefList<Accessor>(), outside: new RefList<Accessor>(), mirrored: false,
+      octants: new RefList<Accessor>(), outside: new RefList<Accessor>(), mirrored: false, repaired: false,
       pieceVersion: PIECE_TABLE_VERSION, pieceSource: null, pieceSourceIndices: null, pieceEdges: null,
     });
   }
 
   getMirrored(): boolean { return this.get('mirrored'); }
   setMirrored(mirrored: boolean): this { return this.set('mirrored', mirrored); }
+  /** Whether the orders are repaired (FixedOrdersDef.repaired). */
+  getRepaired(): boolean { return this.get('repaired'); }
+  setRepaired(repaired: boolean): this { return this.set('repaired', repaired); }
 
   listOctants(): Accessor[] { return this.listRefs('octants'); }
   listOutside(): Accessor[] { return this.listRefs('outside'); }
@@ -163,6 +173,8 @@ export class OctosortFixedOrders extends Extension {
         const outside = def.outside === undefined ? [] : refs('outside', def.outside);
         if (def.mirrored !== undefined && typeof def.mirrored !== 'boolean') orders.problem = `${where}.mirrored is not a boolean`;
         else orders.setMirrored(def.mirrored === true);
+        if (def.repaired !== undefined && typeof def.repaired !== 'boolean') orders.problem = `${where}.repaired is not a boolean`;
+        else orders.setRepaired(def.repaired === true);
         if (octants && outside) {
           octants.forEach((a) => orders.addOctant(a));
           outside.forEach((a) => orders.addOutside(a));
@@ -187,6 +199,7 @@ export class OctosortFixedOrders extends Extension {
         const outside = orders.listOutside();
         if (outside.length) def.outside = outside.map(index);
         if (orders.getMirrored()) def.mirrored = true;
+        if (orders.getRepaired()) def.repaired = true;
         const pieces = orders.getPieces();
         if (pieces) def.pieces = { version: pieces.version, source: index(pieces.source), sourceIndices: index(pieces.sourceIndices), edges: index(pieces.edges) };
         const primDef = meshDef.primitives[p];

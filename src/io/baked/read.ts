@@ -17,6 +17,7 @@ import type { PreparedModel } from '../../core/prepared-model';
 import { PIECE_CLIP_FLOATS } from '../../core/split/piece-clip';
 import { fixedOrdersFromTriangleOrders, outsideOrdersFromTriangleOrders } from '../../core/orders';
 import { triangleCentroids } from '../../core/sort/triangle-keys';
+import { repairedKeyBounds } from '../../core/repaired-key-bounds';
 import { determinant3, type GltfReadHooks } from '../gltf';
 import type { GltfSubset } from '../gltf-shape';
 import { keyTolerance, OCTANT_SIGNS, OUTSIDE_SIGNS, type StoredOrder } from './check';
@@ -97,6 +98,12 @@ function attachOrders(document: Document, subset: GltfSubset, model: Model, noti
 
   const tolerance = keyTolerance(model.mesh, sourceMagnitude(model));
   const centroids = triangleCentroids(model.mesh);
+  // Repaired orders are checked within each triangle's bound (one pass, computed once for all
+  // lists) and, merged, are repaired per primitive: a pair of triangles of two primitives is
+  // in the merge's s·centroid order, as the bake repaired each primitive on its own.
+  const extensionOf = (i: Instance) => i.primitive.getExtension<BakedOrders>(OCTOSORT_FIXED_ORDERS) as BakedOrders;
+  const repaired = instances.every((i) => extensionOf(i).getRepaired());
+  const bounds = instances.some((i) => extensionOf(i).getRepaired()) ? repairedKeyBounds(model.mesh, centroids, tolerance) : undefined;
   // Messages name the file's accessor numbers, not the renumbered document's.
   const fileAccessor = new Map(document.getRoot().listAccessors().map((a, i) => [a, subset.accessorCounts[i]?.file ?? i]));
   const accessorName = (what: string) => (i: number, a: Accessor) => `accessor ${fileAccessor.get(a) ?? '?'} (${what} ${i})`;
@@ -111,7 +118,8 @@ function attachOrders(document: Document, subset: GltfSubset, model: Model, noti
     const Tk = (k + 1 < offsets.length ? offsets[k + 1] : T) - offsets[k];
     const part = { ...model.mesh, indices: model.mesh.indices.subarray(offsets[k] * 3, (offsets[k] + Tk) * 3) };
     const c = centroids.subarray(offsets[k] * 3, (offsets[k] + Tk) * 3);
-    return completeStoredOrders(part, list, values, orders.getMirrored(), tolerance, c, where);
+    const b = orders.getRepaired() && bounds ? bounds.subarray(offsets[k], offsets[k] + Tk) : undefined;
+    return completeStoredOrders(part, list, values, orders.getMirrored(), tolerance, c, where, b);
   };
   const merged = (list: 'octants' | 'outside'): Uint32Array | string => {
     const parts: Uint32Array[] = [];
@@ -125,14 +133,15 @@ function attachOrders(document: Document, subset: GltfSubset, model: Model, noti
 
   const octants = merged('octants');
   if (typeof octants === 'string') return fallback(octants);
-  const fixedOrders = fixedOrdersFromTriangleOrders(model.mesh, octants);
+  const fixedOrders = repaired ? { ...fixedOrdersFromTriangleOrders(model.mesh, octants), repaired } : fixedOrdersFromTriangleOrders(model.mesh, octants);
   const withOutside = instances.filter((i) => (i.primitive.getExtension<BakedOrders>(OCTOSORT_FIXED_ORDERS) as BakedOrders).listOutside().length > 0).length;
   if (withOutside === 0) return { ...model, fixedOrders };
   const keepOctants = (why: string) => { notice(`${OCTOSORT_FIXED_ORDERS} outside orders not used: ${why}; the octant orders are`); return { ...model, fixedOrders }; };
   if (withOutside !== instances.length) return keepOctants(`${instances.length - withOutside} of ${instances.length} primitives have none`);
   const outside = merged('outside');
   if (typeof outside === 'string') return keepOctants(outside);
-  return { ...model, fixedOrders, outsideOrders: outsideOrdersFromTriangleOrders(model.mesh, outside) };
+  const outsideOrders = outsideOrdersFromTriangleOrders(model.mesh, outside);
+  return { ...model, fixedOrders, outsideOrders: repaired ? { ...outsideOrders, repaired } : outsideOrders };
 }
 
 /**

@@ -15,7 +15,11 @@ import { parseGltf, primitiveTriangles, readGltfJson, readVec3 } from '../gltf';
 import { DRACO, MESHOPT } from '../gltf-shape';
 import { isObject, own, type JsonObject } from '../json-fields';
 import { extensionOf, modelNameOf, parseModelFile } from '../load';
-import { bakePart, type BakedPart } from './bake-part';
+import { bakePart, type BakedPart, type BakePartOptions } from './bake-part';
+import { OCTANT_SIGNS, OUTSIDE_SIGNS } from './check';
+import { mirroredOrder } from './mirror';
+import { triangleCentroids } from '../../core/sort/triangle-keys';
+import type { Vec3 } from '../../core/vec';
 import { OctosortFixedOrders, OCTOSORT_FIXED_ORDERS, PIECE_TABLE_VERSION, type BakedOrders } from './extension';
 import { packPieceClipPlanes } from '../../core/split/piece-clip-pack';
 import { getMeshoptDecoder, getMeshoptEncoder } from './meshopt';
@@ -33,12 +37,22 @@ export interface BakeOptions {
    */
   readonly mirrored?: boolean;
   readonly compress?: Compression;
+  /**
+   * 'key' (default): orders sorted by s·centroid. 'repaired': order repair's orders (core
+   * order-repair.ts; what `octosort:orders=repaired` draws), so the reader skips the repair's
+   * build time (0.4-10 ms per triangle); the file says `repaired: true` and the reader checks
+   * each order against the repair's bounds. Mirrored only where the reader's mirror gives
+   * exactly the stored order's pair (otherwise all orders are stored; `BakeReport.mirrored`).
+   */
+  readonly orders?: 'key' | 'repaired';
 }
 
 export interface BakeReport {
   readonly primitives: number;
   readonly triangles: number;
   readonly trianglesIn: number;
+  /** Primitives stored with only half of their orders (BakeOptions.mirrored; repaired orders only where the mirror is exact). */
+  readonly mirrored: number;
   /** Things the bake had to give up, one line each (attributes dropped by a split). */
   readonly warnings: readonly string[];
 }
@@ -114,11 +128,11 @@ export function documentFromGeometry(name: string, raw: RawGeometry, options: Ba
     .setAttribute('POSITION', document.createAccessor().setType('VEC3').setArray(plain(part.positions)).setBuffer(buffer))
     .setAttribute('NORMAL', document.createAccessor().setType('VEC3').setArray(plain(part.normals)).setBuffer(buffer))
     .setIndices(indexAccessor(document, part.indices, part.positions.length / 3));
-  attachOrders(document, primitive, part, options.mirrored ?? true);
+  const mirrored = attachOrders(document, primitive, part, options.mirrored ?? true);
   const mesh = document.createMesh(modelNameOf(name)).addPrimitive(primitive);
   document.createScene().addChild(document.createNode(modelNameOf(name)).setMesh(mesh));
   const T = part.indices.length / 3;
-  return { document, report: { primitives: 1, triangles: T, trianglesIn: part.model.report.sourceTriangles, warnings: flatWarning(part, modelNameOf(name)) } };
+  return { document, report: { primitives: 1, triangles: T, trianglesIn: part.model.report.sourceTriangles, mirrored: mirrored ? 1 : 0, warnings: flatWarning(part, modelNameOf(name)) } };
 }
 
 /**
@@ -150,7 +164,7 @@ export function bakeDocument(name: string, document: Document, options: BakeOpti
       texture.dispose();
     }
   }
-  let primitives = 0, triangles = 0, trianglesIn = 0;
+  let primitives = 0, triangles = 0, trianglesIn = 0, mirrored = 0;
   root.listMeshes().forEach((mesh, m) => {
     mesh.listPrimitives().forEach((primitive, p) => {
       const where = `mesh '${mesh.getName() || m}' primitive ${p}`;
@@ -166,7 +180,7 @@ export function bakeDocument(name: string, document: Document, options: BakeOpti
       const part = bakePart(`${name} ${where}`, raw, partOptions(options));
       dropOldOrders(document, primitive);
       replaceGeometry(document, mesh, primitive, part, warnings, where);
-      attachOrders(document, primitive, part, options.mirrored ?? true);
+      if (attachOrders(document, primitive, part, options.mirrored ?? true)) mirrored++;
       warnings.push(...flatWarning(part, where));
       primitives++;
       triangles += part.indices.length / 3;
@@ -175,15 +189,17 @@ export function bakeDocument(name: string, document: Document, options: BakeOpti
   });
   if (primitives === 0) throw new ModelLoadError(name, 'has no triangle primitives to bake');
   onOneBuffer(document);
-  return { primitives, triangles, trianglesIn, warnings };
+  return { primitives, triangles, trianglesIn, mirrored, warnings };
 }
 
 function flatWarning(part: BakedPart, where: string): string[] {
   return part.droppedFlat ? [`${where}: left out ${part.droppedFlat} zero-area piece(s) of the split (they draw nothing, and the loader would drop them)`] : [];
 }
 
-function partOptions(options: BakeOptions) {
-  return { prepare: options.prepare ?? 'none', outside: options.outside ?? true };
+function partOptions(options: BakeOptions): BakePartOptions {
+  const orders = options.orders ?? 'key';
+  if (orders !== 'key' && orders !== 'repaired') throw new RangeError(`bake: orders '${String(orders)}' is not 'key' or 'repaired'`);
+  return { prepare: options.prepare ?? 'none', outside: options.outside ?? true, orders };
 }
 
 /**
@@ -229,8 +245,13 @@ function indexAccessor(document: Document, indices: Uint32Array, vertexCount: nu
 /**
  * The orders as SCALAR accessors of the narrowest unsigned type that holds a triangle id;
  * mirrored, only octants 0..3 and outside orders 0..8 (the others are their mirrors).
+ * Returns whether the orders were stored mirrored: key orders always when asked; repaired
+ * ones only when the reader's mirror (mirror.ts: reversal, runs of equal s·centroid keys kept
+ * in id order) is exactly each pair's other order (mirrorIsExact). Ties of the repaired keys
+ * are not those of s·centroid where a key moved, and the keys themselves are not stored.
  */
-function attachOrders(document: Document, primitive: Primitive, part: BakedPart, mirrored: boolean): void {
+function attachOrders(document: Document, primitive: Primitive, part: BakedPart, wantMirrored: boolean): boolean {
+  const mirrored = wantMirrored && (!part.repaired || mirrorIsExact(part));
   const ext = document.createExtension(OctosortFixedOrders);
   const buffer = document.getRoot().listBuffers()[0];
   const T = part.indices.length / 3;
@@ -244,7 +265,24 @@ function attachOrders(document: Document, primitive: Primitive, part: BakedPart,
   for (let o = 0; o < octants; o++) orders.addOctant(accessor(part.octants, o, `octosort octant ${o}`));
   if (part.outside) for (let k = 0; k < outside; k++) orders.addOutside(accessor(part.outside, k, `octosort outside ${k}`));
   if (part.pieces) orders.setPieces(pieceAccessors(document, part));
+  if (part.repaired) orders.setRepaired(true);
   primitive.setExtension(OCTOSORT_FIXED_ORDERS, orders);
+  return mirrored;
+}
+
+/** Whether mirroring each first-half order (as the reader will, on the same mesh) gives exactly its pair. */
+function mirrorIsExact(part: BakedPart): boolean {
+  const mesh = part.model.mesh, T = mesh.indices.length / 3;
+  const centroids = triangleCentroids(mesh);
+  const same = (all: Uint32Array, n: number, signs: readonly Vec3[]) => {
+    for (let i = 0; i < n / 2; i++) {
+      const m = mirroredOrder(all.subarray(i * T, (i + 1) * T), centroids, signs[i]);
+      const other = all.subarray((n - 1 - i) * T, (n - i) * T);
+      for (let r = 0; r < T; r++) if (m[r] !== other[r]) return false;
+    }
+    return true;
+  };
+  return same(part.octants, OCTANTS, OCTANT_SIGNS) && (!part.outside || same(part.outside, OUTSIDE_ORDER_COUNT, OUTSIDE_SIGNS));
 }
 
 /**
