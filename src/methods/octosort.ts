@@ -95,7 +95,7 @@ export class OctosortMethod implements TransparencyMethod {
       // Orders over the piece vertex stream (3 vertices per piece), not over the split mesh's.
       const T = mesh.model.mesh.indices.length / 3;
       residency = outsideResidency(this.options.outside, T, indexBytesFor(3 * T));
-      const built = pieceMeshOrders(mesh.model.mesh, residency === 'all', 'ranks', this.options.orders);
+      const built = pieceMeshOrders(mesh.model.mesh, residency === 'all', 'ranks', this.options.orders, mesh.model);
       meshOrders = built.orders;
       m = built.soup;
       pieces = new PieceVertices(this.ctx, `${label}:pieces`, split, mesh.model.mesh, this.pieceClip0 !== null);

@@ -17,6 +17,7 @@ import { renderInOrder, renderReference } from '../../src/core/reference/render'
 import { repairedKeyBounds } from '../../src/core/repaired-key-bounds';
 import { triangleCentroids } from '../../src/core/sort/triangle-keys';
 import { OUTSIDE_PAIR_KEYS } from '../../src/core/split/order-risk';
+import { pieceMeshOrders } from '../../src/core/split/piece-stream';
 import { checkOrders, keyTolerance, OCTANT_SIGNS } from '../../src/io/baked/check';
 import { bakeModelFile } from '../../src/io/baked/write';
 import { loadModelFile } from '../../src/io/load';
@@ -25,9 +26,10 @@ import { accessorValues, expectSameArray, joinGlb, orderAccessor, splitGlb } fro
 /**
  * Two pairs of n x n grids as an OBJ, one grid at z = 0 and one at z = gap shifted by (dx, dy)
  * per pair (order-repair.test.ts's layers): the key order is wrong somewhere in every octant,
- * the repair fixes them. `jitter` moves every coordinate a little (no key ties).
+ * the repair fixes them. `jitter` moves every coordinate a little (no key ties); `crossing`
+ * adds a quad that cuts through the first pair (something for the split to do).
  */
-function layersObj(n: number, gap: number, jitter = 0): Uint8Array {
+function layersObj(n: number, gap: number, jitter = 0, crossing = false): Uint8Array {
   const v: string[] = [], f: string[] = [];
   let base = 1, seed = 7;
   const rnd = () => { seed = (seed * 16807) % 2147483647; return (seed / 2147483647 - 0.5) * jitter; };
@@ -42,6 +44,11 @@ function layersObj(n: number, gap: number, jitter = 0): Uint8Array {
       }
       base += (n + 1) * (n + 1);
     }
+  }
+  if (crossing) {
+    // A vertical quad through both layers of the first pair: the split (prepare=all) cuts them.
+    v.push('v -2 0.1 -0.1', 'v -0.4 0.1 -0.1', 'v -0.4 0.1 0.25', 'v -2 0.1 0.25');
+    f.push(`f ${base} ${base + 1} ${base + 2}`, `f ${base} ${base + 2} ${base + 3}`);
   }
   return new TextEncoder().encode(`${v.join('\n')}\n${f.join('\n')}\n`);
 }
@@ -204,6 +211,34 @@ describe('a repaired bake', () => {
       (json.meshes[0].primitives[0].extensions!.OCTOSORT_fixed_orders as { repaired?: unknown }).repaired = 'yes';
     }, /OCTOSORT_fixed_orders\.repaired is the string .yes.; expected true or false; the orders are built instead$/);
   });
+});
+
+describe('a repaired split bake (prepare=all, drawn raster-neutrally)', () => {
+  it("draws its pieces in the file's repaired orders: the same as a repair over the piece stream, with no repair at load", async () => {
+    const obj = layersObj(3, 0.15, 0, true);
+    const { glb } = await bakeModelFile('layers.obj', obj, { orders: 'repaired', prepare: 'all' });
+    const { model, notices } = await loadBaked(glb);
+    expect(notices).toEqual([]);
+    const prepared = model as Model & { pieces?: unknown };
+    expect(prepared.pieces).toBeDefined();
+    expect(model.fixedOrders?.repaired).toBe(true);
+    const T = model.mesh.indices.length / 3;
+    const fromFile = pieceMeshOrders(model.mesh, true, 'ranks', 'key', model).orders;
+    const rebuilt = pieceMeshOrders(model.mesh, true, 'ranks', 'repaired').orders;
+    expect(fromFile.repair).toBeUndefined(); // not built
+    expect(rebuilt.repair!.repaired).toBeGreaterThan(0);
+    for (let o = 0; o < 8; o++) expectSameArray(fromFile.orders.triangleOrder[o], rebuilt.orders.triangleOrder[o], `octant ${o}`);
+    expectSameArray((fromFile.outside as OutsideRanks).triangleOrder, (rebuilt.outside as OutsideRanks).triangleOrder, 'outside orders');
+    expectSameArray(fromFile.orders.reach, rebuilt.orders.reach, 'reach data');
+    // WebGPU's form: index data over the piece stream (3t + k), from the same orders.
+    const expanded = pieceMeshOrders(model.mesh, true, 'expanded', 'repaired', model).orders;
+    expect(expanded.repair).toBeUndefined();
+    expectSameArray(expanded.orders.indices!, expandFixedOrders(Uint32Array.from({ length: 3 * T }, (_, i) => i), rebuilt.orders).indices, 'expanded octant orders');
+    // Key orders asked for, the file's repaired ones are what it says to draw; a key-order split bake is rebuilt for 'repaired'.
+    const keyBake = await loadBaked((await bakeModelFile('layers.obj', obj, { prepare: 'all' })).glb);
+    expect(pieceMeshOrders(keyBake.model.mesh, false, 'ranks', 'key', keyBake.model).orders.orders.triangleOrder).toBe(keyBake.model.fixedOrders!.triangleOrder);
+    expect(pieceMeshOrders(keyBake.model.mesh, false, 'ranks', 'repaired', keyBake.model).orders.repair).toBeDefined();
+  }, 30_000);
 });
 
 describe('a repaired bake whose repair moved no key', () => {

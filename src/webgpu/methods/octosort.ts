@@ -106,7 +106,7 @@ export class WebGpuOctosortMethod implements WebGpuMethod {
       const T = mesh.model.mesh.indices.length / 3;
       vertexCount = 3 * T;
       residency = outsideResidency(this.options.outside, T, indexBytesFor(vertexCount));
-      const built = pieceMeshOrders(mesh.model.mesh, residency === 'all', 'expanded', this.options.orders);
+      const built = pieceMeshOrders(mesh.model.mesh, residency === 'all', 'expanded', this.options.orders, mesh.model);
       orders = built.orders.orders as FixedOrders;
       const outsideOrders = built.orders.outside;
       outsideIndices = () => outsideOrders!.indices!;
