@@ -13,7 +13,7 @@ import { parseBenchFlags, runBenchInPage } from '../../cli/bench';
 import { HeadlessSession } from '../../cli/headless';
 import type { SplitMode } from '../../src/core/prepared-model';
 import { bakeModelFile } from '../../src/io/baked/write';
-import { crossingGridsObj } from '../io/baked-helpers';
+import { crossingGridsObj, layersObj } from '../io/baked-helpers';
 import type { ViewSpec } from '../../src/core/view';
 import { coveredPixels, decodePixels } from '../support/browser';
 
@@ -29,12 +29,18 @@ const OBJ = crossingGridsObj();
 const objPath = join(dir, 'grids.obj');
 const bakedPath = join(dir, 'grids.glb');
 const splitPath = join(dir, 'grids-all.glb');
+// Offset layer pairs that the key misorders and order repair fixes (test/io/baked-repaired.test.ts).
+const LAYERS = layersObj(3, 0.15);
+const layersPath = join(dir, 'layers.obj');
+const repairedPath = join(dir, 'layers-repaired.glb');
 
 let s: HeadlessSession;
 beforeAll(async () => {
   writeFileSync(objPath, OBJ);
   writeFileSync(bakedPath, (await bakeModelFile('grids.obj', OBJ, { outside: true })).glb);
   writeFileSync(splitPath, (await bakeModelFile('grids.obj', OBJ, { prepare: 'all', outside: true })).glb);
+  writeFileSync(layersPath, LAYERS);
+  writeFileSync(repairedPath, (await bakeModelFile('layers.obj', LAYERS, { orders: 'repaired' })).glb);
   s = await HeadlessSession.start();
 });
 afterAll(async () => {
@@ -98,6 +104,28 @@ describe('the render page with a baked file', () => {
       expect(b.info.counters).toEqual(p.info.counters);
       expect(Buffer.from(decodePixels(b.pixels)).equals(Buffer.from(decodePixels(p.pixels)))).toBe(true);
     }
+    expect(s.errors).toEqual([]);
+  });
+
+  // A bake with --orders repaired: plain `octosort` draws the file's repaired orders, i.e. the
+  // image `octosort:orders=repaired` draws from the OBJ (which repairs at load), not the key
+  // orders' image (which differs on these layers, so the test can fail).
+  it('a repaired bake (--orders repaired) draws the image of octosort:orders=repaired on the unbaked file', async () => {
+    await s.openRenderPage();
+    let keyDiffers = 0;
+    for (const view of [{ kind: 'orbit' as const, yaw: 45, pitch: 35, distance: 2 }, { kind: 'orbit' as const, yaw: 225, pitch: -35, distance: 2 }, { kind: 'test' as const, frame: 30 }]) {
+      const b = await render(repairedPath, 'octosort', undefined, view);
+      const r = await render(layersPath, 'octosort', undefined, view, { orders: 'repaired' });
+      const k = await render(layersPath, 'octosort', undefined, view);
+      expect(b.info.objects.map((o) => o.orders)).toEqual(['baked']);
+      expect(coveredPixels(b)).toBeGreaterThan(500);
+      expect(Buffer.from(decodePixels(b.pixels)).equals(Buffer.from(decodePixels(r.pixels))), JSON.stringify(view)).toBe(true);
+      const bp = decodePixels(b.pixels), kp = decodePixels(k.pixels);
+      for (let i = 0; i < bp.length; i += 4) if (bp[i] !== kp[i] || bp[i + 1] !== kp[i + 1] || bp[i + 2] !== kp[i + 2]) keyDiffers++;
+    }
+    console.log(`baked --orders repaired: the key orders' image differs on ${keyDiffers} pixels over 3 views (the repaired bake: 0 from octosort:orders=repaired)`);
+    expect(keyDiffers).toBeGreaterThan(0);
+    expect(s.warnings.filter((w) => w.includes('OCTOSORT'))).toEqual([]);
     expect(s.errors).toEqual([]);
   });
 

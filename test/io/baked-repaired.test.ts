@@ -21,37 +21,7 @@ import { pieceMeshOrders } from '../../src/core/split/piece-stream';
 import { checkOrders, keyTolerance, OCTANT_SIGNS } from '../../src/io/baked/check';
 import { bakeModelFile } from '../../src/io/baked/write';
 import { loadModelFile } from '../../src/io/load';
-import { accessorValues, expectSameArray, joinGlb, orderAccessor, splitGlb } from './baked-helpers';
-
-/**
- * Two pairs of n x n grids as an OBJ, one grid at z = 0 and one at z = gap shifted by (dx, dy)
- * per pair (order-repair.test.ts's layers): the key order is wrong somewhere in every octant,
- * the repair fixes them. `jitter` moves every coordinate a little (no key ties); `crossing`
- * adds a quad that cuts through the first pair (something for the split to do).
- */
-function layersObj(n: number, gap: number, jitter = 0, crossing = false): Uint8Array {
-  const v: string[] = [], f: string[] = [];
-  let base = 1, seed = 7;
-  const rnd = () => { seed = (seed * 16807) % 2147483647; return (seed / 2147483647 - 0.5) * jitter; };
-  for (const [x0, y0, dx, dy] of [[-1.2, 0, 0.3, -0.1], [1.2, 0, 0.3, 0.1]]) {
-    for (const [z, ex, ey] of [[0, 0, 0], [gap, dx, dy]]) {
-      for (let j = 0; j <= n; j++) for (let i = 0; i <= n; i++) v.push(`v ${x0 - 1 + (2 * i) / n + ex + rnd()} ${y0 - 1 + (2 * j) / n + ey + rnd()} ${z + rnd() * 0.1}`);
-      for (let j = 0; j < n; j++) {
-        for (let i = 0; i < n; i++) {
-          const a = base + j * (n + 1) + i;
-          f.push(`f ${a} ${a + 1} ${a + n + 2}`, `f ${a} ${a + n + 2} ${a + n + 1}`);
-        }
-      }
-      base += (n + 1) * (n + 1);
-    }
-  }
-  if (crossing) {
-    // A vertical quad through both layers of the first pair: the split (prepare=all) cuts them.
-    v.push('v -2 0.1 -0.1', 'v -0.4 0.1 -0.1', 'v -0.4 0.1 0.25', 'v -2 0.1 0.25');
-    f.push(`f ${base} ${base + 1} ${base + 2}`, `f ${base} ${base + 2} ${base + 3}`);
-  }
-  return new TextEncoder().encode(`${v.join('\n')}\n${f.join('\n')}\n`);
-}
+import { accessorValues, expectSameArray, joinGlb, layersObj, orderAccessor, splitGlb } from './baked-helpers';
 
 const OBJ = layersObj(3, 0.15);
 
