@@ -5,7 +5,7 @@ import { join } from 'node:path';
 import { afterAll, describe, expect, it, vi } from 'vitest';
 import { main } from '../../cli/main';
 import { loadModelFile } from '../../src/io/load';
-import { crossingGridsObj, splitGlb } from '../io/baked-helpers';
+import { crossingGridsObj, layersObj, splitGlb } from '../io/baked-helpers';
 
 const dir = mkdtempSync(join(tmpdir(), 'octosort-bake-'));
 afterAll(() => rmSync(dir, { recursive: true, force: true }));
@@ -31,6 +31,29 @@ describe('octosort bake', () => {
     expect(model.fixedOrders).toBeDefined();
     // intersections split the crossing grids: more triangles than the OBJ's 288 + 288.
     expect(model.mesh.indices.length / 3).toBeGreaterThan(576);
+  });
+
+  it('--orders repaired stores repaired orders (all 26, flagged) that load back as repaired', async () => {
+    const input = join(dir, 'layers.obj'), output = join(dir, 'layers.glb');
+    writeFileSync(input, layersObj(3, 0.15));
+    const log = vi.spyOn(console, 'log').mockImplementation(() => {});
+    const code = await main(['bake', input, output, '--orders', 'repaired']);
+    const printed = log.mock.calls.map((c) => String(c[0])).join('\n');
+    log.mockRestore();
+    expect(code).toBe(0);
+    expect(printed).toMatch(/orders=repaired \(1 primitive\(s\) stored unmirrored\)/);
+    const glb = new Uint8Array(readFileSync(output));
+    const ext = splitGlb(glb).json.meshes[0].primitives[0].extensions!.OCTOSORT_fixed_orders as { repaired?: boolean; octants: number[]; outside: number[] };
+    expect([ext.repaired, ext.octants.length, ext.outside.length]).toEqual([true, 8, 18]);
+    const notices: string[] = [];
+    const model = await loadModelFile('layers.glb', glb, { onNotice: (m) => notices.push(m) });
+    expect(notices).toEqual([]);
+    expect(model.fixedOrders?.repaired).toBe(true);
+    const err = vi.spyOn(console, 'error').mockImplementation(() => {});
+    expect(await main(['bake', input, join(dir, 'bad.glb'), '--orders', 'sorted'])).toBe(2);
+    const messages = err.mock.calls.map((c) => String(c[0]));
+    err.mockRestore();
+    expect(messages[0]).toMatch(/--orders 'sorted' must be one of key, repaired/);
   });
 
   it('refuses bad arguments with a usage error (exit 2) and writes nothing', async () => {
