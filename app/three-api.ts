@@ -149,5 +149,11 @@ export interface ThreePageApi {
   shadowCheck(size: number): Promise<ShadowCheckResult>;
   /** A baked GLB through GLTFLoader with octosort's plugin and without (see GltfCheckResult). */
   gltfCheck(req: GltfCheckRequest): Promise<GltfCheckResult>;
+  /**
+   * A GLB given by the caller (base64) through GLTFLoader with octosort's plugin: its notices,
+   * how many meshes became octosort meshes and how many of them with the file's orders, and the
+   * worker builds that loading caused (0 when every stored order was used).
+   */
+  gltfStoredCheck(glb: string): Promise<{ notices: string[]; octosortMeshes: number; fromFile: number; builds: number }>;
   timeFrames(req: ThreeRenderRequest, frames: number, warmup: number): Promise<{ medianMs: number; /** Median JS time of renderer.render alone. */ cpuMs: number; calls: number; triangles: number; modes: string[] }>;
 }

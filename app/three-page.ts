@@ -7,7 +7,7 @@ import type { Scene } from '../src/core/scene';
 import { cameraForView, type ViewSpec } from '../src/core/view';
 import { loadScene } from '../src/io/scenes';
 import { octosort, octosortGLTFPlugin, type OctosortGLTFResult, type OctosortMesh } from '../src/three/index';
-import { bytesToBase64 } from './base64';
+import { base64ToBytes, bytesToBase64 } from './base64';
 import type { BakedOrders } from '../src/io/baked/extension';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { createDefaultWorker } from '../src/three/default-worker';
@@ -453,6 +453,25 @@ async function gltfCheck(req: GltfCheckRequest): Promise<GltfCheckResult> {
   return out;
 }
 
-const api: ThreePageApi = { render, programsOver, badInput, loseAndRestoreContext, timeFrames, materialsCheck, shadowCheck, gltfCheck, sceneCheck: (req) => sceneCheck(renderer, req) };
+/** A caller's GLB through GLTFLoader with the plugin (ThreePageApi.gltfStoredCheck). */
+async function gltfStoredCheck(glb: string): Promise<{ notices: string[]; octosortMeshes: number; fromFile: number; builds: number }> {
+  const bytes = base64ToBytes(glb);
+  const worker = new OctosortWorker(createDefaultWorker());
+  let builds = 0;
+  const build = worker.build.bind(worker);
+  worker.build = (...args: Parameters<typeof build>) => { builds++; return build(...args); };
+  const notices: string[] = [];
+  try {
+    const loader = new GLTFLoader().register(octosortGLTFPlugin({ worker, onNotice: (n) => notices.push(n) }));
+    const gltf = await loader.parseAsync(bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength) as ArrayBuffer, '');
+    const result = (gltf.userData.octosort ?? null) as OctosortGLTFResult | null;
+    for (const h of result?.meshes ?? []) h.dispose();
+    return { notices, octosortMeshes: result ? result.meshes.length : -1, fromFile: result ? result.fromFile : -1, builds };
+  } finally {
+    worker.terminate();
+  }
+}
+
+const api: ThreePageApi = { render, programsOver, badInput, loseAndRestoreContext, timeFrames, materialsCheck, shadowCheck, gltfCheck, gltfStoredCheck, sceneCheck: (req) => sceneCheck(renderer, req) };
 (window as unknown as { octosortThree: ThreePageApi }).octosortThree = api;
 document.title = 'octosort three: ready';

@@ -9,6 +9,8 @@ import { coverageMask } from '../../src/core/metrics';
 import type { RgbaImage } from '../../src/core/image';
 import { insideViews, type ViewSpec } from '../../src/core/view';
 import { decodePixels, useRenderPage, useThreePage } from '../support/browser';
+import { bakeModelFile } from '../../src/io/baked/write';
+import { accessorValues, joinGlb, layersObj, orderAccessor, splitGlb } from '../io/baked-helpers';
 
 const { session } = useRenderPage();
 const { page: threePage, call } = useThreePage(session);
@@ -281,6 +283,23 @@ describe("octosort/three's GLTFLoader plugin (a file baked by octosort bake's co
     expect(r.views[0].pluginMode).toBe('clipped');
     expect(r.views[0].plugin).toBe(good.views[0].plugin);
     expect(r.views[0].plugin).toBe(r.views[0].adapter);
+  });
+
+  it('a repaired bake (--orders repaired): the stored repaired orders are used (no build); one with two far ranks swapped is refused, naming the accessor', async () => {
+    const { glb } = await bakeModelFile('layers.obj', layersObj(3, 0.15), { orders: 'repaired' });
+    const stored = (b64: string) => call<{ notices: string[]; octosortMeshes: number; fromFile: number; builds: number }>((api, g: string) => api.gltfStoredCheck(g), b64);
+    const good = await stored(Buffer.from(glb).toString('base64'));
+    expect(good.notices).toEqual([]);
+    expect([good.octosortMeshes, good.fromFile, good.builds]).toEqual([1, 1, 0]);
+    const copy = splitGlb(glb);
+    const v = accessorValues(copy.json, copy.bin, orderAccessor(copy.json, 'octants', 3));
+    const first = v[0];
+    v[0] = v[v.length - 1];
+    v[v.length - 1] = first;
+    const bad = await stored(Buffer.from(joinGlb(copy.json, copy.bin)).toString('base64'));
+    expect(bad.notices).toHaveLength(1);
+    expect(bad.notices[0]).toMatch(/accessor \d+ \(octant 3\) is not a repaired order/);
+    expect([bad.octosortMeshes, bad.fromFile, bad.builds]).toEqual([1, 0, 1]);
   });
 
   it('a corrupted outside order: a notice, the octant orders still from the file (no build), the same image', async () => {
