@@ -177,9 +177,12 @@ export class Demo {
     return this.settings.compare ? this.overlay.figureText : null;
   }
 
-  /** Which orders each shown model arrived with, built in the loading worker (for tests). */
-  prebuiltOrders(): Array<{ name: string; fixed: boolean; outside: boolean }> {
-    return (this.pipeline.scene?.scene.objects ?? []).map((o) => ({ name: o.name, fixed: !!(o.model.fixedOrders ?? o.model.orderRanks), outside: !!(o.model.outsideOrders ?? o.model.outsideRanks) }));
+  /** Which orders each shown model arrived with, built in the loading worker or read from a baked file, and whether they are repaired (for tests). */
+  prebuiltOrders(): Array<{ name: string; fixed: boolean; outside: boolean; repaired: boolean }> {
+    return (this.pipeline.scene?.scene.objects ?? []).map((o) => ({
+      name: o.name, fixed: !!(o.model.fixedOrders ?? o.model.orderRanks), outside: !!(o.model.outsideOrders ?? o.model.outsideRanks),
+      repaired: !!(o.model.fixedOrders ?? o.model.orderRanks)?.repaired,
+    }));
   }
 
   /**

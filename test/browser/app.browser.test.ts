@@ -1,6 +1,7 @@
 import { readFileSync } from 'node:fs';
 import { resolve } from 'node:path';
 import { bakeModelFile } from '../../src/io/baked/write';
+import { layersObj } from '../io/baked-helpers';
 import { accessorValues, joinGlb, orderAccessor, splitGlb } from '../io/baked-helpers';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { PNG } from 'pngjs';
@@ -247,7 +248,21 @@ describe('demo page', () => {
     await expect.poll(async () => (await state()).settings.scene, { timeout: 60_000 }).toBe('teapot-baked.glb');
     await settle(2);
     expect(await demo<number>('orderBuilds()')).toBe(before);
-    expect(await demo<Array<{ fixed: boolean; outside: boolean }>>('prebuiltOrders()')).toEqual([{ name: 'teapot-baked', fixed: true, outside: true }]);
+    expect(await demo<Array<{ fixed: boolean; outside: boolean }>>('prebuiltOrders()')).toEqual([{ name: 'teapot-baked', fixed: true, outside: true, repaired: false }]);
+    expect(await s.page.locator('#load-notice').isHidden()).toBe(true);
+    expect(await s.page.locator('#load-error').isHidden()).toBe(true);
+    // A repaired bake (--orders repaired): its repaired orders arrive with it, checked, and nothing is built.
+    const repaired = await bakeModelFile('layers.obj', layersObj(3, 0.15), { orders: 'repaired' });
+    await s.page.evaluate(([name, b64]) => {
+      const dt = new DataTransfer();
+      dt.items.add(new File([Uint8Array.from(atob(b64), (c) => c.charCodeAt(0))], name));
+      const target = document.getElementById('view')!;
+      for (const type of ['dragenter', 'dragover', 'drop']) target.dispatchEvent(new DragEvent(type, { dataTransfer: dt, bubbles: true, cancelable: true }));
+    }, ['layers-repaired.glb', Buffer.from(repaired.glb).toString('base64')] as const);
+    await expect.poll(async () => (await state()).settings.scene, { timeout: 60_000 }).toBe('layers-repaired.glb');
+    await settle(2);
+    expect(await demo<number>('orderBuilds()')).toBe(before);
+    expect(await demo<Array<{ fixed: boolean; outside: boolean }>>('prebuiltOrders()')).toEqual([{ name: 'layers-repaired', fixed: true, outside: true, repaired: true }]);
     expect(await s.page.locator('#load-notice').isHidden()).toBe(true);
     expect(await s.page.locator('#load-error').isHidden()).toBe(true);
     expect(s.errors).toEqual([]);
