@@ -2,6 +2,7 @@
 // repair's orders, the reader gives back exactly the in-memory repaired orders, checks them
 // against the repair's bounds (core/repaired-key-bounds.ts) and refuses what breaks them,
 // naming the accessor; key-order files load as before.
+import { Document, WebIO } from '@gltf-transform/core';
 import { beforeAll, describe, expect, it } from 'vitest';
 import validator from 'gltf-validator';
 import { mat4 } from 'gl-matrix';
@@ -208,6 +209,38 @@ describe('a repaired split bake (prepare=all, drawn raster-neutrally)', () => {
     const keyBake = await loadBaked((await bakeModelFile('layers.obj', obj, { prepare: 'all' })).glb);
     expect(pieceMeshOrders(keyBake.model.mesh, false, 'ranks', 'key', keyBake.model).orders.orders.triangleOrder).toBe(keyBake.model.fixedOrders!.triangleOrder);
     expect(pieceMeshOrders(keyBake.model.mesh, false, 'ranks', 'repaired', keyBake.model).orders.repair).toBeDefined();
+  }, 30_000);
+});
+
+describe('a repaired glTF scene of two primitives (moved and evenly scaled nodes)', () => {
+  it("merges the primitives' repaired orders: each part keeps its stored order, the result is marked repaired", async () => {
+    const layers = (await loadModelFile('layers.obj', OBJ)).mesh;
+    const doc = new Document();
+    const buffer = doc.createBuffer();
+    const prim = () => doc.createPrimitive()
+      .setAttribute('POSITION', doc.createAccessor().setType('VEC3').setArray(Float32Array.from(layers.positions)).setBuffer(buffer))
+      .setIndices(doc.createAccessor().setType('SCALAR').setArray(Uint16Array.from(layers.indices)).setBuffer(buffer));
+    const scene = doc.createScene();
+    scene.addChild(doc.createNode('left').setMesh(doc.createMesh('a').addPrimitive(prim())));
+    scene.addChild(doc.createNode('right').setMesh(doc.createMesh('b').addPrimitive(prim())).setTranslation([0.3, 2.5, 0.1]).setScale([0.5, 0.5, 0.5]));
+    const { glb } = await bakeModelFile('two.glb', await new WebIO().writeBinary(doc), { orders: 'repaired', outside: false });
+    const notices: string[] = [];
+    const model = await loadModelFile('two.glb', glb, { onNotice: (m) => notices.push(m) });
+    expect(notices).toEqual([]);
+    expect(model.fixedOrders?.repaired).toBe(true);
+    const { json, bin } = splitGlb(glb);
+    const n = layers.indices.length / 3;
+    expect(model.mesh.indices.length / 3).toBe(2 * n);
+    json.meshes.forEach((mesh, k) => {
+      const ext = mesh.primitives[0].extensions!.OCTOSORT_fixed_orders as { octants: number[]; repaired?: boolean };
+      expect(ext.repaired).toBe(true);
+      for (let o = 0; o < 8; o++) {
+        const stored = accessorValues(json, bin, ext.octants[o]);
+        // The merged order restricted to part k (ids k*n .. k*n + n - 1) is part k's stored order.
+        const part = Array.from(model.fixedOrders!.triangleOrder[o]).filter((t) => t >= k * n && t < (k + 1) * n).map((t) => t - k * n);
+        expectSameArray(part, stored, `mesh ${k} octant ${o}`);
+      }
+    });
   }, 30_000);
 });
 
