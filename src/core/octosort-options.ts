@@ -67,13 +67,20 @@ export interface OctosortOptions {
    */
   raster: 'neutral' | 'retess';
   /**
-   * raster=neutral with WEBGL_clip_cull_distance: also clip each piece's source triangle to
-   * the piece's internal edges with gl_ClipDistance[3..5], each pushed outwards by
-   * clipMarginPx on screen (as the octant planes are), so the rasteriser skips most of the
-   * source outside the piece and the exact piece test decides only in that band. Experimental
-   * (issue 17, w17m): costs 36 bytes per piece; off by default.
+   * raster=neutral with WEBGL_clip_cull_distance (default on): also clip each piece's source
+   * triangle to the piece's internal edges with gl_ClipDistance[3..5], each pushed outwards by
+   * pieceClipMarginPx on screen, so the rasteriser skips most of the source outside the piece
+   * and the exact piece test decides only in that band (fragment cost 1.00-1.03x the unsplit
+   * mesh's instead of up to 13x). Costs 36 bytes per piece (a vec3 per piece vertex). Without
+   * the extension the piece test alone keeps the coverage exact (the whole source rasterised).
    */
   pieceClip: boolean;
+  /**
+   * pieceClip's band around each internal piece edge, in pixels on screen. It only has to cover
+   * where the rasteriser puts the clipped polygon's new edge (vertex snapping, float error);
+   * the piece test decides inside it, so any band that covers that keeps the coverage exact.
+   */
+  pieceClipMarginPx: number;
   /**
    * 'object' (default): each object's own orders, objects by their centres. 'scene': one
    * kd-tree partition of the whole static scene (core/scene-tree), exact across objects
@@ -106,6 +113,12 @@ export interface OctosortOptions {
   orders: 'key' | 'repaired';
 }
 
+/**
+ * Default of OctosortOptions.pieceClipMarginPx (and SceneDrawer's): see docs/notes/issue-17.md
+ * ("pieceClip on by default") for the margins measured.
+ */
+export const DEFAULT_PIECE_CLIP_MARGIN_PX = 0.25;
+
 /** How a mesh keeps its outside orders (see OctosortOptions.outside). */
 export type OutsideResidency = 'all' | 'slots' | 'none';
 
@@ -135,6 +148,8 @@ export function octosortOptions(o: OptionValues = {}): OctosortOptions {
   if (!Number.isInteger(slots) || slots < 1 || slots > OUTSIDE_ORDER_COUNT) throw new Error(`octosort: option outsideSlots=${o.outsideSlots} is not an integer in 1..${OUTSIDE_ORDER_COUNT}`);
   const margin = o.clipMarginPx === undefined ? 0.25 : Number(o.clipMarginPx);
   if (!Number.isFinite(margin) || margin < 0) throw new Error(`octosort: option clipMarginPx=${o.clipMarginPx} is not a number >= 0`);
+  const pieceMargin = o.pieceClipMarginPx === undefined ? DEFAULT_PIECE_CLIP_MARGIN_PX : Number(o.pieceClipMarginPx);
+  if (!Number.isFinite(pieceMargin) || pieceMargin < 0) throw new Error(`octosort: option pieceClipMarginPx=${o.pieceClipMarginPx} is not a number >= 0`);
   const sceneBudget = o.sceneBudgetMB === undefined ? 4096 : Number(o.sceneBudgetMB);
   if (!(Number.isFinite(sceneBudget) && sceneBudget > 0)) throw new Error(`octosort: option sceneBudgetMB=${o.sceneBudgetMB} is not a number > 0`);
   const leaf = o.leafTriangles === undefined ? undefined : Number(o.leafTriangles);
@@ -152,7 +167,8 @@ export function octosortOptions(o: OptionValues = {}): OctosortOptions {
     outside: pick('outside', ['auto', 'on', 'slots', 'off'] as const, 'auto'),
     outsideSlots: slots,
     raster: pick('raster', ['neutral', 'retess'] as const, 'neutral'),
-    pieceClip: flag('pieceClip', false),
+    pieceClip: flag('pieceClip'),
+    pieceClipMarginPx: pieceMargin,
     scope: pick('scope', ['object', 'scene'] as const, 'object'),
     leafTriangles: leaf,
     scenePrepare: pick('scenePrepare', ['none', 'long', 'intersections', 'all'] as const, 'intersections'),

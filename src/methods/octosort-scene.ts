@@ -230,7 +230,7 @@ export class SceneOctosortMethod implements TransparencyMethod {
       clip: this.options.clip, multiDraw: this.options.multiDraw,
       culling: { cullByBounds: this.options.cullByBounds, cullByFrustum: this.options.cullByFrustum, rangeLimit: this.options.rangeLimit },
       clipMarginPx: this.options.clipMarginPx, plainSinglePass: this.options.plainSinglePass, outside: this.options.outside !== 'off',
-      raster: this.pieces ? 'neutral' : 'retess', pieceLayout, pieceClip: this.pieceClip,
+      raster: this.pieces ? 'neutral' : 'retess', pieceLayout, pieceClip: this.pieceClip, pieceClipMarginPx: this.options.pieceClipMarginPx,
     });
     const vertices = new GpuBuffer(this.ctx, 'octosort:scene:vertices', 'vertex', pieceLayout ? scenePieceVertexData(tree, pieceLayout) : sceneVertexData(tree));
     const edgeScales = pieceLayout && this.pieceClip ? new GpuBuffer(this.ctx, 'octosort:scene:edge-scales', 'vertex', scenePieceEdgeScales(tree, pieceLayout)) : null;

@@ -18,6 +18,7 @@ import shadeFragmentGlsl from '../gl/shaders/shade-fragment.glsl?raw';
 import { OCTOSORT_FRAGMENT_CHUNK, OCTOSORT_VERTEX_CHUNK } from '../webgl/chunks';
 import { OctosortDrawer, type OutsideSlotsOption } from '../webgl/drawer';
 import { PIECE_STREAM_BYTES_PER_PIECE } from '../core/split/piece-stream';
+import { PIECE_EDGE_SCALE_BYTES_PER_PIECE } from '../core/split/piece-edge-scales';
 import { octosortFeatures } from '../webgl/features';
 import { UNSORTED_PROGRAM } from './none';
 import { SceneOctosortMethod } from './octosort-scene';
@@ -186,8 +187,8 @@ export class OctosortMethod implements TransparencyMethod {
       const pieceClip = entry.pieces?.clips ? this.pieceClip0 : null;
       if (entry.pieces) p.int('uSkipPieceTest', pieceTest ? 0 : 1);
       if (pieceClip !== null) {
-        // The same on-screen margin as the octant planes', for plain plans too (whose plan has none).
-        p.float('uPieceMarginPerW', windowToRayMatrix(plan.view.modelView, frame.projection, target.width, target.height, this.options.clipMarginPx, this.rayScratch));
+        // Its own on-screen band (pieceClipMarginPx), for plain plans too (whose plan has no clip planes).
+        p.float('uPieceMarginPerW', windowToRayMatrix(plan.view.modelView, frame.projection, target.width, target.height, this.options.pieceClipMarginPx, this.rayScratch));
         for (let i = 0; i < 3; i++) gl.enable(pieceClip + i);
       }
       if (entry.pieces) entry.pieces.bind();
@@ -258,14 +259,16 @@ export const octosortMethod: MethodDescriptor = {
   // The drawer's one index buffer: 8 octant orders, then all 18 outside orders or the slots.
   // A split mesh drawn raster-neutrally (prepare(): pieceMeshOrders, PieceVertices) indexes
   // its piece stream of 3 vertices per piece instead, and holds that stream: 3 vertices of
-  // PIECE_VERTEX_LAYOUT per piece (216 bytes).
+  // PIECE_VERTEX_LAYOUT per piece (216 bytes), and with pieceClip (the default) the edge
+  // scales beside it (36 bytes per piece; counted whether or not the device has the extension:
+  // an estimate made before any context is asked must not fall short).
   meshBytes: ({ triangles, vertices, pieces }, options) => {
     const o = octosortOptions(options);
     const neutral = o.raster === 'neutral' && (pieces ?? 0) > 0;
     const bytes = indexBytesFor(neutral ? 3 * triangles : vertices);
     const residency = outsideResidency(o.outside, triangles, bytes);
     const extra = residency === 'all' ? OUTSIDE_ORDER_COUNT : residency === 'slots' ? o.outsideSlots : 0;
-    const stream = neutral ? triangles * PIECE_STREAM_BYTES_PER_PIECE : 0;
+    const stream = neutral ? triangles * (PIECE_STREAM_BYTES_PER_PIECE + (o.pieceClip ? PIECE_EDGE_SCALE_BYTES_PER_PIECE : 0)) : 0;
     return (OCTANTS + extra) * 3 * triangles * bytes + stream;
   },
 };

@@ -3,6 +3,7 @@ import { DrawPlan } from './draw-plan';
 import { ObjectView } from '../core/object-view';
 import type { PassPlan } from '../core/plan';
 import { ALL_CULLING, type PlanOptions } from '../core/plan';
+import { DEFAULT_PIECE_CLIP_MARGIN_PX } from '../core/octosort-options';
 import { windowToRayMatrix } from '../core/ray-matrix';
 import { sceneOrderIndices, type SceneTree } from '../core/scene-tree/build';
 import { scenePassOffset } from '../core/scene-tree/draw-ranges';
@@ -32,8 +33,9 @@ export interface SceneDrawerOptions extends OctosortFeatureOptions {
   /** raster 'neutral': the piece stream's layout (core scenePieceLayout), when the app has made it for scenePieceVertexData already. */
   readonly pieceLayout?: ScenePieceLayout;
   /**
-   * raster 'neutral' only (experimental, default false): clip each source triangle to its
-   * piece plus a band of clipMarginPx with CLIP_DISTANCE3..5 (0..2 are the octant planes), so
+   * raster 'neutral' only (default false here: the app must feed the edge scales; method
+   * octosort turns it on): clip each source triangle to its
+   * piece plus a band of pieceClipMarginPx with CLIP_DISTANCE3..5 (0..2 are the octant planes), so
    * a cut source is no longer rasterised whole once per piece; the piece test still decides
    * in the band. Needs WEBGL_clip_cull_distance (without it the drawer draws as without the
    * option), the app's vertex shader writing gl_ClipDistance[3..5] (scene.vert's
@@ -41,6 +43,8 @@ export interface SceneDrawerOptions extends OctosortFeatureOptions {
    * `uPieceMarginPerW`, which the drawer sets.
    */
   readonly pieceClip?: boolean;
+  /** pieceClip's band around each internal piece edge, in pixels on screen (OctosortOptions.pieceClipMarginPx). Default DEFAULT_PIECE_CLIP_MARGIN_PX. */
+  readonly pieceClipMarginPx?: number;
   readonly label?: string;
 }
 
@@ -52,6 +56,8 @@ export class SceneDrawPlan {
   readonly scene = new ScenePlan();
   /** The world-space view (model = identity) the clipped cells' passes use: camera, window-to-ray matrix, margin. */
   readonly clip = new DrawPlan();
+  /** pieceClip: the piece band in world units per clip w (the uniform uPieceMarginPerW); 0 without pieceClip. */
+  pieceMarginPerW = 0;
   /** Triangles the draws submit. */
   get triangles(): number {
     return this.scene.trianglesSubmitted;
@@ -111,6 +117,8 @@ export class SceneDrawer {
   private offsets: Int32Array;
   private disposed = false;
   private readonly pieceClipWanted: boolean;
+  private readonly pieceClipMarginPx: number;
+  private readonly pieceRayScratch = new Float32Array(9);
 
   constructor(private readonly gl: WebGL2RenderingContext, readonly tree: SceneTree, private readonly options: SceneDrawerOptions = {}) {
     this.triangleCount = tree.triangleCount;
@@ -123,6 +131,9 @@ export class SceneDrawer {
     const raster = options.raster ?? 'retess';
     if (raster !== 'neutral' && raster !== 'retess') throw new RangeError(`${this.label}: raster '${String(raster)}' must be neutral or retess`);
     this.pieceClipWanted = options.pieceClip ?? false;
+    const pieceMargin = options.pieceClipMarginPx ?? DEFAULT_PIECE_CLIP_MARGIN_PX;
+    if (!(pieceMargin >= 0) || !Number.isFinite(pieceMargin)) throw new RangeError(`${this.label}: pieceClipMarginPx=${pieceMargin} is not a number >= 0`);
+    this.pieceClipMarginPx = pieceMargin;
     if (this.pieceClipWanted && raster !== 'neutral') throw new RangeError(`${this.label}: pieceClip needs raster 'neutral'`);
     this.data = raster === 'neutral' ? scenePieceOrderIndices(tree, options.pieceLayout) : sceneOrderIndices(tree);
     this.indexBytes = this.data.BYTES_PER_ELEMENT as 2 | 4;
@@ -157,11 +168,10 @@ export class SceneDrawer {
     const v: ObjectView = out.clip.view.update(IDENTITY, view.viewMatrix, view.projectionMatrix);
     planScene(this.tree, { camera: v.cameraModel, viewProjection: v.mvp, options: this.planOptions, plainSinglePass: this.plainSinglePass, outside: this.options.outside ?? true }, out.scene);
     out.clip.clipped = out.scene.clippedCells > 0;
-    // pieceClip pushes its clip distances out by the same on-screen margin, in plain cells too.
-    if (out.clip.clipped || this.pieceClip) {
-      const vp = view.viewport;
-      out.clip.clipMarginPerW = windowToRayMatrix(v.modelView, view.projectionMatrix, vp[2], vp[3], this.clipMarginPx, out.clip.windowToRay, vp[0], vp[1]);
-    }
+    const vp = view.viewport;
+    if (out.clip.clipped) out.clip.clipMarginPerW = windowToRayMatrix(v.modelView, view.projectionMatrix, vp[2], vp[3], this.clipMarginPx, out.clip.windowToRay, vp[0], vp[1]);
+    // pieceClip pushes its clip distances out by its own on-screen band, in plain cells too.
+    out.pieceMarginPerW = this.pieceClip ? windowToRayMatrix(v.modelView, view.projectionMatrix, vp[2], vp[3], this.pieceClipMarginPx, this.pieceRayScratch, vp[0], vp[1]) : 0;
     return out;
   }
 
@@ -224,7 +234,7 @@ export class SceneDrawer {
     if (!program) throw new Error(`${this.label}: draw needs the app's program in use (gl.useProgram)`);
     const loc = this.locations.of(gl, program);
     // pieceClip: the piece clip distances need the margin in plain and clipped cells alike.
-    if (this.pieceClip && loc.pieceMarginPerW) gl.uniform1f(loc.pieceMarginPerW, plan.clip.clipMarginPerW);
+    if (this.pieceClip && loc.pieceMarginPerW) gl.uniform1f(loc.pieceMarginPerW, plan.pieceMarginPerW);
     if (loc.rayTest) gl.uniform1i(loc.rayTest, 0);
     const multi = this.features.multiDrawExtension;
     if (multi && n > 1) {
@@ -241,7 +251,7 @@ export class SceneDrawer {
     if (!program) throw new Error(`${this.label}: draw needs the app's program in use (gl.useProgram)`);
     const loc = this.locations.of(gl, program);
     // pieceClip: the piece clip distances need the margin in plain and clipped cells alike.
-    if (this.pieceClip && loc.pieceMarginPerW) gl.uniform1f(loc.pieceMarginPerW, plan.clip.clipMarginPerW);
+    if (this.pieceClip && loc.pieceMarginPerW) gl.uniform1f(loc.pieceMarginPerW, plan.pieceMarginPerW);
     const cellPlan: PassPlan = plan.scene.plans[cell];
     const c = this.tree.cells[cell];
     // PassDraws lays a plan's passes out from a base offset: the cell's block.

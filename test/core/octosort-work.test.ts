@@ -14,7 +14,9 @@ import type { Mat4 } from '../../src/core/vec';
 import { cameraForView, insideViews, seededRandom, testPathViews, type ViewSpec } from '../../src/core/view';
 import { loadSuzanne } from '../../src/io/suzanne';
 import { ObjectUniforms } from '../../src/methods/object-uniforms';
-import { octosortOptions, outsideResidency, planObject, windowToRayMatrix } from '../../src/methods/octosort';
+import { DEFAULT_PIECE_CLIP_MARGIN_PX } from '../../src/core/octosort-options';
+import { octosortMethod, octosortOptions, outsideResidency, planObject, windowToRayMatrix } from '../../src/methods/octosort';
+import { PIECE_STREAM_BYTES_PER_PIECE } from '../../src/core/split/piece-stream';
 import type { Frame, RenderObject } from '../../src/methods/types';
 
 type ModelName = 'sphere' | 'sponge' | 'teapot' | 'suzanne' | 'bunny';
@@ -234,6 +236,20 @@ describe('windowToRayMatrix (octosort.frag)', () => {
   });
 });
 
+describe('octosort meshBytes (the GPU budget estimate)', () => {
+  it('counts pieceClip\'s edge scales, 36 bytes per piece, beside the 216-byte piece stream', () => {
+    const split = { triangles: 1000, vertices: 900, pieces: 1000 };
+    const bytes = (options: Record<string, string | boolean>) => octosortMethod.meshBytes!(split, { outside: 'off', ...options });
+    // The orders index the piece stream (3 vertices per piece): 8 x 3T indices of 2 bytes here.
+    const orders = 8 * 3 * 1000 * 2;
+    expect(bytes({ pieceClip: false })).toBe(orders + 1000 * PIECE_STREAM_BYTES_PER_PIECE);
+    expect(bytes({})).toBe(orders + 1000 * (PIECE_STREAM_BYTES_PER_PIECE + 36));
+    // Unsplit, or drawn re-tessellated: no piece stream, so nothing for the clip either.
+    expect(octosortMethod.meshBytes!({ triangles: 1000, vertices: 900 }, { outside: 'off' })).toBe(8 * 3 * 1000 * 2);
+    expect(bytes({ raster: 'retess' })).toBe(8 * 3 * 1000 * 2);
+  });
+});
+
 describe('octosortOptions', () => {
   it('defaults to the fast path with every culling step on', () => {
     expect(octosortOptions()).toEqual({
@@ -249,7 +265,8 @@ describe('octosortOptions', () => {
       outside: 'auto',
       outsideSlots: 2,
       raster: 'neutral',
-      pieceClip: false,
+      pieceClip: true,
+      pieceClipMarginPx: DEFAULT_PIECE_CLIP_MARGIN_PX,
       scope: 'object',
       leafTriangles: undefined,
       scenePrepare: 'intersections',
@@ -273,6 +290,9 @@ describe('octosortOptions', () => {
     expect(() => octosortOptions({ clip: 'maybe' })).toThrow(/clip=maybe is not one of auto, distance, discard/);
     expect(() => octosortOptions({ rangeLimit: 'sometimes' })).toThrow(/rangeLimit=sometimes is not true or false/);
     expect(() => octosortOptions({ clipMarginPx: -1 })).toThrow(/clipMarginPx/);
+    expect(octosortOptions({ pieceClip: 'false', pieceClipMarginPx: '0.125' })).toMatchObject({ pieceClip: false, pieceClipMarginPx: 0.125 });
+    expect(() => octosortOptions({ pieceClipMarginPx: -0.1 })).toThrow(/pieceClipMarginPx=-0.1 is not a number >= 0/);
+    expect(() => octosortOptions({ pieceClipMarginPx: 'wide' })).toThrow(/pieceClipMarginPx=wide/);
     expect(octosortOptions({ outside: 'off' }).outside).toBe('off');
     expect(octosortOptions({ outside: true }).outside).toBe('on');
     expect(() => octosortOptions({ outside: 'sometimes' })).toThrow(/outside=sometimes is not one of auto, on, slots, off/);

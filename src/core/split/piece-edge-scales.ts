@@ -3,6 +3,9 @@ import type { Mesh } from '../mesh';
 // Option pieceClip's per-piece data, one implementation for the split meshes of scope=object
 // (methods/piece-mesh.ts) and the scene's piece stream (webgl/scene-pieces.ts).
 
+/** GPU bytes of pieceEdgeScales per piece: a vec3 of float32 on each of its 3 vertices. */
+export const PIECE_EDGE_SCALE_BYTES_PER_PIECE = 3 * 3 * 4;
+
 /**
  * For option pieceClip: per piece vertex (3 per piece, the same value on each), the length
  * of each edge test's gradient in model space, |g| with g in the source's plane, g·(B - A) =
