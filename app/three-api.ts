@@ -26,6 +26,8 @@ export interface ThreeRenderRequest {
   rayTest?: boolean;
   /** octosort/three's `raster` option (a split drawn raster-neutrally or re-tessellated). */
   raster?: 'neutral' | 'retess';
+  /** octosort/three's `pieceClip` option (default: the adapter's, on). */
+  pieceClip?: boolean;
 }
 
 export interface ThreeRenderResult {
@@ -40,9 +42,11 @@ export interface ThreeRenderResult {
   meshTriangles: number;
   /** OctosortMesh.rasterNeutral per object (mode 'octosort'). */
   rasterNeutral: boolean[];
+  /** OctosortMesh.pieceClip per object (mode 'octosort'): whether its last frame clipped each piece. */
+  pieceClip: boolean[];
   /** gl.getError() after the frame. */
   glError: number;
-  /** gl.isEnabled(CLIP_DISTANCE0..2) after the frame (null without the extension). */
+  /** gl.isEnabled(CLIP_DISTANCE0..5) after the frame (null without the extension). */
   clipEnabled: boolean[] | null;
 }
 
@@ -92,6 +96,8 @@ export interface GltfCheckResult {
   views: Array<{ plugin: string; pluginCalls: number; pluginMode: string; adapter: string; plain: string }>;
   /** The plugin's meshes' OctosortMesh.rasterNeutral. */
   pluginRasterNeutral: boolean[];
+  /** The plugin's meshes' OctosortMesh.pieceClip after the last view (the file's piece table has what the clip needs). */
+  pluginPieceClip: boolean[];
   glError: number;
 }
 
@@ -107,6 +113,8 @@ export interface SceneCheckRequest {
   worker?: boolean;
   /** Modes 'scene' and 'basic': the OctosortScene's raster, one scene per entry over ONE tree build (default ['neutral']); `shots` are the first's. */
   rasters?: Array<'neutral' | 'retess'>;
+  /** OctosortScene's pieceClip option (default: the adapter's, on). */
+  pieceClip?: boolean;
 }
 
 export interface SceneShot { pixels: string; calls: number; cellsDrawn: number; clippedCells: number; triangles: number }
@@ -116,7 +124,10 @@ export interface SceneCheckResult {
   /** Per entry of the request's rasters, its shots (the first is `shots`). */
   rasterShots: Partial<Record<'neutral' | 'retess', SceneShot[]>>;
   glError: number;
+  /** gl.isEnabled(CLIP_DISTANCE0..5) after the frames (null without the extension). */
   clipEnabled: boolean[] | null;
+  /** The first scene's OctosortScene.pieceClip (whether its draws clipped each piece). */
+  pieceClip: boolean;
   /** An element buffer bound after the frames (three binds none outside its vertex arrays). */
   elementBufferAfter: boolean;
   cells: number;

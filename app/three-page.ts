@@ -78,13 +78,13 @@ async function build(req: ThreeRenderRequest): Promise<Built> {
   }
   // The prepare option of the page's scene already split the models (render.html's path):
   // octosort itself gets prepare 'none' here, the split has its own tests.
-  const options = { clip: req.clip, multiDraw: req.multiDraw, prepare: req.adapterPrepare ?? 'none', rayTest: req.rayTest, ...(req.raster ? { raster: req.raster } : {}) } as const;
+  const options = { clip: req.clip, multiDraw: req.multiDraw, prepare: req.adapterPrepare ?? 'none', rayTest: req.rayTest, ...(req.raster ? { raster: req.raster } : {}), ...(req.pieceClip !== undefined ? { pieceClip: req.pieceClip } : {}) } as const;
   const os = req.mode === 'octosort' ? await Promise.all(meshes.map((m) => octosort(m, options))) : [];
   return { scene, meshes, octosort: os };
 }
 
 function builtFor(req: ThreeRenderRequest): Promise<Built> {
-  const key = [req.scene, req.mode, req.material, req.alpha, req.prepare ?? 'none', req.adapterPrepare ?? 'none', req.clip ?? 'auto', req.multiDraw ?? 'auto', req.rayTest ?? true, req.raster ?? 'neutral'].join('|');
+  const key = [req.scene, req.mode, req.material, req.alpha, req.prepare ?? 'none', req.adapterPrepare ?? 'none', req.clip ?? 'auto', req.multiDraw ?? 'auto', req.rayTest ?? true, req.raster ?? 'neutral', req.pieceClip ?? 'default'].join('|');
   let b = built.get(key);
   if (!b) {
     built.set(key, (b = build(req)));
@@ -112,7 +112,7 @@ async function renderFrame(req: ThreeRenderRequest, view: ViewSpec): Promise<Bui
 function clipState(): boolean[] | null {
   const ext = gl.getExtension('WEBGL_clip_cull_distance');
   if (!ext) return null;
-  return [0, 1, 2].map((i) => gl.isEnabled(ext.CLIP_DISTANCE0_WEBGL + i));
+  return [0, 1, 2, 3, 4, 5].map((i) => gl.isEnabled(ext.CLIP_DISTANCE0_WEBGL + i));
 }
 
 async function render(req: ThreeRenderRequest): Promise<ThreeRenderResult> {
@@ -127,6 +127,7 @@ async function render(req: ThreeRenderRequest): Promise<ThreeRenderResult> {
     programs: renderer.info.programs?.length ?? 0,
     frameModes: b.octosort.map((o) => o.frame.mode),
     rasterNeutral: b.octosort.map((o) => o.rasterNeutral),
+    pieceClip: b.octosort.map((o) => o.pieceClip),
     meshTriangles: b.meshes.reduce((n, m) => n + (m.geometry.index ? m.geometry.drawRange.count : 0) / 3, 0),
     glError: gl.getError(),
     clipEnabled: clipState(),
@@ -422,6 +423,7 @@ async function gltfCheck(req: GltfCheckRequest): Promise<GltfCheckResult> {
     notices, buildsByPlugin, buildsByAdapter: 0,
     fromFile: result ? result.fromFile : -1, octosortMeshes: result ? result.meshes.length : -1,
     pluginRasterNeutral: result ? result.meshes.map((h) => h.rasterNeutral) : [],
+    pluginPieceClip: result ? result.meshes.map((h) => h.pieceClip) : [],
     plainHasOctosort: plain.userData.octosort !== undefined,
     plainIndexCount: plainMesh.geometry.index?.count ?? -1,
     plainTriangles: m.indices.length / 3,

@@ -56,7 +56,7 @@ export async function sceneCheck(renderer: THREE.WebGLRenderer, req: SceneCheckR
   const rasterShots: SceneCheckResult['rasterShots'] = {};
   let shots: SceneShot[] = [];
   const t0 = performance.now();
-  let buildMs = 0;
+  let buildMs = 0, pieceClip = false;
   if (req.mode === 'scene' || req.mode === 'basic') {
     // One tree for every raster: the later scenes take the first one's (a builder that hands it
     // back), so a check of both rasters costs one build. Each scene is disposed before the next
@@ -66,9 +66,10 @@ export async function sceneCheck(renderer: THREE.WebGLRenderer, req: SceneCheckR
       const tree = sceneObject?.sceneTree;
       sceneObject?.dispose();
       const worker = tree ? { worker: { buildScene: () => Promise.resolve(tree) } as unknown as OctosortWorker } : req.worker === false ? { worker: false as const } : {};
-      sceneObject = await octosortScene(group, { ...(req.mode === 'scene' ? { material: positionSceneMaterial(req.alpha) } : {}), raster, ...worker });
+      sceneObject = await octosortScene(group, { ...(req.mode === 'scene' ? { material: positionSceneMaterial(req.alpha) } : {}), raster, ...(req.pieceClip !== undefined ? { pieceClip: req.pieceClip } : {}), ...worker });
       if (i === 0) buildMs = performance.now() - t0;
       rasterShots[raster] = shoot(sceneObject);
+      if (i === 0) pieceClip = sceneObject.pieceClip;
       if (i === 0) shots = rasterShots[raster];
     }
   } else {
@@ -81,7 +82,8 @@ export async function sceneCheck(renderer: THREE.WebGLRenderer, req: SceneCheckR
     shots,
     rasterShots,
     glError: gl.getError(),
-    clipEnabled: ext ? [0, 1, 2].map((i) => gl.isEnabled(ext.CLIP_DISTANCE0_WEBGL + i)) : null,
+    clipEnabled: ext ? [0, 1, 2, 3, 4, 5].map((i) => gl.isEnabled(ext.CLIP_DISTANCE0_WEBGL + i)) : null,
+    pieceClip,
     elementBufferAfter: gl.getParameter(gl.ELEMENT_ARRAY_BUFFER_BINDING) !== null,
     cells: sceneObject?.sceneTree?.cells.length ?? 0,
     sceneTriangles: sceneObject?.sceneTree?.triangleCount ?? 0,

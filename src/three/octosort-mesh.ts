@@ -14,8 +14,10 @@ import type { OctosortWorker } from '../worker/client';
 import { defaultBuilder, mainThreadBuilder, workerBuilder, type OrderBuilder } from './builder';
 import { OctosortThreeError } from './errors';
 import { gather, orderIndex, readGeometry, toFloat32 } from './geometry';
-import { patchMaterial, unpatchMaterial } from './material-patch';
-import { PIECE_EDGE_ATTRIBUTES } from './shader-inject';
+import { patchMaterial, pieceClipPixelOf, unpatchMaterial } from './material-patch';
+import { PIECE_EDGE_ATTRIBUTES, PIECE_EDGE_SCALE_ATTRIBUTE } from './shader-inject';
+import { DEFAULT_PIECE_CLIP_MARGIN_PX } from '../core/octosort-options';
+import { pieceEdgeScales } from '../core/split/piece-edge-scales';
 import { validateMesh } from './validate';
 
 export interface OctosortThreeOptions extends OctosortFeatureOptions {
@@ -44,6 +46,18 @@ export interface OctosortThreeOptions extends OctosortFeatureOptions {
    * mesh drawn otherwise is refused.
    */
   readonly raster?: 'neutral' | 'retess';
+  /**
+   * raster 'neutral' (default true): clip each piece's source triangle to the piece plus a band
+   * of pieceClipMarginPx with gl_ClipDistance[3..5], so a source cut in k pieces is no longer
+   * rasterised k times whole (fragments 1.00-1.03x the unsplit mesh's instead of up to 13x);
+   * the piece test still decides every fragment, so the image is the same. Costs one vec3
+   * attribute per piece vertex (36 B per piece). Off where WEBGL_clip_cull_distance is missing,
+   * with clip 'discard', and for a RawShaderMaterial (its shader need not declare the
+   * modelViewMatrix and projectionMatrix the band is computed from).
+   */
+  readonly pieceClip?: boolean;
+  /** pieceClip's band in pixels on screen (default DEFAULT_PIECE_CLIP_MARGIN_PX of octosort); meshes sharing a material must agree on it. */
+  readonly pieceClipMarginPx?: number;
 }
 
 /** What octosort submitted for the mesh in its last rendered frame. */
@@ -96,6 +110,12 @@ export class OctosortMesh {
   readonly frame: OctosortFrameInfo = { mode: 'none', passes: 0, triangles: 0, calls: 0 };
   /** True once the mesh is drawn from a split's pieces, raster-neutrally (option `raster`). */
   rasterNeutral = false;
+  /** True while the last frame clipped each piece (option pieceClip, a split drawn raster-neutrally, clip distances on this context). */
+  pieceClip = false;
+  /** The geometry carries pieceClip's attribute and the material its chunk (the features decide per frame). */
+  private pieceClipBuilt = false;
+  /** CLIP_DISTANCE3..5 the app had on before this mesh's draw (bit i), when pieceClip enabled them. */
+  private pieceClipWasEnabled = -1;
   private readonly original: BufferGeometry;
   private readonly material: Material;
   private geometry: BufferGeometry | null = null;
@@ -125,6 +145,8 @@ export class OctosortMesh {
     validateMesh(mesh, this.label);
     const margin = options.clipMarginPx ?? 0.25;
     if (!(margin >= 0) || !Number.isFinite(margin)) throw new OctosortThreeError(`${this.label}: clipMarginPx=${margin} is not a number >= 0`);
+    const pieceMargin = options.pieceClipMarginPx ?? DEFAULT_PIECE_CLIP_MARGIN_PX;
+    if (!(pieceMargin >= 0) || !Number.isFinite(pieceMargin)) throw new OctosortThreeError(`${this.label}: pieceClipMarginPx=${pieceMargin} is not a number >= 0`);
     attached.add(mesh);
     this.original = mesh.geometry;
     this.material = mesh.material as Material;
@@ -227,6 +249,12 @@ export class OctosortMesh {
     for (let v = 0; v < 3 * T; v++) edges.set(planes.subarray(((v / 3) | 0) * PIECE_CLIP_FLOATS, (((v / 3) | 0) + 1) * PIECE_CLIP_FLOATS), v * PIECE_CLIP_FLOATS);
     const buffer = new InterleavedBuffer(edges, PIECE_CLIP_FLOATS);
     PIECE_EDGE_ATTRIBUTES.forEach((name, k) => own(name, new InterleavedBufferAttribute(buffer, 4, k * 4)));
+    // pieceClip: per piece vertex each test's gradient length (vertex 3t + k is corner k of piece t, as pieceEdgeScales lays it out).
+    const raw = (this.material as { isRawShaderMaterial?: boolean }).isRawShaderMaterial === true;
+    if (this.options.pieceClip !== false && !raw) {
+      own(PIECE_EDGE_SCALE_ATTRIBUTE, new BufferAttribute(pieceEdgeScales(p.original, source, planes), 3));
+      this.pieceClipBuilt = true;
+    }
     const identity = new Uint32Array(3 * T);
     for (let i = 0; i < identity.length; i++) identity[i] = i;
     // Rank tables only (expanded index data would name the split mesh's vertices).
@@ -283,7 +311,7 @@ export class OctosortMesh {
       g.computeBoundingSphere();
     }
     this.geometry = g;
-    patchMaterial(this.material, (r) => this.features(r), this.featureOptions, this.label, pieces);
+    patchMaterial(this.material, (r) => this.features(r), this.featureOptions, this.label, pieces ? (this.pieceClipBuilt ? 'clip' : 'test') : 'none', this.options.pieceClipMarginPx ?? DEFAULT_PIECE_CLIP_MARGIN_PX);
     this.hooked = true;
     const mesh = this.mesh, self = this, before = this.previousBefore, after = this.previousAfter;
     mesh.onBeforeRender = function (renderer, scene, camera, geometry, material, group) {
@@ -301,6 +329,45 @@ export class OctosortMesh {
     const g = this.geometry, s = this.settings;
     this.pending = false;
     if (!g || !s || geometry !== g) return;
+    this.pieceClip = false;
+    this.planFrame(renderer, camera, g, s, material);
+    if (this.frame.mode !== 'bypass' && this.frame.mode !== 'culled') this.enablePieceClip(renderer);
+  }
+
+  /**
+   * pieceClip around this mesh's draws (three's own and the clipped passes of afterRender):
+   * the band's uniform for this viewport, CLIP_DISTANCE3..5 on, each put back in afterRender
+   * as the app had it.
+   */
+  private enablePieceClip(renderer: WebGLRenderer): void {
+    const clip0 = this.pieceClipBuilt ? this.features(renderer).clipDistance0 : null;
+    this.pieceClip = clip0 !== null;
+    const pixel = pieceClipPixelOf(this.material);
+    if (clip0 === null || !pixel) return;
+    renderer.getCurrentViewport(this.viewport);
+    const m = 2 * (this.options.pieceClipMarginPx ?? DEFAULT_PIECE_CLIP_MARGIN_PX);
+    pixel.set(m / this.viewport.z, m / this.viewport.w);
+    const gl = renderer.getContext() as WebGL2RenderingContext;
+    let was = 0;
+    for (let i = 0; i < 3; i++) {
+      if (gl.isEnabled(clip0 + 3 + i)) was |= 1 << i;
+      else gl.enable(clip0 + 3 + i);
+    }
+    this.pieceClipWasEnabled = was;
+  }
+
+  private disablePieceClip(renderer: WebGLRenderer): void {
+    const was = this.pieceClipWasEnabled;
+    if (was < 0) return;
+    this.pieceClipWasEnabled = -1;
+    const clip0 = this.features(renderer).clipDistance0;
+    if (clip0 === null) return;
+    const gl = renderer.getContext() as WebGL2RenderingContext;
+    for (let i = 0; i < 3; i++) if (!(was & (1 << i))) gl.disable(clip0 + 3 + i);
+  }
+
+  /** Plans the frame: three's own draw range (a plain plan), or none and the clipped passes pending for afterRender. */
+  private planFrame(renderer: WebGLRenderer, camera: Camera, g: BufferGeometry, s: DrawPlannerSettings, material: Material): void {
     const T = this.triangleCount, f = this.frame;
     f.calls = 1;
     if (material !== this.material) {
@@ -345,6 +412,15 @@ export class OctosortMesh {
   private afterRender(renderer: WebGLRenderer, geometry: BufferGeometry): void {
     const g = this.geometry;
     if (!g || geometry !== g) return;
+    try {
+      this.drawPending(renderer);
+    } finally {
+      this.disablePieceClip(renderer);
+    }
+    g.setDrawRange(0, 3 * this.triangleCount);
+  }
+
+  private drawPending(renderer: WebGLRenderer): void {
     if (this.pending) {
       this.pending = false;
       const gl = renderer.getContext() as WebGL2RenderingContext;
@@ -359,7 +435,6 @@ export class OctosortMesh {
         renderer.info.render.triangles += this.plan.triangles;
       }
     }
-    g.setDrawRange(0, 3 * this.triangleCount);
   }
 
   /** The context's features for these options; looked up again after a context restore (new extension objects). */

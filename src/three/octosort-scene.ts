@@ -7,7 +7,8 @@ import type { SceneTreeObject } from '../core/scene-tree/world-geometry';
 import type { SplitMode } from '../core/split/index';
 import type { OctosortFeatureOptions } from '../webgl/features';
 import { SceneDrawer } from '../webgl/scene-drawer';
-import { SCENE_PIECE_VERTEX_LAYOUT, scenePieceVertexData } from '../webgl/scene-pieces';
+import { SCENE_PIECE_VERTEX_LAYOUT, scenePieceEdgeScales, scenePieceVertexData } from '../webgl/scene-pieces';
+import { DEFAULT_PIECE_CLIP_MARGIN_PX } from '../core/octosort-options';
 import type { OctosortWorker } from '../worker/client';
 import { mainThreadSceneBuilder, workerSceneBuilder, type SceneTreeBuilder } from '../worker/scene-builder';
 import { createDefaultWorker } from './default-worker';
@@ -39,6 +40,16 @@ export interface OctosortSceneOptions extends OctosortFeatureOptions {
    * no per-fragment test, but rasterised edges along every cut).
    */
   readonly raster?: 'neutral' | 'retess';
+  /**
+   * raster 'neutral' (default true): clip each source triangle to its piece plus a band of
+   * pieceClipMarginPx with gl_ClipDistance[3..5] (SceneDrawer's pieceClip), so a source cut in
+   * k pieces is no longer rasterised k times whole; the piece test still decides each fragment,
+   * so the image is the same. Costs one vec3 attribute per piece vertex (36 B per piece). Where
+   * WEBGL_clip_cull_distance is missing (or clip is 'discard') the piece test alone draws.
+   */
+  readonly pieceClip?: boolean;
+  /** pieceClip's band in pixels on screen (default DEFAULT_PIECE_CLIP_MARGIN_PX of octosort). */
+  readonly pieceClipMarginPx?: number;
   /** Where the tree is built: an OctosortWorker of yours, false for this thread, or by default one shared module worker. */
   readonly worker?: OctosortWorker | false;
   /** The tree's leaf size, split rule and preprocessing (SceneTreeOptions). */
@@ -105,6 +116,8 @@ export class OctosortScene {
   /** raster 'neutral': the piece stream's layout (the vertex data and the drawer's index data share it). */
   private pieceLayout: ScenePieceLayout | undefined;
   private readonly pieces: boolean;
+  /** Option pieceClip with raster 'neutral' (the drawer turns it off where clip distances are missing). */
+  private readonly pieceClipWanted: boolean;
   private drawer: SceneDrawer | null = null;
   private readonly uniforms: SceneUniforms;
   private readonly matrices: Float32Array[];
@@ -137,6 +150,9 @@ export class OctosortScene {
     const raster = options.raster ?? 'neutral';
     if (raster !== 'neutral' && raster !== 'retess') throw new OctosortThreeError(`${this.label}: raster '${String(raster)}' must be 'neutral' or 'retess'`);
     this.pieces = raster === 'neutral';
+    this.pieceClipWanted = this.pieces && options.pieceClip !== false;
+    const pieceMargin = options.pieceClipMarginPx ?? DEFAULT_PIECE_CLIP_MARGIN_PX;
+    if (!(pieceMargin >= 0) || !Number.isFinite(pieceMargin)) throw new OctosortThreeError(`${this.label}: pieceClipMarginPx=${pieceMargin} is not a number >= 0`);
     this.meshes = meshes;
     this.features = { ...(options.clip ? { clip: options.clip } : {}), ...(options.multiDraw ? { multiDraw: options.multiDraw } : {}) };
     group.updateMatrixWorld(true);
@@ -144,7 +160,7 @@ export class OctosortScene {
     this.uniforms = sceneUniforms(meshes.length);
     this.ownMaterial = !options.material;
     const material = options.material ?? basicSceneMaterial(first);
-    makeSceneMaterial(material, this.uniforms, meshes.length, this.pieces, (r) => featuresOf(r, this.features), this.features, this.label);
+    makeSceneMaterial(material, this.uniforms, meshes.length, this.pieces ? (this.pieceClipWanted ? 'clip' : 'test') : 'none', (r) => featuresOf(r, this.features), this.features, this.label);
     this.object = new Mesh(new BufferGeometry(), material);
     this.object.name = 'octosort scene';
     const builder = options.worker === false ? mainThreadSceneBuilder
@@ -188,6 +204,8 @@ export class OctosortScene {
       g.setAttribute('octosortPieceEdge0', at(4, L.edge0));
       g.setAttribute('octosortPieceEdge1', at(4, L.edge1));
       g.setAttribute('octosortPieceEdge2', at(4, L.edge2));
+      // pieceClip: each edge test's gradient length, for the clip distances' band (a buffer of its own, as the method's).
+      if (this.pieceClipWanted) g.setAttribute('octosortPieceEdgeScale', new BufferAttribute(scenePieceEdgeScales(tree, layout), 3));
     } else {
       g.setAttribute('position', new BufferAttribute(tree.modelPositions, 3));
       g.setAttribute('normal', new BufferAttribute(tree.normals, 3));
@@ -255,6 +273,7 @@ export class OctosortScene {
     const drawer = new SceneDrawer(gl, tree, {
       ...this.features, clipMarginPx: this.options.clipMarginPx ?? 0.25, label: this.label,
       raster: this.pieces ? 'neutral' : 'retess', ...(this.pieceLayout ? { pieceLayout: this.pieceLayout } : {}),
+      pieceClip: this.pieceClipWanted, pieceClipMarginPx: this.options.pieceClipMarginPx ?? DEFAULT_PIECE_CLIP_MARGIN_PX,
     });
     const restore = () => drawer.restore();
     renderer.domElement.addEventListener('webglcontextrestored', restore);
@@ -268,6 +287,11 @@ export class OctosortScene {
     this.drawer?.dispose();
     this.drawer = null;
     this.restoreListener = null;
+  }
+
+  /** Whether the draws clip each cut source to its piece (option pieceClip, raster 'neutral' and clip distances on this context); false until the first frame. */
+  get pieceClip(): boolean {
+    return this.drawer?.pieceClip ?? false;
   }
 
   /** The partition drawn (null until ready): its report has the cut triangles, the cells, the build time. */

@@ -4,6 +4,7 @@ import { OCTOSORT_PIECE_FRAGMENT_CHUNK, OCTOSORT_PIECE_VERTEX_CHUNK } from '../w
 import type { OctosortFeatureOptions, OctosortFeatures } from '../webgl/features';
 import { OctosortThreeError } from './errors';
 import { renameMain, USER_MAIN } from './shader-inject';
+import pieceClipDistancesGlsl from '../gl/shaders/piece-clip-distances.glsl?raw';
 import preludeVert from './shaders/scene-prelude.vert.glsl?raw';
 import preludeFrag from './shaders/scene-prelude.frag.glsl?raw';
 import basicVert from './shaders/scene-basic.vert.glsl?raw';
@@ -41,6 +42,9 @@ export function basicSceneMaterial(like: Material): ShaderMaterial {
   });
 }
 
+/** How a scene material draws the cut pieces: 'none' (raster 'retess'), 'test' (the piece test), 'clip' (the test and pieceClip's clip distances). */
+export type ScenePieces = 'none' | 'test' | 'clip';
+
 /**
  * Makes a ShaderMaterial (GLSL3) a scene material: the prelude's attributes, uniforms and
  * helpers go before its code, and its `main` is wrapped (renamed, as material-patch.ts does
@@ -53,7 +57,8 @@ export function basicSceneMaterial(like: Material): ShaderMaterial {
  * the prelude's edge-test attributes, and the fragment main discards what the piece test
  * rejects before the material's code runs. The material's own shaders need nothing for it.
  */
-export function makeSceneMaterial(m: ShaderMaterial, uniforms: SceneUniforms, objects: number, pieces: boolean, features: (r: WebGLRenderer) => OctosortFeatures, options: OctosortFeatureOptions, label: string): void {
+export function makeSceneMaterial(m: ShaderMaterial, uniforms: SceneUniforms, objects: number, piecesMode: ScenePieces, features: (r: WebGLRenderer) => OctosortFeatures, options: OctosortFeatureOptions, label: string): void {
+  const pieces = piecesMode !== 'none', clip = piecesMode === 'clip';
   const x = m as ShaderMaterial & { isRawShaderMaterial?: boolean };
   if (!(m as { isShaderMaterial?: boolean }).isShaderMaterial || x.isRawShaderMaterial) throw new OctosortThreeError(`${label}: the scene's material must be a THREE.ShaderMaterial (three's prefix declares position, projectionMatrix and the output)`);
   if (m.glslVersion !== GLSL3) throw new OctosortThreeError(`${label}: the scene's ShaderMaterial needs glslVersion: THREE.GLSL3 (octosort's chunks are GLSL ES 3.00)`);
@@ -66,15 +71,20 @@ export function makeSceneMaterial(m: ShaderMaterial, uniforms: SceneUniforms, ob
     const vertex = renameMain(shader.vertexShader, 'vertex', label);
     const fragment = renameMain(shader.fragmentShader, 'fragment', label);
     const pieceVertex = pieces ? `${OCTOSORT_PIECE_VERTEX_CHUNK}\n` : '';
-    const pieceCall = pieces ? '  octosortPieceVertex(octosortPieceEdge0, octosortPieceEdge1, octosortPieceEdge2);\n' : '';
+    // pieceClip: the shared clip-distance function of octosort's own scene.vert, after the
+    // piece chunk; SceneDrawer enables CLIP_DISTANCE3..5 and sets uPieceMarginPerW on the
+    // program in use (three's), which three does not know about and so never overwrites.
+    const clipChunk = clip ? `in vec3 octosortPieceEdgeScale;\nuniform float uPieceMarginPerW;\n${pieceClipDistancesGlsl}\n` : '';
+    const clipCall = clip ? '#ifdef OCTOSORT_CLIP_DISTANCE\n  octosortPieceClipDistances(octosortPieceEdge0, octosortPieceEdge1, octosortPieceEdge2, octosortPieceEdgeScale, uPieceMarginPerW);\n#endif\n' : '';
+    const pieceCall = pieces ? `  octosortPieceVertex(octosortPieceEdge0, octosortPieceEdge1, octosortPieceEdge2);\n${clipCall}` : '';
     const pieceFragment = pieces ? `${OCTOSORT_PIECE_FRAGMENT_CHUNK}\n` : '';
     const pieceTest = pieces ? '  if (!octosortPieceKeepsFragment()) discard;\n' : '';
-    shader.vertexShader = `${defines}\n${preludeVert}\n${vertex}\n${OCTOSORT_VERTEX_CHUNK}\n${pieceVertex}void main() {\n  octosortObjectId = octosortObjectIndex();\n  ${USER_MAIN}();\n  octosortVertex(octosortWorld, gl_Position);\n${pieceCall}}\n`;
+    shader.vertexShader = `${defines}\n${preludeVert}\n${vertex}\n${OCTOSORT_VERTEX_CHUNK}\n${pieceVertex}${clipChunk}void main() {\n  octosortObjectId = octosortObjectIndex();\n  ${USER_MAIN}();\n  octosortVertex(octosortWorld, gl_Position);\n${pieceCall}}\n`;
     shader.fragmentShader = `${preludeFrag}\n${fragment}\n${OCTOSORT_FRAGMENT_CHUNK}\n${pieceFragment}void main() {\n  if (!octosortKeepFragment()) discard;\n${pieceTest}  ${USER_MAIN}();\n}\n`;
   };
   const key = m.customProgramCacheKey;
   m.customProgramCacheKey = function (this: Material) {
-    return `${key.call(this)}|octosort-scene:${objects}:${pieces ? 'neutral' : 'retess'}:${options.clip ?? 'auto'}:${options.multiDraw ?? 'auto'}`;
+    return `${key.call(this)}|octosort-scene:${objects}:${piecesMode}:${options.clip ?? 'auto'}:${options.multiDraw ?? 'auto'}`;
   };
   m.extensions = { ...m.extensions, clipCullDistance: options.clip !== 'discard', multiDraw: options.multiDraw !== 'off' };
   m.needsUpdate = true;

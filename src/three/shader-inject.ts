@@ -1,6 +1,7 @@
 import { OCTOSORT_FRAGMENT_CHUNK, OCTOSORT_VERTEX_CHUNK } from '../webgl/chunks';
 import { OCTOSORT_PIECE_FRAGMENT_CHUNK, OCTOSORT_PIECE_VERTEX_CHUNK } from '../webgl/pieces';
 import type { OctosortFeatures } from '../webgl/features';
+import pieceClipDistancesGlsl from '../gl/shaders/piece-clip-distances.glsl?raw';
 import { OctosortThreeError } from './errors';
 
 /** The shader sources three hands to `material.onBeforeCompile` (its `parameters` object). */
@@ -18,6 +19,9 @@ export const USER_MAIN = 'octosort_userMain';
  */
 export const PIECE_EDGE_ATTRIBUTES = ['octosortPieceEdge0', 'octosortPieceEdge1', 'octosortPieceEdge2'] as const;
 
+/** pieceClip's attribute: each edge test's gradient length in model space (core pieceEdgeScales), vec3, the same on a piece's three vertices. */
+export const PIECE_EDGE_SCALE_ATTRIBUTE = 'octosortPieceEdgeScale';
+
 /**
  * Adds octosort's GLSL chunks to a three.js material's shaders, in place, without touching
  * the material's own code: its `main` is renamed and called from a new `main` that runs
@@ -33,7 +37,9 @@ export const PIECE_EDGE_ATTRIBUTES = ['octosortPieceEdge0', 'octosortPieceEdge1'
  * A RawShaderMaterial has only `#define`s before its text, and `#extension` may follow
  * preprocessor lines, so there the whole prelude goes at the top.
  */
-export function injectOctosort(shader: ShaderSources, features: OctosortFeatures, raw: boolean, label: string, pieces = false): void {
+export function injectOctosort(shader: ShaderSources, features: OctosortFeatures, raw: boolean, label: string, piecesMode: 'none' | 'test' | 'clip' = 'none'): void {
+  const pieces = piecesMode !== 'none';
+  if (piecesMode === 'clip' && raw) throw new OctosortThreeError(`${label}: pieceClip needs three's modelViewMatrix and projectionMatrix, which a RawShaderMaterial need not declare; use pieceClip: false`);
   const defines = features.vertexPrelude.split('\n').filter((l) => l.startsWith('#define')).join('\n');
   const vertex = renameMain(shader.vertexShader, 'vertex', label);
   const fragment = renameMain(shader.fragmentShader, 'fragment', label);
@@ -46,8 +52,18 @@ export function injectOctosort(shader: ShaderSources, features: OctosortFeatures
   // which holds because the order index lists piece t as vertices 3t..3t+2.
   const [e0, e1, e2] = PIECE_EDGE_ATTRIBUTES;
   const pieceVertex = pieces ? `in vec4 ${e0};\nin vec4 ${e1};\nin vec4 ${e2};\n${OCTOSORT_PIECE_VERTEX_CHUNK}\n` : '';
-  const pieceCall = pieces ? `\n  octosortPieceVertex(${e0}, ${e1}, ${e2});` : '';
-  shader.vertexShader = `${prelude}${vertex}\n${raw ? '' : defines}\n${OCTOSORT_VERTEX_CHUNK}\n${pieceVertex}void main() {\n  ${USER_MAIN}();\n  octosortVertex(position, gl_Position);${pieceCall}\n}\n`;
+  // pieceClip: the shared clip-distance function (octosort's own piece programs use it too),
+  // its band per clip w from three's per-object matrices (uploaded for every draw, unlike a
+  // material uniform) and octosortPieceClipPixel (per material and frame: the viewport): the
+  // arithmetic of core's windowToRayMatrix margin, in the shader.
+  const clipChunk = piecesMode === 'clip'
+    ? `in vec3 ${PIECE_EDGE_SCALE_ATTRIBUTE};\nuniform vec2 octosortPieceClipPixel;\n${pieceClipDistancesGlsl}\n` +
+      'float octosortPieceMarginPerW() {\n  mat3 l = mat3(modelViewMatrix);\n  float s = min(min(length(l[0]), length(l[1])), length(l[2]));\n' +
+      '  return max(octosortPieceClipPixel.x / abs(projectionMatrix[0][0]), octosortPieceClipPixel.y / abs(projectionMatrix[1][1])) / s;\n}\n'
+    : '';
+  const clipCall = piecesMode === 'clip' ? `\n#ifdef OCTOSORT_CLIP_DISTANCE\n  octosortPieceClipDistances(${e0}, ${e1}, ${e2}, ${PIECE_EDGE_SCALE_ATTRIBUTE}, octosortPieceMarginPerW());\n#endif` : '';
+  const pieceCall = pieces ? `\n  octosortPieceVertex(${e0}, ${e1}, ${e2});${clipCall}` : '';
+  shader.vertexShader = `${prelude}${vertex}\n${raw ? '' : defines}\n${OCTOSORT_VERTEX_CHUNK}\n${pieceVertex}${clipChunk}void main() {\n  ${USER_MAIN}();\n  octosortVertex(position, gl_Position);${pieceCall}\n}\n`;
   const pieceFragment = pieces ? `${OCTOSORT_PIECE_FRAGMENT_CHUNK}\n` : '';
   const pieceTest = pieces ? '\n  if (!octosortPieceKeepsFragment()) discard;' : '';
   shader.fragmentShader = `${fragment}\n${OCTOSORT_FRAGMENT_CHUNK}\n${pieceFragment}void main() {\n  if (!octosortKeepFragment()) discard;${pieceTest}\n  ${USER_MAIN}();\n}\n`;

@@ -67,6 +67,9 @@ describe('octosort/three draws a split raster-neutrally', () => {
       expect([neutral.rasterNeutral, retess.rasterNeutral, unsplit.rasterNeutral]).toEqual([[true], [false], [false]]);
       expect(neutral.meshTriangles).toBeGreaterThan(unsplit.meshTriangles); // the teapot was split
       expect([neutral.glError, retess.glError]).toEqual([0, 0]);
+      // pieceClip (the default) clipped the pieces, and left no clip distance on for three.
+      expect(neutral.pieceClip).toEqual([true]);
+      expect(neutral.clipEnabled).toEqual([false, false, false, false, false, false]);
       expect(countsDiffer(neutral, unsplit), JSON.stringify(view)).toBe(0);
       retessDiffers += countsDiffer(retess, unsplit);
     }
@@ -75,6 +78,10 @@ describe('octosort/three draws a split raster-neutrally', () => {
 
     for (const view of [VIEWS[0], VIEWS[2]]) {
       const ours = image((await renderThree(req(view, 'position', { adapterPrepare: 'all' }))).pixels);
+      // Without pieceClip (the piece test alone, as without WEBGL_clip_cull_distance): the same image, pixel for pixel.
+      const unclipped = await renderThree(req(view, 'position', { adapterPrepare: 'all', pieceClip: false }));
+      expect(unclipped.pieceClip).toEqual([false]);
+      expect(shareOver(ours, image(unclipped.pixels), coverageMask([ours], [0, 0, 0]), 0), `pieceClip off ${JSON.stringify(view)}`).toBe(0);
       const octo = await projectSplit(view);
       const mask = coverageMask([ours, octo], [0, 0, 0]);
       const any = shareOver(ours, octo, mask, 0), over = shareOver(ours, octo, mask, 1);
@@ -91,6 +98,8 @@ describe('octosort/three draws a split raster-neutrally', () => {
     expect(r.notices).toEqual([]);
     expect([r.octosortMeshes, r.fromFile, r.buildsByPlugin]).toEqual([1, 1, 0]);
     expect(r.pluginRasterNeutral).toEqual([true]);
+    // pieceClip by default on the file's pieces too (their stored edge tests give the band's scales).
+    expect(r.pluginPieceClip).toEqual([true]);
     for (let i = 0; i < views.length; i++) {
       const ours = image(r.views[i].plugin), plainAdapter = image(r.views[i].adapter);
       const octo = await projectSplit(views[i]);

@@ -50,6 +50,11 @@ describe('octosort/three: OctosortScene', () => {
     const scene = await sceneCheck({ scene: 'assembly', mode: 'scene', views, size: SIZE, alpha: ALPHA, rasters: ['neutral', 'retess'] });
     const retess = scene.rasterShots.retess!;
     expect(scene.rasterShots.neutral).toEqual(scene.shots);
+    // pieceClip is on by default (SwiftShader has the extension), and off gives the same image, pixel for pixel.
+    expect(scene.pieceClip).toBe(true);
+    const unclipped = await sceneCheck({ scene: 'assembly', mode: 'scene', views, size: SIZE, alpha: ALPHA, pieceClip: false });
+    expect(unclipped.pieceClip).toBe(false);
+    for (const [i, shot] of unclipped.shots.entries()) expect(shot.pixels === scene.shots[i].pixels, `pieceClip off, view ${i}`).toBe(true);
     const objects = await sceneCheck({ scene: 'assembly', mode: 'objects', views, size: SIZE, alpha: ALPHA });
     const figures: string[] = [];
     for (const [i, view] of views.entries()) {

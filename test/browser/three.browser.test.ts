@@ -82,7 +82,7 @@ describe('octosort/three', () => {
       expect(vsOctosort).toBeLessThanOrEqual(0.0001);
       expect(vsPeel).toBeLessThanOrEqual(0.001);
       expect(doubleVsPeel).toBeGreaterThan(vsPeel + 0.005);
-      expect(ours.clipEnabled).toEqual([false, false, false]);
+      expect(ours.clipEnabled).toEqual([false, false, false, false, false, false]);
       expect(s.errors).toEqual([]);
     });
   }
@@ -202,7 +202,7 @@ describe('octosort/three', () => {
     const after = await renderThree(request('sponge', view, 'octosort'));
     expect(after.glError).toBe(0);
     expect(after.frameModes).toEqual(['clipped']);
-    expect(after.clipEnabled).toEqual([false, false, false]);
+    expect(after.clipEnabled).toEqual([false, false, false, false, false, false]);
     expect(after.pixels).toBe(before.pixels);
     expect(session().errors).toEqual([]);
   });

@@ -7,6 +7,9 @@
 //   cost m    the same with the piece test skipped (countKeepsPieceTest=false): every fragment
 //             rasterised; sum over none's sum = the fragment ratio
 //   cost off  pieceClip=false, the piece test skipped: the cost without the clip
+//   kept off  pieceClip=false, both tests kept: pixels off none's without the clip ("offWithout":
+//             what the views give anyway, e.g. the octant passes' seams), and the pixels where
+//             kept m differs from it ("vsWithout": what the clip itself changes)
 // and, at alpha 0.5 in position shading, the image with pieceClip=false against pieceClip=true
 // at each margin of IMAGE_MARGINS: pixels that differ at all (any channel).
 // SCOPE=scene draws with scope=scene (no prepare: the scene's own cuts); else prepare=all.
@@ -51,7 +54,8 @@ try {
       return c;
     };
     const sum = (a: Uint8Array): number => a.reduce((s, x) => s + x, 0);
-    let none = 0, costOff = 0, saturated = 0, covered = 0;
+    let none = 0, costOff = 0, saturated = 0, covered = 0, offWithout = 0;
+    const vsWithout = new Map<number, number>();
     const off = new Map<number, number>(), cost = new Map<number, number>(), imageOff = new Map<number, number>();
     const worstView = new Map<number, string>();
     for (const view of views) {
@@ -61,11 +65,16 @@ try {
       const whole = await red({ methodOptions: { ...base, countKeepsRayTest: true, countKeepsPieceTest: false, pieceClip: false }, ...prepare, view });
       costOff += sum(whole);
       for (const c of whole) if (c === 255) saturated++;
+      const keptWithout = await red({ methodOptions: { ...base, countKeepsRayTest: true, pieceClip: false }, ...prepare, view });
+      for (let i = 0; i < keptWithout.length; i++) if (keptWithout[i] !== plain[i]) offWithout++;
       for (const m of margins) {
         const kept = await red({ methodOptions: { ...base, countKeepsRayTest: true, pieceClipMarginPx: m }, ...prepare, view });
         let d = 0;
         for (let i = 0; i < kept.length; i++) if (kept[i] !== plain[i]) d++;
         off.set(m, (off.get(m) ?? 0) + d);
+        let w = 0;
+        for (let i = 0; i < kept.length; i++) if (kept[i] !== keptWithout[i]) w++;
+        vsWithout.set(m, (vsWithout.get(m) ?? 0) + w);
         if (d) worstView.set(m, `${worstView.get(m) ?? ''}${JSON.stringify(view)}:${d} `);
         const all = await red({ methodOptions: { ...base, countKeepsRayTest: true, countKeepsPieceTest: false, pieceClipMarginPx: m }, ...prepare, view });
         cost.set(m, (cost.get(m) ?? 0) + sum(all));
@@ -81,12 +90,12 @@ try {
       }
     }
     const row = {
-      scene, scope, size: n, views: views.length, renderer, none, covered, saturated, costOffOverNone: costOff / none,
-      margins: margins.map((m) => ({ margin: m, countOff: off.get(m), costOverNone: cost.get(m)! / none, views: worstView.get(m) ?? '' })),
+      scene, scope, size: n, views: views.length, renderer, none, covered, saturated, costOffOverNone: costOff / none, offWithout,
+      margins: margins.map((m) => ({ margin: m, countOff: off.get(m), vsWithout: vsWithout.get(m), costOverNone: cost.get(m)! / none, views: worstView.get(m) ?? '' })),
       images: imageMargins.map((m) => ({ margin: m, pixelsDiffering: imageOff.get(m) })),
     };
     appendFileSync(out, JSON.stringify(row) + '\n');
-    console.log(scene, scope, `none ${none}, without clip ${row.costOffOverNone.toFixed(4)}x`, row.margins.map((r) => `m=${r.margin}: off ${r.countOff}, ${r.costOverNone.toFixed(4)}x`).join('; '), row.images.map((r) => `img m=${r.margin}: ${r.pixelsDiffering} differ`).join('; '), `sat ${saturated}`);
+    console.log(scene, scope, `none ${none}, without clip ${row.costOffOverNone.toFixed(4)}x, off ${offWithout}`, row.margins.map((r) => `m=${r.margin}: off ${r.countOff} (vs without ${r.vsWithout}), ${r.costOverNone.toFixed(4)}x`).join('; '), row.images.map((r) => `img m=${r.margin}: ${r.pixelsDiffering} differ`).join('; '), `sat ${saturated}`);
   }
   if (session.errors.length) throw new Error(session.errors.join('\n'));
 } finally {
