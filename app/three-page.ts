@@ -423,7 +423,7 @@ async function gltfCheck(req: GltfCheckRequest): Promise<GltfCheckResult> {
     notices, buildsByPlugin, buildsByAdapter: 0,
     fromFile: result ? result.fromFile : -1, octosortMeshes: result ? result.meshes.length : -1,
     pluginRasterNeutral: result ? result.meshes.map((h) => h.rasterNeutral) : [],
-    pluginPieceClip: result ? result.meshes.map((h) => h.pieceClip) : [],
+    pluginPieceClip: [],
     plainHasOctosort: plain.userData.octosort !== undefined,
     plainIndexCount: plainMesh.geometry.index?.count ?? -1,
     plainTriangles: m.indices.length / 3,
@@ -449,6 +449,7 @@ async function gltfCheck(req: GltfCheckRequest): Promise<GltfCheckResult> {
     out.views.push({ plugin: p.pixels, pluginCalls: p.calls, pluginMode: result?.meshes[0]?.frame.mode ?? 'none', adapter: a.pixels, plain: plainShots[i] });
   });
   out.glError = gl.getError();
+  out.pluginPieceClip = result ? result.meshes.map((h) => h.pieceClip) : [];
   adapter.dispose();
   for (const h of result?.meshes ?? []) h.dispose();
   worker.terminate();
