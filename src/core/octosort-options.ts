@@ -114,10 +114,16 @@ export interface OctosortOptions {
 }
 
 /**
- * Default of OctosortOptions.pieceClipMarginPx (and SceneDrawer's): see docs/notes/issue-17.md
- * ("pieceClip on by default") for the margins measured.
+ * Default of OctosortOptions.pieceClipMarginPx (and of SceneDrawer's and octosort/three's):
+ * 1/16 pixel. The band only has to hold the clipped polygon's new edge where the rasteriser
+ * puts it: its new vertices snap to the subpixel grid (1/16 px on SwiftShader, whose 4-bit
+ * snapping the CPU reference reproduces; 1/256 px on most GPUs), at most half a step per axis,
+ * 1/32 x sqrt(2) = 0.044 px off the line, plus float error; 1/16 px covers that. Measured
+ * (SwiftShader, docs/notes/issue-17.md "pieceClip on by default"): on 17 meshes x 20 views the
+ * counts and images are those without pieceClip at 1/16 px (and at 1/64), not at 0; the
+ * fragment cost falls from 1.00-1.03x (0.25 px) to 1.000-1.022x at 256x256.
  */
-export const DEFAULT_PIECE_CLIP_MARGIN_PX = 0.25;
+export const DEFAULT_PIECE_CLIP_MARGIN_PX = 1 / 16;
 
 /** How a mesh keeps its outside orders (see OctosortOptions.outside). */
 export type OutsideResidency = 'all' | 'slots' | 'none';

@@ -136,12 +136,13 @@ describe('octosort:scope=scene drawn raster-neutrally: fragment counts equal the
     });
   }
 
-  // pieceClip: each source clipped to its piece plus a band of clipMarginPx (clip distances
+  // pieceClip (the default): each source clipped to its piece plus a band of pieceClipMarginPx (clip distances
   // 3..5), the piece test deciding in the band. Images: count shading equals `none`'s pixel for
   // pixel (coverage unchanged). Cost: count shading with the piece test skipped
   // (countKeepsPieceTest=false) counts every fragment rasterised; its excess over `none`
   // must shrink to under half (measured over these views at 256x256, SwiftShader: default
-  // 1.113x -> 1.013x, assembly 1.518x -> 1.033x; docs/notes/issue-15.md has more views).
+  // 1.113x -> 1.013x, assembly 1.518x -> 1.033x with the old 0.25 px band, less at the default
+  // 1/16 px; docs/notes/issue-15.md and issue-17.md have more views).
   for (const [scene, views] of [
     ['default', (): ViewSpec[] => [testPathViews(24)[9], { kind: 'look', eye: [-2.0, 0.1, 2.3], target: [-1.2, -0.2, 1.5] }]],
     ['assembly', (): ViewSpec[] => [testPathViews(24)[5], insideViews(assembly, 4, 3)[3]]],
@@ -152,10 +153,13 @@ describe('octosort:scope=scene drawn raster-neutrally: fragment counts equal the
       for (const view of views()) {
         const opts = { scope: 'scene', countKeepsRayTest: true };
         const plain = await counts(scene, view, 'none', {});
-        const kept = await counts(scene, view, 'octosort', { ...opts, pieceClip: true });
+        const kept = await counts(scene, view, 'octosort', opts);
         expect(differing(plain, kept), `${scene} ${formatViewSpec(view)}`).toBe(0);
-        const all = await counts(scene, view, 'octosort', { ...opts, countKeepsPieceTest: false });
-        const clip = await counts(scene, view, 'octosort', { ...opts, countKeepsPieceTest: false, pieceClip: true });
+        // Without clip distances (clip=discard: the path of a context without the extension) the piece test alone: the same counts.
+        expect(differing(plain, await counts(scene, view, 'octosort', { ...opts, clip: 'discard' })), `${scene} ${formatViewSpec(view)} fallback`).toBe(0);
+        const all = await counts(scene, view, 'octosort', { ...opts, countKeepsPieceTest: false, pieceClip: false });
+        // pieceClip is the default.
+        const clip = await counts(scene, view, 'octosort', { ...opts, countKeepsPieceTest: false });
         expect(all.reduce((m, c) => Math.max(m, c), 0)).toBeLessThan(255);
         for (let i = 0; i < plain.length; i++) if (clip[i] < plain[i]) below++;
         none += sum(plain);

@@ -38,12 +38,22 @@ function differing(a: Uint8Array, b: Uint8Array): number {
 }
 
 describe('raster-neutral split drawing: fragment counts equal the unsplit mesh\'s', () => {
-  for (const [scene, clip] of [['stress:boxes', false], ['stress:thin-shell', false], ['stress:crossing-planes', false], ['teapot', false], ['stress:boxes', true], ['stress:thin-shell', true], ['stress:crossing-planes', true], ['teapot', true]] as const) {
-    it(`${scene}, prepare=all${clip ? ', pieceClip (each source clipped to its piece)' : ''}`, async () => {
+  // 'test': the piece test alone (pieceClip off); 'clip': pieceClip as by default (each source
+  // clipped to its piece plus pieceClipMarginPx, 1/16 px); 'fallback': the default options
+  // where clip distances are missing (clip=discard takes the same path as a context without
+  // WEBGL_clip_cull_distance: no clip-distance enum, so no piece clip), the piece test alone.
+  const MODES = { test: { pieceClip: false }, clip: {}, fallback: { clip: 'discard' } } as const;
+  const cases = [
+    ['stress:boxes', 'test'], ['stress:thin-shell', 'test'], ['stress:crossing-planes', 'test'], ['teapot', 'test'],
+    ['stress:boxes', 'clip'], ['stress:thin-shell', 'clip'], ['stress:crossing-planes', 'clip'], ['teapot', 'clip'],
+    ['stress:boxes', 'fallback'],
+  ] as const;
+  for (const [scene, mode] of cases) {
+    it(`${scene}, prepare=all, ${mode === 'test' ? 'the piece test alone' : mode === 'clip' ? 'pieceClip (the default: each source clipped to its piece)' : 'without clip distances (the fallback)'}`, async () => {
       let retessDiffers = 0, covered = 0;
       for (const view of VIEWS) {
         // The ray test applied in count mode too: each pixel then counts none's fragments exactly.
-        const opts = { countKeepsRayTest: true, pieceClip: clip };
+        const opts = { countKeepsRayTest: true, ...MODES[mode] };
         const plain = await counts(scene, view, 'none', {});
         const neutral = await counts(scene, view, 'octosort', opts, 'all');
         const retess = await counts(scene, view, 'octosort', { ...opts, raster: 'retess' }, 'all');
@@ -65,7 +75,7 @@ describe('raster-neutral split drawing: its fragment cost, counted', () => {
     // stress:boxes: 24 triangles cut into 284 pieces, so most sources are rasterised many times.
     const view = VIEWS[0];
     const plain = await counts('stress:boxes', view, 'octosort', {});
-    const all = await counts('stress:boxes', view, 'octosort', { countKeepsPieceTest: false }, 'all');
+    const all = await counts('stress:boxes', view, 'octosort', { countKeepsPieceTest: false, pieceClip: false }, 'all');
     const kept = await counts('stress:boxes', view, 'octosort', {}, 'all');
     let sumPlain = 0, sumAll = 0, below = 0;
     for (let i = 0; i < plain.length; i++) {
@@ -79,9 +89,12 @@ describe('raster-neutral split drawing: its fragment cost, counted', () => {
     // and several times as many here (measured 12.9x over 16 views at 512x512).
     expect(below).toBe(0);
     expect(sumAll).toBeGreaterThan(4 * sumPlain);
-    // pieceClip clips each source to its piece plus a band: far fewer fragments, still every
-    // one the unsplit mesh has.
-    const clipped = await counts('stress:boxes', view, 'octosort', { countKeepsPieceTest: false, pieceClip: true }, 'all');
+    // pieceClip (the default) clips each source to its piece plus a band: far fewer fragments,
+    // still every one the unsplit mesh has. Without clip distances (the fallback) every source
+    // is rasterised whole again.
+    const clipped = await counts('stress:boxes', view, 'octosort', { countKeepsPieceTest: false }, 'all');
+    const fallback = await counts('stress:boxes', view, 'octosort', { countKeepsPieceTest: false, clip: 'discard' }, 'all');
+    expect(differing(all, fallback)).toBe(0);
     let sumClipped = 0;
     for (let i = 0; i < clipped.length; i++) {
       sumClipped += clipped[i];
