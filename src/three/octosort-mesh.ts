@@ -56,7 +56,7 @@ export interface OctosortThreeOptions extends OctosortFeatureOptions {
    * modelViewMatrix and projectionMatrix the band is computed from).
    */
   readonly pieceClip?: boolean;
-  /** pieceClip's band in pixels on screen (default DEFAULT_PIECE_CLIP_MARGIN_PX of octosort); meshes sharing a material must agree on it. */
+  /** pieceClip's band in pixels on screen (default 1/16: it only has to cover vertex snapping); meshes sharing a material must agree on it. */
   readonly pieceClipMarginPx?: number;
 }
 

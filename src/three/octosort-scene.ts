@@ -48,7 +48,7 @@ export interface OctosortSceneOptions extends OctosortFeatureOptions {
    * WEBGL_clip_cull_distance is missing (or clip is 'discard') the piece test alone draws.
    */
   readonly pieceClip?: boolean;
-  /** pieceClip's band in pixels on screen (default DEFAULT_PIECE_CLIP_MARGIN_PX of octosort). */
+  /** pieceClip's band in pixels on screen (default 1/16: it only has to cover vertex snapping). */
   readonly pieceClipMarginPx?: number;
   /** Where the tree is built: an OctosortWorker of yours, false for this thread, or by default one shared module worker. */
   readonly worker?: OctosortWorker | false;

@@ -43,7 +43,7 @@ export interface SceneDrawerOptions extends OctosortFeatureOptions {
    * `uPieceMarginPerW`, which the drawer sets.
    */
   readonly pieceClip?: boolean;
-  /** pieceClip's band around each internal piece edge, in pixels on screen (OctosortOptions.pieceClipMarginPx). Default DEFAULT_PIECE_CLIP_MARGIN_PX. */
+  /** pieceClip's band around each internal piece edge, in pixels on screen (OctosortOptions.pieceClipMarginPx). Default 1/16 (it only has to cover vertex snapping; see docs/notes/issue-17.md). */
   readonly pieceClipMarginPx?: number;
   readonly label?: string;
 }
