@@ -70,7 +70,7 @@ export interface OctosortOptions {
    * raster=neutral with WEBGL_clip_cull_distance (default on): also clip each piece's source
    * triangle to the piece's internal edges with gl_ClipDistance[3..5], each pushed outwards by
    * pieceClipMarginPx on screen, so the rasteriser skips most of the source outside the piece
-   * and the exact piece test decides only in that band (fragment cost 1.00-1.03x the unsplit
+   * and the exact piece test decides only in that band (fragment cost 1.000-1.008x the unsplit
    * mesh's instead of up to 13x). Costs 36 bytes per piece (a vec3 per piece vertex). Without
    * the extension the piece test alone keeps the coverage exact (the whole source rasterised).
    */
@@ -121,7 +121,7 @@ export interface OctosortOptions {
  * 1/32 x sqrt(2) = 0.044 px off the line, plus float error; 1/16 px covers that. Measured
  * (SwiftShader, docs/notes/issue-17.md "pieceClip on by default"): on 17 meshes x 20 views the
  * counts and images are those without pieceClip at 1/16 px (and at 1/64), not at 0; the
- * fragment cost falls from 1.00-1.03x (0.25 px) to 1.000-1.022x at 256x256.
+ * fragment cost at 512x512 falls from 1.000-1.033x (0.25 px) to 1.0000-1.0076x.
  */
 export const DEFAULT_PIECE_CLIP_MARGIN_PX = 1 / 16;
 

@@ -2,7 +2,7 @@
 // tests, one implementation for octosort-piece.vert and scene.vert. Each test at this corner
 // (gl_VertexID mod 3: the piece stream's corner rule), pushed outwards by the margin in the
 // test's own units (length per clip w x |gradient|, core piece-edge-scales.ts). Affine over the
-// source like the test, so the clipped polygon holds the piece and a band of clipMarginPx
+// source like the test, so the clipped polygon holds the piece and a band of pieceClipMarginPx
 // around its internal edges; the exact test in the fragment stage decides there. Ignored
 // unless the drawer enables CLIP_DISTANCE3..5; a source-boundary or "always keep" test
 // (0, 0, 1) gives 1 on every corner: never clipped. 6 of the 8 clip distances WebGL
