@@ -2,7 +2,9 @@
 // clip-distance enables CLIP_DISTANCE3..5 it turns on for the draw are off again afterwards,
 // one the app had switched on stays on, the element buffer binding is the app's, also when a
 // clipped cell's draw throws (a program without the octosort chunks). pieceClip without
-// raster 'neutral' is a clear error. (The images and counts: test/browser/octosort-scene.)
+// raster 'neutral' is a clear error, and so is a negative pieceClipMarginPx; the band follows
+// pieceClipMarginPx; on a context without WEBGL_clip_cull_distance pieceClip is off and the
+// drawer draws without it. (The images and counts: test/browser/octosort-scene.)
 import { describe, expect, it } from 'vitest';
 import { mat4 } from 'gl-matrix';
 import { useRenderPage } from '../support/browser';
@@ -19,6 +21,10 @@ interface Report {
   elementsKept: boolean;
   glError: number;
   retessError: string;
+  marginError: string;
+  withMargin: number;
+  withHalfMargin: number;
+  fallback: { pieceClip: boolean; margin: number; calls: number; glError: number };
 }
 
 const SCRIPT = `async (m) => {
@@ -75,8 +81,40 @@ const SCRIPT = `async (m) => {
   const glError = gl.getError();
   let retessError = '';
   try { new webgl.SceneDrawer(gl, tree, { pieceClip: true }); } catch (e) { retessError = String(e.message); }
+  let marginError = '';
+  try { new webgl.SceneDrawer(gl, tree, { raster: 'neutral', pieceLayout: layout, pieceClip: true, pieceClipMarginPx: -1 }); } catch (e) { marginError = String(e.message); }
+  // The band per clip w follows pieceClipMarginPx (default 1/16 px).
+  const withMargin = drawer.plan(frame(m.outside)).pieceMarginPerW;
+  const half = new webgl.SceneDrawer(gl, tree, { raster: 'neutral', pieceLayout: layout, pieceClip: true, pieceClipMarginPx: 1 / 32 });
+  const withHalfMargin = half.plan(frame(m.outside)).pieceMarginPerW;
+  half.dispose();
   drawer.dispose();
-  return { extension: !!ext, pieceClip: drawer.pieceClip, pieces: layout.pieceCount, calls, afterPlain, appKept, afterError, errorMessage, elementsKept, glError, retessError };
+  // The fallback: a context without WEBGL_clip_cull_distance (getExtension hides it). pieceClip is
+  // asked for but off, the margin 0, and the draw works with the app's plain program.
+  const canvas2 = document.createElement('canvas');
+  canvas2.width = 32; canvas2.height = 32;
+  const gl2 = canvas2.getContext('webgl2', { antialias: false });
+  const own = gl2.getExtension.bind(gl2);
+  gl2.getExtension = (name) => name === 'WEBGL_clip_cull_distance' ? null : own(name);
+  const d2 = new webgl.SceneDrawer(gl2, tree, { raster: 'neutral', pieceLayout: layout, pieceClip: true });
+  const p2 = gl2.createProgram();
+  for (const [t, src] of [[gl2.VERTEX_SHADER, '#version 300 es\\nlayout(location=0) in vec3 aPosition; void main() { gl_Position = vec4(aPosition * 0.1, 1.0); }'],
+    [gl2.FRAGMENT_SHADER, '#version 300 es\\nprecision highp float; out vec4 o; void main() { o = vec4(1.0); }']]) {
+    const sh = gl2.createShader(t); gl2.shaderSource(sh, src); gl2.compileShader(sh); gl2.attachShader(p2, sh);
+  }
+  gl2.linkProgram(p2);
+  gl2.useProgram(p2);
+  const vao2 = gl2.createVertexArray();
+  gl2.bindVertexArray(vao2);
+  const vb2 = gl2.createBuffer();
+  gl2.bindBuffer(gl2.ARRAY_BUFFER, vb2);
+  gl2.bufferData(gl2.ARRAY_BUFFER, webgl.scenePieceVertexData(tree, layout), gl2.STATIC_DRAW);
+  gl2.enableVertexAttribArray(0);
+  gl2.vertexAttribPointer(0, 3, gl2.FLOAT, false, webgl.SCENE_PIECE_VERTEX_LAYOUT.floats * 4, 0);
+  const plan2 = d2.plan(frame(m.outside));
+  const fallback = { pieceClip: d2.pieceClip, margin: plan2.pieceMarginPerW, calls: d2.draw(plan2), glError: gl2.getError() };
+  d2.dispose();
+  return { extension: !!ext, pieceClip: drawer.pieceClip, pieces: layout.pieceCount, calls, afterPlain, appKept, afterError, errorMessage, elementsKept, glError, retessError, marginError, withMargin, withHalfMargin, fallback };
 }`;
 
 describe('octosort/webgl SceneDrawer pieceClip: the app\'s GL state', () => {
@@ -97,6 +135,12 @@ describe('octosort/webgl SceneDrawer pieceClip: the app\'s GL state', () => {
     expect(r.elementsKept).toBe(true);
     expect(r.glError).toBe(0);
     expect(r.retessError).toMatch(/pieceClip needs raster 'neutral'/);
+    expect(r.marginError).toMatch(/pieceClipMarginPx=-1 is not a number >= 0/);
+    expect(r.withMargin).toBeGreaterThan(0);
+    expect(r.withHalfMargin / r.withMargin).toBeCloseTo(0.5, 6);
+    // Without the extension: no piece clip, no margin, the draw still issued without a GL error.
+    expect(r.fallback).toMatchObject({ pieceClip: false, margin: 0, glError: 0 });
+    expect(r.fallback.calls).toBeGreaterThan(0);
     expect(page.session().errors).toEqual([]);
   });
 });
