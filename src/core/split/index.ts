@@ -566,6 +566,7 @@ function emitPieces(ctx: TriangleContext, vi: number[], c0: number[], e1: number
     if (l > 0) { nx /= l; ny /= l; nz /= l; } else { nx = n[vi[0] * 3]; ny = n[vi[0] * 3 + 1]; nz = n[vi[0] * 3 + 2]; }
     map.push(fresh.add(x, y, z, nx, ny, nz));
   }
+  if (outRef) unifyCollapsedReferences(ctx, map, vr);
   const src = triangleArea(p, vi[0], vi[1], vi[2]);
   for (let k = 0; k < cdt.triangleCount; k++) {
     const a = cdt.tv[k * 3], b = cdt.tv[k * 3 + 1], c = cdt.tv[k * 3 + 2];
@@ -579,6 +580,56 @@ function emitPieces(ctx: TriangleContext, vi: number[], c0: number[], e1: number
     }
     out.push(ia, ib, ic);
     if (outRef) outRef.push(vr[a * 2], vr[a * 2 + 1], vr[b * 2], vr[b * 2 + 1], vr[c * 2], vr[c * 2 + 1]);
+  }
+}
+
+/**
+ * Gives every triangulation vertex that rounds to the same float32 point as another one the
+ * same reference coordinates (in place, `vr`), before the collapsed pieces between them are
+ * dropped. Why: a dropped piece is empty in float32 but not in the reference coordinates the
+ * raster-neutral fragment test works in (an interior cut point 1e-7 inside a side, an edge
+ * point beside another one on the same side). Its strip was then kept by no piece: a fragment
+ * exactly on the source's side there was lost (stress:crossing-planes, 6 pixels up to
+ * 102/255 off over the Test path at alpha 0.5, the configuration where prepare=all was worse
+ * than none). Dropping the piece contracts its points to one in float32; contracting them in
+ * reference coordinates too keeps the remaining pieces a tiling of the triangle, as long as
+ * the point kept stays on every side its group lies on. So the value kept is: a corner's (the
+ * group holds a corner, or edge points on two sides, which meet there); else an edge point's,
+ * on its side (the smallest one, lexicographically: the same choice on the triangle across
+ * that edge, which has the same edge points); else the smallest one. A piece the contraction
+ * leaves flat keeps nothing (pieceClipPlanes).
+ */
+function unifyCollapsedReferences(ctx: TriangleContext, map: readonly number[], vr: number[]): void {
+  const { cdt, positions: p, fresh } = ctx;
+  const n = cdt.vertexCount;
+  // Sides of this triangle a vertex lies on, exactly (edgePoint puts edge points there; the
+  // others are kept INSIDE_MARGIN inside): bit 0 y = 0 (corners 0-1), bit 1 x + y = 1 (1-2),
+  // bit 2 x = 0 (2-0). A corner's own bits name the two sides meeting there.
+  const sides = (v: number): number => (cdt.y[v] === 0 ? 1 : 0) | (cdt.x[v] + cdt.y[v] === 1 ? 2 : 0) | (cdt.x[v] === 0 ? 4 : 0);
+  const CORNER_OF_SIDES: Record<number, number> = { 5: 0, 3: 1, 6: 2 };
+  const smaller = (a: number, b: number): boolean => vr[a * 2] < vr[b * 2] || (vr[a * 2] === vr[b * 2] && vr[a * 2 + 1] < vr[b * 2 + 1]);
+  const target = new Int32Array(n).fill(-1);
+  // A handful of vertices per cut triangle: a quadratic scan beats a hash here.
+  for (let a = 3; a < n; a++) {
+    if (target[a] >= 0) continue;
+    const group = [a];
+    for (let b = 0; b < n; b++) if (b !== a && samePoint(p, fresh, map[a], map[b])) group.push(b);
+    if (group.length === 1) continue;
+    let corner = -1, mask = 0, edge = -1, any = -1;
+    for (const v of group) {
+      if (v < 3) { corner = v; continue; }
+      const s = sides(v);
+      mask |= s;
+      if (s && (edge < 0 || smaller(v, edge))) edge = v;
+      if (any < 0 || smaller(v, any)) any = v;
+    }
+    if (corner < 0 && CORNER_OF_SIDES[mask] !== undefined) corner = CORNER_OF_SIDES[mask];
+    const keep = corner >= 0 ? corner : edge >= 0 ? edge : any;
+    for (const v of group) if (v >= 3) target[v] = keep;
+  }
+  for (let v = 3; v < n; v++) {
+    const k = target[v];
+    if (k >= 0 && k !== v) { vr[v * 2] = vr[k * 2]; vr[v * 2 + 1] = vr[k * 2 + 1]; }
   }
 }
 

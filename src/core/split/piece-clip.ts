@@ -26,6 +26,9 @@ import { PairTable } from './long-edges';
 /** Floats per piece in `pieceClipPlanes`' output. */
 export const PIECE_CLIP_FLOATS = 12;
 
+/** An edge test no fragment passes (-1 < 0, no tie): a piece with it keeps nothing. */
+const KEEP_NOTHING = [0, 0, -1, 0];
+
 /**
  * The fragment tests of every piece (see the file comment). `source[t]` is the source triangle
  * of output triangle t in `original` (PreparedMesh.source); every piece must lie in its
@@ -67,6 +70,14 @@ export function pieceClipPlanes(original: Mesh, split: Mesh, source: Uint32Array
       const b1 = e1x * dx + e1y * dy + e1z * dz, b2 = e2x * dx + e2y * dy + e2z * dz;
       uv[k * 2] = (g22 * b1 - g12 * b2) / det;
       uv[k * 2 + 1] = (g11 * b2 - g12 * b1) / det;
+    }
+    // A piece that is flat (or folded) in reference coordinates covers nothing of its source.
+    // It must keep nothing: were all its edges on the source's sides (a sliver along one side,
+    // left by contracting points that are one float32 point, see the split's
+    // unifyCollapsedReferences), the side tests below would make it keep the whole source.
+    if (!((uv[2] - uv[0]) * (uv[5] - uv[1]) - (uv[4] - uv[0]) * (uv[3] - uv[1]) > 0)) {
+      for (let k = 0; k < 3; k++) out.set(KEEP_NOTHING, t * PIECE_CLIP_FLOATS + k * 4);
+      continue;
     }
     for (let k = 0; k < 3; k++) {
       const o = t * PIECE_CLIP_FLOATS + k * 4;

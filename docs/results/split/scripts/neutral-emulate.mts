@@ -1,0 +1,97 @@
+// Raster-neutral octosort on the CPU (test/support/neutral-draw.ts: the GPU plan's orders, the
+// piece test, the reference rasteriser at 4 sub-pixel bits) against the exact reference of the
+// UNSPLIT mesh: issue 17's "never worse than none" and "<= 0.01%" without a browser, and the
+// misordered pairs behind a difference.
+//
+//   npx tsx docs/results/split/scripts/neutral-emulate.mts SCENE SIZE VIEWS ALPHA CONFIG[,CONFIG...]
+//     SCENE   a scene name as loadScene takes it (teapot, stress:thin-shell, ...) or a model file
+//     VIEWS   test*N | inside*N | VIEW[;VIEW...] (view specs as the CLI takes them)
+//     CONFIG  none | all (prepare=all, defaults) | close:F:M:R[:C] (prepare=all with the close-layer
+//             split at factor F, minimum M x the median longest edge, R rounds, facing C)
+//             | noclose (prepare=all without the close-layer split)
+//   env PERVIEW=1: per view figures. DIAG=1: pixels wrong (> 2/255) with a config but right with
+//   the first one; the piece pairs drawn out of depth order there, most frequent first, with their
+//   sources and keys (what the split changed).
+import { readFileSync } from 'node:fs';
+import { basename } from 'node:path';
+import { cameraForView, formatViewSpec, insideViews, parseViewSpec, testPathViews } from '../../../../src/core/view';
+import { loadScene } from '../../../../src/io/scenes';
+import { loadModelFile } from '../../../../src/io/load';
+import { singleModelScene } from '../../../../src/core/scenes/default-scene';
+import { prepareMesh, type PrepareMeshOptions } from '../../../../src/core/split/index';
+import { OUTSIDE_DIRECTIONS } from '../../../../src/core/orders';
+import type { Scene } from '../../../../src/core/scene';
+import { neutralDrawData, neutralFrame, type NeutralDrawData } from '../../../../test/support/neutral-draw';
+
+const [sceneArg, sizeS, viewsArg, alphaS, configsS] = process.argv.slice(2);
+const size = Number(sizeS), alpha = Number(alphaS);
+const scene: Scene = /\.(obj|stl|ply|glb|gltf)$/.test(sceneArg)
+  ? singleModelScene(await loadModelFile(basename(sceneArg), readFileSync(sceneArg).buffer as ArrayBuffer))
+  : await loadScene(sceneArg);
+const views = viewsArg.startsWith('test*') ? testPathViews(Number(viewsArg.slice(5)))
+  : viewsArg.startsWith('inside*') ? insideViews(scene, Number(viewsArg.slice(7)))
+  : viewsArg.split(';').filter(Boolean).map((s) => parseViewSpec(s.trim()));
+
+function options(cfg: string): PrepareMeshOptions | null {
+  if (cfg === 'none') return null;
+  if (cfg === 'all') return { mode: 'all' };
+  if (cfg === 'noclose') return { mode: 'all', closeLayers: null };
+  const [kind, F, M, R, C] = cfg.split(':');
+  if (kind !== 'close') throw new Error(`unknown config ${cfg}`);
+  return { mode: 'all', closeLayers: { factor: Number(F), minEdgeOfMedian: Number(M), rounds: Number(R), minFacing: Number(C ?? 0.5) } };
+}
+
+const configs = configsS.split(',');
+const t0 = Date.now();
+const data: NeutralDrawData[][] = configs.map((cfg) => scene.objects.map((o) => {
+  const opt = options(cfg);
+  return neutralDrawData({ original: o.model.mesh, modelMatrix: o.modelMatrix, prepared: opt ? prepareMesh(o.model.mesh, opt) : null });
+}));
+const tris = (ds: NeutralDrawData[]): number => ds.reduce((s, d) => s + d.pieceCount, 0);
+const tin = scene.objects.reduce((s, o) => s + o.model.mesh.indices.length / 3, 0);
+const prepMs = Date.now() - t0;
+const totals = configs.map(() => ({ covered: 0, over2: 0, over8: 0, max: 0, notKeptOnce: 0 }));
+const diag = new Map<string, { count: number; ci: number; object: number; near: number; far: number; order: number }>();
+let worsePixels = 0, betterPixels = 0;
+for (const view of views) {
+  const cam = cameraForView(view, scene.radius, 1);
+  const reports = data.map((ds) => neutralFrame(ds, cam, size, alpha, { collectPairs: !!process.env.DIAG }));
+  for (const [ci, r] of reports.entries()) {
+    const t = totals[ci];
+    t.covered += r.covered; t.over2 += r.over2; t.over8 += r.over8; t.max = Math.max(t.max, r.maxError); t.notKeptOnce += r.notKeptOnce;
+    if (ci === 0 || !process.env.DIAG) continue;
+    const base = reports[0].error;
+    const worse = new Set<number>();
+    for (let p = 0; p < base.length; p++) {
+      if (r.error[p] > 2 && base[p] <= 2) { worse.add(p); worsePixels++; }
+      if (r.error[p] <= 2 && base[p] > 2) betterPixels++;
+    }
+    for (const q of r.pairs) {
+      if (!worse.has(q.pixel)) continue;
+      const key = `${ci}:${q.object}:${q.near}:${q.far}:${q.order}`;
+      const e = diag.get(key);
+      if (e) e.count++; else diag.set(key, { count: 1, ci, object: q.object, near: q.near, far: q.far, order: q.order });
+    }
+  }
+  if (process.env.PERVIEW) console.log(formatViewSpec(view), reports.map((r) => `${(100 * r.over2 / r.covered).toFixed(4)}% max ${r.maxError}`).join(' | '));
+}
+for (const [ci, c] of configs.entries()) {
+  const t = totals[ci];
+  console.log(`${sceneArg} ${viewsArg} ${size} a${alpha} ${c.padEnd(14)} growth ${(tris(data[ci]) / tin).toFixed(4)} tris ${tris(data[ci])} | ` +
+    `>2 ${(100 * t.over2 / t.covered).toFixed(4)}% >8 ${(100 * t.over8 / t.covered).toFixed(4)}% max ${t.max} (${t.covered} px)` +
+    (t.notKeptOnce ? ` NOT KEPT ONCE ${t.notKeptOnce}` : ''));
+}
+console.log(`(prepare + orders ${prepMs} ms)`);
+if (process.env.DIAG) {
+  console.log(`pixels worse than ${configs[0]}: ${worsePixels}, better: ${betterPixels}`);
+  const top = [...diag.values()].sort((a, b) => b.count - a.count).slice(0, Number(process.env.DIAG_TOP ?? 25));
+  for (const e of top) {
+    const d = data[e.ci][e.object];
+    const s = e.order >= 8 ? OUTSIDE_DIRECTIONS[e.order - 8] : [e.order & 1 ? 1 : -1, e.order & 2 ? 1 : -1, e.order & 4 ? 1 : -1];
+    const key = (t: number): number => s[0] * d.centroids[t * 3] + s[1] * d.centroids[t * 3 + 1] + s[2] * d.centroids[t * 3 + 2];
+    const split = d.object.prepared;
+    const pieces = (t: number): number => d.pieceStart[d.source[t] + 1] - d.pieceStart[d.source[t]];
+    console.log(`${configs[e.ci]} ${e.count} px: order ${e.order >= 8 ? `outside ${s.join(',')}` : `octant ${s.join(',')}`} near piece ${e.near} (source ${d.source[e.near]}, ${pieces(e.near)} pieces, key ${key(e.near).toFixed(5)}) ` +
+      `drawn before far ${e.far} (source ${d.source[e.far]}, ${pieces(e.far)} pieces, key ${key(e.far).toFixed(5)})${split ? '' : ''}`);
+  }
+}
