@@ -40,6 +40,13 @@ export interface CloseLayerOptions {
   readonly onlyAtRisk?: boolean;
   /** With onlyAtRisk: also count the outside orders' risk (order-risk.ts). Default false. */
   readonly riskOutside?: boolean;
+  /**
+   * Also split the partner of a flagged pair when it is below `minEdge`, by its own size/gap
+   * rule (longest edge over factor x gap). Without it only the coarser layer of a close pair
+   * is refined: its pieces' centroids move sideways past the partner's, and a pair the key
+   * ordered right unsplit comes out wrong (CloseLayerSettings.partners). Default false.
+   */
+  readonly splitPartners?: boolean;
 }
 
 export interface CloseLayerResult {
@@ -81,7 +88,7 @@ function longestEdgeLengths(p: Float32Array, ix: Uint32Array): Float64Array {
  * be flagged query, so a mesh that is fine everywhere costs one tree and a scan.
  */
 export function flagCloseLayers(p: Float32Array, ix: Uint32Array, factor: number, minEdge: number, minFacing: number,
-  onlyAtRisk = false, riskOutside = false): { flags: Uint8Array; flagged: number; pairsMeasured: number; safePairs: number } {
+  onlyAtRisk = false, riskOutside = false, splitPartners = false): { flags: Uint8Array; flagged: number; pairsMeasured: number; safePairs: number } {
   const n = ix.length / 3;
   const L = longestEdgeLengths(p, ix);
   const flags = new Uint8Array(n);
@@ -168,7 +175,7 @@ export function flagCloseLayers(p: Float32Array, ix: Uint32Array, factor: number
       // A pair of two large triangles is decided once, from the smaller id, for both.
       const ru = role[u];
       if (u === t || ru === 0 || (ru === 2 && u < t)) continue;
-      const marginU = ru === 2 ? L[u] / factor : 0;
+      const marginU = ru === 2 || splitPartners ? L[u] / factor : 0;
       const reach = margin > marginU ? margin : marginU;
       // (Math.hypot is several times slower than the plain square root in V8.)
       const dx = cen[t * 3] - cen[u * 3], dy = cen[t * 3 + 1] - cen[u * 3 + 1], dz = cen[t * 3 + 2] - cen[u * 3 + 2];
@@ -297,7 +304,7 @@ export function splitCloseLayers(positions: Float32Array, normals: Float32Array,
   const splitFlag = new Uint8Array(indices.length / 3);
   let rounds = 0, pairsMeasured = 0, safePairs = 0;
   while (rounds < options.maxRounds) {
-    const f = flagCloseLayers(pos, idx, options.factor, options.minEdge, options.minFacing, options.onlyAtRisk ?? false, options.riskOutside ?? false);
+    const f = flagCloseLayers(pos, idx, options.factor, options.minEdge, options.minFacing, options.onlyAtRisk ?? false, options.riskOutside ?? false, options.splitPartners ?? false);
     pairsMeasured += f.pairsMeasured;
     safePairs += f.safePairs;
     if (f.flagged === 0) break;

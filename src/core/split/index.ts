@@ -62,6 +62,11 @@ export interface CloseLayerSettings {
   readonly minEdgeOfMedian: number;
   /** Cosine between the gap and a face normal below which the pair is side by side, no layer. */
   readonly minFacing: number;
+  /**
+   * Also split the finer partner of a flagged close pair (below the minimum size) when it is
+   * itself larger than factor x the gap, so both layers are refined alike. Default false.
+   */
+  readonly partners?: boolean;
 }
 
 /**
@@ -204,7 +209,7 @@ export function prepareMesh(mesh: Mesh, options: PrepareMeshOptions): PreparedMe
     const r = splitCloseLayers(positions, normals, indices, {
       factor: close.factor, maxRounds: close.rounds, minFacing: close.minFacing,
       minEdge: close.minEdgeOfMedian * defaultCloseMinEdge(positions, indices), onlyAtRisk: atRisk,
-      riskOutside: options.riskOutsideOrders ?? false,
+      riskOutside: options.riskOutsideOrders ?? false, splitPartners: close.partners ?? false,
     }, ref);
     closeSafePairs = r.safePairs;
     if (r.indices !== indices && r.rounds > 0) {

@@ -5,9 +5,11 @@
 //
 //   npx tsx docs/results/split/scripts/neutral-emulate.mts SCENE SIZE VIEWS ALPHA CONFIG[,CONFIG...]
 //     SCENE   a scene name as loadScene takes it (teapot, stress:thin-shell, ...) or a model file
-//     VIEWS   test*N | inside*N | VIEW[;VIEW...] (view specs as the CLI takes them)
-//     CONFIG  none | all (prepare=all, defaults) | close:F:M:R[:C] (prepare=all with the close-layer
-//             split at factor F, minimum M x the median longest edge, R rounds, facing C)
+//     VIEWS   test*N | inside*N | VIEW[;VIEW...] (view specs as the CLI takes them); several sets
+//             separated by | (one preparation for all: 'test*8|inside*8')
+//     ALPHA   one or more, separated by commas (1,0.5)
+//     CONFIG  none | all (prepare=all, defaults) | close:F:M:R[:C[:P]] (prepare=all with the close-layer
+//             split at factor F, minimum M x the median longest edge, R rounds, facing C, P=1: partners split too)
 //             | noclose (prepare=all without the close-layer split)
 //   env PERVIEW=1: per view figures. DIAG=1: pixels wrong (> 2/255) with a config but right with
 //   the first one; the piece pairs drawn out of depth order there, most frequent first, with their
@@ -23,22 +25,23 @@ import { OUTSIDE_DIRECTIONS } from '../../../../src/core/orders';
 import type { Scene } from '../../../../src/core/scene';
 import { neutralDrawData, neutralFrame, type NeutralDrawData } from '../../../../test/support/neutral-draw';
 
-const [sceneArg, sizeS, viewsArg, alphaS, configsS] = process.argv.slice(2);
-const size = Number(sizeS), alpha = Number(alphaS);
+const [sceneArg, sizeS, viewSetsS, alphaS, configsS] = process.argv.slice(2);
+const viewSets = viewSetsS.split('|'), alphas = alphaS.split(',').map(Number);
+const size = Number(sizeS);
 const scene: Scene = /\.(obj|stl|ply|glb|gltf)$/.test(sceneArg)
   ? singleModelScene(await loadModelFile(basename(sceneArg), readFileSync(sceneArg).buffer as ArrayBuffer))
   : await loadScene(sceneArg);
-const views = viewsArg.startsWith('test*') ? testPathViews(Number(viewsArg.slice(5)))
-  : viewsArg.startsWith('inside*') ? insideViews(scene, Number(viewsArg.slice(7)))
-  : viewsArg.split(';').filter(Boolean).map((s) => parseViewSpec(s.trim()));
+const viewsOf = (arg: string) => arg.startsWith('test*') ? testPathViews(Number(arg.slice(5)))
+  : arg.startsWith('inside*') ? insideViews(scene, Number(arg.slice(7)))
+  : arg.split(';').filter(Boolean).map((s) => parseViewSpec(s.trim()));
 
 function options(cfg: string): PrepareMeshOptions | null {
   if (cfg === 'none') return null;
   if (cfg === 'all') return { mode: 'all' };
   if (cfg === 'noclose') return { mode: 'all', closeLayers: null };
-  const [kind, F, M, R, C] = cfg.split(':');
+  const [kind, F, M, R, C, P] = cfg.split(':');
   if (kind !== 'close') throw new Error(`unknown config ${cfg}`);
-  return { mode: 'all', closeLayers: { factor: Number(F), minEdgeOfMedian: Number(M), rounds: Number(R), minFacing: Number(C ?? 0.5) } };
+  return { mode: 'all', closeLayers: { factor: Number(F), minEdgeOfMedian: Number(M), rounds: Number(R), minFacing: Number(C ?? 0.5), partners: P === '1' } };
 }
 
 const configs = configsS.split(',');
@@ -50,10 +53,11 @@ const data: NeutralDrawData[][] = configs.map((cfg) => scene.objects.map((o) => 
 const tris = (ds: NeutralDrawData[]): number => ds.reduce((s, d) => s + d.pieceCount, 0);
 const tin = scene.objects.reduce((s, o) => s + o.model.mesh.indices.length / 3, 0);
 const prepMs = Date.now() - t0;
+for (const viewsArg of viewSets) for (const alpha of alphas) {
 const totals = configs.map(() => ({ covered: 0, over2: 0, over8: 0, max: 0, notKeptOnce: 0 }));
 const diag = new Map<string, { count: number; ci: number; object: number; near: number; far: number; order: number }>();
 let worsePixels = 0, betterPixels = 0;
-for (const view of views) {
+for (const view of viewsOf(viewsArg)) {
   const cam = cameraForView(view, scene.radius, 1);
   const reports = data.map((ds) => neutralFrame(ds, cam, size, alpha, { collectPairs: !!process.env.DIAG }));
   for (const [ci, r] of reports.entries()) {
@@ -81,7 +85,6 @@ for (const [ci, c] of configs.entries()) {
     `>2 ${(100 * t.over2 / t.covered).toFixed(4)}% >8 ${(100 * t.over8 / t.covered).toFixed(4)}% max ${t.max} (${t.covered} px)` +
     (t.notKeptOnce ? ` NOT KEPT ONCE ${t.notKeptOnce}` : ''));
 }
-console.log(`(prepare + orders ${prepMs} ms)`);
 if (process.env.DIAG) {
   console.log(`pixels worse than ${configs[0]}: ${worsePixels}, better: ${betterPixels}`);
   const top = [...diag.values()].sort((a, b) => b.count - a.count).slice(0, Number(process.env.DIAG_TOP ?? 25));
@@ -95,3 +98,5 @@ if (process.env.DIAG) {
       `drawn before far ${e.far} (source ${d.source[e.far]}, ${pieces(e.far)} pieces, key ${key(e.far).toFixed(5)})${split ? '' : ''}`);
   }
 }
+}
+console.log(`(prepare + orders ${prepMs} ms)`);
