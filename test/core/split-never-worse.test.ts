@@ -6,7 +6,7 @@
 import { describe, expect, it } from 'vitest';
 import { cameraForView, type ViewSpec } from '../../src/core/view';
 import { loadScene } from '../../src/io/scenes';
-import { prepareMesh, type PrepareMeshOptions } from '../../src/core/split/index';
+import { prepareMesh, type CloseLayerSettings, type PrepareMeshOptions } from '../../src/core/split/index';
 import { neutralDrawData, neutralFrame } from '../support/neutral-draw';
 
 async function frames(sceneName: string, options: PrepareMeshOptions | null, views: readonly ViewSpec[], size: number, alpha: number) {
@@ -14,12 +14,17 @@ async function frames(sceneName: string, options: PrepareMeshOptions | null, vie
   const o = scene.objects[0];
   const data = neutralDrawData({ original: o.model.mesh, modelMatrix: o.modelMatrix, prepared: options ? prepareMesh(o.model.mesh, options) : null });
   let over2 = 0, notKeptOnce = 0, covered = 0, maxError = 0;
+  const perView: number[] = [];
   for (const view of views) {
     const r = neutralFrame([data], cameraForView(view, scene.radius, 1), size, alpha);
     over2 += r.over2; notKeptOnce += r.notKeptOnce; covered += r.covered; maxError = Math.max(maxError, r.maxError);
+    perView.push(r.over2);
   }
-  return { over2, notKeptOnce, covered, maxError, pieces: data.pieceCount };
+  return { over2, notKeptOnce, covered, maxError, pieces: data.pieceCount, perView };
 }
+
+/** The close-layer settings before issue 17's retuning: one round, the median minimum, no partners. */
+const MEDIAN_ONLY: CloseLayerSettings = { factor: 4, rounds: 1, minEdgeOfMedian: 1, minFacing: 0.5 };
 
 describe('prepare=all never worse than none: the fixed causes (CPU twin of the GPU frame)', () => {
   it('crossing-planes: a cut point that rounds onto another one loses no fragment (alpha 0.5, Test path)', async () => {
@@ -36,4 +41,24 @@ describe('prepare=all never worse than none: the fixed causes (CPU twin of the G
     expect(none.over2).toBe(0);
     expect(all.over2).toBe(0);
   }, 60_000);
+
+  it('folded-sheet: both layers of a close pair are refined, not only the coarser one (alpha 1, Test path)', async () => {
+    // The rolled sheet's outer turns have longer edges than the median, the inner ones not, so
+    // the median minimum bisected only the outer layer of each close pair. Its two halves'
+    // centroids moved along the sheet by a quarter of a triangle, past the unsplit inner
+    // partner's key: in the outside order of these views (key -y) the nearer half came out
+    // first (most frequent pair: source 5745 split, drawn before source 5625 behind it; 0.47%
+    // -> 0.82% of the pixels over 2/255 at frame 90, 0.24% -> 0.36% at 450). Splitting the
+    // partner too by its own size/gap rule keeps the layers' pieces aligned.
+    const views: ViewSpec[] = [90, 450].map((frame) => ({ kind: 'test', frame }));
+    const none = await frames('stress:folded-sheet', null, views, 512, 1);
+    const medianOnly = await frames('stress:folded-sheet', { mode: 'all', closeLayers: MEDIAN_ONLY }, views, 512, 1);
+    const partners = await frames('stress:folded-sheet', { mode: 'all', closeLayers: { ...MEDIAN_ONLY, partners: true } }, views, 512, 1);
+    expect(none.perView.every((n) => n > 0)).toBe(true);
+    // The cause reproduced: the one-sided split is worse than no split at both views ...
+    for (let i = 0; i < views.length; i++) expect(medianOnly.perView[i]).toBeGreaterThan(none.perView[i]);
+    // ... and with the partners split it is better than no split at both.
+    for (let i = 0; i < views.length; i++) expect(partners.perView[i]).toBeLessThan(none.perView[i]);
+    expect(partners.notKeptOnce).toBe(0);
+  }, 120_000);
 });
