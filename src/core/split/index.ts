@@ -600,9 +600,12 @@ function emitPieces(ctx: TriangleContext, vi: number[], c0: number[], e1: number
  * reference coordinates too keeps the remaining pieces a tiling of the triangle, as long as
  * the point kept stays on every side its group lies on. So the value kept is: a corner's (the
  * group holds a corner, or edge points on two sides, which meet there); else an edge point's,
- * on its side (the smallest one, lexicographically: the same choice on the triangle across
- * that edge, which has the same edge points); else the smallest one. A piece the contraction
- * leaves flat keeps nothing (pieceClipPlanes).
+ * on its side (the smallest one, lexicographically, in the source's coordinates: the same
+ * choice on another cut triangle of the same source along that edge, a long-edge split's
+ * sibling, which has the same edge points with the same values); else the smallest one. Not
+ * covered: a group that meets two sides here and only one in the sibling picks the corner here
+ * and an edge point there (a gap of float32 size along their common edge). A piece the
+ * contraction leaves flat keeps nothing (pieceClipPlanes).
  */
 function unifyCollapsedReferences(ctx: TriangleContext, map: readonly number[], vr: number[]): void {
   const { cdt, positions: p, fresh } = ctx;
