@@ -125,6 +125,7 @@ export class OctosortWorker {
       ...(options.leafTriangles !== undefined ? { leafTriangles: options.leafTriangles } : {}),
       ...(options.rule !== undefined ? { rule: options.rule } : {}),
       ...(options.prepare !== undefined ? { prepare: options.prepare } : {}),
+      ...(options.cutSides !== undefined ? { cutSides: options.cutSides } : {}),
       ...(options.maxDepth !== undefined ? { maxDepth: options.maxDepth } : {}),
       ...(options.maxObjects !== undefined ? { maxObjects: options.maxObjects } : {}),
       ...(options.memoryBudget !== undefined ? { memoryBudget: options.memoryBudget } : {}),

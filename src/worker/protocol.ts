@@ -3,7 +3,7 @@
 // detached afterwards (the client copies first unless told it may give them away).
 import { addMeshOrdersBuffers } from '../core/mesh-orders';
 import type { PreparedOrders } from '../core/prepare-orders';
-import type { SplitMode } from '../core/split/index';
+import type { CutSides, SplitMode } from '../core/split/index';
 import type { SceneBuildStage, SceneTree, SplitRule } from '../core/scene-tree/build';
 
 export interface BuildRequest {
@@ -27,6 +27,7 @@ export interface SceneBuildRequest {
   readonly leafTriangles?: number;
   readonly rule?: SplitRule;
   readonly prepare?: SplitMode;
+  readonly cutSides?: CutSides;
   readonly maxDepth?: number;
   readonly maxObjects?: number;
   readonly memoryBudget?: number;

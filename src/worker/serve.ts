@@ -64,6 +64,7 @@ function serveScene(request: SceneBuildRequest, post: (reply: WorkerReply, trans
       ...(request.leafTriangles !== undefined ? { leafTriangles: request.leafTriangles } : {}),
       ...(request.rule !== undefined ? { rule: request.rule } : {}),
       ...(request.prepare !== undefined ? { prepare: request.prepare } : {}),
+      ...(request.cutSides !== undefined ? { cutSides: request.cutSides } : {}),
       ...(request.maxDepth !== undefined ? { maxDepth: request.maxDepth } : {}),
       onProgress: (stage, fraction) => {
         const now = Date.now();

@@ -17,6 +17,7 @@ import { renderInOrder, renderReference, type ReferenceInput } from '../../src/c
 import type { Mat4, Vec3 } from '../../src/core/vec';
 import { insideViews } from '../../src/core/view';
 import { sceneDrawRanks } from '../support/scene-draw-ranks';
+import { crossingPairs } from '../support/crossing-pairs';
 
 const sphere = generateBuiltin('sphere');
 const bunny = generateBuiltin('bunny');
@@ -32,6 +33,7 @@ const objects = [
   { mesh: sphere.mesh, modelMatrix: place([-0.5, -0.4, 0.3], 0.5, 1.1) },
 ];
 const tree = buildSceneTree(objects, { leafTriangles: 1500 });
+const treeBoth = tree;
 
 /** Per cell: the planes on its path, as [axis, k, side] (side -1: x <= k, +1: x >= k). */
 function cellPaths(t: SceneTree): Array<Array<[number, number, number]>> {
@@ -224,9 +226,18 @@ describe('scene tree: the frame plan', () => {
   });
 });
 
-describe('scene tree: the assembly scene against the exact reference (CPU)', () => {
-  const scene = assemblyScene({ sponge: generateBuiltin('sponge'), sphere, teapot: generateBuiltin('teapot'), bunny });
-  const assembly = buildSceneTree(scene.objects.map((o) => ({ mesh: o.model.mesh, modelMatrix: o.modelMatrix })));
+const assemblyInput = assemblyScene({ sponge: generateBuiltin('sponge'), sphere, teapot: generateBuiltin('teapot'), bunny });
+const assemblyObjects = assemblyInput.objects.map((o) => ({ mesh: o.model.mesh, modelMatrix: o.modelMatrix }));
+// The two intersection cuts: conforming (both triangles of a pair; raster=retess) and one-sided
+// (raster=neutral, octosort:scope=scene's default).
+const assemblies = {
+  both: buildSceneTree(assemblyObjects),
+  one: buildSceneTree(assemblyObjects, { cutSides: 'one' }),
+} as const;
+
+describe.each(['both', 'one'] as const)('scene tree: the assembly scene against the exact reference (CPU), cutSides %s', (cutSides) => {
+  const scene = assemblyInput;
+  const assembly = assemblies[cutSides];
   const size = 96;
   const identity = mat4.create() as Mat4;
   const mesh = { positions: assembly.positions, normals: assembly.normals, indices: assembly.indices, bounds: assembly.bounds };
@@ -302,7 +313,61 @@ describe('scene tree: the assembly scene against the exact reference (CPU)', () 
   });
 });
 
-describe('scene tree: raster-neutral drawing of the cut scene (count shading, 4 sub-pixel bits)', () => {
+describe('scene tree: the one-sided intersection cut (cutSides one, for raster-neutral drawing)', () => {
+  const { both, one } = assemblies;
+  const size = (t: SceneTree): number => Math.hypot(...[0, 1, 2].map((a) => t.bounds.max[a] - t.bounds.min[a]));
+
+  it('leaves no two triangles of the scene crossing, as the conforming cut does; the uncut scene has crossing pairs', () => {
+    // 1e-6 of the scene's size: above the float32 rounding of the cut points, far below a real crossing.
+    const tolerance = 1e-6 * size(one);
+    const uncut = crossingPairs(one.original.positions, one.original.indices, tolerance);
+    expect(uncut.crossing).toBeGreaterThan(1000);
+    for (const t of [one, both]) {
+      const after = crossingPairs(t.positions, t.indices, tolerance);
+      expect(after.crossing, `deepest ${after.deepest}`).toBe(0);
+    }
+  });
+
+  it('makes fewer triangles than the conforming cut, at the intersections and after the plane cuts', () => {
+    expect(one.report.intersectingPairs).toBe(both.report.intersectingPairs);
+    const added = (t: SceneTree): number => t.report.afterIntersections - t.report.sourceTriangles;
+    expect(added(one)).toBeGreaterThan(0);
+    // One triangle of each pair instead of two: well under the conforming cut's count.
+    expect(added(one)).toBeLessThan(0.7 * added(both));
+    expect(one.triangleCount).toBeLessThan(both.triangleCount);
+    console.log(`[scene cutSides] assembly ${one.report.sourceTriangles} triangles: after intersections both ${both.report.afterIntersections}, one ${one.report.afterIntersections}; ` +
+      `after the plane cuts both ${both.triangleCount} (${both.cells.length} cells), one ${one.triangleCount} (${one.cells.length} cells)`);
+  });
+
+  it('keeps the partition\'s invariants: each triangle in one cell, no triangle across its cell\'s planes, the area', () => {
+    let next = 0;
+    for (const c of one.cells) {
+      expect(c.first).toBe(next);
+      next += c.count;
+    }
+    expect(next).toBe(one.triangleCount);
+    const paths = cellPaths(one);
+    let crossings = 0;
+    one.cells.forEach((c, ci) => {
+      for (let t = c.first; t < c.first + c.count; t++) {
+        for (let i = 0; i < 3; i++) {
+          const v = one.indices[t * 3 + i];
+          for (const [axis, k, side] of paths[ci]) if (side * (one.positions[v * 3 + axis] - k) < 0) crossings++;
+        }
+      }
+    });
+    expect(crossings).toBe(0);
+    const before = totalArea(one.original.positions, one.original.indices);
+    expect(Math.abs(totalArea(one.positions, one.indices) - before) / before).toBeLessThan(1e-6);
+  });
+
+  it('rejects a bad cutSides', () => {
+    expect(() => buildSceneTree([objects[0]], { cutSides: 'three' as 'one' })).toThrow(/cutSides 'three' must be both or one/);
+  });
+});
+
+describe.each(['both', 'one'] as const)('scene tree: raster-neutral drawing of the cut scene (count shading, 4 sub-pixel bits), cutSides %s', (cutSides) => {
+  const tree = cutSides === 'one' ? buildSceneTree(objects, { leafTriangles: 1500, cutSides }) : treeBoth;
   // The scene drawn uncut, the cut scene drawn as it is, and the cut scene drawn as pieces of
   // its source triangles (scenePieceClipPlanes: the split's fragment tests, from the reference
   // coordinates the intersection split and the plane cuts exported), rasterised by the

@@ -3,7 +3,7 @@ import { buildRepairedOutsideRanks, repairOctantKeys, type OctantOrderKeys } fro
 import { weldByPosition } from '../split/bvh';
 import { buildFixedOrders, buildOutsideOrders, OCTANTS, OUTSIDE_ORDER_COUNT, outsideOrdersFromTriangleOrders, type FixedOrders, type OutsideOrders } from '../orders';
 import { conformCuts, cutByPlane, CutRoots, triangleSide, type CutGeometry } from '../split/plane-cut';
-import type { SplitMode } from '../split/index';
+import type { CutSides, SplitMode } from '../split/index';
 import type { Vec3 } from '../vec';
 import { ATTRIBUTES, MODEL_NORMAL, MODEL_POSITION, worldGeometry, type SceneSourceMesh, type SceneTreeObject, type WorldGeometryReport } from './world-geometry';
 
@@ -57,6 +57,13 @@ export interface SceneTreeOptions {
    * splits long triangles and close layers; 'none' leaves the triangles as they are.
    */
   readonly prepare?: SplitMode;
+  /**
+   * The intersection cut of `prepare` (PrepareMeshOptions.cutSides): 'both' (default) cuts both
+   * triangles of a crossing pair, conformingly (what a re-tessellated drawing needs: no crack);
+   * 'one' cuts one of them (split/cut-sides.ts), about half the pieces, with T-junctions that
+   * only a raster-neutral drawing (SceneDrawer raster 'neutral') does not see.
+   */
+  readonly cutSides?: CutSides;
   /** Depth bound (default 24). */
   readonly maxDepth?: number;
   /** Called as the build goes: each stage with 0 first and 1 last (octosort/worker posts it to the page). */
@@ -168,12 +175,14 @@ export function buildSceneTree(objects: readonly SceneTreeObject[], options: Sce
   if (!(balance >= 0 && Number.isFinite(balance))) throw new RangeError(`scene tree: balanceWeight=${balance} must be a number >= 0`);
   const minSide = options.minSide ?? DEFAULT_MIN_SIDE;
   if (!(minSide >= 0 && minSide < 0.5)) throw new RangeError(`scene tree: minSide=${minSide} must be in [0, 0.5)`);
+  const cutSides = options.cutSides ?? 'both';
+  if (cutSides !== 'both' && cutSides !== 'one') throw new RangeError(`scene tree: cutSides '${String(cutSides)}' must be both or one`);
   const maxDepth = options.maxDepth ?? 24;
   // planScene's walk keeps at most depth + 1 nodes on its 64-entry stack.
   if (!(Number.isInteger(maxDepth) && maxDepth >= 0 && maxDepth <= 48)) throw new RangeError(`scene tree: maxDepth=${maxDepth} must be an integer in 0..48`);
   const progress = options.onProgress ?? (() => {});
   progress('intersections', 0);
-  const { geometry: g, original, report: worldReport } = worldGeometry(objects, options.prepare ?? 'intersections');
+  const { geometry: g, original, report: worldReport } = worldGeometry(objects, options.prepare ?? 'intersections', cutSides);
   progress('intersections', 1);
   progress('partition', 0);
 

@@ -1,7 +1,7 @@
 import { mat4 } from 'gl-matrix';
 import { weldByPosition } from '../split/bvh';
 import { computeBounds } from '../mesh';
-import { prepareMesh, type SplitMode } from '../split/index';
+import { prepareMesh, type CutSides, type SplitMode } from '../split/index';
 import { CutGeometry } from '../split/plane-cut';
 
 /** One static object of a scene as the partition takes it: model-space geometry and its placement. */
@@ -50,7 +50,7 @@ export interface WorldGeometryReport {
  * intersections, so no two triangles of one cell cross and the cell's fixed orders can order
  * them.
  */
-export function worldGeometry(objects: readonly SceneTreeObject[], prepare: SplitMode): { geometry: CutGeometry; original: SceneSourceMesh; report: WorldGeometryReport } {
+export function worldGeometry(objects: readonly SceneTreeObject[], prepare: SplitMode, cutSides: CutSides = 'both'): { geometry: CutGeometry; original: SceneSourceMesh; report: WorldGeometryReport } {
   if (objects.length === 0) throw new Error('scene tree: the scene has no objects');
   let vertices = 0, triangles = 0;
   for (const o of objects) {
@@ -97,7 +97,8 @@ export function worldGeometry(objects: readonly SceneTreeObject[], prepare: Spli
     // and close layers that a cell's centroid orders can misorder. Cut along the intersection
     // segments only: on the assembly the whole chord costs +32% triangles against +12% for
     // the segments, for an image gain on some inside views only (docs/notes/issue-15.md).
-    const r = prepareMesh({ positions: world, normals, indices, bounds: computeBounds(world) }, { mode: prepare, cutAlong: 'segment' });
+    // cutSides 'one' (raster-neutral drawing): one triangle of each pair, +6% there.
+    const r = prepareMesh({ positions: world, normals, indices, bounds: computeBounds(world) }, { mode: prepare, cutAlong: 'segment', cutSides });
     intersectingPairs = r.report.intersectingPairs;
     if (r.mesh.indices !== indices) {
       source = r.source;

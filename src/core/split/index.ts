@@ -14,6 +14,7 @@ import { medianEdgeLength, PairTable, splitLongEdges } from './long-edges';
 import { splitLongAtRisk } from './long-at-risk';
 import { CHAIN, findIntersections, isDegenerate, LOC_EDGE, LOC_INSIDE, SLOT_HI, SLOT_LO, type CutSet } from './intersections';
 import { ConstrainedTriangulation, edgePoint } from './retriangulate';
+import { chooseCutSides } from './cut-sides';
 import { defaultCloseMinEdge, splitCloseLayers } from './close-layers';
 
 const SEGMENT_CHAIN: readonly (readonly number[])[] = [[SLOT_LO, SLOT_HI], [SLOT_LO, SLOT_HI]];
@@ -33,6 +34,16 @@ export interface PrepareMeshOptions {
    * one may straddle a partner's plane beyond the segment. 'segment' makes fewer triangles.
    */
   readonly cutAlong?: CutAlong;
+  /**
+   * Which triangles of a crossing pair are cut. 'both' (default): both, conformingly (a point
+   * on an edge goes to every triangle on that edge: no T-junction, what a re-tessellated
+   * drawing needs). 'one': only one of them, along the intersection segment (split/cut-sides.ts
+   * picks the side that makes fewer pieces), and no neighbour gets its points: afterwards no
+   * two triangles cross (every piece meeting a partner meets it along its own edge), but the
+   * cut mesh has T-junctions, so it is for raster-neutral drawing only (each piece rasterised
+   * as its source triangle). With 'one' the cut is along the segment whatever cutAlong says.
+   */
+  readonly cutSides?: CutSides;
   /**
    * The close-layer split of mode 'all' (close-layers.ts): triangles coarser than the median
    * (by longest edge) are bisected while another layer faces them closer than their longest
@@ -81,6 +92,7 @@ export interface CloseLayerSettings {
 export const DEFAULT_CLOSE_LAYERS: CloseLayerSettings = { factor: 4, rounds: 1, minEdgeOfMedian: 1, minFacing: 0.5 };
 
 export type CutAlong = 'chord' | 'segment';
+export type CutSides = 'both' | 'one';
 
 export interface SplitReport {
   readonly trianglesIn: number;
@@ -188,7 +200,7 @@ export function prepareMesh(mesh: Mesh, options: PrepareMeshOptions): PreparedMe
   const t1 = clock.now();
   let cut: CutStats = { intersectingPairs: 0, coplanarPairs: 0, degenerate: 0, trianglesCut: 0, slivers: 0, droppedArea: 0, failed: 0, candidates: 0 };
   if (doCut) {
-    const r = splitIntersections(positions, normals, indices, options.cutAlong ?? 'chord', ref);
+    const r = splitIntersections(positions, normals, indices, options.cutAlong ?? 'chord', ref, options.cutSides ?? 'both');
     if (r.indices !== indices) {
       const prev = source;
       source = prev ? r.source.map((t) => prev[t]) : r.source;
@@ -325,12 +337,17 @@ export interface CutResult {
   readonly stats: CutStats;
 }
 
-/** Cuts every triangle along its intersection segments with the others. */
+/** Cuts every triangle along its intersection segments with the others (or, with sides 'one', one triangle of each crossing pair). */
 export function splitIntersections(positions: Float32Array, normals: Float32Array, indices: Uint32Array,
-  cutAlong: CutAlong = 'chord', ref?: Float64Array): CutResult {
-  const chain = cutAlong === 'chord' ? CHAIN : SEGMENT_CHAIN;
+  cutAlong: CutAlong = 'chord', ref?: Float64Array, sides: CutSides = 'both'): CutResult {
+  if (sides !== 'both' && sides !== 'one') throw new RangeError(`split: cutSides '${String(sides)}' must be both or one`);
+  const one = sides === 'one';
+  const chain = cutAlong === 'chord' && !one ? CHAIN : SEGMENT_CHAIN;
   const search = findIntersections(positions, indices);
   const { cuts, canon } = search;
+  // Per record: the side cut (one-sided), or -1 for none; with 'both' every side the pair test marked.
+  const chosen = one ? chooseCutSides(cuts, positions, indices) : null;
+  const cutsSide = (r: number, s: number): boolean => cuts.cut[2 * r + s] === 1 && (!chosen || chosen[r] === s);
   const stats: CutStats = {
     intersectingPairs: cuts.count, coplanarPairs: search.coplanarPairs, degenerate: search.degenerate,
     trianglesCut: 0, slivers: 0, droppedArea: 0, failed: 0, candidates: search.candidatePairs,
@@ -340,11 +357,11 @@ export function splitIntersections(positions: Float32Array, normals: Float32Arra
 
   // Segments per triangle (CSR over the pair records; entry = record * 2 + side).
   const segStart = new Uint32Array(nt + 1);
-  for (let r = 0; r < cuts.count; r++) for (let s = 0; s < 2; s++) if (cuts.cut[2 * r + s]) segStart[cuts.tris[2 * r + s] + 1]++;
+  for (let r = 0; r < cuts.count; r++) for (let s = 0; s < 2; s++) if (cutsSide(r, s)) segStart[cuts.tris[2 * r + s] + 1]++;
   for (let t = 0; t < nt; t++) segStart[t + 1] += segStart[t];
   const segs = new Uint32Array(segStart[nt]);
   const fill = segStart.slice(0, nt);
-  for (let r = 0; r < cuts.count; r++) for (let s = 0; s < 2; s++) if (cuts.cut[2 * r + s]) segs[fill[cuts.tris[2 * r + s]]++] = 2 * r + s;
+  for (let r = 0; r < cuts.count; r++) for (let s = 0; s < 2; s++) if (cutsSide(r, s)) segs[fill[cuts.tris[2 * r + s]]++] = 2 * r + s;
 
   // Points on edges, registered on the geometric edge (canonical ends) so that every triangle
   // using that edge - the cut one, its neighbour, a seam twin - gets the same boundary vertex:
@@ -355,6 +372,7 @@ export function splitIntersections(positions: Float32Array, normals: Float32Arra
   const onEdge = new Uint8Array(positions.length / 3);
   for (let r = 0; r < cuts.count; r++) {
     for (let s = 0; s < 2; s++) {
+      if (one && !cutsSide(r, s)) continue;
       const t = cuts.tris[2 * r + s];
       for (const slot of chain[s]) {
         const loc = cuts.loc[12 * r + 6 * s + slot];
@@ -376,11 +394,12 @@ export function splitIntersections(positions: Float32Array, normals: Float32Arra
   const src: number[] = [];
   const cdt = new ConstrainedTriangulation();
   const outRef: number[] | null = ref ? [] : null;
-  const ctx: TriangleContext = { positions, normals, indices, canon, cuts, chain, edgeSlots, edgePts, fresh, cdt, out, stats, ref: ref ?? null, outRef };
+  const ctx: TriangleContext = { positions, normals, indices, canon, cuts, chain, edgeSlots, edgePts, fresh, cdt, out, stats, ref: ref ?? null, outRef, own: one ? new Set() : null };
   for (let t = 0; t < nt; t++) {
     const a = indices[t * 3], b = indices[t * 3 + 1], c = indices[t * 3 + 2];
     let touched = segStart[t + 1] > segStart[t];
-    for (let k = 0; k < 3 && !touched; k++) {
+    // One-sided: only a triangle's own segments cut it (its neighbours keep T-junctions).
+    for (let k = 0; k < 3 && !touched && !one; k++) {
       const u = canon[indices[t * 3 + k]], v = canon[indices[t * 3 + (k + 1) % 3]];
       touched = onEdge[u] === 1 && onEdge[v] === 1 && edgeSlots.get(u, v) >= 0;
     }
@@ -437,6 +456,8 @@ interface TriangleContext {
   /** Input corner reference coordinates (6 per triangle) and the output's, when tracked. */
   ref: Float64Array | null;
   outRef: number[] | null;
+  /** One-sided cut: the pair records of the triangle being cut (its own edge points only); null: every point on its edges. */
+  own: Set<number> | null;
 }
 
 // Points closer than this (reference coordinates, i.e. fraction of the triangle) to its
@@ -468,6 +489,8 @@ function cutTriangle(ctx: TriangleContext, t: number, segIds: Uint32Array): void
   const tr = ctx.ref;
   const vr: number[] = tr ? [tr[t * 6], tr[t * 6 + 1], tr[t * 6 + 2], tr[t * 6 + 3], tr[t * 6 + 4], tr[t * 6 + 5]] : [];
   const pointVertex = new Map<number, number>();
+  const own = ctx.own;
+  if (own) { own.clear(); for (const seg of segIds) own.add(seg >> 1); }
   for (let k = 0; k < 3; k++) {
     const ia = vi[k], ib = vi[(k + 1) % 3];
     const slot = ctx.edgeSlots.get(canon[ia], canon[ib]);
@@ -477,6 +500,7 @@ function cutTriangle(ctx: TriangleContext, t: number, segIds: Uint32Array): void
     const list = ctx.edgePts[slot];
     for (let i = 0; i < list.length; i += 2) {
       const tc = list[i], pid = list[i + 1];
+      if (own && !own.has(Math.floor(pid / 6))) continue;
       const tl = flip ? 1 - tc : tc;
       if (!(tl > 0)) { pointVertex.set(pid, k); continue; }
       if (!(tl < 1)) { pointVertex.set(pid, (k + 1) % 3); continue; }
