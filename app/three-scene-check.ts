@@ -10,7 +10,6 @@ import { octosort, octosortScene, type OctosortMesh, type OctosortScene } from '
 import { bytesToBase64 } from './base64';
 import { positionMaterial, setCameraMatrices, threeMeshOf } from './three-scene';
 import type { OctosortWorker } from '../src/worker/client';
-import type { SceneTree } from '../src/core/scene-tree/build';
 import type { SceneCheckRequest, SceneCheckResult, SceneShot } from './three-api';
 
 /** The project's `position` shading as a scene material: clamp(p * 0.5 + 0.5) of the model-space position, premultiplied. */
@@ -59,16 +58,13 @@ export async function sceneCheck(renderer: THREE.WebGLRenderer, req: SceneCheckR
   const t0 = performance.now();
   let buildMs = 0;
   if (req.mode === 'scene' || req.mode === 'basic') {
-    // One tree per kind of intersection cut: a later scene whose raster needs the same cut
-    // (SceneTreeOptions.cutSides: 'one' for neutral, 'both' for retess) takes the earlier one's
-    // (a builder that hands it back). Each scene is disposed before the next is made (a live
-    // one's object would be a mesh of the group).
+    // One tree for every raster: the later scenes take the first one's (a builder that hands it
+    // back), so a check of both rasters costs one build. Each scene is disposed before the next
+    // is made (a live one's object would be a mesh of the group).
     const rasters = req.rasters ?? ['neutral'];
-    const trees = new Map<string, SceneTree>();
     for (const [i, raster] of rasters.entries()) {
-      if (sceneObject?.sceneTree) trees.set(rasters[i - 1] === 'neutral' ? 'one' : 'both', sceneObject.sceneTree);
+      const tree = sceneObject?.sceneTree;
       sceneObject?.dispose();
-      const tree = trees.get(raster === 'neutral' ? 'one' : 'both');
       const worker = tree ? { worker: { buildScene: () => Promise.resolve(tree) } as unknown as OctosortWorker } : req.worker === false ? { worker: false as const } : {};
       sceneObject = await octosortScene(group, { ...(req.mode === 'scene' ? { material: positionSceneMaterial(req.alpha) } : {}), raster, ...worker });
       if (i === 0) buildMs = performance.now() - t0;

@@ -85,6 +85,14 @@ export interface OctosortOptions {
   /** scope=scene: the preprocessing of the whole scene before partitioning (SceneTreeOptions.prepare). */
   scenePrepare: 'none' | 'long' | 'intersections' | 'all';
   /**
+   * scope=scene with raster=neutral: 'both' (default) cuts both triangles of a crossing pair,
+   * conformingly; 'one' cuts only the larger (SceneTreeOptions.cutSides): about half the
+   * intersection pieces (assembly 1.28x -> 1.22x triangles submitted), but the whole triangles
+   * left at the cuts are misordered more often from inside (docs/notes/issue-15.md), so it is
+   * opt-in. With raster=retess it is an error (the cut mesh would have cracks).
+   */
+  cutSides: 'both' | 'one';
+  /**
    * scope=scene: where the partition is built. 'thread' (default): on the page's thread, on the
    * first frame that shows the scene (that frame waits: the CLI, the benchmark and tests want
    * the tree in that frame). 'worker': in octosort/worker; until the tree arrives the method
@@ -139,6 +147,9 @@ export function octosortOptions(o: OptionValues = {}): OctosortOptions {
   if (!(Number.isFinite(sceneBudget) && sceneBudget > 0)) throw new Error(`octosort: option sceneBudgetMB=${o.sceneBudgetMB} is not a number > 0`);
   const leaf = o.leafTriangles === undefined ? undefined : Number(o.leafTriangles);
   if (leaf !== undefined && !(Number.isInteger(leaf) && leaf >= 1)) throw new Error(`octosort: option leafTriangles=${o.leafTriangles} is not an integer >= 1`);
+  const raster = pick('raster', ['neutral', 'retess'] as const, 'neutral');
+  const cutSides = pick('cutSides', ['both', 'one'] as const, 'both');
+  if (cutSides === 'one' && raster === 'retess') throw new Error('octosort: option cutSides=one needs raster=neutral (the one-sided cut leaves T-junctions that a re-tessellated drawing shows as cracks)');
   return {
     clip: pick('clip', ['auto', 'distance', 'discard'] as const, 'auto'),
     multiDraw: pick('multiDraw', ['auto', 'on', 'off'] as const, 'auto'),
@@ -151,11 +162,12 @@ export function octosortOptions(o: OptionValues = {}): OctosortOptions {
     countKeepsPieceTest: flag('countKeepsPieceTest'),
     outside: pick('outside', ['auto', 'on', 'slots', 'off'] as const, 'auto'),
     outsideSlots: slots,
-    raster: pick('raster', ['neutral', 'retess'] as const, 'neutral'),
+    raster,
     pieceClip: flag('pieceClip', false),
     scope: pick('scope', ['object', 'scene'] as const, 'object'),
     leafTriangles: leaf,
     scenePrepare: pick('scenePrepare', ['none', 'long', 'intersections', 'all'] as const, 'intersections'),
+    cutSides,
     sceneBuild: pick('sceneBuild', ['thread', 'worker'] as const, 'thread'),
     sceneBudgetMB: sceneBudget,
     orders: pick('orders', ['key', 'repaired'] as const, 'key'),

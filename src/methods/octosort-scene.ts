@@ -175,9 +175,7 @@ export class SceneOctosortMethod implements TransparencyMethod {
     this.forgetScene();
     const set = new SceneSet(objects);
     const input: SceneTreeObject[] = set.meshes.map((m, k) => ({ mesh: m.model.mesh, modelMatrix: set.matrix(k) }));
-    // raster=neutral draws each piece as its source triangle: the one-sided intersection cut
-    // (half the pieces, T-junctions it does not see) is enough; retess needs the conforming one.
-    const treeOptions = { leafTriangles: this.options.leafTriangles, prepare: this.options.scenePrepare, orders: this.options.orders, cutSides: this.pieces ? 'one' as const : 'both' as const };
+    const treeOptions = { leafTriangles: this.options.leafTriangles, prepare: this.options.scenePrepare, orders: this.options.orders, cutSides: this.options.cutSides };
     const limits = { maxObjects: MAX_SCENE_OBJECTS, memoryBudget: this.options.sceneBudgetMB * 1e6 };
     const triangles = input.reduce((n, o) => n + o.mesh.indices.length / 3, 0);
     if (this.options.sceneBuild === 'thread') {

@@ -165,8 +165,6 @@ export class OctosortScene {
       ...(o.leafTriangles !== undefined ? { leafTriangles: o.leafTriangles } : {}),
       ...(o.rule !== undefined ? { rule: o.rule } : {}),
       ...(o.prepare !== undefined ? { prepare: o.prepare } : {}),
-      // Raster-neutral drawing needs only one triangle of each crossing pair cut (as octosort:scope=scene).
-      cutSides: this.pieces ? 'one' : 'both',
       ...(o.memoryBudget !== undefined ? { memoryBudget: o.memoryBudget } : {}),
       ...(o.onProgress ? { onProgress: o.onProgress } : {}),
     });

@@ -253,6 +253,7 @@ describe('octosortOptions', () => {
       scope: 'object',
       leafTriangles: undefined,
       scenePrepare: 'intersections',
+      cutSides: 'both',
       sceneBuild: 'thread',
       sceneBudgetMB: 4096,
       orders: 'key',
@@ -263,6 +264,9 @@ describe('octosortOptions', () => {
     expect(octosortOptions({ scope: 'scene', leafTriangles: '2048' })).toMatchObject({ scope: 'scene', leafTriangles: 2048 });
     expect(() => octosortOptions({ scope: 'world' })).toThrow(/scope=world is not one of object, scene/);
     expect(() => octosortOptions({ leafTriangles: 0 })).toThrow(/leafTriangles/);
+    expect(octosortOptions({ scope: 'scene', cutSides: 'one' }).cutSides).toBe('one');
+    expect(() => octosortOptions({ cutSides: 'three' })).toThrow(/cutSides=three is not one of both, one/);
+    expect(() => octosortOptions({ cutSides: 'one', raster: 'retess' })).toThrow(/cutSides=one needs raster=neutral/);
   });
 
   it('parses the values front ends pass and names bad ones', () => {

@@ -4,7 +4,7 @@
 // pairs drawn against depth order are counted by where they come from (across cells, across
 // passes of a cell, within one pass), and for pairs within one pass the two triangles' order
 // keys (s·centroid) and whether they swap depth order over the pixels they share.
-// Run: [VIEW=k] [DETAIL=1] npx tsx docs/results/scene-tree/scripts/inside-pairs.mts [size] [views] [seed] [on|off]
+// Run: [VIEW=k] [DETAIL=1] [CUTSIDES=one] npx tsx docs/results/scene-tree/scripts/inside-pairs.mts [size] [views] [seed] [on|off]
 import { generateBuiltin } from '../../../../src/core/scenes/builtins';
 import { assemblyScene } from '../../../../src/core/scenes/assembly-scene';
 import { buildSceneTree, planScene } from '../../../../src/core/scene-tree/index';
@@ -16,7 +16,7 @@ const [sizeArg = '256', viewsArg = '8', seedArg = '11', outsideArg = 'on'] = pro
 const size = Number(sizeArg);
 const scene = assemblyScene({ sponge: generateBuiltin('sponge'), sphere: generateBuiltin('sphere'), teapot: generateBuiltin('teapot'), bunny: generateBuiltin('bunny') });
 // ORDERS=repaired builds the cells' octant orders with order repair (core/order-repair.ts).
-const tree = buildSceneTree(scene.objects.map((o) => ({ mesh: o.model.mesh, modelMatrix: o.modelMatrix })), { orders: process.env.ORDERS === 'repaired' ? 'repaired' : 'key' });
+const tree = buildSceneTree(scene.objects.map((o) => ({ mesh: o.model.mesh, modelMatrix: o.modelMatrix })), { orders: process.env.ORDERS === 'repaired' ? 'repaired' : 'key', cutSides: process.env.CUTSIDES === 'one' ? 'one' : 'both' });
 const objectOf = (t: number): number => tree.objectIds[tree.indices[t * 3]];
 let allBad = 0, allCovered = 0;
 

@@ -1,5 +1,6 @@
 // Measurement behind docs/notes/issue-15.md (images against peel, fragments over none), not a test:
 // copy to test/browser/NAME.browser.test.ts (fix the imports back to ../../src) and run it with vitest.
+// A short run: MEASURE_SCENES=assembly MEASURE_VIEWS=4 MEASURE_ALPHAS=0.5 (defaults: both scenes, 8 views, alpha 0.5 and 1).
 import { beforeAll, it } from 'vitest';
 import type { RenderRequest, RenderResult } from '../../../../app/render-api';
 import type { Scene } from '../../../../src/core/scene';
@@ -32,7 +33,10 @@ const renderC = (scene: string, view: ViewSpec, method: string, methodOptions?: 
   session().render({ method, ...(methodOptions ? { methodOptions } : {}), scene, view, width: 256, height: 256, alpha: 0.5, background: 'dark', shading: 'count' } as RenderRequest);
 const count = (r: RenderResult) => { const p = decodePixels(r.pixels); let n = 0, sat = 0; for (let i = 0; i < p.length; i += 4) { n += p[i]; if (p[i] === 255) sat++; } return [n, sat]; };
 it('measure', { timeout: 900_000 }, async () => {
-  for (const scene of ['default', 'assembly']) {
+  const env = (globalThis as { process?: { env: Record<string, string | undefined> } }).process?.env ?? {};
+  const nViews = Number(env.MEASURE_VIEWS ?? 8);
+  const alphas = (env.MEASURE_ALPHAS ?? '0.5,1').split(',').map(Number);
+  for (const scene of (env.MEASURE_SCENES ?? 'default,assembly').split(',')) {
     for (const [kind, views] of [] as Array<[string, ViewSpec[]]>) {
       let none = 0, sc = 0, ob = 0, sat = 0;
       for (const v of views) {
@@ -43,13 +47,13 @@ it('measure', { timeout: 900_000 }, async () => {
       }
       console.log(`RESULT fragments ${scene} ${kind}: scene/none ${(sc / none).toFixed(4)} object/none ${(ob / none).toFixed(4)} saturated ${sat}`);
     }
-    for (const alpha of [0.5, 1]) for (const [kind, views] of [['test', testPathViews(8)], ['inside', insideViews(scenes[scene], 8, 11)]] as Array<[string, ViewSpec[]]>) {
+    for (const alpha of alphas) for (const [kind, views] of [['test', testPathViews(8).slice(0, nViews)], ['inside', insideViews(scenes[scene], 8, 11).slice(0, nViews)]] as Array<[string, ViewSpec[]]>) {
       // scope=scene drawn raster-neutrally (the default) and re-tessellated, scope=object.
-      const sum = { neutral: 0, retess: 0, object: 0 }, worst = { neutral: 0, retess: 0, object: 0 };
+      const sum = { neutral: 0, one: 0, retess: 0, object: 0 }, worst = { neutral: 0, one: 0, retess: 0, object: 0 };
       let cc = 0;
       for (const v of views) {
         const t = await render(scene, v, 'peel', alpha);
-        const runs = { neutral: { scope: 'scene' }, retess: { scope: 'scene', raster: 'retess' }, object: undefined } as const;
+        const runs = { neutral: { scope: 'scene' }, one: { scope: 'scene', cutSides: 'one' }, retess: { scope: 'scene', raster: 'retess' }, object: undefined } as const;
         let c = 0;
         for (const [name, opts] of Object.entries(runs) as Array<[keyof typeof sum, MethodOptions | undefined]>) {
           const [a, covered] = off(t, await render(scene, v, 'octosort', alpha, opts));
@@ -58,7 +62,7 @@ it('measure', { timeout: 900_000 }, async () => {
         cc += c;
       }
       const f = (k: keyof typeof sum) => `${(100 * sum[k] / cc).toFixed(3)}% (${(100 * worst[k]).toFixed(2)}%)`;
-      console.log(`RESULT image ${scene} ${kind} alpha ${alpha}: scene neutral ${f('neutral')}, scene retess ${f('retess')}, object ${f('object')}`);
+      console.log(`RESULT image ${scene} ${kind} alpha ${alpha}: scene neutral ${f('neutral')}, scene neutral cutSides=one ${f('one')}, scene retess ${f('retess')}, object ${f('object')}`);
     }
   }
 });
