@@ -335,6 +335,14 @@ describe('scene tree: the one-sided intersection cut (cutSides one, for raster-n
     // One triangle of each pair instead of two: well under the conforming cut's count.
     expect(added(one)).toBeLessThan(0.7 * added(both));
     expect(one.triangleCount).toBeLessThan(both.triangleCount);
+    // What a frame submits (the plan), on a Test-path view and an inside view.
+    for (const view of [testPathViews(24)[5], insideViews(assemblyInput, 4, 3)[3]]) {
+      const cam = cameraForView(view, assemblyInput.radius, 1);
+      const vp = mat4.multiply(mat4.create(), cam.projection, cam.view);
+      const submitted = (t: SceneTree): number => planScene(t, { camera: cam.eye, viewProjection: vp }).trianglesSubmitted;
+      expect(submitted(one)).toBeGreaterThan(0);
+      expect(submitted(one), view.kind).toBeLessThan(submitted(both));
+    }
     console.log(`[scene cutSides] assembly ${one.report.sourceTriangles} triangles: after intersections both ${both.report.afterIntersections}, one ${one.report.afterIntersections}; ` +
       `after the plane cuts both ${both.triangleCount} (${both.cells.length} cells), one ${one.triangleCount} (${one.cells.length} cells)`);
   });
