@@ -93,6 +93,16 @@ export interface OctosortOptions {
    */
   cutSides: 'both' | 'one';
   /**
+   * scope=scene: for a camera outside the scene's box, draw a second, WHOLE-scene cell instead
+   * of the kd cells: the scene with its intersection cut only ('both': conforming, 'one':
+   * one-sided, raster=neutral only), no plane cut, as one plain range of one of its orders.
+   * Measured on the Test path (docs/notes/issue-15.md): assembly 1.28x -> 1.12x / 1.06x
+   * triangles submitted, images against peel 0.062% -> 0.027% / 0.048% of pixels off; default
+   * scene 1.09x -> 1.02x, 0.007% -> 0.000%. Costs a second tree (its orders and vertex data:
+   * about 1.8x the memory) and its build. 'off' (default): the kd cells from everywhere.
+   */
+  wholeOutside: 'off' | 'both' | 'one';
+  /**
    * scope=scene: where the partition is built. 'thread' (default): on the page's thread, on the
    * first frame that shows the scene (that frame waits: the CLI, the benchmark and tests want
    * the tree in that frame). 'worker': in octosort/worker; until the tree arrives the method
@@ -150,6 +160,8 @@ export function octosortOptions(o: OptionValues = {}): OctosortOptions {
   const raster = pick('raster', ['neutral', 'retess'] as const, 'neutral');
   const cutSides = pick('cutSides', ['both', 'one'] as const, 'both');
   if (cutSides === 'one' && raster === 'retess') throw new Error('octosort: option cutSides=one needs raster=neutral (the one-sided cut leaves T-junctions that a re-tessellated drawing shows as cracks)');
+  const wholeOutside = pick('wholeOutside', ['off', 'both', 'one'] as const, 'off');
+  if (wholeOutside === 'one' && raster === 'retess') throw new Error('octosort: option wholeOutside=one needs raster=neutral (the one-sided cut leaves T-junctions that a re-tessellated drawing shows as cracks)');
   return {
     clip: pick('clip', ['auto', 'distance', 'discard'] as const, 'auto'),
     multiDraw: pick('multiDraw', ['auto', 'on', 'off'] as const, 'auto'),
@@ -168,6 +180,7 @@ export function octosortOptions(o: OptionValues = {}): OctosortOptions {
     leafTriangles: leaf,
     scenePrepare: pick('scenePrepare', ['none', 'long', 'intersections', 'all'] as const, 'intersections'),
     cutSides,
+    wholeOutside,
     sceneBuild: pick('sceneBuild', ['thread', 'worker'] as const, 'thread'),
     sceneBudgetMB: sceneBudget,
     orders: pick('orders', ['key', 'repaired'] as const, 'key'),

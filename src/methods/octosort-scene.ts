@@ -1,4 +1,6 @@
+import { mat4 } from 'gl-matrix';
 import { emptyCounters, type FrameCounters } from '../core/counters';
+import type { Bounds } from '../core/mesh';
 import { ObjectView } from '../core/object-view';
 import type { OctosortOptions } from '../core/octosort-options';
 import { buildSceneTree, type SceneBuildStage, type SceneTree } from '../core/scene-tree/build';
@@ -37,6 +39,17 @@ import type { Frame, RenderObject, RenderTarget, TransparencyMethod } from './ty
 export const MAX_SCENE_OBJECTS = 48;
 
 const IDENTITY = new Float32Array([1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]);
+
+/** wholeOutside: a leaf size no scene reaches (the whole scene stays one cell). */
+const WHOLE_SCENE_LEAF = Number.MAX_SAFE_INTEGER;
+const inverseView = mat4.create();
+
+/** Whether the eye of a world -> view matrix lies in the box (closed). */
+function eyeInside(view: ArrayLike<number>, b: Bounds): boolean {
+  if (!mat4.invert(inverseView, view as mat4)) return true;
+  for (let a = 0; a < 3; a++) if (!(inverseView[12 + a] >= b.min[a] && inverseView[12 + a] <= b.max[a])) return false;
+  return true;
+}
 
 /** Where a scope=scene partition stands (sceneBuild=worker: the demo shows it while the page keeps drawing). */
 export interface SceneBuildStatus {
@@ -108,7 +121,8 @@ export class SceneOctosortMethod implements TransparencyMethod {
 
   get byteLength(): number {
     const e = this.entry;
-    return (e ? e.drawer.byteLength + e.vertices.byteLength + (e.edgeScales?.byteLength ?? 0) : 0) + (this.fallback?.byteLength ?? 0);
+    const bytes = (d: SceneEntry): number => d.drawer.byteLength + d.vertices.byteLength + (d.edgeScales?.byteLength ?? 0) + (d.whole ? bytes(d.whole) : 0);
+    return (e ? bytes(e) : 0) + (this.fallback?.byteLength ?? 0);
   }
 
   /** Where the partition stands (sceneBuild=worker: building, ready, or failed and why). */
@@ -135,8 +149,9 @@ export class SceneOctosortMethod implements TransparencyMethod {
     const gl = this.ctx.gl;
     const counters = emptyCounters();
     if (objects.length === 0) return counters;
-    const entry = this.entryFor(objects);
-    if (!entry) return this.renderFallback(frame, objects, target);
+    const built = this.entryFor(objects);
+    if (!built) return this.renderFallback(frame, objects, target);
+    const entry = built.whole && !eyeInside(frame.view, built.whole.drawer.tree.bounds) ? built.whole : built;
     bindTarget(gl, target);
     applyPassState(gl, premultipliedOver(gl));
     this.viewport[2] = target.width;
@@ -165,6 +180,7 @@ export class SceneOctosortMethod implements TransparencyMethod {
       scope: 'scene', cells: entry.drawer.tree.cells.length, cellsDrawn: s.count, culledCells: s.culledCells,
       clippedCells: s.clippedCells, cellPasses: passes, sceneTriangles: entry.drawer.tree.triangleCount,
       multiDraw: entry.drawer.features.multiDraw, clip: entry.drawer.features.clipDistance ? 'distance' : 'discard',
+      wholeCell: entry !== built,
     };
     return counters;
   }
@@ -176,12 +192,15 @@ export class SceneOctosortMethod implements TransparencyMethod {
     const set = new SceneSet(objects);
     const input: SceneTreeObject[] = set.meshes.map((m, k) => ({ mesh: m.model.mesh, modelMatrix: set.matrix(k) }));
     const treeOptions = { leafTriangles: this.options.leafTriangles, prepare: this.options.scenePrepare, orders: this.options.orders, cutSides: this.options.cutSides };
+    // wholeOutside: the same scene as ONE cell (no plane cut), drawn for cameras outside its box.
+    const whole = this.options.wholeOutside;
+    const wholeOptions = whole === 'off' ? null : { ...treeOptions, cutSides: whole, leafTriangles: WHOLE_SCENE_LEAF };
     const limits = { maxObjects: MAX_SCENE_OBJECTS, memoryBudget: this.options.sceneBudgetMB * 1e6 };
     const triangles = input.reduce((n, o) => n + o.mesh.indices.length / 3, 0);
     if (this.options.sceneBuild === 'thread') {
       // The set is kept only once built: a scene that fails throws on every frame, as it should.
       checkSceneObjects(input, limits);
-      this.entry = this.makeEntry(set, buildSceneTree(input, treeOptions));
+      this.entry = this.makeEntry(set, buildSceneTree(input, treeOptions), wholeOptions ? buildSceneTree(input, wholeOptions) : null);
       this.set = set;
       this.status = { state: 'ready', stage: null, fraction: 1, message: null, triangles };
       return this.entry;
@@ -191,13 +210,17 @@ export class SceneOctosortMethod implements TransparencyMethod {
     const generation = ++this.generation;
     this.status = { state: 'building', stage: null, fraction: 0, message: null, triangles };
     const current = () => generation === this.generation && !this.disposed;
-    sceneBuilder()(input, { ...treeOptions, ...limits, onProgress: (stage, fraction) => {
-      if (current()) this.status = { ...this.status, stage, fraction };
-    } }).then(
-      (tree) => {
+    const build = sceneBuilder();
+    Promise.all([
+      build(input, { ...treeOptions, ...limits, onProgress: (stage, fraction) => {
+        if (current()) this.status = { ...this.status, stage, fraction };
+      } }),
+      wholeOptions ? build(input, { ...wholeOptions, ...limits }) : Promise.resolve(null),
+    ]).then(
+      ([tree, wholeTree]) => {
         if (!current()) return;
         try {
-          this.entry = this.makeEntry(set, tree);
+          this.entry = this.makeEntry(set, tree, wholeTree);
         } catch (e) {
           this.status = { state: 'failed', stage: null, fraction: 0, message: e instanceof Error ? e.message : String(e), triangles };
           return;
@@ -224,7 +247,7 @@ export class SceneOctosortMethod implements TransparencyMethod {
     return counters;
   }
 
-  private makeEntry(set: SceneSet, tree: SceneTree): SceneEntry {
+  private makeEntry(set: SceneSet, tree: SceneTree, wholeTree: SceneTree | null = null): SceneEntry {
     const pieceLayout = this.pieces ? scenePieceLayout(tree) : undefined;
     const drawer = new SceneDrawer(this.ctx.gl, tree, {
       clip: this.options.clip, multiDraw: this.options.multiDraw,
@@ -236,7 +259,8 @@ export class SceneOctosortMethod implements TransparencyMethod {
     const edgeScales = pieceLayout && this.pieceClip ? new GpuBuffer(this.ctx, 'octosort:scene:edge-scales', 'vertex', scenePieceEdgeScales(tree, pieceLayout)) : null;
     const vao = new SceneVertexArray(this.ctx, vertices, this.pieces, edgeScales);
     const restorable = this.ctx.track({ label: 'octosort:scene:indices', get byteLength() { return drawer.byteLength; }, restore: () => drawer.restore() });
-    return { set, drawer, vertices, edgeScales, vao, restorable, modelViews: new Float32Array(16 * set.size) };
+    const whole = wholeTree ? this.makeEntry(set, wholeTree) : null;
+    return { set, drawer, vertices, edgeScales, vao, restorable, modelViews: new Float32Array(16 * set.size), whole };
   }
 
   /** Drops the partition (and any build in flight): the next frame starts over. */
@@ -250,6 +274,10 @@ export class SceneOctosortMethod implements TransparencyMethod {
     const e = this.entry;
     if (!e) return;
     this.entry = null;
+    for (const d of e.whole ? [e, e.whole] : [e]) this.disposeDraw(d);
+  }
+
+  private disposeDraw(e: SceneEntry): void {
     e.drawer.dispose();
     this.ctx.untrack(e.restorable);
     e.vao.dispose();
@@ -276,6 +304,8 @@ interface SceneEntry {
   readonly vao: SceneVertexArray;
   readonly restorable: Restorable;
   readonly modelViews: Float32Array;
+  /** wholeOutside: the scene as one cell (its own drawer and vertex data), for cameras outside its box; else null. */
+  readonly whole: SceneEntry | null;
 }
 
 /** The vertex array over sceneVertexData's layout (locations 0-3 as in scene.vert), or scenePieceVertexData's (0-6; with pieceClip, scenePieceEdgeScales at 7). */

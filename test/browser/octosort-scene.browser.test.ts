@@ -94,6 +94,27 @@ describe('octosort:scope=scene', () => {
     await checkScene('default', [testPathViews(24)[9]], [{ kind: 'look', eye: [-2.0, 0.1, 2.3], target: [-1.2, -0.2, 1.5] }], false);
   });
 
+  it('wholeOutside: from outside one whole-scene cell, fewer triangles and within the outside bound of peel; from inside the kd cells', async () => {
+    // docs/notes/issue-15.md (x15a): the plane cuts are pure cost from outside the scene's box.
+    const outside = testPathViews(24)[5], inside = insideViews(assembly, 4, 3)[3];
+    const opts = { scope: 'scene', wholeOutside: 'one' };
+    const truth = await render('assembly', outside, 'peel', 0.5);
+    const whole = await render('assembly', outside, 'octosort', 0.5, opts);
+    const cells = await render('assembly', outside, 'octosort', 0.5, { scope: 'scene' });
+    expect(whole.info.counters.extra).toMatchObject({ scope: 'scene', wholeCell: true, cells: 1, clippedCells: 0 });
+    expect(cells.info.counters.extra).toMatchObject({ wholeCell: false });
+    expect(whole.info.counters.triangles).toBeGreaterThan(0);
+    expect(whole.info.counters.triangles).toBeLessThan(cells.info.counters.triangles);
+    const d = diff(truth, whole), dc = diff(truth, cells);
+    console.log(`[scene wholeOutside] assembly Test path 5: triangles ${whole.info.counters.triangles} (kd cells ${cells.info.counters.triangles}); ` +
+      `off peel ${d.off}/${d.covered} (kd cells ${dc.off}/${dc.covered})`);
+    expect(d.off / d.covered).toBeLessThanOrEqual(0.002);
+    const r = await render('assembly', inside, 'octosort', 0.5, opts);
+    expect(r.info.counters.extra).toMatchObject({ wholeCell: false });
+    expect((r.info.counters.extra as Record<string, number>).cells).toBeGreaterThan(1);
+    expect(session().errors).toEqual([]);
+  });
+
   it('rejects a bad option with a clear message', async () => {
     await expect(render('assembly', testPathViews(24)[5], 'octosort', 0.5, { scope: 'world' })).rejects.toThrow(/scope=world/);
   });

@@ -254,6 +254,7 @@ describe('octosortOptions', () => {
       leafTriangles: undefined,
       scenePrepare: 'intersections',
       cutSides: 'both',
+      wholeOutside: 'off',
       sceneBuild: 'thread',
       sceneBudgetMB: 4096,
       orders: 'key',
@@ -267,6 +268,9 @@ describe('octosortOptions', () => {
     expect(octosortOptions({ scope: 'scene', cutSides: 'one' }).cutSides).toBe('one');
     expect(() => octosortOptions({ cutSides: 'three' })).toThrow(/cutSides=three is not one of both, one/);
     expect(() => octosortOptions({ cutSides: 'one', raster: 'retess' })).toThrow(/cutSides=one needs raster=neutral/);
+    expect(octosortOptions({ scope: 'scene', wholeOutside: 'one' }).wholeOutside).toBe('one');
+    expect(() => octosortOptions({ wholeOutside: 'on' })).toThrow(/wholeOutside=on is not one of off, both, one/);
+    expect(() => octosortOptions({ wholeOutside: 'one', raster: 'retess' })).toThrow(/wholeOutside=one needs raster=neutral/);
   });
 
   it('parses the values front ends pass and names bad ones', () => {
