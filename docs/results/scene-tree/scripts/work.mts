@@ -1,7 +1,8 @@
 // Work of octosort:scope=scene from the pure plan (deterministic, what the method submits):
 // mean triangles submitted over the Test path (24 views) and 50 inside views, over the scene's
 // unsplit triangles, beside scope=object's plan; and the partition's growth and index bytes.
-// Run: [RULE=sweep|fewest-cuts|median] [BALANCE=w] [MINSIDE=f] [CUTSIDES=both|one] npx tsx docs/results/scene-tree/scripts/work.mts SCENE [leaf...]
+// WHOLE=both|one: the method's wholeOutside (a one-cell tree for cameras outside the scene's box).
+// Run: [RULE=sweep|fewest-cuts|median] [BALANCE=w] [MINSIDE=f] [CUTSIDES=both|one] [WHOLE=both|one] npx tsx docs/results/scene-tree/scripts/work.mts SCENE [leaf...]
 //   SCENE: default | assembly | assembly-1m; leaf 'auto': the build's default for the scene's size
 import { mat4 } from 'gl-matrix';
 import { generateBuiltin } from '../../../../src/core/scenes/builtins';
@@ -23,6 +24,7 @@ const rule = process.env.RULE as 'sweep' | 'fewest-cuts' | 'median' | undefined;
 const balanceWeight = process.env.BALANCE === undefined ? undefined : Number(process.env.BALANCE);
 const minSide = process.env.MINSIDE === undefined ? undefined : Number(process.env.MINSIDE);
 const cutSides = process.env.CUTSIDES as 'both' | 'one' | undefined;
+const wholeCut = process.env.WHOLE as 'both' | 'one' | undefined;
 async function sceneFor(n: string): Promise<Scene> {
   if (n === 'default') return defaultScene({ sphere: generateBuiltin('sphere'), sponge: generateBuiltin('sponge'), teapot: generateBuiltin('teapot'), suzanne: await loadSuzanne() });
   if (n === 'assembly') return assemblyScene({ sponge: generateBuiltin('sponge'), sphere: generateBuiltin('sphere'), teapot: generateBuiltin('teapot'), bunny: generateBuiltin('bunny') });
@@ -54,7 +56,11 @@ const objectBytes = scene.objects.reduce((n, o) => {
 }, 0);
 
 for (const leaf of leaves) {
-  const tree = buildSceneTree(scene.objects.map((o) => ({ mesh: o.model.mesh, modelMatrix: o.modelMatrix })), { leafTriangles: leaf, rule, balanceWeight, minSide, cutSides });
+  const input = scene.objects.map((o) => ({ mesh: o.model.mesh, modelMatrix: o.modelMatrix }));
+  const tree = buildSceneTree(input, { leafTriangles: leaf, rule, balanceWeight, minSide, cutSides });
+  const whole = wholeCut ? buildSceneTree(input, { leafTriangles: Number.MAX_SAFE_INTEGER, cutSides: wholeCut }) : null;
+  const inBox = (e: ArrayLike<number>, b: { min: ArrayLike<number>; max: ArrayLike<number> }): boolean => [0, 1, 2].every((a) => e[a] >= b.min[a] && e[a] <= b.max[a]);
+  let wholeViews = 0;
   const mean: Record<string, number> = {};
   const clipped: Record<string, number> = {};
   for (const [kind, list] of Object.entries(views)) {
@@ -62,7 +68,9 @@ for (const leaf of leaves) {
     for (const v of list) {
       const cam = cameraForView(v, scene.radius, 16 / 9);
       const vp = mat4.multiply(mat4.create(), cam.projection, cam.view);
-      const p = planScene(tree, { camera: cam.eye, viewProjection: vp });
+      const useWhole = whole !== null && !inBox(cam.eye, whole.bounds);
+      if (useWhole) wholeViews++;
+      const p = planScene(useWhole ? whole : tree, { camera: cam.eye, viewProjection: vp });
       sum += p.trianglesSubmitted;
       c += p.clippedCells;
     }
@@ -84,7 +92,7 @@ for (const leaf of leaves) {
   const pieceBytes = 88 * layout.vertexCount + (OCTANTS + OUTSIDE_ORDER_COUNT) * 3 * tree.triangleCount * (layout.vertexCount <= 65536 ? 2 : 4);
   const sceneBytes = (OCTANTS + OUTSIDE_ORDER_COUNT) * 3 * tree.triangleCount * indexBytesFor(tree.vertexCount);
   console.log(JSON.stringify({
-    scene: name, leaf: leaf ?? 'auto', rule: rule ?? 'default', balanceWeight, minSide, cutSides: cutSides ?? 'both', sourceTriangles: source, afterIntersections: tree.report.afterIntersections, cutTriangles: tree.triangleCount,
+    scene: name, whole: wholeCut ?? 'off', wholeViews, wholeTriangles: whole?.triangleCount, leaf: leaf ?? 'auto', rule: rule ?? 'default', balanceWeight, minSide, cutSides: cutSides ?? 'both', sourceTriangles: source, afterIntersections: tree.report.afterIntersections, cutTriangles: tree.triangleCount,
     growth: +(tree.triangleCount / source).toFixed(3), cells: tree.cells.length, buildMs: Math.round(tree.report.ms),
     submittedTest: +mean.test.toFixed(3), submittedInside: +mean.inside.toFixed(3), clippedCellsTest: clipped.test, clippedCellsInside: clipped.inside,
     objectSubmittedTest: +objectMean.test.toFixed(3), objectSubmittedInside: +objectMean.inside.toFixed(3),
