@@ -82,6 +82,17 @@ describe('octosort/worker: scene builds', () => {
     expect(objects[0].mesh.positions.byteLength).toBeGreaterThan(0);
   });
 
+  it('passes cutSides on: the one-sided tree is the direct build\'s, and not the conforming one', async () => {
+    const { client } = connected();
+    const objects = scene();
+    const options = { leafTriangles: 300, cutSides: 'one' } as const;
+    const fromWorker = await client.buildScene(objects, options);
+    const direct = buildSceneTree(objects, options);
+    expect(fromWorker.report.afterIntersections).toBe(direct.report.afterIntersections);
+    expect(bytes(fromWorker.indices).equals(bytes(direct.indices))).toBe(true);
+    expect(fromWorker.report.afterIntersections).toBeLessThan(buildSceneTree(objects, { leafTriangles: 300 }).report.afterIntersections);
+  });
+
   it('collects the transferables from the typed arrays, whatever fields the tree has', () => {
     const tree = buildSceneTree(scene().slice(0, 1), { leafTriangles: 200 });
     // A field another part of the code might add later (piece data, say), nested in a cell.
