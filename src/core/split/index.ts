@@ -37,8 +37,8 @@ export interface PrepareMeshOptions {
   /**
    * Which triangles of a crossing pair are cut. 'both' (default): both, conformingly (a point
    * on an edge goes to every triangle on that edge: no T-junction, what a re-tessellated
-   * drawing needs). 'one': only one of them, along the intersection segment (split/cut-sides.ts
-   * picks the side that makes fewer pieces), and no neighbour gets its points: afterwards no
+   * drawing needs). 'one': only one of them, along the intersection segment (split/cut-sides.ts:
+   * the larger one), and no neighbour gets its points: afterwards no
    * two triangles cross (every piece meeting a partner meets it along its own edge), but the
    * cut mesh has T-junctions, so it is for raster-neutral drawing only (each piece rasterised
    * as its source triangle). With 'one' the cut is along the segment whatever cutAlong says.
