@@ -270,6 +270,8 @@ describe('octosortOptions', () => {
       scope: 'object',
       leafTriangles: undefined,
       scenePrepare: 'intersections',
+      cutSides: 'both',
+      wholeOutside: 'off',
       sceneBuild: 'thread',
       sceneBudgetMB: 4096,
       orders: 'key',
@@ -280,6 +282,12 @@ describe('octosortOptions', () => {
     expect(octosortOptions({ scope: 'scene', leafTriangles: '2048' })).toMatchObject({ scope: 'scene', leafTriangles: 2048 });
     expect(() => octosortOptions({ scope: 'world' })).toThrow(/scope=world is not one of object, scene/);
     expect(() => octosortOptions({ leafTriangles: 0 })).toThrow(/leafTriangles/);
+    expect(octosortOptions({ scope: 'scene', cutSides: 'one' }).cutSides).toBe('one');
+    expect(() => octosortOptions({ cutSides: 'three' })).toThrow(/cutSides=three is not one of both, one/);
+    expect(() => octosortOptions({ cutSides: 'one', raster: 'retess' })).toThrow(/cutSides=one needs raster=neutral/);
+    expect(octosortOptions({ scope: 'scene', wholeOutside: 'one' }).wholeOutside).toBe('one');
+    expect(() => octosortOptions({ wholeOutside: 'on' })).toThrow(/wholeOutside=on is not one of off, both, one/);
+    expect(() => octosortOptions({ wholeOutside: 'one', raster: 'retess' })).toThrow(/wholeOutside=one needs raster=neutral/);
   });
 
   it('parses the values front ends pass and names bad ones', () => {
