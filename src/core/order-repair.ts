@@ -120,7 +120,8 @@ import {
   roundUpToFloat32, type FixedOrders, type OrderRanks, type OutsideOrders, type OutsideRanks,
 } from './orders';
 import { buildBvh, overlappingPairs, queryBox, weldByPosition } from './split/bvh';
-import { octantSeparable, OUTSIDE_PAIR_KEYS, OUTSIDE_REACH_FACTOR, outsideSeparable } from './split/order-risk';
+import { OCTANT_PAIR_CONES, OUTSIDE_PAIR_CONES, OUTSIDE_PAIR_KEYS, OUTSIDE_REACH_FACTOR } from './split/order-risk';
+import { PairSeparability } from './split/pair-separability';
 import { RadixSorter } from './sort/radix';
 import { triangleCentroids } from './sort/triangle-keys';
 
@@ -132,16 +133,23 @@ import { triangleCentroids } from './sort/triangle-keys';
 interface OrderFamily {
   readonly keys: readonly (readonly [number, number, number])[];
   readonly reach: number;
-  readonly separable: (p: Float32Array, ix: Uint32Array, far: number, near: number, o: number) => boolean;
+  /** The risk test's cones, all pairs' in one list (PairSeparability's input), and the sign vector of each diagonal one. */
+  readonly cones: readonly Float64Array[];
+  readonly coneSigns: readonly (readonly [number, number, number] | null)[];
+  /** Pair o's cones are cones[coneStart[o]] .. cones[coneStart[o + 1] - 1]: the test is "separable in all of them". */
+  readonly coneStart: readonly number[];
 }
 
-const OCTANT_FAMILY: OrderFamily = {
-  keys: [0, 1, 2, 3].map((o) => [o & 1 ? 1 : -1, o & 2 ? 1 : -1, -1] as const),
-  reach: 1,
-  separable: octantSeparable,
-};
+function family(keys: readonly (readonly [number, number, number])[], reach: number, pairCones: readonly (readonly Float64Array[])[], signs: readonly (readonly [number, number, number] | null)[]): OrderFamily {
+  const coneStart = [0];
+  for (const list of pairCones) coneStart.push(coneStart[coneStart.length - 1] + list.length);
+  const coneSigns = pairCones.flatMap((list, o) => list.map(() => signs[o]));
+  return { keys, reach, cones: pairCones.flat(), coneSigns, coneStart };
+}
 
-const OUTSIDE_FAMILY: OrderFamily = { keys: OUTSIDE_PAIR_KEYS, reach: OUTSIDE_REACH_FACTOR, separable: outsideSeparable };
+const OCTANT_FAMILY = family(OCTANT_PAIR_CONES.map((c) => c.sign), 1, OCTANT_PAIR_CONES.map((c) => c.cones), OCTANT_PAIR_CONES.map((c) => c.sign));
+
+const OUTSIDE_FAMILY = family(OUTSIDE_PAIR_KEYS, OUTSIDE_REACH_FACTOR, OUTSIDE_PAIR_CONES, OUTSIDE_PAIR_KEYS.map(() => null));
 
 /** What order repair found and did, summed over the order pairs (s, -s) repaired: the 4 octant pairs, or the 9 outside pairs. */
 export interface OrderRepairReport {
@@ -286,7 +294,18 @@ export function repairOutsideKeys(positions: Float32Array, indices: Uint32Array,
 
 function repairKeys(positions: Float32Array, indices: Uint32Array, family: OrderFamily, options: OrderRepairOptions): RepairedOctantKeys {
   const T = indices.length / 3;
-  const P = family.keys.length, reach = family.reach, separable = family.separable;
+  const P = family.keys.length, reach = family.reach;
+  // The risk test of the loaded pair (t, u) for order pair o: "t far, u near" (separable(t, u))
+  // and "u far, t near", each in all of o's cones; every answer is `separable`'s own.
+  const ev = new PairSeparability(positions, indices, family.cones, family.coneSigns), coneStart = family.coneStart;
+  const tFar = (o: number): boolean => {
+    for (let k = coneStart[o]; k < coneStart[o + 1]; k++) if (!ev.forward(k)) return false;
+    return true;
+  };
+  const uFar = (o: number): boolean => {
+    for (let k = coneStart[o]; k < coneStart[o + 1]; k++) if (!ev.reverse(k)) return false;
+    return true;
+  };
   const p = positions, ix = indices;
   const c = triangleCentroids({ positions, indices });
   const radius = new Float64Array(T);
@@ -337,20 +356,24 @@ function repairKeys(positions: Float32Array, indices: Uint32Array, family: Order
         if (near === 0) continue;
         if (near === 3) continue;
         if (near === 2) { edgeNeighbours++; continue; }
+        let loaded = false;
         for (let o = 0; o < P; o++) {
           if (!mayReorder(g, t, u, o)) continue;
           candidatePairs++;
+          if (!loaded) { ev.load(t, u); loaded = true; }
           const kt = keys[o * T + t], ku = keys[o * T + u];
           if (kt === ku) {
-            const tFirst = separable(p, ix, t, u, o), uFirst = separable(p, ix, u, t, o);
+            const tFirst = tFar(o), uFirst = uFar(o);
             if (tFirst !== uFirst) wrong[o].push(tFirst ? t : u, tFirst ? u : t);
             else if (!tFirst) conflicts++;
             continue;
           }
           const F = kt > ku ? t : u, N = kt > ku ? u : t;
-          if (separable(p, ix, N, F, o)) {
-            if (!separable(p, ix, F, N, o)) wrong[o].push(N, F);
-          } else if (options.countConflicts && !separable(p, ix, F, N, o)) conflicts++;
+          // N far (separable(N, F)) is uFar when N is u, tFar when N is t.
+          const nFar = N === u ? uFar(o) : tFar(o);
+          if (nFar) {
+            if (!(N === u ? tFar(o) : uFar(o))) wrong[o].push(N, F);
+          } else if (options.countConflicts && !(N === u ? tFar(o) : uFar(o))) conflicts++;
         }
       }
     });
@@ -407,7 +430,8 @@ function repairKeys(positions: Float32Array, indices: Uint32Array, family: Order
       let d = directions.get(id);
       if (d === undefined) {
         const lo = t < u ? t : u, hi = t < u ? u : t;
-        const loFirst = separable(p, ix, lo, hi, o), hiFirst = separable(p, ix, hi, lo, o);
+        ev.load(lo, hi);
+        const loFirst = tFar(o), hiFirst = uFar(o);
         d = loFirst === hiFirst ? (loFirst ? 2 : 0) : loFirst ? 1 : -1;
         directions.set(id, d);
         if (d === 1 || d === -1) constraints++;

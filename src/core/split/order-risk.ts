@@ -219,6 +219,21 @@ export function octantSeparable(p: Float32Array, ix: Uint32Array, far: number, n
 /** Relative margin of `separable` (fraction of the pair's extent). */
 const MARGIN = 1e-9;
 
+/** `separable`'s margin, for the batched quick answers of pair-separability.ts (they must use the same). */
+export const SEPARABLE_MARGIN = MARGIN;
+
+/**
+ * `separable` in one cone (G^-1, row-major: an entry of `OCTANT_PAIR_CONES` or
+ * `OUTSIDE_PAIR_CONES`): far before near is right for every view direction of the cone.
+ */
+export function separableInCone(p: Float32Array, ix: Uint32Array, far: number, near: number, cone: Float64Array): boolean {
+  return separable(p, ix, far, near, cone);
+}
+
+/** The cone of each octant pair o = 0..3 (one each: diag(s)), with its sign vector s. */
+export const OCTANT_PAIR_CONES: readonly { readonly cones: readonly Float64Array[]; readonly sign: readonly [number, number, number] }[] =
+  OCTANT_RISK_ORDERS.map((r) => ({ cones: r.cones, sign: r.key }));
+
 /** The fixed orders' keys and each triangle's reach around its centroid, for risk queries. */
 export class OrderRisk {
   /** Float32 centroids, as orders.ts computes them (the keys are s·centroid). */
@@ -293,3 +308,6 @@ export function outsideSeparable(p: Float32Array, ix: Uint32Array, far: number, 
   for (const M of OUTSIDE_RISK_ORDERS[o].cones) if (!separable(p, ix, far, near, M)) return false;
   return true;
 }
+
+/** The two simplicial cones of each outside pair o (OUTSIDE_PAIR_KEYS order): outsideSeparable is `separable` in both. */
+export const OUTSIDE_PAIR_CONES: readonly (readonly Float64Array[])[] = OUTSIDE_RISK_ORDERS.map((r) => r.cones);
