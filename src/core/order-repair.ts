@@ -119,7 +119,7 @@ import {
   buildOrderRanks, expandFixedOrders, fixedOrdersFor, orderRanksFor, OUTSIDE_DIRECTIONS, OUTSIDE_ORDER_COUNT, outsideOrdersFor, outsideOrdersFromTriangleOrders, outsideRanksFor,
   roundUpToFloat32, type FixedOrders, type OrderRanks, type OutsideOrders, type OutsideRanks,
 } from './orders';
-import { buildBvh, overlappingPairs, queryBox, weldByPosition } from './split/bvh';
+import { buildBvh, overlappingPairs, weldByPosition, type Bvh } from './split/bvh';
 import { OCTANT_PAIR_CONES, OUTSIDE_PAIR_CONES, OUTSIDE_PAIR_KEYS, OUTSIDE_REACH_FACTOR } from './split/order-risk';
 import { PairSeparability } from './split/pair-separability';
 import { RadixSorter } from './sort/radix';
@@ -381,63 +381,18 @@ function repairKeys(positions: Float32Array, indices: Uint32Array, family: Order
 
   let wrongUnderKey = 0, repaired = 0, unrepaired = 0, steps = 0, movedKeys = 0, constraints = 0;
   const kept: OrderConstraints[] = [];
-  const original = g.original;
-  const scratch = { stack: new Int32Array(256) };
-  let found = new Uint32Array(256);
-  // Bound (b)'s neighbours of a triangle (any octant pair), found once.
-  const nearCache = new Map<number, Int32Array>();
-  const nearOf = (t: number): Int32Array => {
-    let list = nearCache.get(t);
-    if (list || !bvh) return list ?? new Int32Array(0);
-    let count = queryBox(bvh, boxes, t * 6, found, scratch);
-    while (count === found.length) { found = new Uint32Array(found.length * 2); count = queryBox(bvh, boxes, t * 6, found, scratch); }
-    const out: number[] = [];
-    // Edge neighbours come along as ~u: a move must not reorder them (see repairEdge).
-    for (let i = 0; i < count; i++) {
-      if (found[i] === t) continue;
-      const near = nearPair(g, t, found[i], 1 + 2 * reach);
-      if (near === 1 || near === 2) out.push(near === 1 ? found[i] : ~found[i]);
-    }
-    list = Int32Array.from(out);
-    nearCache.set(t, list);
-    return list;
-  };
+  for (let o = 0; o < P; o++) wrongUnderKey += wrong[o].length;
+  // Bound (b)'s neighbours of every triangle, for all order pairs: one self-join of the boxes
+  // of half-size (1 + 2F) r, only when some edge is wrong (per-triangle queries found every
+  // pair twice and cost more than the risk tests).
+  const rows = wrongUnderKey > 0 && bvh ? nearRows(g, bvh, 1 + 2 * reach) : null;
+  const greedy = rows ? new GreedyRepair(g, rows, ev, tFar, uFar) : null;
   for (let o = 0; o < P; o++) {
-    wrongUnderKey += wrong[o].length;
-    if (wrong[o].length === 0 || !bvh) {
+    if (wrong[o].length === 0 || !greedy) {
       if (options.keepConstraints) kept.push({ pairs: new Uint32Array(0), held: new Uint8Array(0) });
       continue;
     }
-    // Pass 2, lazily: each moved triangle's candidate neighbours in octant pair o (ids only),
-    // and the risk tests of a pair only when a move sweeps its key past the neighbour's.
-    const neighbourCache = new Map<number, Int32Array>();
-    const neighboursOf = (t: number): Int32Array => {
-      let list = neighbourCache.get(t);
-      if (list) return list;
-      const near = nearOf(t), out: number[] = [];
-      for (let i = 0; i < near.length; i++) if (mayReorder(g, t, near[i] < 0 ? ~near[i] : near[i], o)) out.push(near[i]);
-      list = Int32Array.from(out);
-      neighbourCache.set(t, list);
-      return list;
-    };
-    const directions = new Map<number, number>();
-    /**
-     * +1: t must be drawn before u in order o for the whole octant; -1: u before t; 2: either
-     * (they never occlude in s or -s); 0: a conflict (neither order is right for the whole octant).
-     */
-    const direction = (t: number, u: number): number => {
-      const id = t < u ? t * T + u : u * T + t;
-      let d = directions.get(id);
-      if (d === undefined) {
-        const lo = t < u ? t : u, hi = t < u ? u : t;
-        ev.load(lo, hi);
-        const loFirst = tFar(o), hiFirst = uFar(o);
-        d = loFirst === hiFirst ? (loFirst ? 2 : 0) : loFirst ? 1 : -1;
-        directions.set(id, d);
-        if (d === 1 || d === -1) constraints++;
-      }
-      return t < u || d === 0 || d === 2 ? d : -d;
-    };
+    greedy.begin(o);
     // Greedy repair, one wrong edge at a time (sweeps until no progress, at most 3).
     const w = wrong[o];
     const done = new Uint8Array(w.length);
@@ -447,10 +402,11 @@ function repairKeys(positions: Float32Array, indices: Uint32Array, family: Order
         if (done[i]) continue;
         const first = w.data[i * 2], later = w.data[i * 2 + 1];
         if (keys[o * T + first] > keys[o * T + later]) { done[i] = 1; continue; }
-        const moved = repairEdge(g, o, first, later, neighboursOf, direction, original);
+        const moved = greedy.repairEdge(first, later);
         if (moved > 0) { done[i] = 1; progress = true; movedKeys += moved; steps++; }
       }
     }
+    constraints += greedy.constraints.size;
     // Wrong edges: repaired when the final keys order them right (strictly).
     let bad = 0;
     for (let i = 0; i < w.length; i++) if (!(keys[o * T + w.data[i * 2]] > keys[o * T + w.data[i * 2 + 1]])) bad++;
@@ -459,10 +415,8 @@ function repairKeys(positions: Float32Array, indices: Uint32Array, family: Order
     if (options.keepConstraints) {
       const all = new PairList();
       for (let i = 0; i < w.length; i++) all.push(w.data[i * 2], w.data[i * 2 + 1]);
-      for (const [id, d] of directions) {
-        const lo = Math.floor(id / T), hi = id - lo * T;
-        if (d === 1) all.push(lo, hi); else if (d === -1) all.push(hi, lo);
-      }
+      const set = greedy.constraints;
+      for (let i = 0; i < set.capacity; i++) if (set.used[i]) all.push(set.first[i], set.later[i]);
       const pairs = all.data.slice(0, all.length * 2);
       const held = new Uint8Array(all.length);
       for (let i = 0; i < all.length; i++) held[i] = keys[o * T + pairs[i * 2]] > keys[o * T + pairs[i * 2 + 1]] ? 1 : 0;
@@ -475,37 +429,159 @@ function repairKeys(positions: Float32Array, indices: Uint32Array, family: Order
   return options.keepConstraints ? { keys, report, constraints: kept } : { keys, report };
 }
 
+/** Rows of neighbour ids (CSR): row t is ids[start[t]] .. ids[start[t + 1] - 1]; an edge neighbour u is stored as ~u. */
+interface NeighbourRows {
+  readonly start: Int32Array;
+  readonly ids: Int32Array;
+}
+
 /**
- * One greedy step (module comment): move `first` up and `later` down (their keys only, each
- * within its radius of its unrepaired key) so that first is drawn before later in order o,
- * keeping every constraint edge that holds now. Moving first from kf up to nf can only change
- * its order against neighbours whose key lies in [kf, nf] (the others stay on their side), and
- * of those only a neighbour that must be drawn before it and is now can be broken: it caps nf.
- * Likewise for later moving down. Edges that are wrong now may stay wrong. Returns the number
- * of keys changed (0: not possible, nothing changed).
+ * Bound (b)'s neighbours (nearPair 1 or 2 at `factor`) of every triangle, from one self-join.
+ * Each row's entries come from nearPair(g, t, u) itself (its coplanarity test is not symmetric
+ * in float64). Row order does not matter: the greedy step only takes minima, maxima and
+ * "any" over a row.
  */
-function repairEdge(
-  g: RepairGeometry, o: number, first: number, later: number,
-  neighboursOf: (t: number) => Int32Array, direction: (t: number, u: number) => number, original: Float32Array,
-): number {
-  const key = g.keys, base = o * g.T, { radius, eps, eta } = g;
-  const kf = key[base + first], kl = key[base + later];
-  if (kf > kl) return 0;
-  const mid = (kf + kl) / 2;
-  // Move bounds: first only up, later only down, each within its radius of its unrepaired key.
-  let hiF = original[base + first] + radius[first];
-  let loL = original[base + later] - radius[later];
-  if (hiF < kf || loL > kl) return 0;
-  // The neighbours swept: caps from the edges that hold now.
-  const cap = (t: number, kt: number, to: number, up: boolean): number => {
-    const list = neighboursOf(t);
+function nearRows(g: RepairGeometry, bvh: Bvh, factor: number): NeighbourRows {
+  const found = new PairList(); // (row, entry), entry ~u for an edge neighbour
+  overlappingPairs(bvh, (pairs, count) => {
+    for (let i = 0; i < count; i++) {
+      const t = pairs[i * 2], u = pairs[i * 2 + 1];
+      const tu = nearPair(g, t, u, factor);
+      if (tu === 0) continue; // the distance test is symmetric
+      if (tu === 1 || tu === 2) found.push(t, tu === 1 ? u : ~u >>> 0);
+      const ut = nearPair(g, u, t, factor);
+      if (ut === 1 || ut === 2) found.push(u, ut === 1 ? t : ~t >>> 0);
+    }
+  });
+  const start = new Int32Array(g.T + 1);
+  const f = found.data, n = found.length;
+  for (let i = 0; i < n; i++) start[f[i * 2] + 1]++;
+  for (let t = 0; t < g.T; t++) start[t + 1] += start[t];
+  const fill = start.slice(0, g.T), ids = new Int32Array(start[g.T]);
+  for (let i = 0; i < n; i++) ids[fill[f[i * 2]]++] = f[i * 2 + 1] | 0;
+  return { start, ids };
+}
+
+/** Set of (first, later) pairs keyed by the unordered pair: the constraint edges tested in pass 2. */
+class EdgeSet {
+  capacity = 1024;
+  size = 0;
+  lo = new Uint32Array(this.capacity);
+  hi = new Uint32Array(this.capacity);
+  first = new Uint32Array(this.capacity);
+  later = new Uint32Array(this.capacity);
+  used = new Uint8Array(this.capacity);
+  add(first: number, later: number): void {
+    if (2 * (this.size + 1) > this.capacity) this.grow();
+    const lo = first < later ? first : later, hi = first < later ? later : first;
+    let i = (Math.imul(lo, 0x9e3779b1) ^ Math.imul(hi, 0x85ebca6b)) & (this.capacity - 1);
+    while (this.used[i]) {
+      if (this.lo[i] === lo && this.hi[i] === hi) return;
+      i = (i + 1) & (this.capacity - 1);
+    }
+    this.used[i] = 1; this.lo[i] = lo; this.hi[i] = hi; this.first[i] = first; this.later[i] = later;
+    this.size++;
+  }
+  private grow(): void {
+    const { capacity, used, first, later } = this;
+    this.capacity *= 2; this.size = 0;
+    this.lo = new Uint32Array(this.capacity); this.hi = new Uint32Array(this.capacity);
+    this.first = new Uint32Array(this.capacity); this.later = new Uint32Array(this.capacity);
+    this.used = new Uint8Array(this.capacity);
+    for (let i = 0; i < capacity; i++) if (used[i]) this.add(first[i], later[i]);
+  }
+}
+
+/** Direction codes of a neighbour entry (see GreedyRepair.direction); UNKNOWN until tested. */
+const DIRECTION_UNKNOWN = 9;
+
+/**
+ * Pass 2 for one order pair at a time (module comment): the greedy step over typed rows. Each
+ * triangle's row is filtered lazily by bound (a) for the order pair into a pool, with the
+ * pair's direction cached beside each entry (tested only when a move sweeps past it).
+ */
+class GreedyRepair {
+  private o = 0;
+  private base = 0;
+  private readonly rowStart: Int32Array;
+  private readonly rowCount: Int32Array;
+  private ids = new Int32Array(4096);
+  private dirs = new Int8Array(4096);
+  private used = 0;
+  constraints = new EdgeSet();
+
+  constructor(
+    private readonly g: RepairGeometry, private readonly rows: NeighbourRows, private readonly ev: PairSeparability,
+    private readonly tFar: (o: number) => boolean, private readonly uFar: (o: number) => boolean,
+  ) {
+    this.rowStart = new Int32Array(g.T).fill(-1);
+    this.rowCount = new Int32Array(g.T);
+  }
+
+  begin(o: number): void {
+    this.o = o; this.base = o * this.g.T;
+    this.rowStart.fill(-1);
+    this.used = 0;
+    this.constraints = new EdgeSet();
+  }
+
+  /** Builds t's row for the order pair: bound (b)'s neighbours within bound (a). Returns its start. */
+  private row(t: number): number {
+    let s = this.rowStart[t];
+    if (s >= 0) return s;
+    const { start, ids } = this.rows, g = this.g;
+    const r0 = start[t], r1 = start[t + 1];
+    if (this.used + (r1 - r0) > this.ids.length) {
+      const n = Math.max(this.ids.length * 2, this.used + (r1 - r0));
+      const a = new Int32Array(n); a.set(this.ids.subarray(0, this.used)); this.ids = a;
+      const d = new Int8Array(n); d.set(this.dirs.subarray(0, this.used)); this.dirs = d;
+    }
+    s = this.used;
+    let n = s;
+    const orig = g.original, base = this.base, radius = g.radius, eta = g.eta, kt = orig[base + t];
+    for (let i = r0; i < r1; i++) {
+      const v = ids[i], u = v < 0 ? ~v : v;
+      // mayReorder(g, t, u, o), the same expression.
+      if (Math.abs(kt - orig[base + u]) <= radius[t] + radius[u] + eta) { this.ids[n] = v; this.dirs[n] = DIRECTION_UNKNOWN; n++; }
+    }
+    this.rowStart[t] = s; this.rowCount[t] = n - s; this.used = n;
+    return s;
+  }
+
+  /**
+   * +1: t must be drawn before u in order o for the whole octant; -1: u before t; 2: either
+   * (they never occlude in s or -s); 0: a conflict (neither order is right for the whole
+   * octant). Entry i of t's row holds u; edge neighbours (~u) are 0 without a test.
+   */
+  private direction(t: number, i: number): number {
+    let d = this.dirs[i];
+    if (d !== DIRECTION_UNKNOWN) return d;
+    const v = this.ids[i];
+    if (v < 0) d = 0;
+    else {
+      this.ev.load(t, v);
+      const tFirst = this.tFar(this.o), uFirst = this.uFar(this.o);
+      d = tFirst === uFirst ? (tFirst ? 2 : 0) : tFirst ? 1 : -1;
+      if (d === 1) this.constraints.add(t, v); else if (d === -1) this.constraints.add(v, t);
+    }
+    this.dirs[i] = d;
+    return d;
+  }
+
+  /**
+   * The lowest (up) / highest (down) key t may move to from kt towards `to` without breaking
+   * an edge that holds, a conflict or an edge neighbour (the order of those is kept; a tie
+   * with them is not allowed either): module comment, pass 2.
+   */
+  private cap(t: number, kt: number, to: number, up: boolean, first: number, later: number): number {
+    const s = this.row(t), e = s + this.rowCount[t], key = this.g.keys, base = this.base, eps = this.g.eps, ids = this.ids;
     let bound = to;
-    for (let i = 0; i < list.length; i++) {
-      const edge = list[i] < 0, u = edge ? ~list[i] : list[i];
-      if (u === first || u === later) continue;
+    for (let i = s; i < e; i++) {
+      const v = ids[i], u = v < 0 ? ~v : v;
       const ku = key[base + u];
       if (up ? !(ku >= kt && ku <= bound + eps) : !(ku <= kt && ku >= bound - eps)) continue;
-      const d = edge ? 0 : direction(t, u);
+      if (u === first || u === later) continue;
+      const d = this.direction(t, i);
       if (d === 2) continue;
       // Up: u must be drawn first (d < 0) and is (ku > kt), or u is a conflict or an edge
       // neighbour (its order is kept, a tie included): stay below ku. Down: the mirror.
@@ -513,28 +589,17 @@ function repairEdge(
       if (!up && ((d > 0 && ku < kt) || d === 0)) bound = Math.max(bound, ku + eps);
     }
     return bound;
-  };
-  hiF = cap(first, kf, hiF, true);
-  loL = cap(later, kl, loL, false);
-  if (!(hiF >= kf && loL <= kl)) return 0;
-  // Meet in the middle if the caps allow, else as far as they allow.
-  let nf = Math.min(hiF, Math.max(kf, mid + eps / 2)), nl = Math.max(loL, Math.min(kl, mid - eps / 2));
-  if (!(nf - nl >= eps)) {
-    // One of the two is capped: the other goes the rest of the way, if its own cap allows.
-    if (nf >= hiF) nl = Math.max(loL, nf - eps); else nf = Math.min(hiF, nl + eps);
   }
-  const f32f = Math.fround(nf), f32l = Math.fround(nl);
-  if (!(f32f > f32l) || f32f < kf || f32l > kl) return 0;
-  if (Math.abs(f32f - original[base + first]) > radius[first] + eta / 4 || Math.abs(f32l - original[base + later]) > radius[later] + eta / 4) return 0;
-  // Re-check after rounding: nothing that held in the swept ranges breaks.
-  const breaks = (t: number, kt: number, to: number, up: boolean): boolean => {
-    const list = neighboursOf(t);
-    for (let i = 0; i < list.length; i++) {
-      const edge = list[i] < 0, u = edge ? ~list[i] : list[i];
-      if (u === first || u === later) continue;
+
+  /** Whether moving t from kt to `to` breaks an edge that holds (after float32 rounding). */
+  private breaks(t: number, kt: number, to: number, up: boolean, first: number, later: number): boolean {
+    const s = this.row(t), e = s + this.rowCount[t], key = this.g.keys, base = this.base, ids = this.ids;
+    for (let i = s; i < e; i++) {
+      const v = ids[i], u = v < 0 ? ~v : v;
       const ku = key[base + u];
       if (up ? !(ku >= kt && ku <= to) : !(ku <= kt && ku >= to)) continue;
-      const d = edge ? 0 : direction(t, u);
+      if (u === first || u === later) continue;
+      const d = this.direction(t, i);
       if (d === 2) continue;
       if (d === 0 || (up ? d < 0 && ku > kt : d > 0 && ku < kt)) return true;
       // Landing exactly on a neighbour's key makes a tie, which draws the lower id first in
@@ -542,12 +607,49 @@ function repairEdge(
       if (ku === to) return true;
     }
     return false;
-  };
-  if (breaks(first, kf, f32f, true) || breaks(later, kl, f32l, false)) return 0;
-  const moved = (f32f !== kf ? 1 : 0) + (f32l !== kl ? 1 : 0);
-  key[base + first] = f32f;
-  key[base + later] = f32l;
-  return moved;
+  }
+
+  /**
+   * One greedy step (module comment): move `first` up and `later` down (their keys only, each
+   * within its radius of its unrepaired key) so that first is drawn before later in order o,
+   * keeping every constraint edge that holds now. Moving first from kf up to nf can only change
+   * its order against neighbours whose key lies in [kf, nf] (the others stay on their side), and
+   * of those only a neighbour that must be drawn before it and is now can be broken: it caps nf.
+   * Likewise for later moving down. Edges that are wrong now may stay wrong. Returns the number
+   * of keys changed (0: not possible, nothing changed).
+   */
+  repairEdge(first: number, later: number): number {
+    const g = this.g, key = g.keys, base = this.base, original = g.original, { radius, eps, eta } = g;
+    const kf = key[base + first], kl = key[base + later];
+    if (kf > kl) return 0;
+    const mid = (kf + kl) / 2;
+    // Move bounds: first only up, later only down, each within its radius of its unrepaired key.
+    let hiF = original[base + first] + radius[first];
+    let loL = original[base + later] - radius[later];
+    if (hiF < kf || loL > kl) return 0;
+    // Only the part of the range that can matter is swept: first never goes above kl + ε and
+    // later never below kf - ε (the meeting point and the fallbacks below all lie inside), and
+    // capping at a bound that high gives the same nf, nl as the full range (cap is a min / max),
+    // so the keys are exactly those of the full sweep, with far fewer neighbours tested.
+    hiF = this.cap(first, kf, Math.min(hiF, kl + eps), true, first, later);
+    loL = this.cap(later, kl, Math.max(loL, kf - eps), false, first, later);
+    if (!(hiF >= kf && loL <= kl)) return 0;
+    // Meet in the middle if the caps allow, else as far as they allow.
+    let nf = Math.min(hiF, Math.max(kf, mid + eps / 2)), nl = Math.max(loL, Math.min(kl, mid - eps / 2));
+    if (!(nf - nl >= eps)) {
+      // One of the two is capped: the other goes the rest of the way, if its own cap allows.
+      if (nf >= hiF) nl = Math.max(loL, nf - eps); else nf = Math.min(hiF, nl + eps);
+    }
+    const f32f = Math.fround(nf), f32l = Math.fround(nl);
+    if (!(f32f > f32l) || f32f < kf || f32l > kl) return 0;
+    if (Math.abs(f32f - original[base + first]) > radius[first] + eta / 4 || Math.abs(f32l - original[base + later]) > radius[later] + eta / 4) return 0;
+    // Re-check after rounding: nothing that held in the swept ranges breaks.
+    if (this.breaks(first, kf, f32f, true, first, later) || this.breaks(later, kl, f32l, false, first, later)) return 0;
+    const moved = (f32f !== kf ? 1 : 0) + (f32l !== kl ? 1 : 0);
+    key[base + first] = f32f;
+    key[base + later] = f32l;
+    return moved;
+  }
 }
 
 /** How the 8 octant orders are keyed: s·centroid, or repaired (this module). */

@@ -51,6 +51,9 @@ const POSITIVE_X = 0b10101010, POSITIVE_Y = 0b11001100, POSITIVE_Z = 0b11110000;
 export class PairSeparability {
   /** Per triangle: min x, y, z, max x, y, z of its corners. */
   private readonly box: Float64Array;
+  /** Per triangle and σ = (±1, ±1, -1): min and max of σ·p over its corners. */
+  private readonly proj: Float64Array;
+  private readonly slack: number;
   private readonly fwd: Uint8Array;
   private readonly rev: Uint8Array;
   /** Sign vector's octant bit of each diagonal cone, -1 for a general cone. */
@@ -83,7 +86,7 @@ export class PairSeparability {
   private readonly gNonzero = new Uint8Array(9);
   private readonly up = new Float64Array(3);
   private readonly dn = new Float64Array(3);
-  private readonly slack = new Float64Array(3);
+  private readonly rowSlack = new Float64Array(3);
 
   /**
    * `cones[c]` is the row-major G^-1 of cone c (order-risk.ts), `signs[c]` its sign vector when
@@ -102,6 +105,29 @@ export class PairSeparability {
         this.box[t * 6 + 3 + k] = Math.max(a, b, c);
       }
     }
+    // σ·p over the corners for σ = (±1, ±1, -1) (index b(σ)), as min, max: the centre test's
+    // intervals. Rounding is covered by `slack` (below), not replicated.
+    this.proj = new Float64Array(T * 8);
+    let L = 0;
+    for (let t = 0; t < T; t++) {
+      for (let q = 0; q < 4; q++) {
+        const sx = q & 1 ? 1 : -1, sy = q & 2 ? 1 : -1;
+        let lo = Infinity, hi = -Infinity;
+        for (let k = 0; k < 3; k++) {
+          const v = ix[t * 3 + k] * 3, d = (sx * p[v] + sy * p[v + 1]) - p[v + 2];
+          if (d < lo) lo = d;
+          if (d > hi) hi = d;
+        }
+        this.proj[t * 8 + q * 2] = lo; this.proj[t * 8 + q * 2 + 1] = hi;
+      }
+      for (let k = 0; k < 3; k++) {
+        const v = ix[t * 3 + k] * 3;
+        L = Math.max(L, Math.abs(p[v]) + Math.abs(p[v + 1]) + Math.abs(p[v + 2]));
+      }
+    }
+    // Every rounding in `separable`'s centre sum and in the intervals is below 2^-50 of the
+    // corners' L1 magnitude; 1e-13 of it is a safe allowance.
+    this.slack = 1e-13 * L;
     this.fwd = new Uint8Array(cones.length);
     this.rev = new Uint8Array(cones.length);
     this.octantBit = Int8Array.from(signs, (s) => (s ? (s[0] > 0 ? 1 : 0) | (s[1] > 0 ? 2 : 0) | (s[2] > 0 ? 4 : 0) : -1));
@@ -139,7 +165,7 @@ export class PairSeparability {
     let a = this.fwd[c];
     if (a === NOT_YET) {
       if (this.boxSays(c, true)) a = YES;
-      else { this.statistics(c); a = this.fwd[c]; }
+      else { this.statistics(c, true); a = this.fwd[c]; }
     }
     if (a === CLIP) a = separableInCone(this.p, this.ix, this.t, this.u, this.cones[c]) ? YES : NO;
     this.fwd[c] = a;
@@ -151,7 +177,7 @@ export class PairSeparability {
     let a = this.rev[c];
     if (a === NOT_YET) {
       if (this.boxSays(c, false)) a = YES;
-      else { this.statistics(c); a = this.rev[c]; }
+      else { this.statistics(c, false); a = this.rev[c]; }
     }
     if (a === CLIP) a = separableInCone(this.p, this.ix, this.u, this.t, this.cones[c]) ? YES : NO;
     this.rev[c] = a;
@@ -161,12 +187,20 @@ export class PairSeparability {
   /** Whether the box test proves "yes" for cone c in one direction (see the header, 1). */
   private boxSays(c: number, forward: boolean): boolean {
     const b = this.octantBit[c];
-    if (b >= 0) return (((forward ? this.boxForward : this.boxReverse) >> b) & 1) === 1;
+    if (b >= 0) {
+      if ((((forward ? this.boxForward : this.boxReverse) >> b) & 1) === 1) return true;
+      if (b & 4) return false; // intervals are kept for σ_z = -1 only (the octant pairs' keys)
+      // `separable`'s centre test: max_k s·h_k = max_u s·p - min_t s·p, up to rounding that
+      // `slack` covers (reverse: min_k s·h_k > 3 margin); the margin's scale is the boxes'.
+      const P = this.proj, pt = this.t * 8 + (b & 3) * 2, pu = this.u * 8 + (b & 3) * 2;
+      const margin3 = 3 * MARGIN * this.boxScale * (1 + 1e-9);
+      return forward ? P[pu + 1] - P[pt] + this.slack < -margin3 : P[pu] - P[pt + 1] - this.slack > margin3;
+    }
     // General cone: g_r = Σ_j M_rj h_j over the box of h. `separable`'s scale is at most the
     // largest |bound| (S below) and its computed g_r lies within `slack` of the exact value.
     const M = this.cones[c], hi = this.hiBox, lo = this.loBox;
     let S = 0;
-    const up = this.up, dn = this.dn, slack = this.slack;
+    const up = this.up, dn = this.dn, slack = this.rowSlack;
     for (let r = 0; r < 3; r++) {
       let U = 0, L = 0, w = 0;
       for (let j = 0; j < 3; j++) {
@@ -188,27 +222,53 @@ export class PairSeparability {
   private loadDiffs(): void {
     this.diffsLoaded = true;
     const { p, ix, t, u, h, nonzero } = this;
-    let m = 0;
+    let m = 0, mask = 0, fx = 0, fy = 0, fz = 0;
     for (let i = 0; i < 3; i++) {
       const n = ix[u * 3 + i] * 3;
       for (let j = 0; j < 3; j++) {
         const f = ix[t * 3 + j] * 3, k = i * 3 + j;
         const hx = p[n] - p[f], hy = p[n + 1] - p[f + 1], hz = p[n + 2] - p[f + 2];
         h[k * 3] = hx; h[k * 3 + 1] = hy; h[k * 3 + 2] = hz;
-        const z = hx === 0 && hy === 0 && hz === 0 ? 0 : 1;
-        nonzero[k] = z;
-        m += z;
+        if (hx === 0 && hy === 0 && hz === 0) { nonzero[k] = 0; continue; }
+        nonzero[k] = 1;
+        m++;
+        // Orthants σ with σ_i h_i >= 0 on every axis (0 allows both signs).
+        const bx = hx > 0 ? POSITIVE_X : hx < 0 ? ~POSITIVE_X & 0xff : 0xff;
+        const by = hy > 0 ? POSITIVE_Y : hy < 0 ? ~POSITIVE_Y & 0xff : 0xff;
+        const bz = hz > 0 ? POSITIVE_Z : hz < 0 ? ~POSITIVE_Z & 0xff : 0xff;
+        mask |= bx & by & bz;
+        fx += hx; fy += hy; fz += hz;
       }
     }
-    this.m = m;
+    // Transposed order (t's corners outer): k = 3i + j visited j outer, i inner.
+    let tx = 0, ty = 0, tz = 0;
+    for (let j = 0; j < 3; j++) {
+      for (let i = 0; i < 3; i++) {
+        const k = i * 3 + j;
+        if (!nonzero[k]) continue;
+        tx += h[k * 3]; ty += h[k * 3 + 1]; tz += h[k * 3 + 2];
+      }
+    }
+    this.m = m; this.mask = mask;
+    this.sumF[0] = fx; this.sumF[1] = fy; this.sumF[2] = fz;
+    this.sumT[0] = tx; this.sumT[1] = ty; this.sumT[2] = tz;
   }
 
   /** `separable`'s quick answers for cone c, both directions: NO, YES or CLIP (header, 2). */
-  private statistics(c: number): void {
+  private statistics(c: number, forward: boolean): void {
     if (!this.diffsLoaded) this.loadDiffs();
     if (this.m === 0) { this.settle(c, YES, YES); return; } // all corners equal: no plane to clip by
     const b = this.octantBit[c];
     if (b >= 0) {
+      // `separable`'s "no" tests first (a corner difference or the mean in the orthant):
+      // most pairs the boxes did not decide end here, before the maxima.
+      const sx = b & 1 ? 1 : -1, sy = b & 2 ? 1 : -1, sz = b & 4 ? 1 : -1, sumF = this.sumF, sumT = this.sumT;
+      const noF = (this.mask & (1 << b)) !== 0 || (sx * sumF[0] >= 0 && sy * sumF[1] >= 0 && sz * sumF[2] >= 0);
+      const noR = (this.mask & (1 << (7 - b))) !== 0 || (sx * sumT[0] <= 0 && sy * sumT[1] <= 0 && sz * sumT[2] <= 0);
+      if (noF) this.settle(c, NO, NOT_YET);
+      if (noR) this.settle(c, NOT_YET, NO);
+      if (noF && noR) return;
+      if (forward ? noF : noR) return; // the direction asked is decided; the other may never be asked
       if (!this.octantsDone) this.octantStatistics();
       this.decideOctant(c, b);
     } else {
@@ -225,20 +285,13 @@ export class PairSeparability {
   private octantStatistics(): void {
     this.octantsDone = true;
     const h = this.h, nz = this.nonzero;
-    let mask = 0, scale = 0;
-    let fx = 0, fy = 0, fz = 0;
+    let scale = 0;
     let xM = -Infinity, yM = -Infinity, zM = -Infinity, xm = Infinity, ym = Infinity, zm = Infinity;
     let d0M = -Infinity, d1M = -Infinity, d2M = -Infinity, d3M = -Infinity;
     let d0m = Infinity, d1m = Infinity, d2m = Infinity, d3m = Infinity;
     for (let k = 0; k < 9; k++) {
       if (!nz[k]) continue;
       const hx = h[k * 3], hy = h[k * 3 + 1], hz = h[k * 3 + 2];
-      // Orthants σ with σ_i h_i >= 0 on every axis (0 allows both signs).
-      const bx = hx > 0 ? POSITIVE_X : hx < 0 ? ~POSITIVE_X & 0xff : 0xff;
-      const by = hy > 0 ? POSITIVE_Y : hy < 0 ? ~POSITIVE_Y & 0xff : 0xff;
-      const bz = hz > 0 ? POSITIVE_Z : hz < 0 ? ~POSITIVE_Z & 0xff : 0xff;
-      mask |= bx & by & bz;
-      fx += hx; fy += hy; fz += hz;
       if (hx > xM) xM = hx;
       if (hx < xm) xm = hx;
       if (hy > yM) yM = hy;
@@ -260,18 +313,7 @@ export class PairSeparability {
       if (d3 > d3M) d3M = d3;
       if (d3 < d3m) d3m = d3;
     }
-    // Transposed order (t's corners outer): k = 3i + j visited j outer, i inner.
-    let tx = 0, ty = 0, tz = 0;
-    for (let j = 0; j < 3; j++) {
-      for (let i = 0; i < 3; i++) {
-        const k = i * 3 + j;
-        if (!nz[k]) continue;
-        tx += h[k * 3]; ty += h[k * 3 + 1]; tz += h[k * 3 + 2];
-      }
-    }
-    this.mask = mask; this.scale = scale;
-    this.sumF[0] = fx; this.sumF[1] = fy; this.sumF[2] = fz;
-    this.sumT[0] = tx; this.sumT[1] = ty; this.sumT[2] = tz;
+    this.scale = scale;
     this.hMax[0] = xM; this.hMax[1] = yM; this.hMax[2] = zM;
     this.hMin[0] = xm; this.hMin[1] = ym; this.hMin[2] = zm;
     this.dotMax[0] = d0M; this.dotMax[1] = d1M; this.dotMax[2] = d2M; this.dotMax[3] = d3M;
