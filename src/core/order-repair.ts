@@ -59,8 +59,10 @@
 // triangles whose key lies in [k_f, n_f]; of those only a neighbour that must be drawn before
 // first (an edge u -> first) and is now can be broken, so each such neighbour caps n_f at
 // k(u) - ε (and the mirror for later going down). Those neighbours are the bound-(b) candidates
-// of first (a BVH query with boxes of half-size 3 r) whose key is in the swept range; only they
-// get risk tests (cached per pair). Edges of the two that are wrong now may stay wrong. If the
+// of first (rows of one BVH self-join over boxes of half-size 3 r) whose key is in the swept
+// range; only they get risk tests (cached beside the row entry). Only [k_f, k_l + ε] is swept
+// for first and [k_f - ε, k_l] for later: every value the step can choose lies there, and the
+// caps are minima / maxima, so this gives the keys of the full range. Edges of the two that are wrong now may stay wrong. If the
 // caps leave no room (n_f - n_l < ε after rounding to float32, re-checked) the edge stays
 // wrong: counted unrepaired. Up to 3 sweeps over the wrong edges (a later repair can make room
 // for an earlier one). ε = 2^-20 of the coordinates' magnitude keeps edges strict in float32.
@@ -108,6 +110,14 @@
 // same, over the 9 pairs (s, -s): order -s negates keys and cone, which gives the same test.
 // The candidate search is (1 + 2F)^2 / 9 ~ 11x larger per pair on a surface, 9 pairs instead
 // of 4, 2 cones each: the outside repair costs about 10x the octant repair (measured).
+//
+// Speed (x17f). The risk tests go through split/pair-separability.ts, which gives `separable`'s
+// answers bit for bit for all cones and both directions of a pair from its boxes, interval
+// bounds of s·p and shared statistics of the corner differences, and runs the LP only where
+// those do not decide (about 5% of the questions on the teapot). The repair as it was before
+// is frozen in test/support/order-repair-reference.ts, and a test compares the keys bit for
+// bit. The report's `constraints` counts the edges pass 2 tested, so it depends on how lazily
+// it tests (fewer now); the keys do not.
 //
 // Reach data (orders.ts) is the suffix maximum along the final order, whatever the keys were,
 // so range limiting stays conservative; nothing downstream assumes the keys are s·centroid
@@ -163,7 +173,7 @@ export interface OrderRepairReport {
   readonly repaired: number;
   /** Of those, edges still wrong (their component stayed infeasible and kept its keys). */
   readonly unrepaired: number;
-  /** Constraint edges of the moved triangles (pass 2), all of which hold in the final order. */
+  /** Constraint edges tested in pass 2 (neighbours of moved triangles in the part of a sweep that can matter), all of which hold in the final order. */
   readonly constraints: number;
   /** Candidate pairs separable in neither direction (left to the key): key ties always, the others only with `countConflicts`. */
   readonly conflicts: number;
