@@ -83,5 +83,5 @@ export type { WorkerBuildOptions, WorkerLike, WorkerSceneOptions } from './worke
 export { OctosortWorker, OctosortWorkerError } from './worker/client';
 
 // Scene-scale octosort: one partition of a whole static scene (exact order across objects)
-export type { SceneBuildStage, SceneCell, SceneInputLimits, ScenePieceLayout, SceneSourceMesh, SceneTree, SceneTreeNodes, SceneTreeObject, SceneTreeOptions, SceneTreeReport, ScenePlanInput, SplitRule } from './core/scene-tree/index';
-export { buildSceneTree, checkSceneObjects, DEFAULT_BALANCE_WEIGHT, DEFAULT_LEAF_TRIANGLES, DEFAULT_MIN_SIDE, defaultLeafTriangles, planScene, SceneTreeInputError, sceneTreeBuildBytes, sceneTreeTransferables, ScenePlan, SCENE_CELL_ORDERS, sceneOrderIndices, scenePassOffset, scenePieceClipPlanes, scenePieceLayout, scenePieceOrderIndices } from './core/scene-tree/index';
+export type { SceneBuildStage, SceneCell, SceneInputLimits, ScenePartSplit, ScenePieceLayout, SceneSourceMesh, SceneTree, SceneTreeNodes, SceneTreeObject, SceneTreeOptions, SceneTreeReport, ScenePlanInput, SplitRule } from './core/scene-tree/index';
+export { buildSceneTree, checkSceneObjects, DEFAULT_BALANCE_WEIGHT, DEFAULT_LEAF_TRIANGLES, DEFAULT_MIN_SIDE, DEFAULT_PART_SPLIT, defaultLeafTriangles, PART_SPLIT_SETTINGS, planScene, SceneTreeInputError, sceneTreeBuildBytes, sceneTreeTransferables, ScenePlan, SCENE_CELL_ORDERS, sceneOrderIndices, scenePassOffset, scenePieceClipPlanes, scenePieceLayout, scenePieceOrderIndices } from './core/scene-tree/index';

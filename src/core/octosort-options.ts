@@ -85,6 +85,12 @@ export interface OctosortOptions {
   /** scope=scene: the preprocessing of the whole scene before partitioning (SceneTreeOptions.prepare). */
   scenePrepare: 'none' | 'long' | 'intersections' | 'all';
   /**
+   * scope=scene: rounds of the cross-part at-risk split (SceneTreeOptions.partSplit,
+   * core/split/parts-at-risk.ts: pieces of different objects that an octant's key can misorder
+   * are bisected); 0 turns it off; undefined: the build's default (DEFAULT_PART_SPLIT).
+   */
+  scenePartRounds: number | undefined;
+  /**
    * scope=scene: where the partition is built. 'thread' (default): on the page's thread, on the
    * first frame that shows the scene (that frame waits: the CLI, the benchmark and tests want
    * the tree in that frame). 'worker': in octosort/worker; until the tree arrives the method
@@ -137,6 +143,8 @@ export function octosortOptions(o: OptionValues = {}): OctosortOptions {
   if (!Number.isFinite(margin) || margin < 0) throw new Error(`octosort: option clipMarginPx=${o.clipMarginPx} is not a number >= 0`);
   const sceneBudget = o.sceneBudgetMB === undefined ? 4096 : Number(o.sceneBudgetMB);
   if (!(Number.isFinite(sceneBudget) && sceneBudget > 0)) throw new Error(`octosort: option sceneBudgetMB=${o.sceneBudgetMB} is not a number > 0`);
+  const partRounds = o.scenePartRounds === undefined ? undefined : Number(o.scenePartRounds);
+  if (partRounds !== undefined && !(Number.isInteger(partRounds) && partRounds >= 0 && partRounds <= 16)) throw new Error(`octosort: option scenePartRounds=${o.scenePartRounds} is not an integer in 0..16`);
   const leaf = o.leafTriangles === undefined ? undefined : Number(o.leafTriangles);
   if (leaf !== undefined && !(Number.isInteger(leaf) && leaf >= 1)) throw new Error(`octosort: option leafTriangles=${o.leafTriangles} is not an integer >= 1`);
   return {
@@ -156,6 +164,7 @@ export function octosortOptions(o: OptionValues = {}): OctosortOptions {
     scope: pick('scope', ['object', 'scene'] as const, 'object'),
     leafTriangles: leaf,
     scenePrepare: pick('scenePrepare', ['none', 'long', 'intersections', 'all'] as const, 'intersections'),
+    scenePartRounds: partRounds,
     sceneBuild: pick('sceneBuild', ['thread', 'worker'] as const, 'thread'),
     sceneBudgetMB: sceneBudget,
     orders: pick('orders', ['key', 'repaired'] as const, 'key'),

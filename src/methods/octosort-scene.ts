@@ -1,7 +1,7 @@
 import { emptyCounters, type FrameCounters } from '../core/counters';
 import { ObjectView } from '../core/object-view';
 import type { OctosortOptions } from '../core/octosort-options';
-import { buildSceneTree, type SceneBuildStage, type SceneTree } from '../core/scene-tree/build';
+import { buildSceneTree, PART_SPLIT_SETTINGS, type SceneBuildStage, type SceneTree } from '../core/scene-tree/build';
 import { checkSceneObjects } from '../core/scene-tree/check-input';
 import type { SceneTreeObject } from '../core/scene-tree/world-geometry';
 import { workerSceneBuilder, type SceneTreeBuilder } from '../worker/scene-builder';
@@ -175,7 +175,11 @@ export class SceneOctosortMethod implements TransparencyMethod {
     this.forgetScene();
     const set = new SceneSet(objects);
     const input: SceneTreeObject[] = set.meshes.map((m, k) => ({ mesh: m.model.mesh, modelMatrix: set.matrix(k) }));
-    const treeOptions = { leafTriangles: this.options.leafTriangles, prepare: this.options.scenePrepare, orders: this.options.orders };
+    const rounds = this.options.scenePartRounds;
+    const treeOptions = {
+      leafTriangles: this.options.leafTriangles, prepare: this.options.scenePrepare, orders: this.options.orders,
+      ...(rounds === undefined ? {} : { partSplit: rounds === 0 ? null : { ...PART_SPLIT_SETTINGS, maxRounds: rounds } }),
+    };
     const limits = { maxObjects: MAX_SCENE_OBJECTS, memoryBudget: this.options.sceneBudgetMB * 1e6 };
     const triangles = input.reduce((n, o) => n + o.mesh.indices.length / 3, 0);
     if (this.options.sceneBuild === 'thread') {

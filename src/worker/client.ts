@@ -125,6 +125,8 @@ export class OctosortWorker {
       ...(options.leafTriangles !== undefined ? { leafTriangles: options.leafTriangles } : {}),
       ...(options.rule !== undefined ? { rule: options.rule } : {}),
       ...(options.prepare !== undefined ? { prepare: options.prepare } : {}),
+      ...(options.partSplit !== undefined ? { partSplit: options.partSplit } : {}),
+      ...(options.orders !== undefined ? { orders: options.orders } : {}),
       ...(options.maxDepth !== undefined ? { maxDepth: options.maxDepth } : {}),
       ...(options.maxObjects !== undefined ? { maxObjects: options.maxObjects } : {}),
       ...(options.memoryBudget !== undefined ? { memoryBudget: options.memoryBudget } : {}),

@@ -5,6 +5,8 @@ import { addMeshOrdersBuffers } from '../core/mesh-orders';
 import type { PreparedOrders } from '../core/prepare-orders';
 import type { SplitMode } from '../core/split/index';
 import type { SceneBuildStage, SceneTree, SplitRule } from '../core/scene-tree/build';
+import type { ScenePartSplit } from '../core/scene-tree/world-geometry';
+import type { OctantOrderKeys } from '../core/order-repair';
 
 export interface BuildRequest {
   readonly type: 'octosort:build';
@@ -27,6 +29,9 @@ export interface SceneBuildRequest {
   readonly leafTriangles?: number;
   readonly rule?: SplitRule;
   readonly prepare?: SplitMode;
+  /** Absent: the build's default; null: off (SceneTreeOptions.partSplit). */
+  readonly partSplit?: ScenePartSplit | null;
+  readonly orders?: OctantOrderKeys;
   readonly maxDepth?: number;
   readonly maxObjects?: number;
   readonly memoryBudget?: number;

@@ -64,6 +64,8 @@ function serveScene(request: SceneBuildRequest, post: (reply: WorkerReply, trans
       ...(request.leafTriangles !== undefined ? { leafTriangles: request.leafTriangles } : {}),
       ...(request.rule !== undefined ? { rule: request.rule } : {}),
       ...(request.prepare !== undefined ? { prepare: request.prepare } : {}),
+      ...(request.partSplit !== undefined ? { partSplit: request.partSplit } : {}),
+      ...(request.orders !== undefined ? { orders: request.orders } : {}),
       ...(request.maxDepth !== undefined ? { maxDepth: request.maxDepth } : {}),
       onProgress: (stage, fraction) => {
         const now = Date.now();

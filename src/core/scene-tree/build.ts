@@ -5,7 +5,7 @@ import { buildFixedOrders, buildOutsideOrders, OCTANTS, OUTSIDE_ORDER_COUNT, out
 import { conformCuts, cutByPlane, CutRoots, triangleSide, type CutGeometry } from '../split/plane-cut';
 import type { SplitMode } from '../split/index';
 import type { Vec3 } from '../vec';
-import { ATTRIBUTES, MODEL_NORMAL, MODEL_POSITION, worldGeometry, type SceneSourceMesh, type SceneTreeObject, type WorldGeometryReport } from './world-geometry';
+import { ATTRIBUTES, MODEL_NORMAL, MODEL_POSITION, worldGeometry, type ScenePartSplit, type SceneSourceMesh, type SceneTreeObject, type WorldGeometryReport } from './world-geometry';
 
 /**
  * Scene-scale octosort, the build (done once per static scene): a kd-tree over all objects in
@@ -57,12 +57,36 @@ export interface SceneTreeOptions {
    * splits long triangles and close layers; 'none' leaves the triangles as they are.
    */
   readonly prepare?: SplitMode;
+  /**
+   * The cross-part at-risk split after the preprocessing (split/parts-at-risk.ts): pieces of
+   * different objects that some octant's key can misorder are bisected, the larger first, for
+   * at most maxRounds rounds and down to minEdgeOfMedian x the scene's median edge. Needs a
+   * preprocessing other than 'none'. Default DEFAULT_PART_SPLIT; null turns it off.
+   */
+  readonly partSplit?: ScenePartSplit | null;
   /** Depth bound (default 24). */
   readonly maxDepth?: number;
   /** Called as the build goes: each stage with 0 first and 1 last (octosort/worker posts it to the page). */
   readonly onProgress?: (stage: SceneBuildStage, fraction: number) => void;
   /** The cells' octant and outside orders: 'key' (default) or 'repaired' (core/order-repair.ts). */
   readonly orders?: OctantOrderKeys;
+}
+
+/**
+ * The cross-part split's settings other than its rounds (docs/notes/issue-15.md, "The
+ * cross-part at-risk split"): no triangle split below a quarter of the median edge, a partner
+ * at least 0.7 x as long split with the larger triangle, touching pairs included.
+ */
+export const PART_SPLIT_SETTINGS: ScenePartSplit = { maxRounds: 2, minEdgeOfMedian: 0.25, refineBoth: 0.7, skipTouching: false };
+
+/** The cross-part split by default (null: off). */
+export const DEFAULT_PART_SPLIT: ScenePartSplit | null = null;
+
+function checkPartSplit(p: ScenePartSplit | null): ScenePartSplit | null {
+  if (p === null) return null;
+  if (!(Number.isInteger(p.maxRounds) && p.maxRounds >= 0 && p.maxRounds <= 16)) throw new RangeError(`scene tree: partSplit.maxRounds=${p.maxRounds} must be an integer in 0..16`);
+  if (!(p.minEdgeOfMedian >= 0 && Number.isFinite(p.minEdgeOfMedian))) throw new RangeError(`scene tree: partSplit.minEdgeOfMedian=${p.minEdgeOfMedian} must be a number >= 0`);
+  return p;
 }
 
 /** The stages of a scene build: the whole-scene preprocessing, the plane cuts, the cells' orders. */
@@ -173,7 +197,7 @@ export function buildSceneTree(objects: readonly SceneTreeObject[], options: Sce
   if (!(Number.isInteger(maxDepth) && maxDepth >= 0 && maxDepth <= 48)) throw new RangeError(`scene tree: maxDepth=${maxDepth} must be an integer in 0..48`);
   const progress = options.onProgress ?? (() => {});
   progress('intersections', 0);
-  const { geometry: g, original, report: worldReport } = worldGeometry(objects, options.prepare ?? 'intersections');
+  const { geometry: g, original, report: worldReport } = worldGeometry(objects, options.prepare ?? 'intersections', checkPartSplit(options.partSplit === undefined ? DEFAULT_PART_SPLIT : options.partSplit));
   progress('intersections', 1);
   progress('partition', 0);
 

@@ -3,6 +3,8 @@ import { weldByPosition } from '../split/bvh';
 import { computeBounds } from '../mesh';
 import { prepareMesh, type SplitMode } from '../split/index';
 import { CutGeometry } from '../split/plane-cut';
+import { splitPartsAtRisk, type PartSplitOptions } from '../split/parts-at-risk';
+import { medianEdgeLength } from '../split/long-edges';
 
 /** One static object of a scene as the partition takes it: model-space geometry and its placement. */
 export interface SceneTreeObject {
@@ -35,10 +37,22 @@ export interface SceneSourceMesh {
   readonly indices: Uint32Array;
 }
 
+/**
+ * The cross-part at-risk split of the whole scene (split/parts-at-risk.ts), after the
+ * preprocessing: at most maxRounds rounds, no triangle split below minEdgeOfMedian x the
+ * scene's median edge.
+ */
+export interface ScenePartSplit extends Omit<PartSplitOptions, 'minEdge'> {
+  readonly minEdgeOfMedian: number;
+}
+
 export interface WorldGeometryReport {
   readonly sourceTriangles: number;
   /** Triangle pairs of different objects (or one) cut along their intersection. */
   readonly intersectingPairs: number;
+  /** Triangles (after the preprocessing) bisected by the cross-part at-risk split, and its rounds (split/parts-at-risk.ts). */
+  readonly partsSplit: number;
+  readonly partRounds: number;
   readonly afterIntersections: number;
 }
 
@@ -50,7 +64,7 @@ export interface WorldGeometryReport {
  * intersections, so no two triangles of one cell cross and the cell's fixed orders can order
  * them.
  */
-export function worldGeometry(objects: readonly SceneTreeObject[], prepare: SplitMode): { geometry: CutGeometry; original: SceneSourceMesh; report: WorldGeometryReport } {
+export function worldGeometry(objects: readonly SceneTreeObject[], prepare: SplitMode, parts: ScenePartSplit | null = null): { geometry: CutGeometry; original: SceneSourceMesh; report: WorldGeometryReport } {
   if (objects.length === 0) throw new Error('scene tree: the scene has no objects');
   let vertices = 0, triangles = 0;
   for (const o of objects) {
@@ -87,7 +101,7 @@ export function worldGeometry(objects: readonly SceneTreeObject[], prepare: Spli
   });
 
   const original = sourceMesh(world, attributes, tags, indices);
-  let intersectingPairs = 0;
+  let intersectingPairs = 0, partsSplit = 0, partRounds = 0;
   let source: Uint32Array | undefined, reference: Float64Array | undefined;
   if (prepare !== 'none') {
     const normals = new Float32Array(vertices * 3);
@@ -99,15 +113,25 @@ export function worldGeometry(objects: readonly SceneTreeObject[], prepare: Spli
     // the segments, for an image gain on some inside views only (docs/notes/issue-15.md).
     const r = prepareMesh({ positions: world, normals, indices, bounds: computeBounds(world) }, { mode: prepare, cutAlong: 'segment' });
     intersectingPairs = r.report.intersectingPairs;
-    if (r.mesh.indices !== indices) {
-      source = r.source;
-      reference = r.reference;
-      ({ world, attributes, tags, indices } = adoptIntersectionSplit(objects, vertices, tags, attributes, indices,
-        { positions: r.mesh.positions, normals: r.mesh.normals, indices: r.mesh.indices, source: r.source }));
+    let split = { positions: r.mesh.positions, normals: r.mesh.normals, indices: r.mesh.indices, source: r.source, reference: r.reference };
+    if (parts && parts.maxRounds > 0) {
+      // Per piece its object (the tag of its source's first corner), then the pieces of
+      // different objects that the fixed orders can misorder bisected (split/parts-at-risk.ts).
+      const objectOf = split.source.map((t) => tags[indices[t * 3]]);
+      const minEdge = parts.minEdgeOfMedian * medianEdgeLength(world, indices);
+      const q = splitPartsAtRisk(split.positions, split.normals, split.indices, objectOf, { ...parts, minEdge }, split.reference);
+      partsSplit = q.split;
+      partRounds = q.rounds;
+      if (q.indices !== split.indices) split = { positions: q.positions, normals: q.normals, indices: q.indices, source: q.origin.map((t) => split.source[t]), reference: q.ref! };
+    }
+    if (split.indices !== indices) {
+      source = split.source;
+      reference = split.reference;
+      ({ world, attributes, tags, indices } = adoptIntersectionSplit(objects, vertices, tags, attributes, indices, split));
     }
   }
   const geometry = new CutGeometry(ATTRIBUTES, world, attributes, tags, weldByPosition(world), indices, source, reference, triangles);
-  return { geometry, original, report: { sourceTriangles: triangles, intersectingPairs, afterIntersections: indices.length / 3 } };
+  return { geometry, original, report: { sourceTriangles: triangles, intersectingPairs, partsSplit, partRounds, afterIntersections: indices.length / 3 } };
 }
 
 function sourceMesh(world: Float32Array, attributes: Float32Array, tags: Uint32Array, indices: Uint32Array): SceneSourceMesh {

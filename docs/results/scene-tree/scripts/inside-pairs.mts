@@ -11,12 +11,19 @@ import { buildSceneTree, planScene } from '../../../../src/core/scene-tree/index
 import { cameraForView, insideViews } from '../../../../src/core/view';
 import { mul4 } from '../../../../src/core/reference/render';
 import { sceneDrawRanks, type DrawRankReport } from '../../../../test/support/scene-draw-ranks';
+import type { SplitMode } from '../../../../src/core/split/index';
+import { partSplitFromEnv } from './part-split-env';
 
 const [sizeArg = '256', viewsArg = '8', seedArg = '11', outsideArg = 'on'] = process.argv.slice(2);
 const size = Number(sizeArg);
 const scene = assemblyScene({ sponge: generateBuiltin('sponge'), sphere: generateBuiltin('sphere'), teapot: generateBuiltin('teapot'), bunny: generateBuiltin('bunny') });
 // ORDERS=repaired builds the cells' octant orders with order repair (core/order-repair.ts).
-const tree = buildSceneTree(scene.objects.map((o) => ({ mesh: o.model.mesh, modelMatrix: o.modelMatrix })), { orders: process.env.ORDERS === 'repaired' ? 'repaired' : 'key' });
+// PREPARE=all|long|none: the whole-scene preprocessing (SceneTreeOptions.prepare; default intersections).
+// PARTS=rounds[,minEdgeOfMedian] or PARTS=off: the cross-part at-risk split (SceneTreeOptions.partSplit).
+const tree = buildSceneTree(scene.objects.map((o) => ({ mesh: o.model.mesh, modelMatrix: o.modelMatrix })), {
+  orders: process.env.ORDERS === 'repaired' ? 'repaired' : 'key', ...(process.env.PREPARE ? { prepare: process.env.PREPARE as SplitMode } : {}), ...partSplitFromEnv(),
+});
+console.log(`tree: ${tree.report.sourceTriangles} -> ${tree.report.afterIntersections} after preprocessing (${tree.report.partsSplit} split across parts in ${tree.report.partRounds} rounds) -> ${tree.triangleCount} after cuts, ${tree.cells.length} cells, ${(tree.report.ms / 1000).toFixed(1)} s`);
 const objectOf = (t: number): number => tree.objectIds[tree.indices[t * 3]];
 let allBad = 0, allCovered = 0;
 

@@ -1,7 +1,7 @@
 // Work of octosort:scope=scene from the pure plan (deterministic, what the method submits):
 // mean triangles submitted over the Test path (24 views) and 50 inside views, over the scene's
 // unsplit triangles, beside scope=object's plan; and the partition's growth and index bytes.
-// Run: [RULE=sweep|fewest-cuts|median] [BALANCE=w] [MINSIDE=f] npx tsx docs/results/scene-tree/scripts/work.mts SCENE [leaf...]
+// Run: [PARTS=... (part-split-env.ts)] [RULE=sweep|fewest-cuts|median] [BALANCE=w] [MINSIDE=f] npx tsx docs/results/scene-tree/scripts/work.mts SCENE [leaf...]
 //   SCENE: default | assembly | assembly-1m; leaf 'auto': the build's default for the scene's size
 import { mat4 } from 'gl-matrix';
 import { generateBuiltin } from '../../../../src/core/scenes/builtins';
@@ -16,6 +16,7 @@ import { cameraForView, insideViews, testPathViews } from '../../../../src/core/
 import { indexBytesFor } from '../../../../src/core/mesh';
 import { loadSuzanne } from '../../../../src/io/suzanne';
 import type { Scene } from '../../../../src/core/scene';
+import { partSplitFromEnv } from './part-split-env';
 
 const [name = 'assembly', ...leafArgs] = process.argv.slice(2);
 const leaves = leafArgs.length ? leafArgs.map((a) => (a === 'auto' ? undefined : Number(a))) : [undefined];
@@ -53,7 +54,7 @@ const objectBytes = scene.objects.reduce((n, o) => {
 }, 0);
 
 for (const leaf of leaves) {
-  const tree = buildSceneTree(scene.objects.map((o) => ({ mesh: o.model.mesh, modelMatrix: o.modelMatrix })), { leafTriangles: leaf, rule, balanceWeight, minSide });
+  const tree = buildSceneTree(scene.objects.map((o) => ({ mesh: o.model.mesh, modelMatrix: o.modelMatrix })), { leafTriangles: leaf, rule, balanceWeight, minSide, ...partSplitFromEnv() });
   const mean: Record<string, number> = {};
   const clipped: Record<string, number> = {};
   for (const [kind, list] of Object.entries(views)) {
@@ -83,7 +84,7 @@ for (const leaf of leaves) {
   const pieceBytes = 88 * layout.vertexCount + (OCTANTS + OUTSIDE_ORDER_COUNT) * 3 * tree.triangleCount * (layout.vertexCount <= 65536 ? 2 : 4);
   const sceneBytes = (OCTANTS + OUTSIDE_ORDER_COUNT) * 3 * tree.triangleCount * indexBytesFor(tree.vertexCount);
   console.log(JSON.stringify({
-    scene: name, leaf: leaf ?? 'auto', rule: rule ?? 'default', balanceWeight, minSide, sourceTriangles: source, afterIntersections: tree.report.afterIntersections, cutTriangles: tree.triangleCount,
+    scene: name, leaf: leaf ?? 'auto', rule: rule ?? 'default', balanceWeight, minSide, sourceTriangles: source, afterIntersections: tree.report.afterIntersections, partsSplit: tree.report.partsSplit, partRounds: tree.report.partRounds, cutTriangles: tree.triangleCount,
     growth: +(tree.triangleCount / source).toFixed(3), cells: tree.cells.length, buildMs: Math.round(tree.report.ms),
     submittedTest: +mean.test.toFixed(3), submittedInside: +mean.inside.toFixed(3), clippedCellsTest: clipped.test, clippedCellsInside: clipped.inside,
     objectSubmittedTest: +objectMean.test.toFixed(3), objectSubmittedInside: +objectMean.inside.toFixed(3),
