@@ -91,6 +91,13 @@ export interface OctosortOptions {
    */
   scenePartRounds: number | undefined;
   /**
+   * scope=scene, with scenePartRounds: the smallest triangle the cross-part split bisects, as a
+   * multiple of the scene's median edge (ScenePartSplit.minEdgeOfMedian; default
+   * PART_SPLIT_SETTINGS', 1). Smaller splits more: 0.25 with 2 rounds measured 0.100% of the
+   * assembly's inside pixels misordered (CPU) for +44% triangles (docs/notes/issue-15.md).
+   */
+  scenePartMinEdge: number | undefined;
+  /**
    * scope=scene: where the partition is built. 'thread' (default): on the page's thread, on the
    * first frame that shows the scene (that frame waits: the CLI, the benchmark and tests want
    * the tree in that frame). 'worker': in octosort/worker; until the tree arrives the method
@@ -145,6 +152,8 @@ export function octosortOptions(o: OptionValues = {}): OctosortOptions {
   if (!(Number.isFinite(sceneBudget) && sceneBudget > 0)) throw new Error(`octosort: option sceneBudgetMB=${o.sceneBudgetMB} is not a number > 0`);
   const partRounds = o.scenePartRounds === undefined ? undefined : Number(o.scenePartRounds);
   if (partRounds !== undefined && !(Number.isInteger(partRounds) && partRounds >= 0 && partRounds <= 16)) throw new Error(`octosort: option scenePartRounds=${o.scenePartRounds} is not an integer in 0..16`);
+  const partMinEdge = o.scenePartMinEdge === undefined ? undefined : Number(o.scenePartMinEdge);
+  if (partMinEdge !== undefined && !(Number.isFinite(partMinEdge) && partMinEdge >= 0)) throw new Error(`octosort: option scenePartMinEdge=${o.scenePartMinEdge} is not a number >= 0`);
   const leaf = o.leafTriangles === undefined ? undefined : Number(o.leafTriangles);
   if (leaf !== undefined && !(Number.isInteger(leaf) && leaf >= 1)) throw new Error(`octosort: option leafTriangles=${o.leafTriangles} is not an integer >= 1`);
   return {
@@ -165,6 +174,7 @@ export function octosortOptions(o: OptionValues = {}): OctosortOptions {
     leafTriangles: leaf,
     scenePrepare: pick('scenePrepare', ['none', 'long', 'intersections', 'all'] as const, 'intersections'),
     scenePartRounds: partRounds,
+    scenePartMinEdge: partMinEdge,
     sceneBuild: pick('sceneBuild', ['thread', 'worker'] as const, 'thread'),
     sceneBudgetMB: sceneBudget,
     orders: pick('orders', ['key', 'repaired'] as const, 'key'),

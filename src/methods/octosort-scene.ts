@@ -178,7 +178,7 @@ export class SceneOctosortMethod implements TransparencyMethod {
     const rounds = this.options.scenePartRounds;
     const treeOptions = {
       leafTriangles: this.options.leafTriangles, prepare: this.options.scenePrepare, orders: this.options.orders,
-      ...(rounds === undefined ? {} : { partSplit: rounds === 0 ? null : { ...PART_SPLIT_SETTINGS, maxRounds: rounds } }),
+      ...(rounds === undefined ? {} : { partSplit: rounds === 0 ? null : { ...PART_SPLIT_SETTINGS, maxRounds: rounds, minEdgeOfMedian: this.options.scenePartMinEdge ?? PART_SPLIT_SETTINGS.minEdgeOfMedian } }),
     };
     const limits = { maxObjects: MAX_SCENE_OBJECTS, memoryBudget: this.options.sceneBudgetMB * 1e6 };
     const triangles = input.reduce((n, o) => n + o.mesh.indices.length / 3, 0);

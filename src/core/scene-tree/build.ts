@@ -73,13 +73,19 @@ export interface SceneTreeOptions {
 }
 
 /**
- * The cross-part split's settings other than its rounds (docs/notes/issue-15.md, "The
- * cross-part at-risk split"): no triangle split below a quarter of the median edge, a partner
- * at least 0.7 x as long split with the larger triangle, touching pairs included.
+ * The cross-part split's settings (docs/notes/issue-15.md, "The cross-part at-risk split"):
+ * only triangles longer than the scene's median edge are split (the larger of each pair only),
+ * touching pairs included, 3 rounds at most. Measured on the assembly's inside views (CPU
+ * ranks, 256x256): misordered pixels 0.309% -> 0.163% for +1.6% triangles; a quarter of the
+ * median with 2 rounds gets 0.100% for +44%.
  */
-export const PART_SPLIT_SETTINGS: ScenePartSplit = { maxRounds: 2, minEdgeOfMedian: 0.25, refineBoth: 0.7, skipTouching: false };
+export const PART_SPLIT_SETTINGS: ScenePartSplit = { maxRounds: 3, minEdgeOfMedian: 1, refineBoth: 2, skipTouching: false };
 
-/** The cross-part split by default (null: off). */
+/**
+ * The cross-part split by default: off. On the default scene it adds +1.9% triangles (Test
+ * path 1.088x -> 1.109x, over the issue's 1.10x) where nothing was misordered inside; on the
+ * assembly it halves the inside error but does not reach 0.1% (docs/notes/issue-15.md).
+ */
 export const DEFAULT_PART_SPLIT: ScenePartSplit | null = null;
 
 function checkPartSplit(p: ScenePartSplit | null): ScenePartSplit | null {

@@ -115,9 +115,10 @@ export function worldGeometry(objects: readonly SceneTreeObject[], prepare: Spli
     intersectingPairs = r.report.intersectingPairs;
     let split = { positions: r.mesh.positions, normals: r.mesh.normals, indices: r.mesh.indices, source: r.source, reference: r.reference };
     if (parts && parts.maxRounds > 0) {
-      // Per piece its object (the tag of its source's first corner), then the pieces of
-      // different objects that the fixed orders can misorder bisected (split/parts-at-risk.ts).
-      const objectOf = split.source.map((t) => tags[indices[t * 3]]);
+      // Per piece its part (the connected surface of its source, split/parts-at-risk.ts), then
+      // the pieces of different parts that the fixed orders can misorder bisected.
+      const surface = surfacesOf(world, indices);
+      const objectOf = split.source.map((t) => surface[t]);
       const minEdge = parts.minEdgeOfMedian * medianEdgeLength(world, indices);
       const q = splitPartsAtRisk(split.positions, split.normals, split.indices, objectOf, { ...parts, minEdge }, split.reference);
       partsSplit = q.split;
@@ -132,6 +133,31 @@ export function worldGeometry(objects: readonly SceneTreeObject[], prepare: Spli
   }
   const geometry = new CutGeometry(ATTRIBUTES, world, attributes, tags, weldByPosition(world), indices, source, reference, triangles);
   return { geometry, original, report: { sourceTriangles: triangles, intersectingPairs, partsSplit, partRounds, afterIntersections: indices.length / 3 } };
+}
+
+/**
+ * Per triangle its connected surface: the component of the triangles sharing a corner
+ * position, in the scene before any cut. A part of the cross-part split: two objects, and
+ * also two separate surfaces of one object (the teapot's spout and body, which cross without
+ * sharing a vertex), are what lies close without being one smooth surface.
+ */
+function surfacesOf(world: Float32Array, indices: Uint32Array): Uint32Array {
+  const canon = weldByPosition(world);
+  const parent = new Int32Array(canon.length).map((_, i) => i);
+  const find = (x: number): number => {
+    while (parent[x] !== x) { parent[x] = parent[parent[x]]; x = parent[x]; }
+    return x;
+  };
+  for (let t = 0; t < indices.length / 3; t++) {
+    const a = find(canon[indices[t * 3]]);
+    for (let k = 1; k < 3; k++) {
+      const b = find(canon[indices[t * 3 + k]]);
+      if (a !== b) parent[b] = a;
+    }
+  }
+  const out = new Uint32Array(indices.length / 3);
+  for (let t = 0; t < out.length; t++) out[t] = find(canon[indices[t * 3]]);
+  return out;
 }
 
 function sourceMesh(world: Float32Array, attributes: Float32Array, tags: Uint32Array, indices: Uint32Array): SceneSourceMesh {

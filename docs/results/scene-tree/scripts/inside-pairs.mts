@@ -8,7 +8,7 @@
 import { generateBuiltin } from '../../../../src/core/scenes/builtins';
 import { assemblyScene } from '../../../../src/core/scenes/assembly-scene';
 import { buildSceneTree, planScene } from '../../../../src/core/scene-tree/index';
-import { cameraForView, insideViews } from '../../../../src/core/view';
+import { cameraForView, insideViews, testPathViews } from '../../../../src/core/view';
 import { mul4 } from '../../../../src/core/reference/render';
 import { sceneDrawRanks, type DrawRankReport } from '../../../../test/support/scene-draw-ranks';
 import type { SplitMode } from '../../../../src/core/split/index';
@@ -27,7 +27,9 @@ console.log(`tree: ${tree.report.sourceTriangles} -> ${tree.report.afterIntersec
 const objectOf = (t: number): number => tree.objectIds[tree.indices[t * 3]];
 let allBad = 0, allCovered = 0;
 
-for (const [vi, view] of insideViews(scene, Number(viewsArg), Number(seedArg)).entries()) {
+// VIEWS=test: the Test path's views (testPathViews(views)) instead of inside views.
+const viewList = process.env.VIEWS === 'test' ? testPathViews(Number(viewsArg)) : insideViews(scene, Number(viewsArg), Number(seedArg));
+for (const [vi, view] of viewList.entries()) {
   if (process.env.VIEW && Number(process.env.VIEW) !== vi) continue;
   const cam = cameraForView(view, scene.radius, 1);
   const vp = mul4(cam.projection, cam.view);
