@@ -93,8 +93,8 @@ export interface OctosortOptions {
   /**
    * scope=scene, with scenePartRounds: the smallest triangle the cross-part split bisects, as a
    * multiple of the scene's median edge (ScenePartSplit.minEdgeOfMedian; default
-   * PART_SPLIT_SETTINGS', 1). Smaller splits more: 0.25 with 2 rounds measured 0.100% of the
-   * assembly's inside pixels misordered (CPU) for +44% triangles (docs/notes/issue-15.md).
+   * PART_SPLIT_SETTINGS', 0.25). Larger splits less: 1 with 3 rounds costs +0.9% triangles on
+   * the assembly for half its inside error at alpha 0.5 (docs/notes/issue-15.md).
    */
   scenePartMinEdge: number | undefined;
   /**

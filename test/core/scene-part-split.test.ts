@@ -2,9 +2,10 @@
 // inside the assembly, the pairs left misordered are two triangles of different parts in one
 // pass of one cell (a small bunny triangle behind a larger housing triangle whose centroid is
 // farther in the octant's key). Bisecting the larger triangle of the pairs of different parts
-// that an octant's key can misorder (PART_SPLIT_SETTINGS, opt-in) removes most of that
-// view's error for a few percent more triangles; it does not reach the issue's 0.1% there
-// (docs/notes/issue-15.md: that takes smaller pieces, at +44% triangles).
+// that an octant's key can misorder removes most of that view's error. Here with a cheap
+// setting (only triangles over the median edge: +0.9% triangles, a few seconds); the preset
+// PART_SPLIT_SETTINGS splits down to a quarter of it (+37% triangles, the issue's image target
+// on the GPU, docs/notes/issue-15.md) and takes several times longer to build.
 import { mat4 } from 'gl-matrix';
 import { describe, expect, it } from 'vitest';
 import { cameraForView, insideViews } from '../../src/core/view';
@@ -17,6 +18,8 @@ import { sceneDrawRanks } from '../support/scene-draw-ranks';
 import { octosortOptions } from '../../src/core/octosort-options';
 
 const SIZE = 128;
+/** Three rounds, only triangles longer than the scene's median edge, the larger of a pair only. */
+const CHEAP = { ...PART_SPLIT_SETTINGS, maxRounds: 3, minEdgeOfMedian: 1 };
 
 describe('scope=scene: the cross-part at-risk split', () => {
   const scene = assemblyScene({ sponge: generateBuiltin('sponge'), sphere: generateBuiltin('sphere'), teapot: generateBuiltin('teapot'), bunny: generateBuiltin('bunny') });
@@ -35,7 +38,7 @@ describe('scope=scene: the cross-part at-risk split', () => {
   // About 12 s of CPU (two builds of the assembly, two rank images); the timeout is for a loaded machine.
   it('cuts the misordered pixels of the worst inside view by over 3x, for under 5% more triangles; off, they stay over 1%', { timeout: 300_000 }, () => {
     const before = buildSceneTree(parts);
-    const after = buildSceneTree(parts, { partSplit: PART_SPLIT_SETTINGS });
+    const after = buildSceneTree(parts, { partSplit: CHEAP });
     // Off by default (DEFAULT_PART_SPLIT).
     expect(before.report.partsSplit).toBe(0);
     expect(after.report.partsSplit).toBeGreaterThan(0);

@@ -74,12 +74,13 @@ export interface SceneTreeOptions {
 
 /**
  * The cross-part split's settings (docs/notes/issue-15.md, "The cross-part at-risk split"):
- * only triangles longer than the scene's median edge are split (the larger of each pair only),
- * touching pairs included, 3 rounds at most. Measured on the assembly's inside views (CPU
- * ranks, 256x256): misordered pixels 0.309% -> 0.163% for +1.6% triangles; a quarter of the
- * median with 2 rounds gets 0.100% for +44%.
+ * 2 rounds, no triangle split below a quarter of the scene's median edge, the larger
+ * triangle of a pair only, touching pairs included. Measured on the
+ * assembly (SwiftShader, 256x256, against peel): inside views 0.271% -> 0.072% of covered
+ * pixels over 1/255 at alpha 0.5, 0.072% -> 0.022% at alpha 1, the Test path 0.062% -> 0.030%
+ * and 0.016% -> 0.009%, for 1.75x triangles instead of 1.28x. (refineBoth > 1: never both.)
  */
-export const PART_SPLIT_SETTINGS: ScenePartSplit = { maxRounds: 3, minEdgeOfMedian: 1, refineBoth: 2, skipTouching: false };
+export const PART_SPLIT_SETTINGS: ScenePartSplit = { maxRounds: 2, minEdgeOfMedian: 0.25, refineBoth: 2, skipTouching: false };
 
 /**
  * The cross-part split by default: off. On the default scene it adds +1.9% triangles (Test

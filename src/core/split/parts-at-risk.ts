@@ -35,6 +35,12 @@ export interface PartSplitOptions {
   readonly minEdge: number;
   /** A partner at least this fraction of the larger triangle's longest edge is split with it (default REFINE_BOTH; > 1: never). */
   readonly refineBoth?: number;
+  /**
+   * Split a pair only when its larger triangle is at least this many times as long as the
+   * smaller (default 0: every pair at risk): brings coarse triangles down to the size of the
+   * finer part beside them, and leaves pairs of like size to the rounds that follow.
+   */
+  readonly minRatio?: number;
   /** Leave pairs that touch (a shared corner, or distance 0: they cross or meet at an intersection curve). Default false. */
   readonly skipTouching?: boolean;
 }
@@ -50,7 +56,10 @@ export interface PartSplitResult {
   /** Input triangles subdivided. */
   readonly split: number;
   readonly rounds: number;
-  /** Cross-part pairs at risk found in the first round (before any split). */
+  /**
+   * Cross-part pairs at risk that the first round decided on (before any split; a pair whose
+   * triangles were already flagged by another is not tested, so a lower bound of all at risk).
+   */
   readonly pairsAtRisk: number;
   /** Triangles still flagged when the round bound stopped the split. */
   readonly remaining: number;
@@ -91,7 +100,7 @@ function sharedCorners(canon: Uint32Array, ix: Uint32Array, t: number, u: number
  * can misorder (OrderRisk.pairAtRisk), the larger one, and the smaller when nearly as large,
  * unless at most minEdge long. Edge neighbours are skipped (no split separates them).
  */
-export function flagPartsAtRisk(p: Float32Array, ix: Uint32Array, part: Uint32Array, minEdge: number, both = REFINE_BOTH, skipTouching = false): { flags: Uint8Array; flagged: number; pairs: number } {
+export function flagPartsAtRisk(p: Float32Array, ix: Uint32Array, part: Uint32Array, minEdge: number, both = REFINE_BOTH, skipTouching = false, minRatio = 0): { flags: Uint8Array; flagged: number; pairs: number } {
   const n = ix.length / 3;
   const flags = new Uint8Array(n);
   const L = longestEdges(p, ix);
@@ -109,7 +118,7 @@ export function flagPartsAtRisk(p: Float32Array, ix: Uint32Array, part: Uint32Ar
       boxes[t * 6 + 3 + k] = Math.fround(boxes[t * 6 + 3 + k] + r) + Math.abs(boxes[t * 6 + 3 + k]) * 1e-7;
     }
   }
-  // Only a part with another part within reach can have a pair: skip the query elsewhere.
+  // Only flat triangles: they draw no fragment, so no order can be wrong.
   if (ids.length === 0) return { flags, flagged: 0, pairs: 0 };
   const bvh = buildBvh(boxes, Uint32Array.from(ids));
   let found = new Uint32Array(256);
@@ -130,6 +139,7 @@ export function flagPartsAtRisk(p: Float32Array, ix: Uint32Array, part: Uint32Ar
       if (u <= t || part[u] === part[t]) continue;
       // Both already flagged, or neither can be split: nothing to decide.
       const big = L[t] >= L[u] ? t : u, small = big === t ? u : t;
+      if (L[big] < minRatio * L[small]) continue;
       if ((flags[big] || L[big] <= minEdge) && (flags[small] || L[small] < both * L[big] || L[small] <= minEdge)) continue;
       const shared = sharedCorners(canon, ix, t, u);
       if (shared >= 2 || (skipTouching && shared > 0) || !risk.pairAtRisk(t, u)) continue;
@@ -160,7 +170,7 @@ export function splitPartsAtRisk(positions: Float32Array, normals: Float32Array,
   let rounds = 0, remaining = 0, pairsAtRisk = 0;
   let parts = part;
   for (;;) {
-    const f = flagPartsAtRisk(pos, idx, parts, options.minEdge, options.refineBoth ?? REFINE_BOTH, options.skipTouching ?? false);
+    const f = flagPartsAtRisk(pos, idx, parts, options.minEdge, options.refineBoth ?? REFINE_BOTH, options.skipTouching ?? false, options.minRatio ?? 0);
     if (rounds === 0) pairsAtRisk = f.pairs;
     if (f.flagged === 0) break;
     if (rounds >= options.maxRounds) { remaining = f.flagged; break; }

@@ -1,4 +1,4 @@
-// PARTS=off | rounds[,minEdgeOfMedian[,refineBoth[,keep|skip]]]: SceneTreeOptions.partSplit for the measuring scripts
+// PARTS=off | rounds[,minEdgeOfMedian[,refineBoth[,keep|skip[,minRatio]]]]: SceneTreeOptions.partSplit for the measuring scripts
 // (unset: the build's default).
 import type { SceneTreeOptions } from '../../../../src/core/scene-tree/index';
 
@@ -6,6 +6,6 @@ export function partSplitFromEnv(): Pick<SceneTreeOptions, 'partSplit'> {
   const v = process.env.PARTS;
   if (v === undefined || v === '') return {};
   if (v === 'off') return { partSplit: null };
-  const [rounds, minEdge = '0.25', both = '0.7', touching = 'keep'] = v.split(',');
-  return { partSplit: { maxRounds: Number(rounds), minEdgeOfMedian: Number(minEdge), refineBoth: Number(both), skipTouching: touching === 'skip' } };
+  const [rounds, minEdge = '0.25', both = '0.7', touching = 'keep', ratio = '0'] = v.split(',');
+  return { partSplit: { maxRounds: Number(rounds), minEdgeOfMedian: Number(minEdge), refineBoth: Number(both), skipTouching: touching === 'skip', minRatio: Number(ratio) } };
 }

@@ -1,6 +1,5 @@
 // Measurement behind docs/notes/issue-15.md ("The cross-part at-risk split"), not a test: images
-// of scope=scene against peel with the cross-part split off (scenePartRounds=0, the default) and on (scenePartRounds=3,
-// PART_SPLIT_SETTINGS),
+// of scope=scene against peel with the cross-part split off (the default) and in two settings (below),
 // 8 Test-path and 8 inside views (insideViews(scene, 8, 11)), alpha 0.5 and 1, position shading.
 // Copy to test/browser/NAME.browser.test.ts (fix the imports back to ../../src, ../support) and
 // run it with vitest; SIZE=512 in the environment for 512x512 (default 256).
@@ -36,9 +35,11 @@ function off(a: RenderResult, b: RenderResult): [number, number] {
   return [o, c];
 }
 it('measure', { timeout: 1_800_000 }, async () => {
-  // RUNS=fine adds the finer setting (2 rounds down to a quarter of the median edge).
-  const runs: Record<string, MethodOptions> = { off: { scope: 'scene', scenePartRounds: 0 }, split: { scope: 'scene', scenePartRounds: 3 } };
-  if (process.env.RUNS === 'fine') runs.fine = { scope: 'scene', scenePartRounds: 2, scenePartMinEdge: 0.25 };
+  // off (the default), cheap (3 rounds, only triangles over the median edge) and fine (the
+  // preset PART_SPLIT_SETTINGS: 2 rounds down to a quarter of the median edge).
+  const runs: Record<string, MethodOptions> = {
+    off: { scope: 'scene', scenePartRounds: 0 }, cheap: { scope: 'scene', scenePartRounds: 3, scenePartMinEdge: 1 }, fine: { scope: 'scene', scenePartRounds: 2 },
+  };
   const kinds = (process.env.KINDS ?? 'test,inside').split(',');
   for (const scene of (process.env.SCENES ?? 'assembly,default').split(',')) {
     for (const [kind, views] of [['test', testPathViews(8)], ['inside', insideViews(scenes[scene], 8, 11)]] as Array<[string, ViewSpec[]]>) {
