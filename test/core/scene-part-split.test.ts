@@ -4,7 +4,7 @@
 // farther in the octant's key). Bisecting the larger triangle of the pairs of different parts
 // that an octant's key can misorder removes most of that view's error. Here with a cheap
 // setting (only triangles over the median edge: +0.9% triangles, a few seconds); the preset
-// PART_SPLIT_SETTINGS splits down to a quarter of it (+37% triangles, the issue's image target
+// PART_SPLIT_SETTINGS splits down to a quarter of it (+41% triangles, the issue's image target
 // on the GPU, docs/notes/issue-15.md) and takes several times longer to build.
 import { mat4 } from 'gl-matrix';
 import { describe, expect, it } from 'vitest';
@@ -76,5 +76,6 @@ describe('scope=scene: the cross-part at-risk split', () => {
     expect(() => octosortOptions({ scenePartRounds: '-1' })).toThrow(/scenePartRounds=-1 is not an integer in 0..16/);
     expect(() => buildSceneTree(parts.slice(3), { partSplit: { ...PART_SPLIT_SETTINGS, maxRounds: 1.5 } })).toThrow(/maxRounds/);
     expect(() => buildSceneTree(parts.slice(3), { partSplit: { ...PART_SPLIT_SETTINGS, minEdgeOfMedian: -1 } })).toThrow(/minEdgeOfMedian/);
+    expect(() => buildSceneTree(parts.slice(3), { prepare: 'none', partSplit: PART_SPLIT_SETTINGS })).toThrow(/partSplit needs a preprocessing/);
   });
 });

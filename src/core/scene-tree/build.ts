@@ -59,9 +59,10 @@ export interface SceneTreeOptions {
   readonly prepare?: SplitMode;
   /**
    * The cross-part at-risk split after the preprocessing (split/parts-at-risk.ts): pieces of
-   * different objects that some octant's key can misorder are bisected, the larger first, for
-   * at most maxRounds rounds and down to minEdgeOfMedian x the scene's median edge. Needs a
-   * preprocessing other than 'none'. Default DEFAULT_PART_SPLIT; null turns it off.
+   * different parts (connected surfaces: the objects, and separate surfaces of one) that some
+   * octant's key can misorder are bisected, the larger of a pair, for at most maxRounds rounds
+   * and down to minEdgeOfMedian x the scene's median edge. Needs a preprocessing other than
+   * 'none' (an error otherwise). Default DEFAULT_PART_SPLIT; null turns it off.
    */
   readonly partSplit?: ScenePartSplit | null;
   /** Depth bound (default 24). */
@@ -78,19 +79,22 @@ export interface SceneTreeOptions {
  * triangle of a pair only, touching pairs included. Measured on the
  * assembly (SwiftShader, 256x256, against peel): inside views 0.271% -> 0.072% of covered
  * pixels over 1/255 at alpha 0.5, 0.072% -> 0.022% at alpha 1, the Test path 0.062% -> 0.030%
- * and 0.016% -> 0.009%, for 1.75x triangles instead of 1.28x. (refineBoth > 1: never both.)
+ * and 0.016% -> 0.009%, for 1.80x triangles instead of 1.28x (default scene 1.20x instead of 1.09x). (refineBoth > 1: never both.)
  */
 export const PART_SPLIT_SETTINGS: ScenePartSplit = { maxRounds: 2, minEdgeOfMedian: 0.25, refineBoth: 2, skipTouching: false };
 
 /**
- * The cross-part split by default: off. On the default scene it adds +1.9% triangles (Test
- * path 1.088x -> 1.109x, over the issue's 1.10x) where nothing was misordered inside; on the
- * assembly it halves the inside error but does not reach 0.1% (docs/notes/issue-15.md).
+ * The cross-part split by default: off, for its growth. With PART_SPLIT_SETTINGS the assembly
+ * needs 1.80x its triangles instead of 1.28x and the default scene 1.20x instead of 1.09x (the
+ * issue's work target is 1.10x), and raster-neutral drawing rasterises 1.49x the fragments by area
+ * on the assembly (docs/notes/issue-15.md).
  */
 export const DEFAULT_PART_SPLIT: ScenePartSplit | null = null;
 
-function checkPartSplit(p: ScenePartSplit | null): ScenePartSplit | null {
+function checkPartSplit(p: ScenePartSplit | null, prepare: SplitMode): ScenePartSplit | null {
   if (p === null) return null;
+  // The split needs the preprocessing's corner reference coordinates (raster-neutral drawing).
+  if (prepare === 'none' && p.maxRounds > 0) throw new RangeError("scene tree: partSplit needs a preprocessing: prepare 'none' leaves no reference coordinates to split along (use 'intersections')");
   if (!(Number.isInteger(p.maxRounds) && p.maxRounds >= 0 && p.maxRounds <= 16)) throw new RangeError(`scene tree: partSplit.maxRounds=${p.maxRounds} must be an integer in 0..16`);
   if (!(p.minEdgeOfMedian >= 0 && Number.isFinite(p.minEdgeOfMedian))) throw new RangeError(`scene tree: partSplit.minEdgeOfMedian=${p.minEdgeOfMedian} must be a number >= 0`);
   return p;
@@ -204,7 +208,7 @@ export function buildSceneTree(objects: readonly SceneTreeObject[], options: Sce
   if (!(Number.isInteger(maxDepth) && maxDepth >= 0 && maxDepth <= 48)) throw new RangeError(`scene tree: maxDepth=${maxDepth} must be an integer in 0..48`);
   const progress = options.onProgress ?? (() => {});
   progress('intersections', 0);
-  const { geometry: g, original, report: worldReport } = worldGeometry(objects, options.prepare ?? 'intersections', checkPartSplit(options.partSplit === undefined ? DEFAULT_PART_SPLIT : options.partSplit));
+  const { geometry: g, original, report: worldReport } = worldGeometry(objects, options.prepare ?? 'intersections', checkPartSplit(options.partSplit === undefined ? DEFAULT_PART_SPLIT : options.partSplit, options.prepare ?? 'intersections'));
   progress('intersections', 1);
   progress('partition', 0);
 
