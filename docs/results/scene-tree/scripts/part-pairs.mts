@@ -1,4 +1,5 @@
-// Issue 15: the cross-part pairs at risk (split/parts-at-risk.ts) of the assembly after the
+// Issue 15: the pairs of different objects at risk (the test of split/parts-at-risk.ts, with
+// objects for parts) of the assembly after the
 // intersection cut, by gap over the larger triangle's longest edge, shared corners and parts:
 // where the cross-part split would spend its triangles.
 // Run: npx tsx docs/results/scene-tree/scripts/part-pairs.mts

@@ -40,6 +40,8 @@ it('measure', { timeout: 1_800_000 }, async () => {
   const runs: Record<string, MethodOptions> = {
     off: { scope: 'scene', scenePartRounds: 0 }, cheap: { scope: 'scene', scenePartRounds: 3, scenePartMinEdge: 1 }, fine: { scope: 'scene', scenePartRounds: 2 },
   };
+  // RUNS=off,fine: only those; SCENES=assembly, KINDS=inside likewise.
+  if (process.env.RUNS) for (const k of Object.keys(runs)) if (!process.env.RUNS.split(',').includes(k)) delete runs[k];
   const kinds = (process.env.KINDS ?? 'test,inside').split(',');
   for (const scene of (process.env.SCENES ?? 'assembly,default').split(',')) {
     for (const [kind, views] of [['test', testPathViews(8)], ['inside', insideViews(scenes[scene], 8, 11)]] as Array<[string, ViewSpec[]]>) {
