@@ -3,7 +3,7 @@ import { ObjectView } from '../core/object-view';
 import type { SceneTree, SplitRule } from '../core/scene-tree/build';
 import type { SceneBuildStage } from '../core/scene-tree/build';
 import { scenePieceLayout, type ScenePieceLayout } from '../core/scene-tree/pieces';
-import type { SceneTreeObject } from '../core/scene-tree/world-geometry';
+import type { ScenePartSplit, SceneTreeObject } from '../core/scene-tree/world-geometry';
 import type { SplitMode } from '../core/split/index';
 import type { OctosortFeatureOptions } from '../webgl/features';
 import { SceneDrawer } from '../webgl/scene-drawer';
@@ -45,6 +45,11 @@ export interface OctosortSceneOptions extends OctosortFeatureOptions {
   readonly leafTriangles?: number;
   readonly rule?: SplitRule;
   readonly prepare?: SplitMode;
+  /**
+   * The cross-part at-risk split (SceneTreeOptions.partSplit): absent or null off (the default),
+   * PART_SPLIT_SETTINGS (from `octosort`) for the setting measured on the assembly.
+   */
+  readonly partSplit?: ScenePartSplit | null;
   /** Refuse a scene whose build is estimated over this many bytes (default 4 GB). */
   readonly memoryBudget?: number;
   readonly clipMarginPx?: number;
@@ -165,6 +170,7 @@ export class OctosortScene {
       ...(o.leafTriangles !== undefined ? { leafTriangles: o.leafTriangles } : {}),
       ...(o.rule !== undefined ? { rule: o.rule } : {}),
       ...(o.prepare !== undefined ? { prepare: o.prepare } : {}),
+      ...(o.partSplit !== undefined ? { partSplit: o.partSplit } : {}),
       ...(o.memoryBudget !== undefined ? { memoryBudget: o.memoryBudget } : {}),
       ...(o.onProgress ? { onProgress: o.onProgress } : {}),
     });
