@@ -12,7 +12,8 @@ const scene = name === 'default'
   ? defaultScene({ sphere: generateBuiltin('sphere'), sponge: generateBuiltin('sponge'), teapot: generateBuiltin('teapot'), suzanne: await loadSuzanne() })
   : assemblyScene({ sponge: generateBuiltin('sponge'), sphere: generateBuiltin('sphere'), teapot: generateBuiltin('teapot'), bunny: generateBuiltin('bunny') });
 const objects = scene.objects.map((o) => ({ mesh: o.model.mesh, modelMatrix: o.modelMatrix }));
-for (const [label, partSplit] of [['off', null], ['on', PART_SPLIT_SETTINGS], ['off', null], ['on', PART_SPLIT_SETTINGS]] as const) {
+const cheap = { ...PART_SPLIT_SETTINGS, maxRounds: 3, minEdgeOfMedian: 1 };
+for (const [label, partSplit] of [['off', null], ['cheap', cheap], ['preset', PART_SPLIT_SETTINGS], ['off', null]] as const) {
   const c0 = process.cpuUsage();
   const tree = buildSceneTree(objects, { partSplit });
   const c = process.cpuUsage(c0);
