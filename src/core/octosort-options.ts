@@ -110,6 +110,19 @@ export interface OctosortOptions {
    */
   wholeOutside: 'off' | 'both' | 'one';
   /**
+   * scope=scene: rounds of the cross-part at-risk split (SceneTreeOptions.partSplit,
+   * core/split/parts-at-risk.ts: pieces of different objects that an octant's key can misorder
+   * are bisected); 0 turns it off; undefined: the build's default (DEFAULT_PART_SPLIT).
+   */
+  scenePartRounds: number | undefined;
+  /**
+   * scope=scene, with scenePartRounds: the smallest triangle the cross-part split bisects, as a
+   * multiple of the scene's median edge (ScenePartSplit.minEdgeOfMedian; default
+   * PART_SPLIT_SETTINGS', 0.25). Larger splits less: 1 with 3 rounds costs +0.9% triangles on
+   * the assembly for half its inside error at alpha 0.5 (docs/notes/issue-15.md).
+   */
+  scenePartMinEdge: number | undefined;
+  /**
    * scope=scene: where the partition is built. 'thread' (default): on the page's thread, on the
    * first frame that shows the scene (that frame waits: the CLI, the benchmark and tests want
    * the tree in that frame). 'worker': in octosort/worker; until the tree arrives the method
@@ -176,6 +189,10 @@ export function octosortOptions(o: OptionValues = {}): OctosortOptions {
   if (!Number.isFinite(pieceMargin) || pieceMargin < 0) throw new Error(`octosort: option pieceClipMarginPx=${o.pieceClipMarginPx} is not a number >= 0`);
   const sceneBudget = o.sceneBudgetMB === undefined ? 4096 : Number(o.sceneBudgetMB);
   if (!(Number.isFinite(sceneBudget) && sceneBudget > 0)) throw new Error(`octosort: option sceneBudgetMB=${o.sceneBudgetMB} is not a number > 0`);
+  const partRounds = o.scenePartRounds === undefined ? undefined : Number(o.scenePartRounds);
+  if (partRounds !== undefined && !(Number.isInteger(partRounds) && partRounds >= 0 && partRounds <= 16)) throw new Error(`octosort: option scenePartRounds=${o.scenePartRounds} is not an integer in 0..16`);
+  const partMinEdge = o.scenePartMinEdge === undefined ? undefined : Number(o.scenePartMinEdge);
+  if (partMinEdge !== undefined && !(Number.isFinite(partMinEdge) && partMinEdge >= 0)) throw new Error(`octosort: option scenePartMinEdge=${o.scenePartMinEdge} is not a number >= 0`);
   const leaf = o.leafTriangles === undefined ? undefined : Number(o.leafTriangles);
   if (leaf !== undefined && !(Number.isInteger(leaf) && leaf >= 1)) throw new Error(`octosort: option leafTriangles=${o.leafTriangles} is not an integer >= 1`);
   const raster = pick('raster', ['neutral', 'retess'] as const, 'neutral');
@@ -203,6 +220,8 @@ export function octosortOptions(o: OptionValues = {}): OctosortOptions {
     scenePrepare: pick('scenePrepare', ['none', 'long', 'intersections', 'all'] as const, 'intersections'),
     cutSides,
     wholeOutside,
+    scenePartRounds: partRounds,
+    scenePartMinEdge: partMinEdge,
     sceneBuild: pick('sceneBuild', ['thread', 'worker'] as const, 'thread'),
     sceneBudgetMB: sceneBudget,
     orders: pick('orders', ['key', 'repaired'] as const, 'key'),

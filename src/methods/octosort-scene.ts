@@ -3,7 +3,7 @@ import { emptyCounters, type FrameCounters } from '../core/counters';
 import type { Bounds } from '../core/mesh';
 import { ObjectView } from '../core/object-view';
 import type { OctosortOptions } from '../core/octosort-options';
-import { buildSceneTree, type SceneBuildStage, type SceneTree } from '../core/scene-tree/build';
+import { buildSceneTree, PART_SPLIT_SETTINGS, type SceneBuildStage, type SceneTree } from '../core/scene-tree/build';
 import { checkSceneObjects, MAX_SCENE_OBJECTS } from '../core/scene-tree/check-input';
 import { sceneFrameExtra } from '../core/scene-tree/counters';
 import type { SceneTreeObject } from '../core/scene-tree/world-geometry';
@@ -186,7 +186,11 @@ export class SceneOctosortMethod implements TransparencyMethod {
     this.forgetScene();
     const set = new SceneSet(objects);
     const input: SceneTreeObject[] = set.meshes.map((m, k) => ({ mesh: m.model.mesh, modelMatrix: set.matrix(k) }));
-    const treeOptions = { leafTriangles: this.options.leafTriangles, prepare: this.options.scenePrepare, orders: this.options.orders, cutSides: this.options.cutSides };
+    const rounds = this.options.scenePartRounds;
+    const treeOptions = {
+      leafTriangles: this.options.leafTriangles, prepare: this.options.scenePrepare, orders: this.options.orders, cutSides: this.options.cutSides,
+      ...(rounds === undefined ? {} : { partSplit: rounds === 0 ? null : { ...PART_SPLIT_SETTINGS, maxRounds: rounds, minEdgeOfMedian: this.options.scenePartMinEdge ?? PART_SPLIT_SETTINGS.minEdgeOfMedian } }),
+    };
     // wholeOutside: the same scene as ONE cell (no plane cut), drawn for cameras outside its box.
     const whole = this.options.wholeOutside;
     const wholeOptions = whole === 'off' ? null : { ...treeOptions, cutSides: whole, leafTriangles: WHOLE_SCENE_LEAF };

@@ -2,7 +2,7 @@
 // mean triangles submitted over the Test path (24 views) and 50 inside views, over the scene's
 // unsplit triangles, beside scope=object's plan; and the partition's growth and index bytes.
 // WHOLE=both|one: the method's wholeOutside (a one-cell tree for cameras outside the scene's box).
-// Run: [RULE=sweep|fewest-cuts|median] [BALANCE=w] [MINSIDE=f] [CUTSIDES=both|one] [WHOLE=both|one] npx tsx docs/results/scene-tree/scripts/work.mts SCENE [leaf...]
+// Run: [PARTS=... (part-split-env.ts)] [RULE=sweep|fewest-cuts|median] [BALANCE=w] [MINSIDE=f] [CUTSIDES=both|one] [WHOLE=both|one] npx tsx docs/results/scene-tree/scripts/work.mts SCENE [leaf...]
 //   SCENE: default | assembly | assembly-1m; leaf 'auto': the build's default for the scene's size
 import { mat4 } from 'gl-matrix';
 import { generateBuiltin } from '../../../../src/core/scenes/builtins';
@@ -17,6 +17,7 @@ import { cameraForView, insideViews, testPathViews } from '../../../../src/core/
 import { indexBytesFor } from '../../../../src/core/mesh';
 import { loadSuzanne } from '../../../../src/io/suzanne';
 import type { Scene } from '../../../../src/core/scene';
+import { partSplitFromEnv } from './part-split-env';
 
 const [name = 'assembly', ...leafArgs] = process.argv.slice(2);
 const leaves = leafArgs.length ? leafArgs.map((a) => (a === 'auto' ? undefined : Number(a))) : [undefined];
@@ -57,7 +58,7 @@ const objectBytes = scene.objects.reduce((n, o) => {
 
 for (const leaf of leaves) {
   const input = scene.objects.map((o) => ({ mesh: o.model.mesh, modelMatrix: o.modelMatrix }));
-  const tree = buildSceneTree(input, { leafTriangles: leaf, rule, balanceWeight, minSide, cutSides });
+  const tree = buildSceneTree(input, { leafTriangles: leaf, rule, balanceWeight, minSide, cutSides, ...partSplitFromEnv() });
   const whole = wholeCut ? buildSceneTree(input, { leafTriangles: Number.MAX_SAFE_INTEGER, cutSides: wholeCut }) : null;
   const inBox = (e: ArrayLike<number>, b: { min: ArrayLike<number>; max: ArrayLike<number> }): boolean => [0, 1, 2].every((a) => e[a] >= b.min[a] && e[a] <= b.max[a]);
   let wholeViews = 0;
@@ -92,7 +93,7 @@ for (const leaf of leaves) {
   const pieceBytes = 88 * layout.vertexCount + (OCTANTS + OUTSIDE_ORDER_COUNT) * 3 * tree.triangleCount * (layout.vertexCount <= 65536 ? 2 : 4);
   const sceneBytes = (OCTANTS + OUTSIDE_ORDER_COUNT) * 3 * tree.triangleCount * indexBytesFor(tree.vertexCount);
   console.log(JSON.stringify({
-    scene: name, whole: wholeCut ?? 'off', wholeViews, wholeTriangles: whole?.triangleCount, leaf: leaf ?? 'auto', rule: rule ?? 'default', balanceWeight, minSide, cutSides: cutSides ?? 'both', sourceTriangles: source, afterIntersections: tree.report.afterIntersections, cutTriangles: tree.triangleCount,
+    scene: name, whole: wholeCut ?? 'off', wholeViews, wholeTriangles: whole?.triangleCount, leaf: leaf ?? 'auto', rule: rule ?? 'default', balanceWeight, minSide, cutSides: cutSides ?? 'both', sourceTriangles: source, afterIntersections: tree.report.afterIntersections, partsSplit: tree.report.partsSplit, partRounds: tree.report.partRounds, cutTriangles: tree.triangleCount,
     growth: +(tree.triangleCount / source).toFixed(3), cells: tree.cells.length, buildMs: Math.round(tree.report.ms),
     submittedTest: +mean.test.toFixed(3), submittedInside: +mean.inside.toFixed(3), clippedCellsTest: clipped.test, clippedCellsInside: clipped.inside,
     objectSubmittedTest: +objectMean.test.toFixed(3), objectSubmittedInside: +objectMean.inside.toFixed(3),
