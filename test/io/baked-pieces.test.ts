@@ -145,6 +145,23 @@ describe('the piece table of a prepare=all bake', () => {
     }, /pieces.edges\): piece \d+ rejects its own centroid/);
     await expectRejected((c, d) => { values(c, d.edges)[4] = NaN; }, /pieces.edges\) holds NaN at entry 1 \(piece 0\)/);
   });
+  it('flat pieces that keep nothing load; a real piece emptied to keep nothing is named', async () => {
+    // The split gives a piece that is flat in reference coordinates tests no fragment passes
+    // (0, 0, -1) (core/split/piece-clip.ts); the grids have some, and the file above loaded
+    // without a notice. Emptying a piece of real area the same way must be caught.
+    const e = values(splitGlb(plain), pieceDef(splitGlb(plain).json)!.edges);
+    const emptied = (i: number) => [0, 1, 2].every((k) => e[i * 9 + k * 3] === 0 && e[i * 9 + k * 3 + 1] === 0 && e[i * 9 + k * 3 + 2] === -1);
+    let flat = 0;
+    for (let i = 0; i < e.length / 9; i++) if (emptied(i)) flat++;
+    expect(flat, 'the grids bake has flat pieces').toBeGreaterThan(0);
+    await expectRejected((c, d) => {
+      const x = values(c, d.edges);
+      let i = 0;
+      while (x[i * 3] === 0 && x[i * 3 + 1] === 0) i++;
+      const piece = Math.floor(i / 3);
+      for (let k = 0; k < 3; k++) x.set([0, 0, -1], piece * 9 + k * 3);
+    }, /pieces.edges\): piece \d+ rejects its own centroid/);
+  });
   it('a table of the wrong shape or an unknown version is named by the glTF reader', async () => {
     await expectRejected((c, d) => { c.json.accessors[d.edges].count -= 3; }, /piece table of .* not used: accessors\[\d+\]\.count is \d+; the piece edges .* need 3 per triangle/);
     await expectRejected((c, d) => { c.json.accessors[d.source].type = 'VEC2'; }, /piece table of .* not used: accessors\[\d+\]\.componentType .*source needs SCALAR/);

@@ -26,8 +26,21 @@ import { PairTable } from './long-edges';
 /** Floats per piece in `pieceClipPlanes`' output. */
 export const PIECE_CLIP_FLOATS = 12;
 
-/** An edge test no fragment passes (-1 < 0, no tie): a piece with it keeps nothing. */
-const KEEP_NOTHING = [0, 0, -1, 0];
+/**
+ * An edge test no fragment passes (0·u + 0·v - 1 < 0 everywhere): a piece with it keeps
+ * nothing. Its tie flag is 1 only so that the baked format's 9-float packing
+ * (piece-clip-pack.ts: a = b = 0 means inclusive) can store it; no fragment ties at -1.
+ */
+const KEEP_NOTHING = [0, 0, -1, 1];
+
+/** Whether piece t's tests (pieceClipPlanes' layout) are the keep-nothing tests of a flat piece. */
+export function pieceKeepsNothing(planes: ArrayLike<number>, t: number): boolean {
+  for (let k = 0; k < 3; k++) {
+    const o = t * PIECE_CLIP_FLOATS + k * 4;
+    for (let i = 0; i < 4; i++) if (planes[o + i] !== KEEP_NOTHING[i]) return false;
+  }
+  return true;
+}
 
 /**
  * The fragment tests of every piece (see the file comment). `source[t]` is the source triangle

@@ -6,7 +6,7 @@
 // vertex, a non-finite edge test or a piece that does not lie in its source would draw a
 // wrong image, so each is refused with a message naming the accessor, and the caller draws
 // the split mesh re-tessellated instead. No gltf-transform here (octosort/three uses it).
-import { PIECE_CLIP_FLOATS } from '../../core/split/piece-clip';
+import { PIECE_CLIP_FLOATS, pieceKeepsNothing } from '../../core/split/piece-clip';
 import { PACKED_PIECE_CLIP_FLOATS, unpackPieceClipPlanes } from '../../core/split/piece-clip-pack';
 
 /**
@@ -51,6 +51,13 @@ export interface CheckedPieces {
  * unless the piece is smaller than EDGE_SLACK of its source.
  */
 const SOURCE_SLACK = 0.05, EDGE_SLACK = 1e-3;
+/**
+ * A piece that keeps nothing (the split's flat pieces, pieceKeepsNothing) is accepted only if
+ * it covers at most this much of its source in reference coordinates (the source is 1/2): the
+ * split makes such pieces only where cut points are one float32 point apart, so what the file's
+ * float32 positions give is rounding, ~1e-7; a damaged table that empties a real piece fails.
+ */
+const FLAT_PIECE_AREA = 1e-5;
 
 /**
  * The piece table of a primitive with T drawn triangles (`indices`, 3 per triangle, into
@@ -119,6 +126,10 @@ function checkPiecesInSources(
     if (!(det > 0)) continue;
     const u = (g22 * b1 - g12 * b2) / det, v = (g11 * b2 - g12 * b1) / det;
     if (u < -SOURCE_SLACK || v < -SOURCE_SLACK || u + v > 1 + SOURCE_SLACK) return { piece: t, byEdges: false };
+    if (pieceKeepsNothing(planes, t)) {
+      if (pieceAreaInSource(p, ix, t, a, e1, e2, g11, g12, g22, det) > FLAT_PIECE_AREA) return { piece: t, byEdges: true };
+      continue;
+    }
     for (let k = 0; k < 3; k++) {
       const o = t * PIECE_CLIP_FLOATS + k * 4;
       // Distance to the edge line (a boundary edge (0, 0, 1) is 1 everywhere: always kept).
@@ -127,6 +138,22 @@ function checkPiecesInSources(
     }
   }
   return null;
+}
+
+/** |area| of piece t in its source's reference coordinates (the source's own is 1/2). */
+function pieceAreaInSource(
+  p: ArrayLike<number>, ix: ArrayLike<number>, t: number, a: number,
+  e1: readonly number[], e2: readonly number[], g11: number, g12: number, g22: number, det: number,
+): number {
+  const uv = [0, 0, 0, 0, 0, 0];
+  for (let k = 0; k < 3; k++) {
+    const v = ix[t * 3 + k] * 3;
+    const d = [p[v] - p[a], p[v + 1] - p[a + 1], p[v + 2] - p[a + 2]];
+    const b1 = dot(e1, d), b2 = dot(e2, d);
+    uv[k * 2] = (g22 * b1 - g12 * b2) / det;
+    uv[k * 2 + 1] = (g11 * b2 - g12 * b1) / det;
+  }
+  return Math.abs((uv[2] - uv[0]) * (uv[5] - uv[1]) - (uv[4] - uv[0]) * (uv[3] - uv[1])) / 2;
 }
 
 function dot(x: readonly number[], y: readonly number[]): number {
