@@ -1,9 +1,8 @@
-import { mat4 } from 'gl-matrix';
 import { emptyCounters, type FrameCounters } from '../core/counters';
-import type { Bounds } from '../core/mesh';
 import { ObjectView } from '../core/object-view';
 import type { OctosortOptions } from '../core/octosort-options';
-import { buildSceneTree, PART_SPLIT_SETTINGS, type SceneBuildStage, type SceneTree } from '../core/scene-tree/build';
+import { buildSceneTree, type SceneBuildStage, type SceneTree } from '../core/scene-tree/build';
+import { drawsWholeCell, sceneTreeOptionsOf, wholeSceneTreeOptionsOf } from '../core/scene-tree/whole';
 import { checkSceneObjects, MAX_SCENE_OBJECTS } from '../core/scene-tree/check-input';
 import { sceneFrameExtra } from '../core/scene-tree/counters';
 import type { SceneTreeObject } from '../core/scene-tree/world-geometry';
@@ -37,17 +36,6 @@ import type { Frame, RenderObject, RenderTarget, TransparencyMethod } from './ty
 export { MAX_SCENE_OBJECTS } from '../core/scene-tree/check-input';
 
 const IDENTITY = new Float32Array([1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]);
-
-/** wholeOutside: a leaf size no scene reaches (the whole scene stays one cell). */
-const WHOLE_SCENE_LEAF = Number.MAX_SAFE_INTEGER;
-const inverseView = mat4.create();
-
-/** Whether the eye of a world -> view matrix lies in the box (closed). */
-function eyeInside(view: ArrayLike<number>, b: Bounds): boolean {
-  if (!mat4.invert(inverseView, view as mat4)) return true;
-  for (let a = 0; a < 3; a++) if (!(inverseView[12 + a] >= b.min[a] && inverseView[12 + a] <= b.max[a])) return false;
-  return true;
-}
 
 /** Where a scope=scene partition stands (sceneBuild=worker: the demo shows it while the page keeps drawing). */
 export interface SceneBuildStatus {
@@ -150,7 +138,9 @@ export class SceneOctosortMethod implements TransparencyMethod {
     if (objects.length === 0) return counters;
     const built = this.entryFor(objects);
     if (!built) return this.renderFallback(frame, objects, target);
-    const entry = built.whole && !eyeInside(frame.view, built.whole.drawer.tree.bounds) ? built.whole : built;
+    // wholeOutside (core/scene-tree/whole.ts): the one-cell tree for a camera outside the scene's box.
+    const camera = this.view.update(IDENTITY, frame.view, frame.projection).cameraModel;
+    const entry = built.whole && drawsWholeCell(camera, built.whole.drawer.tree) ? built.whole : built;
     bindTarget(gl, target);
     applyPassState(gl, premultipliedOver(gl));
     this.viewport[2] = target.width;
@@ -186,14 +176,9 @@ export class SceneOctosortMethod implements TransparencyMethod {
     this.forgetScene();
     const set = new SceneSet(objects);
     const input: SceneTreeObject[] = set.meshes.map((m, k) => ({ mesh: m.model.mesh, modelMatrix: set.matrix(k) }));
-    const rounds = this.options.scenePartRounds;
-    const treeOptions = {
-      leafTriangles: this.options.leafTriangles, prepare: this.options.scenePrepare, orders: this.options.orders, cutSides: this.options.cutSides,
-      ...(rounds === undefined ? {} : { partSplit: rounds === 0 ? null : { ...PART_SPLIT_SETTINGS, maxRounds: rounds, minEdgeOfMedian: this.options.scenePartMinEdge ?? PART_SPLIT_SETTINGS.minEdgeOfMedian } }),
-    };
-    // wholeOutside: the same scene as ONE cell (no plane cut), drawn for cameras outside its box.
-    const whole = this.options.wholeOutside;
-    const wholeOptions = whole === 'off' ? null : { ...treeOptions, cutSides: whole, leafTriangles: WHOLE_SCENE_LEAF };
+    // The kd tree, and with wholeOutside the same scene as ONE cell (core/scene-tree/whole.ts), drawn from outside its box.
+    const treeOptions = sceneTreeOptionsOf(this.options);
+    const wholeOptions = wholeSceneTreeOptionsOf(this.options);
     const limits = { maxObjects: MAX_SCENE_OBJECTS, memoryBudget: this.options.sceneBudgetMB * 1e6 };
     const triangles = input.reduce((n, o) => n + o.mesh.indices.length / 3, 0);
     if (this.options.sceneBuild === 'thread') {

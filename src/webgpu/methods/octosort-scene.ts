@@ -10,6 +10,7 @@ import { sceneFrameExtra } from '../../core/scene-tree/counters';
 import { scenePassOffset } from '../../core/scene-tree/draw-ranges';
 import { scenePieceLayout, scenePieceOrderIndices } from '../../core/scene-tree/pieces';
 import { ScenePlan, planScene } from '../../core/scene-tree/plan';
+import { drawsWholeCell, sceneTreeOptionsOf, wholeSceneTreeOptionsOf } from '../../core/scene-tree/whole';
 import { SCENE_PIECE_VERTEX_LAYOUT, SCENE_VERTEX_FLOATS, scenePieceVertexData, sceneVertexData } from '../../core/scene-tree/vertex-data';
 import type { SceneTreeObject } from '../../core/scene-tree/world-geometry';
 import { SceneSet } from '../../methods/scene-set';
@@ -60,6 +61,14 @@ interface SceneEntry {
   readonly vertices: GPUBuffer;
   /** 16 floats per object, in the tree's object-id order, written every frame. */
   readonly modelViews: Float32Array;
+  /** wholeOutside: the scene as one cell (its own index and vertex data), drawn for cameras outside its box; else null. */
+  readonly whole: SceneEntry | null;
+}
+
+/** The kd tree and, with wholeOutside, the one-cell tree (core/scene-tree/whole.ts). */
+interface SceneTrees {
+  readonly tree: SceneTree;
+  readonly whole: SceneTree | null;
 }
 
 /**
@@ -104,7 +113,7 @@ export class WebGpuSceneOctosortMethod implements WebGpuMethod {
   private readonly windowToRay = new Float32Array(9);
   private entry: SceneEntry | null = null;
   /** A build in flight (sceneBuild=worker) and the set it is for. */
-  private pending: { readonly set: SceneSet<WebGpuMesh>; readonly tree: Promise<SceneTree> } | null = null;
+  private pending: { readonly set: SceneSet<WebGpuMesh>; readonly trees: Promise<SceneTrees> } | null = null;
   private destroyed = false;
 
   /**
@@ -137,7 +146,8 @@ export class WebGpuSceneOctosortMethod implements WebGpuMethod {
 
   get byteLength(): number {
     const e = this.entry;
-    return this.draws.byteLength + this.objects.size + (e ? e.indices.size + e.vertices.size : 0);
+    const bytes = (d: SceneEntry): number => d.indices.size + d.vertices.size + (d.whole ? bytes(d.whole) : 0);
+    return this.draws.byteLength + this.objects.size + (e ? bytes(e) : 0);
   }
 
   /** The partition in use (tests read its report), null before the first frame. */
@@ -157,15 +167,17 @@ export class WebGpuSceneOctosortMethod implements WebGpuMethod {
     const counters = emptyCounters();
     if (this.destroyed) throw new Error('octosort:scope=scene (WebGPU): render after destroy');
     if (objects.length === 0) return counters;
-    const entry = await this.entryFor(objects);
+    const built = await this.entryFor(objects);
     if (this.destroyed) return counters;
     const device = this.ctx.device;
+    // The world-space view (model = identity): the camera for wholeOutside's choice and the plan.
+    const w = this.world.update(IDENTITY, frame.view, frame.projection);
+    const entry = built.whole && drawsWholeCell(w.cameraModel, built.whole.tree) ? built.whole : built;
     const mv = entry.modelViews;
     for (let k = 0; k < entry.set.size; k++) mv.set(this.objectView.update(entry.set.matrix(k), frame.view, frame.projection).modelView, k * 16);
     device.queue.writeBuffer(this.objects, 0, mv.buffer as ArrayBuffer, mv.byteOffset, mv.byteLength);
 
     // The plan exactly as SceneDrawer.plan makes it (world view, model = identity).
-    const w = this.world.update(IDENTITY, frame.view, frame.projection);
     const s = planScene(entry.tree, { camera: w.cameraModel, viewProjection: w.mvp, options: this.planOptions, plainSinglePass: this.options.plainSinglePass, outside: this.options.outside !== 'off' }, this.plan);
     this.draws.begin();
     const plainRecord = this.draws.push(frame, w, target);
@@ -206,7 +218,7 @@ export class WebGpuSceneOctosortMethod implements WebGpuMethod {
     pass.end();
     device.queue.submit([encoder.finish()]);
     counters.passes = 1;
-    counters.extra = { ...sceneFrameExtra(entry.tree, s), multiDraw: false, clip: this.useClipDistance ? 'distance' : 'discard' };
+    counters.extra = { ...sceneFrameExtra(entry.tree, s), multiDraw: false, clip: this.useClipDistance ? 'distance' : 'discard', wholeCell: entry !== built };
     return counters;
   }
 
@@ -215,9 +227,9 @@ export class WebGpuSceneOctosortMethod implements WebGpuMethod {
     if (this.entry?.set.matches(objects)) return this.entry;
     this.dropEntry();
     const pending = this.pending?.set.matches(objects) ? this.pending : (this.pending = this.startBuild(new SceneSet<WebGpuMesh>(objects)));
-    let tree: SceneTree;
+    let trees: SceneTrees;
     try {
-      tree = await pending.tree;
+      trees = await pending.trees;
     } finally {
       // The next frame builds again after a failure (a bad scene throws on every frame, as on WebGL2).
       if (this.pending === pending) this.pending = null;
@@ -225,21 +237,26 @@ export class WebGpuSceneOctosortMethod implements WebGpuMethod {
     // Another frame may have made the entry for the same set while this one waited.
     if (this.entry?.set === pending.set) return this.entry;
     this.dropEntry();
-    return (this.entry = this.upload(pending.set, tree));
+    return (this.entry = this.upload(pending.set, trees.tree, trees.whole));
   }
 
-  private startBuild(set: SceneSet<WebGpuMesh>): { set: SceneSet<WebGpuMesh>; tree: Promise<SceneTree> } {
+  private startBuild(set: SceneSet<WebGpuMesh>): { set: SceneSet<WebGpuMesh>; trees: Promise<SceneTrees> } {
     const input: SceneTreeObject[] = set.meshes.map((m, k) => ({ mesh: m.model.mesh, modelMatrix: set.matrix(k) }));
     const limits = { maxObjects: MAX_SCENE_OBJECTS, memoryBudget: this.options.sceneBudgetMB * 1e6 };
-    const treeOptions = { leafTriangles: this.options.leafTriangles, prepare: this.options.scenePrepare, orders: this.options.orders };
-    if (this.options.sceneBuild === 'worker') return { set, tree: this.builder!(input, { ...treeOptions, ...limits }) };
+    // The same trees as WebGL2's scope=scene builds (core/scene-tree/whole.ts).
+    const treeOptions = sceneTreeOptionsOf(this.options);
+    const wholeOptions = wholeSceneTreeOptionsOf(this.options);
+    if (this.options.sceneBuild === 'worker') {
+      const build = this.builder!;
+      return { set, trees: Promise.all([build(input, { ...treeOptions, ...limits }), wholeOptions ? build(input, { ...wholeOptions, ...limits }) : null]).then(([tree, whole]) => ({ tree, whole })) };
+    }
     // On this thread: checked and built before render returns its promise.
     checkSceneObjects(input, limits);
-    return { set, tree: Promise.resolve(buildSceneTree(input, treeOptions)) };
+    return { set, trees: Promise.resolve({ tree: buildSceneTree(input, treeOptions), whole: wholeOptions ? buildSceneTree(input, wholeOptions) : null }) };
   }
 
   /** The tree's index and vertex data on the device (the bytes WebGL2's scope=scene uploads). */
-  private upload(set: SceneSet<WebGpuMesh>, tree: SceneTree): SceneEntry {
+  private upload(set: SceneSet<WebGpuMesh>, tree: SceneTree, wholeTree: SceneTree | null = null): SceneEntry {
     const layout = this.pieces ? scenePieceLayout(tree) : null;
     const indexData = layout ? scenePieceOrderIndices(tree, layout) : sceneOrderIndices(tree);
     const vertexData = layout ? scenePieceVertexData(tree, layout) : sceneVertexData(tree);
@@ -248,17 +265,21 @@ export class WebGpuSceneOctosortMethod implements WebGpuMethod {
     for (const [what, bytes] of [['index data (26 orders per cell)', indexData.byteLength], ['vertex data', vertexData.byteLength]] as const) {
       if (bytes > max) throw new RangeError(`octosort:scope=scene (WebGPU): the scene's ${what} needs ${bytes.toLocaleString('en-US')} bytes, over this device's maxBufferSize (${max.toLocaleString('en-US')}); try fewer triangles or scope=object`);
     }
+    // The whole tree first: a refusal of its size leaves nothing on the device.
+    const whole = wholeTree ? this.upload(set, wholeTree) : null;
     const indices = createBufferWith(device, 'octosort:scene:orders', indexData, GPUBufferUsage.INDEX);
     const vertices = createBufferWith(device, 'octosort:scene:vertices', vertexData, GPUBufferUsage.VERTEX);
-    return { set, tree, indices, format: indexData.BYTES_PER_ELEMENT === 2 ? 'uint16' : 'uint32', vertices, modelViews: new Float32Array(16 * set.size) };
+    return { set, tree, indices, format: indexData.BYTES_PER_ELEMENT === 2 ? 'uint16' : 'uint32', vertices, modelViews: new Float32Array(16 * set.size), whole };
   }
 
   private dropEntry(): void {
     const e = this.entry;
     if (!e) return;
     this.entry = null;
-    e.indices.destroy();
-    e.vertices.destroy();
+    for (const d of e.whole ? [e, e.whole] : [e]) {
+      d.indices.destroy();
+      d.vertices.destroy();
+    }
   }
 
   destroy(): void {

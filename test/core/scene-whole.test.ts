@@ -1,0 +1,59 @@
+import { describe, expect, it } from 'vitest';
+import { buildSceneTree, PART_SPLIT_SETTINGS } from '../../src/core/scene-tree/build';
+import { drawsWholeCell, eyeInsideBounds, sceneTreeOptionsOf, WHOLE_SCENE_LEAF, wholeSceneTreeOptions, wholeSceneTreeOptionsOf } from '../../src/core/scene-tree/whole';
+import { octosortOptions } from '../../src/core/octosort-options';
+import { sphereModel } from '../../src/core/scenes/sphere';
+
+// wholeOutside's shared decision (core/scene-tree/whole.ts): which tree a frame draws, and the one-cell tree's options.
+describe('wholeOutside in core', () => {
+  const bounds = { min: [-1, -2, -3] as const, max: [1, 2, 3] as const } as unknown as Parameters<typeof eyeInsideBounds>[1];
+
+  it('the eye test is closed at every face and open just past it, on each axis', () => {
+    const ulp = 1e-6;
+    expect(eyeInsideBounds([0, 0, 0], bounds)).toBe(true);
+    for (let a = 0; a < 3; a++) {
+      for (const side of ['min', 'max'] as const) {
+        const face = bounds[side][a];
+        const out = side === 'min' ? face - ulp : face + ulp;
+        const into = side === 'min' ? face + ulp : face - ulp;
+        const at = (v: number) => { const c = [0, 0, 0]; c[a] = v; return c; };
+        expect(eyeInsideBounds(at(face), bounds), `axis ${a} ${side} face`).toBe(true);
+        expect(eyeInsideBounds(at(into), bounds), `axis ${a} just inside ${side}`).toBe(true);
+        expect(eyeInsideBounds(at(out), bounds), `axis ${a} just outside ${side}`).toBe(false);
+      }
+    }
+    // A corner and an edge of the box are inside; outside on one axis alone is outside.
+    expect(eyeInsideBounds([1, 2, 3], bounds)).toBe(true);
+    expect(eyeInsideBounds([-1, 2, 0], bounds)).toBe(true);
+    expect(eyeInsideBounds([0, 0, 3.001], bounds)).toBe(false);
+    // A non-finite camera draws the kd cells (exact from everywhere); one at infinity is outside.
+    expect(eyeInsideBounds([NaN, 0, 0], bounds)).toBe(true);
+    expect(eyeInsideBounds([0, Infinity, 0], bounds)).toBe(false);
+  });
+
+  it('the whole tree: one cell, the cut side asked, never the cross-part split; drawn only from outside its box', () => {
+    const kd = sceneTreeOptionsOf(octosortOptions({ scope: 'scene', scenePartRounds: '2', leafTriangles: '64', wholeOutside: 'one' }));
+    expect(kd.partSplit).toEqual({ ...PART_SPLIT_SETTINGS, maxRounds: 2 });
+    expect(kd.leafTriangles).toBe(64);
+    const whole = wholeSceneTreeOptionsOf(octosortOptions({ scope: 'scene', scenePartRounds: '2', leafTriangles: '64', wholeOutside: 'one' }))!;
+    expect(whole).toMatchObject({ partSplit: null, cutSides: 'one', leafTriangles: WHOLE_SCENE_LEAF, prepare: kd.prepare, orders: kd.orders });
+    expect(wholeSceneTreeOptionsOf(octosortOptions({ scope: 'scene' }))).toBeNull();
+    expect(() => wholeSceneTreeOptions({}, 'all' as 'one')).toThrow(/wholeOutside cutSides 'all' must be both or one/);
+
+    // Two interpenetrating spheres (the second turned): intersection pairs and parts at risk; the trees of the method's options.
+    const sphere = sphereModel(24, 12).mesh;
+    const turned = [0, 0.6, 0, 0, -0.6, 0, 0, 0, 0, 0, 0.6, 0, 0.5, 0.2, 0.1, 1];
+    const objects = [{ mesh: sphere, modelMatrix: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1] }, { mesh: sphere, modelMatrix: turned }];
+    const kdTree = buildSceneTree(objects, kd);
+    const wholeTree = buildSceneTree(objects, whole);
+    expect(kdTree.report.partsSplit).toBeGreaterThan(0);
+    expect(kdTree.cells.length).toBeGreaterThan(1);
+    expect(wholeTree.cells.length).toBe(1);
+    expect(wholeTree.report.partsSplit).toBe(0);
+    const b0 = wholeTree.bounds;
+    expect(drawsWholeCell([b0.max[0] + 1, 0.5, 0.5], wholeTree)).toBe(true);
+    expect(drawsWholeCell([b0.max[0], 0.5, 0.5], wholeTree)).toBe(false);
+    expect(drawsWholeCell([0.5, 0.5, 0.5], wholeTree)).toBe(false);
+    expect(drawsWholeCell([9, 9, 9], null)).toBe(false);
+  });
+});
