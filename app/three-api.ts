@@ -115,9 +115,11 @@ export interface SceneCheckRequest {
   rasters?: Array<'neutral' | 'retess'>;
   /** OctosortScene's pieceClip option (default: the adapter's, on). */
   pieceClip?: boolean;
+  /** OctosortScene's wholeOutside option (default: the adapter's, off). */
+  wholeOutside?: 'off' | 'both' | 'one';
 }
 
-export interface SceneShot { pixels: string; calls: number; cellsDrawn: number; clippedCells: number; triangles: number }
+export interface SceneShot { pixels: string; calls: number; cellsDrawn: number; clippedCells: number; triangles: number; wholeCell: boolean }
 
 export interface SceneCheckResult {
   shots: SceneShot[];

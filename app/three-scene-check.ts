@@ -49,7 +49,7 @@ export async function sceneCheck(renderer: THREE.WebGLRenderer, req: SceneCheckR
     gl.readPixels(0, 0, req.size, req.size, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
     flipRows(pixels, req.size, req.size);
     const f = sceneObject?.frame;
-    return { pixels: bytesToBase64(pixels), calls: renderer.info.render.calls, cellsDrawn: f?.cellsDrawn ?? 0, clippedCells: f?.clippedCells ?? 0, triangles: renderer.info.render.triangles };
+    return { pixels: bytesToBase64(pixels), calls: renderer.info.render.calls, cellsDrawn: f?.cellsDrawn ?? 0, clippedCells: f?.clippedCells ?? 0, triangles: renderer.info.render.triangles, wholeCell: f?.wholeCell ?? false };
   });
   let sceneObject: OctosortScene | null = null;
   let perMesh: OctosortMesh[] = [];
@@ -62,11 +62,13 @@ export async function sceneCheck(renderer: THREE.WebGLRenderer, req: SceneCheckR
     // back), so a check of both rasters costs one build. Each scene is disposed before the next
     // is made (a live one's object would be a mesh of the group).
     const rasters = req.rasters ?? ['neutral'];
+    // The shared-tree builder below hands back the kd tree only: no second (whole) tree through it.
+    if (req.wholeOutside && req.wholeOutside !== 'off' && rasters.length > 1) throw new Error('sceneCheck: wholeOutside takes one raster');
     for (const [i, raster] of rasters.entries()) {
       const tree = sceneObject?.sceneTree;
       sceneObject?.dispose();
       const worker = tree ? { worker: { buildScene: () => Promise.resolve(tree) } as unknown as OctosortWorker } : req.worker === false ? { worker: false as const } : {};
-      sceneObject = await octosortScene(group, { ...(req.mode === 'scene' ? { material: positionSceneMaterial(req.alpha) } : {}), raster, ...(req.pieceClip !== undefined ? { pieceClip: req.pieceClip } : {}), ...worker });
+      sceneObject = await octosortScene(group, { ...(req.mode === 'scene' ? { material: positionSceneMaterial(req.alpha) } : {}), raster, ...(req.pieceClip !== undefined ? { pieceClip: req.pieceClip } : {}), ...(req.wholeOutside ? { wholeOutside: req.wholeOutside } : {}), ...worker });
       if (i === 0) buildMs = performance.now() - t0;
       rasterShots[raster] = shoot(sceneObject);
       if (i === 0) pieceClip = sceneObject.pieceClip;

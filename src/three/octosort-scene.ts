@@ -9,6 +9,7 @@ import type { OctosortFeatureOptions } from '../webgl/features';
 import { SceneDrawer } from '../webgl/scene-drawer';
 import { SCENE_PIECE_VERTEX_LAYOUT, scenePieceEdgeScales, scenePieceVertexData } from '../webgl/scene-pieces';
 import { DEFAULT_PIECE_CLIP_MARGIN_PX } from '../core/octosort-options';
+import { drawsWholeCell, wholeSceneTreeOptions } from '../core/scene-tree/whole';
 import type { OctosortWorker } from '../worker/client';
 import { mainThreadSceneBuilder, workerSceneBuilder, type SceneTreeBuilder } from '../worker/scene-builder';
 import { createDefaultWorker } from './default-worker';
@@ -61,6 +62,16 @@ export interface OctosortSceneOptions extends OctosortFeatureOptions {
    * PART_SPLIT_SETTINGS (from `octosort`) for the setting measured on the assembly.
    */
   readonly partSplit?: ScenePartSplit | null;
+  /**
+   * As octosort:scope=scene's option of that name (core/scene-tree/whole.ts): 'both' or 'one'
+   * also builds the whole scene as ONE cell (the intersection cut only, conforming or one-sided;
+   * 'one' needs raster 'neutral'; never the cross-part split) and draws it, one plain range,
+   * for a camera outside the scene's box; the kd cells draw from inside. Fewer triangles from
+   * outside (the assembly's Test path 1.28x -> 1.06x with 'one'), a second tree's memory and
+   * build. Its own scene object (`wholeObject`) beside `object`, so three issues one more empty
+   * draw per frame. Default 'off', the method's default.
+   */
+  readonly wholeOutside?: 'off' | 'both' | 'one';
   /** Refuse a scene whose build is estimated over this many bytes (default 4 GB). */
   readonly memoryBudget?: number;
   readonly clipMarginPx?: number;
@@ -75,9 +86,23 @@ export interface OctosortSceneFrameInfo {
   triangles: number;
   /** GL draw calls octosort issued (three's own draw of the scene object has 0 vertices). */
   calls: number;
+  /** Option wholeOutside: whether this frame drew the one-cell tree (camera outside the scene's box). */
+  wholeCell: boolean;
+}
+
+/** One tree drawn through one three object: its vertices in the object's geometry, its drawer made for the renderer. */
+interface TreeDraw {
+  readonly object: Mesh<BufferGeometry, ShaderMaterial>;
+  tree: SceneTree | null;
+  /** raster 'neutral': the piece stream's layout (the vertex data and the drawer's index data share it). */
+  pieceLayout: ScenePieceLayout | undefined;
+  drawer: SceneDrawer | null;
+  /** This frame's plan is to be drawn in onAfterRender. */
+  pending: boolean;
 }
 
 let sharedBuilder: SceneTreeBuilder | null = null;
+const IDENTITY = [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1];
 
 /**
  * A static group of meshes drawn as ONE scene-scale octosort object (core `buildSceneTree`,
@@ -115,23 +140,26 @@ export class OctosortScene {
   readonly label: string;
   /** The three object that draws the scene (a child of the group once ready). */
   readonly object: Mesh<BufferGeometry, ShaderMaterial>;
+  /** Option wholeOutside: the object drawing the one-cell tree from outside (a child of the group once ready), else null. */
+  readonly wholeObject: Mesh<BufferGeometry, ShaderMaterial> | null;
   readonly meshes: readonly Mesh[];
-  readonly frame: OctosortSceneFrameInfo = { cellsDrawn: 0, clippedCells: 0, triangles: 0, calls: 0 };
-  private tree: SceneTree | null = null;
-  /** raster 'neutral': the piece stream's layout (the vertex data and the drawer's index data share it). */
-  private pieceLayout: ScenePieceLayout | undefined;
+  readonly frame: OctosortSceneFrameInfo = { cellsDrawn: 0, clippedCells: 0, triangles: 0, calls: 0, wholeCell: false };
+  /** The kd tree's draw (`object`) and, with wholeOutside, the one-cell tree's (`wholeObject`). */
+  private readonly kd: TreeDraw;
+  private readonly whole: TreeDraw | null;
+  private readonly wholeCut: 'both' | 'one' | null;
   private readonly pieces: boolean;
   /** Option pieceClip with raster 'neutral' (the drawer turns it off where clip distances are missing). */
   private readonly pieceClipWanted: boolean;
-  private drawer: SceneDrawer | null = null;
   private readonly uniforms: SceneUniforms;
   private readonly matrices: Float32Array[];
   private readonly view = new ObjectView();
+  /** The world camera (identity model), for wholeOutside's choice. */
+  private readonly worldView = new ObjectView();
   private readonly viewport = new Vector4();
   private readonly viewportArray = [0, 0, 0, 0];
   private readonly features: OctosortFeatureOptions;
   private readonly ownMaterial: boolean;
-  private pending = false;
   private disposed = false;
   private restoreListener: (() => void) | null = null;
   private renderer: WebGLRenderer | null = null;
@@ -156,6 +184,10 @@ export class OctosortScene {
     if (raster !== 'neutral' && raster !== 'retess') throw new OctosortThreeError(`${this.label}: raster '${String(raster)}' must be 'neutral' or 'retess'`);
     this.pieces = raster === 'neutral';
     this.pieceClipWanted = this.pieces && options.pieceClip !== false;
+    const wholeOutside = options.wholeOutside ?? 'off';
+    if (wholeOutside !== 'off' && wholeOutside !== 'both' && wholeOutside !== 'one') throw new OctosortThreeError(`${this.label}: wholeOutside '${String(wholeOutside)}' must be 'off', 'both' or 'one'`);
+    if (wholeOutside === 'one' && !this.pieces) throw new OctosortThreeError(`${this.label}: wholeOutside 'one' needs raster 'neutral' (the one-sided cut leaves T-junctions that a re-tessellated drawing shows as cracks)`);
+    this.wholeCut = wholeOutside === 'off' ? null : wholeOutside;
     const pieceMargin = options.pieceClipMarginPx ?? DEFAULT_PIECE_CLIP_MARGIN_PX;
     if (!(pieceMargin >= 0) || !Number.isFinite(pieceMargin)) throw new OctosortThreeError(`${this.label}: pieceClipMarginPx=${pieceMargin} is not a number >= 0`);
     this.meshes = meshes;
@@ -168,6 +200,11 @@ export class OctosortScene {
     makeSceneMaterial(material, this.uniforms, meshes.length, this.pieces ? (this.pieceClipWanted ? 'clip' : 'test') : 'none', (r) => featuresOf(r, this.features), this.features, this.label);
     this.object = new Mesh(new BufferGeometry(), material);
     this.object.name = 'octosort scene';
+    this.kd = { object: this.object, tree: null, pieceLayout: undefined, drawer: null, pending: false };
+    // The one-cell tree shares the material (one program, its own geometry and vertex array).
+    this.wholeObject = this.wholeCut ? new Mesh(new BufferGeometry(), material) : null;
+    if (this.wholeObject) this.wholeObject.name = 'octosort scene (whole, from outside)';
+    this.whole = this.wholeObject ? { object: this.wholeObject, tree: null, pieceLayout: undefined, drawer: null, pending: false } : null;
     const builder = options.worker === false ? mainThreadSceneBuilder
       : options.worker ? (objects: readonly SceneTreeObject[], o: Parameters<SceneTreeBuilder>[1]) => (options.worker as OctosortWorker).buildScene(objects, o)
       : (sharedBuilder ??= workerSceneBuilder(createDefaultWorker, 'octosort/three'));
@@ -181,25 +218,31 @@ export class OctosortScene {
       return { mesh: { positions: g.positions, indices: g.indices, normals: g.normals ?? new Float32Array(g.positions.length) }, modelMatrix: this.matrices[k] };
     });
     const o = this.options;
-    const tree = await builder(objects, {
+    const treeOptions = {
       maxObjects: MAX_SCENE_MESHES,
       ...(o.leafTriangles !== undefined ? { leafTriangles: o.leafTriangles } : {}),
       ...(o.rule !== undefined ? { rule: o.rule } : {}),
       ...(o.prepare !== undefined ? { prepare: o.prepare } : {}),
       ...(o.partSplit !== undefined ? { partSplit: o.partSplit } : {}),
       ...(o.memoryBudget !== undefined ? { memoryBudget: o.memoryBudget } : {}),
-      ...(o.onProgress ? { onProgress: o.onProgress } : {}),
-    });
+    };
+    // wholeOutside: the same build options as one cell, the intersection cut asked, no cross-part split (core/scene-tree/whole.ts).
+    const [tree, wholeTree] = await Promise.all([
+      builder(objects, { ...treeOptions, ...(o.onProgress ? { onProgress: o.onProgress } : {}) }),
+      this.wholeCut ? builder(objects, wholeSceneTreeOptions(treeOptions, this.wholeCut)) : null,
+    ]);
     if (this.disposed) return;
-    this.attach(tree);
+    this.attach(this.kd, tree);
+    if (this.whole && wholeTree) this.attach(this.whole, wholeTree);
+    for (const m of this.meshes) m.visible = false;
   }
 
-  private attach(tree: SceneTree): void {
-    this.tree = tree;
-    const g = this.object.geometry;
+  private attach(d: TreeDraw, tree: SceneTree): void {
+    d.tree = tree;
+    const g = d.object.geometry;
     if (this.pieces) {
       // One interleaved buffer in octosort/webgl's piece layout (the method's vertex buffer).
-      const layout = (this.pieceLayout = scenePieceLayout(tree));
+      const layout = (d.pieceLayout = scenePieceLayout(tree));
       const L = SCENE_PIECE_VERTEX_LAYOUT;
       const data = new InterleavedBuffer(scenePieceVertexData(tree, layout), L.floats);
       const at = (size: number, offset: number) => new InterleavedBufferAttribute(data, size, offset);
@@ -219,7 +262,7 @@ export class OctosortScene {
       g.setAttribute('octosortObject', new BufferAttribute(Float32Array.from(tree.objectIds), 1));
     }
     g.setDrawRange(0, 0);
-    const obj = this.object;
+    const obj = d.object;
     // The scene's vertices are in each mesh's space and the world: the object itself is never moved.
     obj.matrixAutoUpdate = false;
     obj.matrixWorldAutoUpdate = false;
@@ -227,20 +270,21 @@ export class OctosortScene {
     // SceneDrawer culls whole cells by the frustum; three's test by a bounding sphere adds nothing.
     obj.frustumCulled = false;
     obj.renderOrder = Math.max(...this.meshes.map((m) => m.renderOrder));
-    obj.onBeforeRender = (renderer, _scene, camera) => this.beforeRender(renderer, camera);
-    obj.onAfterRender = (renderer) => this.afterRender(renderer);
-    for (const m of this.meshes) m.visible = false;
+    obj.onBeforeRender = (renderer, _scene, camera) => this.beforeRender(d, renderer, camera);
+    obj.onAfterRender = (renderer) => this.afterRender(d, renderer);
     this.group.add(obj);
   }
 
-  private beforeRender(renderer: WebGLRenderer, camera: Camera): void {
-    const tree = this.tree;
-    this.pending = false;
+  /** Each of the two objects asks this every frame: the one-cell tree draws from outside its box, the kd tree otherwise (the other draws nothing). */
+  private beforeRender(d: TreeDraw, renderer: WebGLRenderer, camera: Camera): void {
+    const tree = d.tree;
+    d.pending = false;
     if (!tree || this.disposed) return;
     if (!(camera as { isPerspectiveCamera?: boolean }).isPerspectiveCamera) throw new OctosortThreeError(`${this.label}: only perspective cameras are supported`);
-    if (!this.drawer || this.renderer !== renderer) this.makeDrawer(renderer, tree);
-    const drawer = this.drawer!;
     const view = camera.matrixWorldInverse.elements, projection = camera.projectionMatrix.elements;
+    const wholeCell = drawsWholeCell(this.worldView.update(IDENTITY, view, projection).cameraModel, this.whole?.tree ?? null);
+    // Filled by both objects, whichever three draws first: they share the material, and three
+    // uploads a material's uniforms only for the first object of a run drawn with it.
     const mv = this.uniforms.octosortModelView.value, colour = this.uniforms.octosortColor.value;
     this.meshes.forEach((m, k) => {
       mv.set(this.view.update(this.matrices[k], view, projection).modelView, 16 * k);
@@ -251,6 +295,9 @@ export class OctosortScene {
       colour[4 * k + 2] = c ? c.b : 1;
       colour[4 * k + 3] = mat.opacity;
     });
+    if (wholeCell !== (d === this.whole)) return;
+    if (!d.drawer || this.renderer !== renderer) this.makeDrawers(renderer);
+    const drawer = d.drawer!;
     renderer.getCurrentViewport(this.viewport);
     this.viewport.toArray(this.viewportArray);
     const plan = drawer.plan({ viewMatrix: view, projectionMatrix: projection, viewport: this.viewportArray });
@@ -259,61 +306,75 @@ export class OctosortScene {
     this.frame.clippedCells = s.clippedCells;
     this.frame.triangles = plan.triangles;
     this.frame.calls = 0;
-    this.pending = s.count > 0;
+    this.frame.wholeCell = wholeCell;
+    d.pending = s.count > 0;
   }
 
-  private afterRender(renderer: WebGLRenderer): void {
-    if (!this.pending || !this.drawer) return;
-    this.pending = false;
+  private afterRender(d: TreeDraw, renderer: WebGLRenderer): void {
+    if (!d.pending || !d.drawer) return;
+    d.pending = false;
     const gl = renderer.getContext() as WebGL2RenderingContext;
     if (!gl.getParameter(gl.CURRENT_PROGRAM)) return;
-    const calls = this.drawer.draw(undefined, { rayTest: this.options.rayTest !== false });
+    const calls = d.drawer.draw(undefined, { rayTest: this.options.rayTest !== false });
     this.frame.calls = calls;
     renderer.info.render.calls += calls;
     renderer.info.render.triangles += this.frame.triangles;
   }
 
-  private makeDrawer(renderer: WebGLRenderer, tree: SceneTree): void {
-    this.releaseDrawer();
+  /** Both trees' drawers for this renderer (a drawer per tree, one context-restore listener for both). */
+  private makeDrawers(renderer: WebGLRenderer): void {
+    this.releaseDrawers();
     const gl = renderer.getContext() as WebGL2RenderingContext;
-    const drawer = new SceneDrawer(gl, tree, {
-      ...this.features, clipMarginPx: this.options.clipMarginPx ?? 0.25, label: this.label,
-      raster: this.pieces ? 'neutral' : 'retess', ...(this.pieceLayout ? { pieceLayout: this.pieceLayout } : {}),
-      pieceClip: this.pieceClipWanted, pieceClipMarginPx: this.options.pieceClipMarginPx ?? DEFAULT_PIECE_CLIP_MARGIN_PX,
-    });
-    const restore = () => drawer.restore();
+    const draws = this.whole ? [this.kd, this.whole] : [this.kd];
+    for (const d of draws) {
+      if (!d.tree) continue;
+      d.drawer = new SceneDrawer(gl, d.tree, {
+        ...this.features, clipMarginPx: this.options.clipMarginPx ?? 0.25, label: d === this.whole ? `${this.label} whole` : this.label,
+        raster: this.pieces ? 'neutral' : 'retess', ...(d.pieceLayout ? { pieceLayout: d.pieceLayout } : {}),
+        pieceClip: this.pieceClipWanted, pieceClipMarginPx: this.options.pieceClipMarginPx ?? DEFAULT_PIECE_CLIP_MARGIN_PX,
+      });
+    }
+    const restore = () => { for (const d of draws) d.drawer?.restore(); };
     renderer.domElement.addEventListener('webglcontextrestored', restore);
-    this.drawer = drawer;
     this.renderer = renderer;
     this.restoreListener = restore;
   }
 
-  private releaseDrawer(): void {
+  private releaseDrawers(): void {
     if (this.restoreListener && this.renderer) this.renderer.domElement.removeEventListener('webglcontextrestored', this.restoreListener);
-    this.drawer?.dispose();
-    this.drawer = null;
+    for (const d of this.whole ? [this.kd, this.whole] : [this.kd]) {
+      d.drawer?.dispose();
+      d.drawer = null;
+    }
     this.restoreListener = null;
   }
 
   /** Whether the draws clip each cut source to its piece (option pieceClip, raster 'neutral' and clip distances on this context); false until the first frame. */
   get pieceClip(): boolean {
-    return this.drawer?.pieceClip ?? false;
+    return this.kd.drawer?.pieceClip ?? false;
   }
 
   /** The partition drawn (null until ready): its report has the cut triangles, the cells, the build time. */
   get sceneTree(): SceneTree | null {
-    return this.tree;
+    return this.kd.tree;
+  }
+
+  /** Option wholeOutside: the one-cell tree drawn from outside the scene's box (null until ready, or without the option). */
+  get wholeSceneTree(): SceneTree | null {
+    return this.whole?.tree ?? null;
   }
 
   /** Removes the scene object, frees its buffers and shows the original meshes again. Idempotent. */
   dispose(): void {
     if (this.disposed) return;
     this.disposed = true;
-    this.releaseDrawer();
-    this.object.removeFromParent();
-    this.object.geometry.dispose();
+    this.releaseDrawers();
+    for (const d of this.whole ? [this.kd, this.whole] : [this.kd]) {
+      d.object.removeFromParent();
+      d.object.geometry.dispose();
+    }
     if (this.ownMaterial) this.object.material.dispose();
-    if (this.tree) for (const m of this.meshes) m.visible = true;
+    if (this.kd.tree) for (const m of this.meshes) m.visible = true;
   }
 }
 

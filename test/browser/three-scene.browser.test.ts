@@ -98,6 +98,27 @@ describe('octosort/three: OctosortScene', () => {
     expect(session().errors).toEqual([]);
   });
 
+  it('wholeOutside=one: from outside the one-cell tree (one range) equals the project\'s wholeOutside image; from inside the kd cells', async () => {
+    const whole = await sceneCheck({ scene: 'assembly', mode: 'scene', views, size: SIZE, alpha: ALPHA, wholeOutside: 'one' });
+    const [out, ins] = whole.shots;
+    // Outside: the whole cell, one plain range (one call) plus three's two empty draws (the kd object and the whole object).
+    expect(out).toMatchObject({ wholeCell: true, cellsDrawn: 1, clippedCells: 0, calls: 3 });
+    expect(out.triangles).toBeLessThan(whole.sceneTriangles);
+    // Inside the housing: the kd cells, the camera's cell clipped.
+    expect(ins.wholeCell).toBe(false);
+    expect(ins.clippedCells).toBeGreaterThanOrEqual(1);
+    const r: RenderResult = await session().render({ method: 'octosort', methodOptions: { scope: 'scene', wholeOutside: 'one' }, scene: 'assembly', view: views[0], width: SIZE, height: SIZE, alpha: ALPHA, background: 'dark', shading: 'position' });
+    expect(r.info.counters.extra).toMatchObject({ wholeCell: true, cells: 1 });
+    expect(r.info.counters.triangles).toBe(out.triangles);
+    const s = shareOver(image(r.pixels), image(out.pixels));
+    console.log(`three wholeOutside=one outside: ${out.triangles} triangles (kd tree ${whole.sceneTriangles}), ${(100 * s).toFixed(4)}% off the project's wholeOutside=one`);
+    expect(s).toBeLessThanOrEqual(0.001);
+    expect(whole.glError).toBe(0);
+    expect(whole.visibleAfterDispose).toBe(4);
+    expect(whole.childrenAfterDispose).toBe(4);
+    expect(session().errors).toEqual([]);
+  });
+
   it('the default material keeps each mesh\'s colour: opaque, it draws what three\'s depth test draws', async () => {
     const basic = await sceneCheck({ scene: 'assembly', mode: 'basic', views, size: SIZE, alpha: 1 });
     const opaque = await sceneCheck({ scene: 'assembly', mode: 'opaque', views, size: SIZE, alpha: 1 });

@@ -48,6 +48,19 @@ describe('OctosortScene', () => {
     expect(r.object.geometry.getAttribute('octosortPieceEdge0')).toBeUndefined();
     expect(r.object.material.defines.OCTOSORT_SCENE_PIECES).toBeUndefined();
     r.dispose();
+    // wholeOutside: a second object holding the one-cell tree (its own geometry, the same material), both removed by dispose.
+    expect(r.wholeObject).toBeNull();
+    const w = await octosortScene(group, { worker: false, leafTriangles: 64, wholeOutside: 'both' });
+    expect(w.sceneTree!.cells.length).toBeGreaterThan(1);
+    expect(w.wholeSceneTree!.cells.length).toBe(1);
+    expect(w.wholeSceneTree!.report.partsSplit).toBe(0);
+    expect(group.children).toContain(w.wholeObject);
+    expect(w.wholeObject!.material).toBe(w.object.material);
+    expect(w.wholeObject!.geometry.getAttribute('octosortObject').count).toBe(scenePieceLayout(w.wholeSceneTree!).vertexCount);
+    expect(w.wholeObject!.geometry.drawRange.count).toBe(0);
+    w.dispose();
+    expect(group.children).not.toContain(w.wholeObject);
+    expect(group.children).toHaveLength(3);
   });
 
   it('refuses what it cannot draw, with the reason, before anything changes', async () => {
@@ -62,6 +75,8 @@ describe('OctosortScene', () => {
     raw.add(box(0));
     expect(() => new OctosortScene(raw, { worker: false, material: new THREE.ShaderMaterial() })).toThrow(/needs glslVersion: THREE.GLSL3/);
     expect(() => new OctosortScene(raw, { worker: false, raster: 'exact' as 'neutral' })).toThrow(/raster 'exact' must be 'neutral' or 'retess'/);
+    expect(() => new OctosortScene(raw, { worker: false, wholeOutside: 'on' as 'one' })).toThrow(/wholeOutside 'on' must be 'off', 'both' or 'one'/);
+    expect(() => new OctosortScene(raw, { worker: false, raster: 'retess', wholeOutside: 'one' })).toThrow(/wholeOutside 'one' needs raster 'neutral'/);
     const bad = new THREE.Group();
     const b = box(0);
     (b.geometry.getAttribute('position').array as Float32Array)[4] = NaN;
