@@ -91,7 +91,9 @@ interface SceneTrees {
  * scene): on the page's thread by default; with `sceneBuild=worker` by the `builder` given
  * (e.g. an OctosortWorker's `buildScene`, octosort/worker), and that frame's `render` resolves
  * once the tree has arrived (the page keeps running meanwhile). After a device loss the method
- * is made again, and the tree with it. Not on WebGPU: option pieceClip (drawn as without it,
+ * is made again, and the tree with it. Option wholeOutside as on WebGL2 (core/scene-tree/whole.ts):
+ * a second, one-cell tree drawn for a camera outside the scene's box (`extra.wholeCell`).
+ * Not on WebGPU: option pieceClip (drawn as without it,
  * as WebGL2 draws without the extension).
  */
 export class WebGpuSceneOctosortMethod implements WebGpuMethod {
