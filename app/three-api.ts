@@ -115,7 +115,7 @@ export interface SceneCheckRequest {
   rasters?: Array<'neutral' | 'retess'>;
   /** OctosortScene's pieceClip option (default: the adapter's, on). */
   pieceClip?: boolean;
-  /** OctosortScene's wholeOutside option (default: the adapter's, off). */
+  /** OctosortScene's wholeOutside option (default: the adapter's, 'one' with raster neutral, 'both' with retess). */
   wholeOutside?: 'off' | 'both' | 'one';
 }
 

@@ -106,7 +106,9 @@ export interface OctosortOptions {
    * Measured on the Test path (docs/notes/issue-15.md): assembly 1.28x -> 1.12x / 1.06x
    * triangles submitted, images against peel 0.062% -> 0.027% / 0.048% of pixels off; default
    * scene 1.09x -> 1.02x, 0.007% -> 0.000%. Costs a second tree (its orders and vertex data:
-   * about 1.8x the memory) and its build. 'off' (default): the kd cells from everywhere.
+   * about 1.4-1.8x the memory) and its build. Default 'one' with raster=neutral and 'both'
+   * with raster=retess: the only setting that keeps the Test path's work within issue 15's
+   * 1.10x on the assembly. 'off': the kd cells from everywhere (half the memory).
    */
   wholeOutside: 'off' | 'both' | 'one';
   /**
@@ -198,7 +200,7 @@ export function octosortOptions(o: OptionValues = {}): OctosortOptions {
   const raster = pick('raster', ['neutral', 'retess'] as const, 'neutral');
   const cutSides = pick('cutSides', ['both', 'one'] as const, 'both');
   if (cutSides === 'one' && raster === 'retess') throw new Error('octosort: option cutSides=one needs raster=neutral (the one-sided cut leaves T-junctions that a re-tessellated drawing shows as cracks)');
-  const wholeOutside = pick('wholeOutside', ['off', 'both', 'one'] as const, 'off');
+  const wholeOutside = pick('wholeOutside', ['off', 'both', 'one'] as const, raster === 'retess' ? 'both' : 'one');
   if (wholeOutside === 'one' && raster === 'retess') throw new Error('octosort: option wholeOutside=one needs raster=neutral (the one-sided cut leaves T-junctions that a re-tessellated drawing shows as cracks)');
   return {
     clip: pick('clip', ['auto', 'distance', 'discard'] as const, 'auto'),

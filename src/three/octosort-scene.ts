@@ -69,7 +69,7 @@ export interface OctosortSceneOptions extends OctosortFeatureOptions {
    * for a camera outside the scene's box; the kd cells draw from inside. Fewer triangles from
    * outside (the assembly's Test path 1.28x -> 1.06x with 'one'), a second tree's memory and
    * build. Its own scene object (`wholeObject`) beside `object`, so three issues one more empty
-   * draw per frame. Default 'off', the method's default.
+   * draw per frame. Default as the method's: 'one' with raster 'neutral', 'both' with 'retess'.
    */
   readonly wholeOutside?: 'off' | 'both' | 'one';
   /** Refuse a scene whose build is estimated over this many bytes (default 4 GB). */
@@ -184,7 +184,7 @@ export class OctosortScene {
     if (raster !== 'neutral' && raster !== 'retess') throw new OctosortThreeError(`${this.label}: raster '${String(raster)}' must be 'neutral' or 'retess'`);
     this.pieces = raster === 'neutral';
     this.pieceClipWanted = this.pieces && options.pieceClip !== false;
-    const wholeOutside = options.wholeOutside ?? 'off';
+    const wholeOutside = options.wholeOutside ?? (this.pieces ? 'one' : 'both');
     if (wholeOutside !== 'off' && wholeOutside !== 'both' && wholeOutside !== 'one') throw new OctosortThreeError(`${this.label}: wholeOutside '${String(wholeOutside)}' must be 'off', 'both' or 'one'`);
     if (wholeOutside === 'one' && !this.pieces) throw new OctosortThreeError(`${this.label}: wholeOutside 'one' needs raster 'neutral' (the one-sided cut leaves T-junctions that a re-tessellated drawing shows as cracks)`);
     this.wholeCut = wholeOutside === 'off' ? null : wholeOutside;

@@ -91,7 +91,10 @@ describe('demo: octosort:scope=scene in the menu', () => {
     const st = await demo<Stats>('stats()');
     const x = st.extra!;
     expect(x.scope).toBe('scene');
-    expect(x.cells as number).toBeGreaterThan(1);
+    // The orbit camera is outside the assembly's box: the default draws the one-cell tree
+    // (wholeOutside=one, core/scene-tree/whole.ts), built in the worker beside the kd tree.
+    expect(x.wholeCell).toBe(true);
+    expect(x.cells).toBe(1);
     expect(x.cellsDrawn as number).toBeGreaterThan(0);
     expect(x.cellsDrawn as number).toBeLessThanOrEqual(x.cells as number);
     // The orbit camera is outside the assembly: every drawn cell is one plain range, and a run

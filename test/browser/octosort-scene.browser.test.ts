@@ -100,7 +100,9 @@ describe('octosort:scope=scene', () => {
     const opts = { scope: 'scene', wholeOutside: 'one' };
     const truth = await render('assembly', outside, 'peel', 0.5);
     const whole = await render('assembly', outside, 'octosort', 0.5, opts);
-    const cells = await render('assembly', outside, 'octosort', 0.5, { scope: 'scene' });
+    const cells = await render('assembly', outside, 'octosort', 0.5, { scope: 'scene', wholeOutside: 'off' });
+    // The default is the one-cell tree (raster=neutral: 'one').
+    expect((await render('assembly', outside, 'octosort', 0.5, { scope: 'scene' })).info.counters.triangles).toBe(whole.info.counters.triangles);
     expect(whole.info.counters.extra).toMatchObject({ scope: 'scene', wholeCell: true, cells: 1, clippedCells: 0 });
     expect(cells.info.counters.extra).toMatchObject({ wholeCell: false });
     expect(whole.info.counters.triangles).toBeGreaterThan(0);
@@ -142,7 +144,9 @@ describe('octosort:scope=scene drawn raster-neutrally: fragment counts equal the
     it(`${scene}: raster=neutral counts none's fragments pixel for pixel, raster=retess does not`, async () => {
       let retessDiffers = 0, covered = 0;
       for (const view of views()) {
-        const opts = { scope: 'scene', countKeepsRayTest: true };
+        // The kd cells' plane cuts (wholeOutside=off), where retess differs; the default's one-cell
+        // tree from outside is counted in the pieceClip test below (its neutral counts equal none's).
+        const opts = { scope: 'scene', countKeepsRayTest: true, wholeOutside: 'off' };
         const plain = await counts(scene, view, 'none', {});
         const neutral = await counts(scene, view, 'octosort', opts);
         const retess = await counts(scene, view, 'octosort', { ...opts, raster: 'retess' });

@@ -37,7 +37,7 @@ function shareOver(a: RgbaImage, b: RgbaImage): number {
 }
 
 async function project(view: ViewSpec, method = 'octosort', raster: 'neutral' | 'retess' = 'neutral'): Promise<RgbaImage> {
-  const r: RenderResult = await session().render({ method, ...(method === 'octosort' ? { methodOptions: { scope: 'scene', ...(raster === 'retess' ? { raster } : {}) } } : {}), scene: 'assembly', view, width: SIZE, height: SIZE, alpha: ALPHA, background: 'dark', shading: 'position' });
+  const r: RenderResult = await session().render({ method, ...(method === 'octosort' ? { methodOptions: { scope: 'scene', wholeOutside: 'off', ...(raster === 'retess' ? { raster } : {}) } } : {}), scene: 'assembly', view, width: SIZE, height: SIZE, alpha: ALPHA, background: 'dark', shading: 'position' });
   return image(r.pixels);
 }
 
@@ -47,12 +47,12 @@ describe('octosort/three: OctosortScene', () => {
   const views: ViewSpec[] = [testPathViews(24)[5], insideViews(assembly, 4, 3)[1]];
 
   it('the assembly as one scene object equals the project\'s scope=scene (raster neutral and retess); per-mesh octosort is far worse from inside', async () => {
-    const scene = await sceneCheck({ scene: 'assembly', mode: 'scene', views, size: SIZE, alpha: ALPHA, rasters: ['neutral', 'retess'] });
+    const scene = await sceneCheck({ scene: 'assembly', mode: 'scene', views, size: SIZE, alpha: ALPHA, rasters: ['neutral', 'retess'], wholeOutside: 'off' });
     const retess = scene.rasterShots.retess!;
     expect(scene.rasterShots.neutral).toEqual(scene.shots);
     // pieceClip is on by default (SwiftShader has the extension), and off gives the same image, pixel for pixel.
     expect(scene.pieceClip).toBe(true);
-    const unclipped = await sceneCheck({ scene: 'assembly', mode: 'scene', views, size: SIZE, alpha: ALPHA, pieceClip: false });
+    const unclipped = await sceneCheck({ scene: 'assembly', mode: 'scene', views, size: SIZE, alpha: ALPHA, pieceClip: false, wholeOutside: 'off' });
     expect(unclipped.pieceClip).toBe(false);
     for (const [i, shot] of unclipped.shots.entries()) expect(shot.pixels === scene.shots[i].pixels, `pieceClip off, view ${i}`).toBe(true);
     const objects = await sceneCheck({ scene: 'assembly', mode: 'objects', views, size: SIZE, alpha: ALPHA });

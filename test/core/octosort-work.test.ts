@@ -271,7 +271,7 @@ describe('octosortOptions', () => {
       leafTriangles: undefined,
       scenePrepare: 'intersections',
       cutSides: 'both',
-      wholeOutside: 'off',
+      wholeOutside: 'one',
       sceneBuild: 'thread',
       sceneBudgetMB: 4096,
       orders: 'key',
@@ -285,7 +285,9 @@ describe('octosortOptions', () => {
     expect(octosortOptions({ scope: 'scene', cutSides: 'one' }).cutSides).toBe('one');
     expect(() => octosortOptions({ cutSides: 'three' })).toThrow(/cutSides=three is not one of both, one/);
     expect(() => octosortOptions({ cutSides: 'one', raster: 'retess' })).toThrow(/cutSides=one needs raster=neutral/);
-    expect(octosortOptions({ scope: 'scene', wholeOutside: 'one' }).wholeOutside).toBe('one');
+    expect(octosortOptions({ scope: 'scene', wholeOutside: 'off' }).wholeOutside).toBe('off');
+    // The default follows the raster: the one-sided cut only where the drawing is raster-neutral.
+    expect(octosortOptions({ scope: 'scene', raster: 'retess' }).wholeOutside).toBe('both');
     expect(() => octosortOptions({ wholeOutside: 'on' })).toThrow(/wholeOutside=on is not one of off, both, one/);
     expect(() => octosortOptions({ wholeOutside: 'one', raster: 'retess' })).toThrow(/wholeOutside=one needs raster=neutral/);
   });

@@ -48,8 +48,13 @@ describe('OctosortScene', () => {
     expect(r.object.geometry.getAttribute('octosortPieceEdge0')).toBeUndefined();
     expect(r.object.material.defines.OCTOSORT_SCENE_PIECES).toBeUndefined();
     r.dispose();
-    // wholeOutside: a second object holding the one-cell tree (its own geometry, the same material), both removed by dispose.
-    expect(r.wholeObject).toBeNull();
+    // wholeOutside: by default a second object holding the one-cell tree ('both' with retess,
+    // 'one' with neutral: its own geometry, the same material), none with 'off'; dispose removes both.
+    expect(r.wholeObject).not.toBeNull();
+    expect(r.wholeSceneTree!.cells.length).toBe(1);
+    const off = await octosortScene(group, { worker: false, leafTriangles: 64, wholeOutside: 'off' });
+    expect(off.wholeObject).toBeNull();
+    off.dispose();
     const w = await octosortScene(group, { worker: false, leafTriangles: 64, wholeOutside: 'both' });
     expect(w.sceneTree!.cells.length).toBeGreaterThan(1);
     expect(w.wholeSceneTree!.cells.length).toBe(1);

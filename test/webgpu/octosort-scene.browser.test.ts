@@ -24,7 +24,9 @@ beforeAll(() => {
   assembly = assemblyScene({ sponge: generateBuiltin('sponge'), sphere: generateBuiltin('sphere'), teapot: generateBuiltin('teapot'), bunny: generateBuiltin('bunny') });
 });
 
-const SCENE = { scope: 'scene' } as const;
+// The kd cells from everywhere (wholeOutside=off): this file compares the cell walk, the clipped
+// passes and the pieces; the default's one-cell tree from outside is compared below explicitly.
+const SCENE = { scope: 'scene', wholeOutside: 'off' } as const;
 function request(scene: string, view: ViewSpec, methodOptions?: RenderRequest['methodOptions']): RenderRequest {
   return { scene, view, method: 'octosort', ...(methodOptions ? { methodOptions } : {}), width: 256, height: 256, alpha: 0.5, background: 'dark', shading: 'position' };
 }
