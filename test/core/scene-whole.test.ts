@@ -37,7 +37,10 @@ describe('wholeOutside in core', () => {
     expect(kd.leafTriangles).toBe(64);
     const whole = wholeSceneTreeOptionsOf(octosortOptions({ scope: 'scene', scenePartRounds: '2', leafTriangles: '64', wholeOutside: 'one' }))!;
     expect(whole).toMatchObject({ partSplit: null, cutSides: 'one', leafTriangles: WHOLE_SCENE_LEAF, prepare: kd.prepare, orders: kd.orders });
-    expect(wholeSceneTreeOptionsOf(octosortOptions({ scope: 'scene' }))).toBeNull();
+    expect(wholeSceneTreeOptionsOf(octosortOptions({ scope: 'scene', wholeOutside: 'off' }))).toBeNull();
+    // The default: the one-sided cut where the drawing is raster-neutral, the conforming one with retess.
+    expect(wholeSceneTreeOptionsOf(octosortOptions({ scope: 'scene' }))).toMatchObject({ cutSides: 'one', partSplit: null });
+    expect(wholeSceneTreeOptionsOf(octosortOptions({ scope: 'scene', raster: 'retess' }))).toMatchObject({ cutSides: 'both' });
     expect(() => wholeSceneTreeOptions({}, 'all' as 'one')).toThrow(/wholeOutside cutSides 'all' must be both or one/);
 
     // Two interpenetrating spheres (the second turned): intersection pairs and parts at risk; the trees of the method's options.
