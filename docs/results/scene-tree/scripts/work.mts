@@ -93,7 +93,7 @@ for (const leaf of leaves) {
   const pieceBytes = 88 * layout.vertexCount + (OCTANTS + OUTSIDE_ORDER_COUNT) * 3 * tree.triangleCount * (layout.vertexCount <= 65536 ? 2 : 4);
   const sceneBytes = (OCTANTS + OUTSIDE_ORDER_COUNT) * 3 * tree.triangleCount * indexBytesFor(tree.vertexCount);
   console.log(JSON.stringify({
-    scene: name, whole: wholeCut ?? 'off', wholeViews, wholeTriangles: whole?.triangleCount, leaf: leaf ?? 'auto', rule: rule ?? 'default', balanceWeight, minSide, cutSides: cutSides ?? 'both', sourceTriangles: source, afterIntersections: tree.report.afterIntersections, partsSplit: tree.report.partsSplit, partRounds: tree.report.partRounds, cutTriangles: tree.triangleCount,
+    scene: name, whole: wholeCut ?? 'off', wholeViews, wholeTriangles: whole?.triangleCount, wholeBuildMs: whole ? Math.round(whole.report.ms) : undefined, leaf: leaf ?? 'auto', rule: rule ?? 'default', balanceWeight, minSide, cutSides: cutSides ?? 'both', sourceTriangles: source, afterIntersections: tree.report.afterIntersections, partsSplit: tree.report.partsSplit, partRounds: tree.report.partRounds, cutTriangles: tree.triangleCount,
     growth: +(tree.triangleCount / source).toFixed(3), cells: tree.cells.length, buildMs: Math.round(tree.report.ms),
     submittedTest: +mean.test.toFixed(3), submittedInside: +mean.inside.toFixed(3), clippedCellsTest: clipped.test, clippedCellsInside: clipped.inside,
     objectSubmittedTest: +objectMean.test.toFixed(3), objectSubmittedInside: +objectMean.inside.toFixed(3),
