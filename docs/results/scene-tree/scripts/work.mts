@@ -2,7 +2,7 @@
 // mean triangles submitted over the Test path (24 views) and 50 inside views, over the scene's
 // unsplit triangles, beside scope=object's plan; and the partition's growth and index bytes.
 // WHOLE=both|one: the method's wholeOutside (a one-cell tree for cameras outside the scene's box).
-// Run: [PARTS=... (part-split-env.ts)] [RULE=sweep|fewest-cuts|median] [BALANCE=w] [MINSIDE=f] [CUTSIDES=both|one] [WHOLE=both|one] npx tsx docs/results/scene-tree/scripts/work.mts SCENE [leaf...]
+// Run: [PARTS=... (part-split-env.ts)] [RULE=sweep|fewest-cuts|median] [BALANCE=w] [MINSIDE=f] [CUTSIDES=both|one] [WHOLE=both|one] [INSIDE=n,seed] npx tsx docs/results/scene-tree/scripts/work.mts SCENE [leaf...]
 //   SCENE: default | assembly | assembly-1m; leaf 'auto': the build's default for the scene's size
 import { mat4 } from 'gl-matrix';
 import { generateBuiltin } from '../../../../src/core/scenes/builtins';
@@ -34,7 +34,9 @@ async function sceneFor(n: string): Promise<Scene> {
 }
 const scene = await sceneFor(name);
 const source = scene.objects.reduce((n, o) => n + o.model.mesh.indices.length / 3, 0);
-const views = { test: testPathViews(24), inside: insideViews(scene, 50) };
+// INSIDE=n[,seed]: another inside sample (default 50 views, seed 1).
+const [insideCount = 50, insideSeed = 1] = (process.env.INSIDE ?? '').split(',').filter(Boolean).map(Number);
+const views = { test: testPathViews(24), inside: insideViews(scene, insideCount, insideSeed) };
 
 // scope=object: every object's own plan with all 18 outside orders (the default at these sizes).
 const orders = new Map(scene.objects.map((o) => [o.model, buildFixedOrders(o.model.mesh)]));
@@ -93,7 +95,7 @@ for (const leaf of leaves) {
   const pieceBytes = 88 * layout.vertexCount + (OCTANTS + OUTSIDE_ORDER_COUNT) * 3 * tree.triangleCount * (layout.vertexCount <= 65536 ? 2 : 4);
   const sceneBytes = (OCTANTS + OUTSIDE_ORDER_COUNT) * 3 * tree.triangleCount * indexBytesFor(tree.vertexCount);
   console.log(JSON.stringify({
-    scene: name, whole: wholeCut ?? 'off', wholeViews, wholeTriangles: whole?.triangleCount, wholeBuildMs: whole ? Math.round(whole.report.ms) : undefined, leaf: leaf ?? 'auto', rule: rule ?? 'default', balanceWeight, minSide, cutSides: cutSides ?? 'both', sourceTriangles: source, afterIntersections: tree.report.afterIntersections, partsSplit: tree.report.partsSplit, partRounds: tree.report.partRounds, cutTriangles: tree.triangleCount,
+    scene: name, insideViews: insideCount, insideSeed, whole: wholeCut ?? 'off', wholeViews, wholeTriangles: whole?.triangleCount, wholeBuildMs: whole ? Math.round(whole.report.ms) : undefined, leaf: leaf ?? 'auto', rule: rule ?? 'default', balanceWeight, minSide, cutSides: cutSides ?? 'both', sourceTriangles: source, afterIntersections: tree.report.afterIntersections, partsSplit: tree.report.partsSplit, partRounds: tree.report.partRounds, cutTriangles: tree.triangleCount,
     growth: +(tree.triangleCount / source).toFixed(3), cells: tree.cells.length, buildMs: Math.round(tree.report.ms),
     submittedTest: +mean.test.toFixed(3), submittedInside: +mean.inside.toFixed(3), clippedCellsTest: clipped.test, clippedCellsInside: clipped.inside,
     objectSubmittedTest: +objectMean.test.toFixed(3), objectSubmittedInside: +objectMean.inside.toFixed(3),
