@@ -29,10 +29,13 @@ export default defineConfig({
           environment: 'node',
           testTimeout: 180_000,
           hookTimeout: 180_000,
-          fileParallelism: false,
-          // One worker runs every browser file in turn, so playwright-core and the sources the
-          // tests import are loaded once, not once per file. Nothing in those modules holds
-          // state between files: each file starts and closes its own Chromium.
+          // Two workers, each running its share of the browser files in turn (isolate: false), so
+          // playwright-core and the sources the tests import are loaded once per worker, not once
+          // per file. Nothing in those modules holds state between files: each file starts and
+          // closes its own Chromium. One worker left a 2-core machine's second core mostly idle
+          // (13 min 52 s wall for 8 min 18 s of CPU); two Chromiums share the cores instead.
+          fileParallelism: true,
+          maxWorkers: 2,
           isolate: false,
           // Its own group, after the node files: a group's projects must share one worker count.
           sequence: { groupOrder: 1 },
