@@ -1,5 +1,10 @@
 import { defineConfig } from 'vite';
 import { resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+// The repository root (this file's folder); import.meta rather than __dirname, which Vite's
+// native config loader (its planned default) does not provide.
+const root = fileURLToPath(new URL('.', import.meta.url));
 
 // The package's entry points, served from source in this repo (the examples import them by
 // their published names; the consumer test bundles the same examples from the packed package).
@@ -16,9 +21,9 @@ export const PACKAGE_ENTRIES: Record<string, string> = {
 // (render.html) that the CLI and the browser tests drive, the three.js test page
 // (three.html), the WebGPU render page (webgpu.html) and the examples.
 export default defineConfig({
-  root: __dirname,
+  root,
   resolve: {
-    alias: Object.entries(PACKAGE_ENTRIES).map(([name, file]) => ({ find: new RegExp(`^${name}$`), replacement: resolve(__dirname, file) })),
+    alias: Object.entries(PACKAGE_ENTRIES).map(([name, file]) => ({ find: new RegExp(`^${name}$`), replacement: resolve(root, file) })),
   },
   server: { host: '127.0.0.1', strictPort: false },
   worker: { format: 'es' },
@@ -26,15 +31,15 @@ export default defineConfig({
     target: 'es2022',
     rollupOptions: {
       input: {
-        main: resolve(__dirname, 'index.html'),
-        render: resolve(__dirname, 'render.html'),
-        bench: resolve(__dirname, 'bench.html'),
-        'bench-three': resolve(__dirname, 'bench-three.html'),
-        'example-webgl': resolve(__dirname, 'examples/webgl/index.html'),
-        three: resolve(__dirname, 'three.html'),
-        'examples-three': resolve(__dirname, 'examples/three/index.html'),
-        'examples-three-scene': resolve(__dirname, 'examples/three-scene/index.html'),
-        webgpu: resolve(__dirname, 'webgpu.html'),
+        main: resolve(root, 'index.html'),
+        render: resolve(root, 'render.html'),
+        bench: resolve(root, 'bench.html'),
+        'bench-three': resolve(root, 'bench-three.html'),
+        'example-webgl': resolve(root, 'examples/webgl/index.html'),
+        three: resolve(root, 'three.html'),
+        'examples-three': resolve(root, 'examples/three/index.html'),
+        'examples-three-scene': resolve(root, 'examples/three-scene/index.html'),
+        webgpu: resolve(root, 'webgpu.html'),
       },
     },
   },
