@@ -1,8 +1,9 @@
 import { emptyCounters, type FrameCounters } from '../core/counters';
 import { ObjectView } from '../core/object-view';
 import type { OctosortOptions } from '../core/octosort-options';
-import { buildSceneTree, type SceneBuildStage, type SceneTree } from '../core/scene-tree/build';
-import { drawsWholeCell, sceneTreeOptionsOf, wholeSceneTreeOptionsOf } from '../core/scene-tree/whole';
+import type { Bounds } from '../core/mesh';
+import { buildSceneTree, type SceneBuildStage, type SceneTree, type SceneTreeOptions } from '../core/scene-tree/build';
+import { drawnSceneTree, neededSceneTree, sceneObjectsBounds, sceneTreeOptionsOf, wholeSceneTreeOptionsOf, type SceneTreeKind } from '../core/scene-tree/whole';
 import { checkSceneObjects, MAX_SCENE_OBJECTS } from '../core/scene-tree/check-input';
 import { sceneFrameExtra } from '../core/scene-tree/counters';
 import type { SceneTreeObject } from '../core/scene-tree/world-geometry';
@@ -69,14 +70,26 @@ export function sceneBuilder(): SceneTreeBuilder {
  * With `sceneBuild=worker` the build runs in octosort/worker and, until the tree arrives (or
  * if the build fails: `buildStatus` says why), the frames are drawn by a scope=object octosort
  * made for that time only; with 'thread' (the default) that first frame builds it.
+ *
+ * With wholeOutside the scene has two trees (core/scene-tree/whole.ts), and each is built only
+ * when a frame first needs it (`neededSceneTree`): a camera that stays outside the scene's box
+ * never builds the kd cells, one that stays inside never the one cell. The second tree is built
+ * like the first (on that frame with 'thread'; in the worker with 'worker', the frames drawing
+ * the tree already there meanwhile: both are exact from everywhere).
  */
 export class SceneOctosortMethod implements TransparencyMethod {
   readonly id = 'octosort';
   private readonly plainProgram: Program;
   private readonly clippedProgram: Program;
-  private entry: SceneEntry | null = null;
+  /** The trees of the current set of objects (each null until a frame needs it). */
+  private trees: SceneTrees | null = null;
   /** The objects the current (or pending) partition is for. */
   private set: SceneSet<GpuMesh> | null = null;
+  private readonly treeOptions: SceneTreeOptions;
+  /** wholeOutside's one-cell tree options, null with wholeOutside=off. */
+  private readonly wholeOptions: SceneTreeOptions | null;
+  /** The camera of this frame (world space), copied: the ObjectView's own is overwritten per object. */
+  private readonly camera = new Float64Array(3);
   /** Bumped by every new build: a tree arriving for an older set is dropped. */
   private generation = 0;
   private status: SceneBuildStatus = { state: 'none', stage: null, fraction: 0, message: null, triangles: 0 };
@@ -104,12 +117,13 @@ export class SceneOctosortMethod implements TransparencyMethod {
     const vertex = `${features.vertexPrelude}\n#define OCTOSORT_SCENE_CLIPPED 1\n${shadeGlsl}\n${OCTOSORT_VERTEX_CHUNK}\n${pieceVertex}${sceneVert}`;
     const fragment = `${shadeFragmentGlsl}\nprecision highp int;\n${OCTOSORT_FRAGMENT_CHUNK}\n${pieceFragment}${this.pieces ? octosortPieceFrag : octosortFrag}`;
     this.clippedProgram = new Program(ctx, 'octosort:scene:clipped', { vertex, fragment, defines });
+    this.treeOptions = sceneTreeOptionsOf(options);
+    this.wholeOptions = wholeSceneTreeOptionsOf(options);
   }
 
   get byteLength(): number {
-    const e = this.entry;
-    const bytes = (d: SceneEntry): number => d.drawer.byteLength + d.vertices.byteLength + (d.edgeScales?.byteLength ?? 0) + (d.whole ? bytes(d.whole) : 0);
-    return (e ? bytes(e) : 0) + (this.fallback?.byteLength ?? 0);
+    const bytes = (d: SceneEntry | null): number => (d ? d.drawer.byteLength + d.vertices.byteLength + (d.edgeScales?.byteLength ?? 0) : 0);
+    return bytes(this.trees?.kd ?? null) + bytes(this.trees?.whole ?? null) + (this.fallback?.byteLength ?? 0);
   }
 
   /** Where the partition stands (sceneBuild=worker: building, ready, or failed and why). */
@@ -127,20 +141,29 @@ export class SceneOctosortMethod implements TransparencyMethod {
 
   resize(): void {}
 
-  /** The partition in use (tests and the benchmark read its report). */
+  /** The kd partition, once a frame needed it (tests and the benchmark read its report). */
   get tree(): SceneTree | null {
-    return this.entry?.drawer.tree ?? null;
+    return this.trees?.kd?.drawer.tree ?? null;
+  }
+
+  /** wholeOutside's one-cell tree, once a frame needed it (null with wholeOutside=off). */
+  get wholeTree(): SceneTree | null {
+    return this.trees?.whole?.drawer.tree ?? null;
   }
 
   render(frame: Frame, objects: readonly RenderObject[], target: RenderTarget): FrameCounters {
     const gl = this.ctx.gl;
     const counters = emptyCounters();
     if (objects.length === 0) return counters;
-    const built = this.entryFor(objects);
-    if (!built) return this.renderFallback(frame, objects, target);
-    // wholeOutside (core/scene-tree/whole.ts): the one-cell tree for a camera outside the scene's box.
-    const camera = this.view.update(IDENTITY, frame.view, frame.projection).cameraModel;
-    const entry = built.whole && drawsWholeCell(camera, built.whole.drawer.tree) ? built.whole : built;
+    const trees = this.treesFor(objects);
+    const camera = this.camera;
+    camera.set(this.view.update(IDENTITY, frame.view, frame.projection).cameraModel);
+    // wholeOutside (core/scene-tree/whole.ts): the one-cell tree for a camera outside the scene's
+    // box, the kd cells inside; the tree this camera needs is built now if it is not there yet.
+    this.build(trees, neededSceneTree(camera, trees.whole?.drawer.tree.bounds ?? trees.kd?.drawer.tree.bounds ?? trees.bounds, this.wholeOptions !== null));
+    const kind = drawnSceneTree(camera, trees.kd?.drawer.tree ?? null, trees.whole?.drawer.tree ?? null);
+    if (!kind) return this.renderFallback(frame, objects, target);
+    const entry = kind === 'whole' ? trees.whole! : trees.kd!;
     bindTarget(gl, target);
     applyPassState(gl, premultipliedOver(gl));
     this.viewport[2] = target.width;
@@ -165,60 +188,75 @@ export class SceneOctosortMethod implements TransparencyMethod {
     counters.extra = {
       ...sceneFrameExtra(entry.drawer.tree, plan.scene),
       multiDraw: entry.drawer.features.multiDraw, clip: entry.drawer.features.clipDistance ? 'distance' : 'discard',
-      wholeCell: entry !== built,
+      wholeCell: kind === 'whole',
+      // Which trees exist so far (each is built on the first frame that needs it).
+      sceneTrees: trees.kd && trees.whole ? 'kd+whole' : kind,
     };
     return counters;
   }
 
-  /** The partition for these objects, or null while it is being built in the worker (or failed there). */
-  private entryFor(objects: readonly RenderObject[]): SceneEntry | null {
-    if (this.set?.matches(objects)) return this.entry;
+  /** The trees of these objects: kept while the same objects come, started over when they change. */
+  private treesFor(objects: readonly RenderObject[]): SceneTrees {
+    if (this.trees && this.set?.matches(objects)) return this.trees;
     this.forgetScene();
     const set = new SceneSet(objects);
     const input: SceneTreeObject[] = set.meshes.map((m, k) => ({ mesh: m.model.mesh, modelMatrix: set.matrix(k) }));
-    // The kd tree, and with wholeOutside the same scene as ONE cell (core/scene-tree/whole.ts), drawn from outside its box.
-    const treeOptions = sceneTreeOptionsOf(this.options);
-    const wholeOptions = wholeSceneTreeOptionsOf(this.options);
     const limits = { maxObjects: MAX_SCENE_OBJECTS, memoryBudget: this.options.sceneBudgetMB * 1e6 };
     const triangles = input.reduce((n, o) => n + o.mesh.indices.length / 3, 0);
-    if (this.options.sceneBuild === 'thread') {
-      // The set is kept only once built: a scene that fails throws on every frame, as it should.
-      checkSceneObjects(input, limits);
-      this.entry = this.makeEntry(set, buildSceneTree(input, treeOptions), wholeOptions ? buildSceneTree(input, wholeOptions) : null);
-      this.set = set;
-      this.status = { state: 'ready', stage: null, fraction: 1, message: null, triangles };
-      return this.entry;
-    }
-    // A worker build keeps the set at once: its frames draw scope=object until the tree comes.
+    // Thread: a scene that fails the checks throws on every frame, as it should (nothing kept).
+    if (this.options.sceneBuild === 'thread') checkSceneObjects(input, limits);
     this.set = set;
-    const generation = ++this.generation;
-    this.status = { state: 'building', stage: null, fraction: 0, message: null, triangles };
-    const current = () => generation === this.generation && !this.disposed;
-    const build = sceneBuilder();
-    Promise.all([
-      build(input, { ...treeOptions, ...limits, onProgress: (stage, fraction) => {
-        if (current()) this.status = { ...this.status, stage, fraction };
-      } }),
-      wholeOptions ? build(input, { ...wholeOptions, ...limits }) : Promise.resolve(null),
-    ]).then(
-      ([tree, wholeTree]) => {
-        if (!current()) return;
-        try {
-          this.entry = this.makeEntry(set, tree, wholeTree);
-        } catch (e) {
-          this.status = { state: 'failed', stage: null, fraction: 0, message: e instanceof Error ? e.message : String(e), triangles };
-          return;
-        }
-        this.status = { state: 'ready', stage: null, fraction: 1, message: null, triangles };
-        // The per-object orders were for the wait only.
-        this.fallback?.dispose();
-        this.fallback = null;
-      },
-      (e: unknown) => {
-        if (current()) this.status = { state: 'failed', stage: null, fraction: 0, message: e instanceof Error ? e.message : String(e), triangles };
-      },
-    );
-    return null;
+    this.trees = { set, input, limits, triangles, bounds: sceneObjectsBounds(input), generation: ++this.generation, kd: null, whole: null, kdBuild: 'none', wholeBuild: 'none' };
+    this.status = { state: 'none', stage: null, fraction: 0, message: null, triangles };
+    return this.trees;
+  }
+
+  /**
+   * Builds one of the trees unless it is there or on its way: on this thread now ('thread'), or
+   * in the worker ('worker': the frames draw the other tree meanwhile, or scope=object while
+   * neither is there). Only the first tree of a set drives `buildStatus`: once one is drawn, a
+   * failure of the second leaves the first drawing (the kd cells and the one cell are both exact
+   * from everywhere), with one warning.
+   */
+  private build(trees: SceneTrees, kind: SceneTreeKind): void {
+    const buildState = kind === 'whole' ? 'wholeBuild' : 'kdBuild';
+    if (trees[buildState] !== 'none') return;
+    const options = kind === 'whole' ? this.wholeOptions! : this.treeOptions;
+    const first = !trees.kd && !trees.whole;
+    const { set, input, limits, triangles } = trees;
+    if (this.options.sceneBuild === 'thread') {
+      // A build that throws leaves the state 'none': the next frame throws again.
+      trees[kind] = this.makeEntry(set, buildSceneTree(input, options));
+      trees[buildState] = 'done';
+      this.status = { state: 'ready', stage: null, fraction: 1, message: null, triangles };
+      return;
+    }
+    trees[buildState] = 'building';
+    if (first) this.status = { state: 'building', stage: null, fraction: 0, message: null, triangles };
+    const current = () => trees === this.trees && trees.generation === this.generation && !this.disposed;
+    const failed = (e: unknown) => {
+      if (!current()) return;
+      trees[buildState] = 'failed';
+      const message = e instanceof Error ? e.message : String(e);
+      if (!trees.kd && !trees.whole) this.status = { state: 'failed', stage: null, fraction: 0, message, triangles };
+      else console.warn(`octosort:scope=scene: the ${kind === 'whole' ? 'one-cell (wholeOutside)' : 'kd'} tree could not be built (${message}); the other tree keeps drawing`);
+    };
+    sceneBuilder()(input, { ...options, ...limits, onProgress: (stage, fraction) => {
+      if (current() && this.status.state === 'building') this.status = { ...this.status, stage, fraction };
+    } }).then((tree) => {
+      if (!current()) return;
+      try {
+        trees[kind] = this.makeEntry(set, tree);
+      } catch (e) {
+        failed(e);
+        return;
+      }
+      trees[buildState] = 'done';
+      this.status = { state: 'ready', stage: null, fraction: 1, message: null, triangles };
+      // The per-object orders were for the wait only.
+      this.fallback?.dispose();
+      this.fallback = null;
+    }, failed);
   }
 
   /** While the tree is built (or after its build failed): the objects as scope=object draws them. */
@@ -231,7 +269,7 @@ export class SceneOctosortMethod implements TransparencyMethod {
     return counters;
   }
 
-  private makeEntry(set: SceneSet<GpuMesh>, tree: SceneTree, wholeTree: SceneTree | null = null): SceneEntry {
+  private makeEntry(set: SceneSet<GpuMesh>, tree: SceneTree): SceneEntry {
     const pieceLayout = this.pieces ? scenePieceLayout(tree) : undefined;
     const drawer = new SceneDrawer(this.ctx.gl, tree, {
       clip: this.options.clip, multiDraw: this.options.multiDraw,
@@ -243,8 +281,7 @@ export class SceneOctosortMethod implements TransparencyMethod {
     const edgeScales = pieceLayout && this.pieceClip ? new GpuBuffer(this.ctx, 'octosort:scene:edge-scales', 'vertex', scenePieceEdgeScales(tree, pieceLayout)) : null;
     const vao = new SceneVertexArray(this.ctx, vertices, this.pieces, edgeScales);
     const restorable = this.ctx.track({ label: 'octosort:scene:indices', get byteLength() { return drawer.byteLength; }, restore: () => drawer.restore() });
-    const whole = wholeTree ? this.makeEntry(set, wholeTree) : null;
-    return { set, drawer, vertices, edgeScales, vao, restorable, modelViews: new Float32Array(16 * set.size), whole };
+    return { set, drawer, vertices, edgeScales, vao, restorable, modelViews: new Float32Array(16 * set.size) };
   }
 
   /** Drops the partition (and any build in flight): the next frame starts over. */
@@ -255,10 +292,10 @@ export class SceneOctosortMethod implements TransparencyMethod {
   }
 
   private disposeEntry(): void {
-    const e = this.entry;
-    if (!e) return;
-    this.entry = null;
-    for (const d of e.whole ? [e, e.whole] : [e]) this.disposeDraw(d);
+    const t = this.trees;
+    if (!t) return;
+    this.trees = null;
+    for (const d of [t.kd, t.whole]) if (d) this.disposeDraw(d);
   }
 
   private disposeDraw(e: SceneEntry): void {
@@ -288,8 +325,27 @@ interface SceneEntry {
   readonly vao: SceneVertexArray;
   readonly restorable: Restorable;
   readonly modelViews: Float32Array;
-  /** wholeOutside: the scene as one cell (its own drawer and vertex data), for cameras outside its box; else null. */
-  readonly whole: SceneEntry | null;
+}
+
+/** A tree's build: not asked for yet, in the worker, there, or failed (not asked again for this set). */
+type TreeBuild = 'none' | 'building' | 'done' | 'failed';
+
+/** One set of objects and its two trees, each built when a frame first needs it. */
+interface SceneTrees {
+  readonly set: SceneSet<GpuMesh>;
+  readonly input: readonly SceneTreeObject[];
+  readonly limits: { readonly maxObjects: number; readonly memoryBudget: number };
+  readonly triangles: number;
+  /** The objects' world box (sceneObjectsBounds): which tree the first frame needs. */
+  readonly bounds: Bounds;
+  /** `generation` when made: a tree arriving for an older set is dropped. */
+  readonly generation: number;
+  /** The kd cells, drawn from inside the scene's box (and from outside with wholeOutside=off). */
+  kd: SceneEntry | null;
+  /** wholeOutside: the scene as one cell (its own drawer and vertex data), drawn from outside its box. */
+  whole: SceneEntry | null;
+  kdBuild: TreeBuild;
+  wholeBuild: TreeBuild;
 }
 
 /** The vertex array over sceneVertexData's layout (locations 0-3 as in scene.vert), or scenePieceVertexData's (0-6; with pieceClip, scenePieceEdgeScales at 7). */

@@ -103,8 +103,10 @@ describe('octosort:scope=scene', () => {
     const cells = await render('assembly', outside, 'octosort', 0.5, { scope: 'scene', wholeOutside: 'off' });
     // The default is the one-cell tree (raster=neutral: 'one').
     expect((await render('assembly', outside, 'octosort', 0.5, { scope: 'scene' })).info.counters.triangles).toBe(whole.info.counters.triangles);
-    expect(whole.info.counters.extra).toMatchObject({ scope: 'scene', wholeCell: true, cells: 1, clippedCells: 0 });
-    expect(cells.info.counters.extra).toMatchObject({ wholeCell: false });
+    // Each tree is built on the first frame that needs it: from outside only the one cell so far,
+    // and wholeOutside=off never builds it.
+    expect(whole.info.counters.extra).toMatchObject({ scope: 'scene', wholeCell: true, cells: 1, clippedCells: 0, sceneTrees: 'whole' });
+    expect(cells.info.counters.extra).toMatchObject({ wholeCell: false, sceneTrees: 'kd' });
     expect(whole.info.counters.triangles).toBeGreaterThan(0);
     expect(whole.info.counters.triangles).toBeLessThan(cells.info.counters.triangles);
     const d = diff(truth, whole), dc = diff(truth, cells);
@@ -112,8 +114,19 @@ describe('octosort:scope=scene', () => {
       `off peel ${d.off}/${d.covered} (kd cells ${dc.off}/${dc.covered})`);
     expect(d.off / d.covered).toBeLessThanOrEqual(0.002);
     const r = await render('assembly', inside, 'octosort', 0.5, opts);
-    expect(r.info.counters.extra).toMatchObject({ wholeCell: false });
+    // The camera inside: the kd tree built now, beside the one cell.
+    expect(r.info.counters.extra).toMatchObject({ wholeCell: false, sceneTrees: 'kd+whole' });
     expect((r.info.counters.extra as Record<string, number>).cells).toBeGreaterThan(1);
+    // The kd tree built late draws what the kd tree of wholeOutside=off draws, pixel for pixel.
+    const cellsInside = await render('assembly', inside, 'octosort', 0.5, { scope: 'scene', wholeOutside: 'off' });
+    expect(diff(cellsInside, r).off).toBe(0);
+    expect(r.pixels).toBe(cellsInside.pixels);
+    expect(r.info.counters.triangles).toBe(cellsInside.info.counters.triangles);
+    // Back outside: the one cell again (not rebuilt), the same image as its first frame.
+    const again = await render('assembly', outside, 'octosort', 0.5, opts);
+    expect(again.info.counters.extra).toMatchObject({ wholeCell: true, cells: 1, sceneTrees: 'kd+whole' });
+    expect(again.pixels).toBe(whole.pixels);
+    expect(again.info.methodBytes).toBeGreaterThan(whole.info.methodBytes);
     expect(session().errors).toEqual([]);
   });
 

@@ -13,4 +13,4 @@ export { sceneTreeTransferables } from './transfer';
 export type { SceneSourceMesh } from './world-geometry';
 export type { ScenePieceLayout } from './pieces';
 export { scenePieceClipPlanes, scenePieceLayout, scenePieceOrderIndices } from './pieces';
-export { drawsWholeCell, eyeInsideBounds, sceneTreeOptionsOf, WHOLE_SCENE_LEAF, wholeSceneTreeOptions, wholeSceneTreeOptionsOf } from './whole';
+export { drawnSceneTree, drawsWholeCell, eyeInsideBounds, neededSceneTree, sceneObjectsBounds, sceneTreeOptionsOf, WHOLE_SCENE_LEAF, wholeSceneTreeOptions, wholeSceneTreeOptionsOf, type SceneTreeKind } from './whole';

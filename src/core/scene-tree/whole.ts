@@ -2,6 +2,7 @@ import type { Bounds } from '../mesh';
 import type { OctosortOptions } from '../octosort-options';
 import type { CutSides } from '../split/index';
 import { PART_SPLIT_SETTINGS, type SceneTree, type SceneTreeOptions } from './build';
+import type { SceneTreeObject } from './world-geometry';
 
 /**
  * wholeOutside (octosort:scope=scene/wholeOutside=both|one, octosort/three's option of that
@@ -56,4 +57,53 @@ export function eyeInsideBounds(camera: ArrayLike<number>, bounds: Bounds): bool
 /** Whether this frame draws the whole tree: there is one and the camera (world space) is outside its box; else the kd cells draw. */
 export function drawsWholeCell(camera: ArrayLike<number>, whole: SceneTree | null): boolean {
   return whole !== null && !eyeInsideBounds(camera, whole.bounds);
+}
+
+/**
+ * The objects' world-space box as the trees will have it (each used vertex model -> world in
+ * float64, rounded once to float32, as worldGeometry does), before either tree exists: which
+ * tree the first frame needs. The trees' own boxes hold the same vertices plus cut points
+ * inside the source triangles, so they equal this box (smaller only where a degenerate piece
+ * was dropped).
+ */
+export function sceneObjectsBounds(objects: readonly SceneTreeObject[]): Bounds {
+  const min: [number, number, number] = [Infinity, Infinity, Infinity];
+  const max: [number, number, number] = [-Infinity, -Infinity, -Infinity];
+  for (const o of objects) {
+    const m = o.modelMatrix, p = o.mesh.positions, ix = o.mesh.indices;
+    for (let i = 0; i < ix.length; i++) {
+      const v = ix[i] * 3, x = p[v], y = p[v + 1], z = p[v + 2];
+      for (let a = 0; a < 3; a++) {
+        const w = Math.fround(m[a] * x + m[4 + a] * y + m[8 + a] * z + m[12 + a]);
+        if (w < min[a]) min[a] = w;
+        if (w > max[a]) max[a] = w;
+      }
+    }
+  }
+  return { min, max };
+}
+
+/** Which of a scene's two trees (the kd cells, or wholeOutside's one cell). */
+export type SceneTreeKind = 'kd' | 'whole';
+
+/**
+ * The tree a frame needs, so that each tree is built only once a frame needs it (a camera that
+ * never leaves the box never pays for the one-cell tree, one that stays outside never for the
+ * kd cells): 'whole' when wholeOutside is on and the camera is outside `bounds`, else 'kd'.
+ * `bounds`: the whole tree's box once built (then this is `drawsWholeCell`), else the kd
+ * tree's, else `sceneObjectsBounds`.
+ */
+export function neededSceneTree(camera: ArrayLike<number>, bounds: Bounds, wholeOutside: boolean): SceneTreeKind {
+  return wholeOutside && !eyeInsideBounds(camera, bounds) ? 'whole' : 'kd';
+}
+
+/**
+ * The tree a frame draws among those built (null: none yet). The whole tree where
+ * `drawsWholeCell`; else the kd cells; else, while the kd tree is still being built in a worker,
+ * the whole tree from inside its box: its one cell drawn as clipped octant passes, exact as
+ * every camera's cell is, at about twice the triangles.
+ */
+export function drawnSceneTree(camera: ArrayLike<number>, kd: SceneTree | null, whole: SceneTree | null): SceneTreeKind | null {
+  if (drawsWholeCell(camera, whole)) return 'whole';
+  return kd ? 'kd' : whole ? 'whole' : null;
 }
