@@ -10,6 +10,7 @@ import type { SceneTreeObject } from '../core/scene-tree/world-geometry';
 import { workerSceneBuilder, type SceneTreeBuilder } from '../worker/scene-builder';
 import { OctosortMethod } from './octosort';
 import { SceneSet } from './scene-set';
+import { sceneTrees } from './scene-tree-cache';
 import { scenePieceLayout } from '../core/scene-tree/pieces';
 import type { GlContext, Restorable } from '../gl/context';
 import { GpuBuffer } from '../gl/buffer';
@@ -224,15 +225,6 @@ export class SceneOctosortMethod implements TransparencyMethod {
     const options = kind === 'whole' ? this.wholeOptions! : this.treeOptions;
     const first = !trees.kd && !trees.whole;
     const { set, input, limits, triangles } = trees;
-    if (this.options.sceneBuild === 'thread') {
-      // A build that throws leaves the state 'none': the next frame throws again.
-      trees[kind] = this.makeEntry(set, buildSceneTree(input, options));
-      trees[buildState] = 'done';
-      this.status = { state: 'ready', stage: null, fraction: 1, message: null, triangles };
-      return;
-    }
-    trees[buildState] = 'building';
-    if (first) this.status = { state: 'building', stage: null, fraction: 0, message: null, triangles };
     const current = () => trees === this.trees && trees.generation === this.generation && !this.disposed;
     const failed = (e: unknown) => {
       if (!current()) return;
@@ -241,9 +233,32 @@ export class SceneOctosortMethod implements TransparencyMethod {
       if (!trees.kd && !trees.whole) this.status = { state: 'failed', stage: null, fraction: 0, message, triangles };
       else console.warn(`octosort:scope=scene: the ${kind === 'whole' ? 'one-cell (wholeOutside)' : 'kd'} tree could not be built (${message}); the other tree keeps drawing`);
     };
+    // The same tree built on this page for another method (other drawing options) is taken as it is.
+    const cached = sceneTrees.get(input, options);
+    if (this.options.sceneBuild === 'thread' || cached) {
+      if (cached && this.options.sceneBuild === 'worker') {
+        // The worker would check the input against this method's own limits first: so do we.
+        try {
+          checkSceneObjects(input, limits);
+        } catch (e) {
+          failed(e);
+          return;
+        }
+      }
+      // A thread build that throws leaves the state 'none': the next frame throws again.
+      const tree = cached ?? buildSceneTree(input, options);
+      if (!cached) sceneTrees.put(input, options, tree);
+      trees[kind] = this.makeEntry(set, tree);
+      trees[buildState] = 'done';
+      this.status = { state: 'ready', stage: null, fraction: 1, message: null, triangles };
+      return;
+    }
+    trees[buildState] = 'building';
+    if (first) this.status = { state: 'building', stage: null, fraction: 0, message: null, triangles };
     sceneBuilder()(input, { ...options, ...limits, onProgress: (stage, fraction) => {
       if (current() && this.status.state === 'building') this.status = { ...this.status, stage, fraction };
     } }).then((tree) => {
+      sceneTrees.put(input, options, tree);
       if (!current()) return;
       try {
         trees[kind] = this.makeEntry(set, tree);

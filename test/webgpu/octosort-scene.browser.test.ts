@@ -32,7 +32,7 @@ function request(scene: string, view: ViewSpec, methodOptions?: RenderRequest['m
 }
 
 /** The per-frame figures both backends take from core (sceneFrameExtra): equal when the plan is. */
-const PLAN_FIELDS = ['scope', 'cells', 'cellsDrawn', 'culledCells', 'clippedCells', 'cellPasses', 'sceneTriangles', 'wholeCell'];
+const PLAN_FIELDS = ['scope', 'cells', 'cellsDrawn', 'culledCells', 'clippedCells', 'cellPasses', 'sceneTriangles', 'wholeCell', 'sceneTrees'];
 
 /** WebGPU's frame against WebGL2's: every covered pixel within 1/255, the same plan and triangles. */
 async function sameAsWebGl(req: RenderRequest): Promise<{ gl: RenderResult; wg: RenderResult }> {
@@ -84,7 +84,8 @@ describe('WebGPU octosort:scope=scene equals WebGL2 octosort:scope=scene', () =>
     expect(out.info.counters.extra?.wholeCell).toBe(false);
     // wholeOutside=one (core/scene-tree/whole.ts): from outside both draw the ONE-cell tree, the same pixels and triangles.
     const { wg: whole } = await sameAsWebGl(request('assembly', outside, { ...SCENE, wholeOutside: 'one' }));
-    expect(whole.info.counters.extra).toMatchObject({ wholeCell: true, cells: 1, cellsDrawn: 1, clippedCells: 0 });
+    // Only the one-cell tree built so far (each tree on the first frame that needs it).
+    expect(whole.info.counters.extra).toMatchObject({ wholeCell: true, cells: 1, cellsDrawn: 1, clippedCells: 0, sceneTrees: 'whole' });
     expect(whole.info.counters.triangles).toBeLessThan(out.info.counters.triangles);
     expect((await gpu().status()).errors).toEqual([]);
   });

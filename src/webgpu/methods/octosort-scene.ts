@@ -1,19 +1,21 @@
 import { emptyCounters, type FrameCounters } from '../../core/counters';
 import { ObjectMatrices } from '../../core/object-matrices';
 import { ObjectView } from '../../core/object-view';
+import type { Bounds } from '../../core/mesh';
 import type { OctosortOptions } from '../../core/octosort-options';
 import { ALL_CULLING, type PlanOptions } from '../../core/plan';
 import { windowToRayMatrix } from '../../core/ray-matrix';
-import { buildSceneTree, sceneOrderIndices, type SceneTree } from '../../core/scene-tree/build';
+import { buildSceneTree, sceneOrderIndices, type SceneTree, type SceneTreeOptions } from '../../core/scene-tree/build';
 import { checkSceneObjects, MAX_SCENE_OBJECTS } from '../../core/scene-tree/check-input';
 import { sceneFrameExtra } from '../../core/scene-tree/counters';
 import { scenePassOffset } from '../../core/scene-tree/draw-ranges';
 import { scenePieceLayout, scenePieceOrderIndices } from '../../core/scene-tree/pieces';
 import { ScenePlan, planScene } from '../../core/scene-tree/plan';
-import { drawsWholeCell, sceneTreeOptionsOf, wholeSceneTreeOptionsOf } from '../../core/scene-tree/whole';
+import { drawnSceneTree, neededSceneTree, sceneObjectsBounds, sceneTreeOptionsOf, wholeSceneTreeOptionsOf, type SceneTreeKind } from '../../core/scene-tree/whole';
 import { SCENE_PIECE_VERTEX_LAYOUT, SCENE_VERTEX_FLOATS, scenePieceVertexData, sceneVertexData } from '../../core/scene-tree/vertex-data';
 import type { SceneTreeObject } from '../../core/scene-tree/world-geometry';
 import { SceneSet } from '../../methods/scene-set';
+import { sceneTrees } from '../../methods/scene-tree-cache';
 import type { SceneTreeBuilder } from '../../worker/scene-builder';
 import { createBufferWith } from '../buffers';
 import type { WebGpuContext } from '../device';
@@ -61,14 +63,21 @@ interface SceneEntry {
   readonly vertices: GPUBuffer;
   /** 16 floats per object, in the tree's object-id order, written every frame. */
   readonly modelViews: Float32Array;
-  /** wholeOutside: the scene as one cell (its own index and vertex data), drawn for cameras outside its box; else null. */
-  readonly whole: SceneEntry | null;
 }
 
-/** The kd tree and, with wholeOutside, the one-cell tree (core/scene-tree/whole.ts). */
+/**
+ * One set of objects and its trees (core/scene-tree/whole.ts): the kd tree and, with
+ * wholeOutside, the one-cell tree, each built when a frame first needs it.
+ */
 interface SceneTrees {
-  readonly tree: SceneTree;
-  readonly whole: SceneTree | null;
+  readonly set: SceneSet<WebGpuMesh>;
+  readonly input: readonly SceneTreeObject[];
+  /** The objects' world box (sceneObjectsBounds): which tree the first frame needs. */
+  readonly bounds: Bounds;
+  kd: SceneEntry | null;
+  whole: SceneEntry | null;
+  /** Builds in flight; cleared when one fails, so the next frame that needs it tries again. */
+  readonly pending: { kd: Promise<SceneEntry | null> | null; whole: Promise<SceneEntry | null> | null };
 }
 
 /**
@@ -92,7 +101,9 @@ interface SceneTrees {
  * (e.g. an OctosortWorker's `buildScene`, octosort/worker), and that frame's `render` resolves
  * once the tree has arrived (the page keeps running meanwhile). After a device loss the method
  * is made again, and the tree with it. Option wholeOutside as on WebGL2 (core/scene-tree/whole.ts):
- * a second, one-cell tree drawn for a camera outside the scene's box (`extra.wholeCell`).
+ * a second, one-cell tree drawn for a camera outside the scene's box (`extra.wholeCell`). Each
+ * of the two trees is built when a frame first needs it (the first frame outside, the first
+ * inside), that frame's `render` resolving once it is there, as for the first tree.
  * Not on WebGPU: option pieceClip (drawn as without it,
  * as WebGL2 draws without the extension).
  */
@@ -113,9 +124,10 @@ export class WebGpuSceneOctosortMethod implements WebGpuMethod {
   private readonly objectView = new ObjectView();
   private readonly plan = new ScenePlan();
   private readonly windowToRay = new Float32Array(9);
-  private entry: SceneEntry | null = null;
-  /** A build in flight (sceneBuild=worker) and the set it is for. */
-  private pending: { readonly set: SceneSet<WebGpuMesh>; readonly trees: Promise<SceneTrees> } | null = null;
+  /** wholeOutside's one-cell tree options, null with wholeOutside=off. */
+  private readonly wholeOptions: SceneTreeOptions | null;
+  /** The current set of objects and its trees. */
+  private scene: SceneTrees | null = null;
   private destroyed = false;
 
   /**
@@ -127,6 +139,7 @@ export class WebGpuSceneOctosortMethod implements WebGpuMethod {
     if (options.sceneBuild === 'worker' && !builder) throw new Error('octosort (WebGPU): sceneBuild=worker needs a scene builder (an OctosortWorker\'s buildScene) passed to WebGpuSceneOctosortMethod; the method spec alone builds on the page thread (sceneBuild=thread)');
     this.useClipDistance = options.clip !== 'discard' && ctx.caps.clipDistances;
     this.pieces = options.raster === 'neutral';
+    this.wholeOptions = wholeSceneTreeOptionsOf(options);
     this.planOptions = { ...ALL_CULLING, cullByBounds: options.cullByBounds, cullByFrustum: options.cullByFrustum, rangeLimit: options.rangeLimit };
     const device = ctx.device;
     this.draws = new DrawUniforms(device, 'octosort:scene');
@@ -147,34 +160,43 @@ export class WebGpuSceneOctosortMethod implements WebGpuMethod {
   }
 
   get byteLength(): number {
-    const e = this.entry;
-    const bytes = (d: SceneEntry): number => d.indices.size + d.vertices.size + (d.whole ? bytes(d.whole) : 0);
-    return this.draws.byteLength + this.objects.size + (e ? bytes(e) : 0);
+    const bytes = (d: SceneEntry | null | undefined): number => (d ? d.indices.size + d.vertices.size : 0);
+    return this.draws.byteLength + this.objects.size + bytes(this.scene?.kd) + bytes(this.scene?.whole);
   }
 
-  /** The partition in use (tests read its report), null before the first frame. */
+  /** The kd partition (tests read its report), null until a frame needed it. */
   get tree(): SceneTree | null {
-    return this.entry?.tree ?? null;
+    return this.scene?.kd?.tree ?? null;
+  }
+
+  /** wholeOutside's one-cell tree, null until a frame needed it (or with wholeOutside=off). */
+  get wholeTree(): SceneTree | null {
+    return this.scene?.whole?.tree ?? null;
   }
 
   prepare(_mesh: WebGpuMesh): void {}
 
   release(mesh: WebGpuMesh): void {
     // A mesh going away changes the scene: the next frame rebuilds.
-    if (this.entry?.set.meshes.includes(mesh)) this.dropEntry();
-    if (this.pending?.set.meshes.includes(mesh)) this.pending = null;
+    if (this.scene?.set.meshes.includes(mesh)) this.dropScene();
   }
 
   async render(frame: Frame, objects: readonly WebGpuObject[], target: WebGpuTarget): Promise<FrameCounters> {
     const counters = emptyCounters();
     if (this.destroyed) throw new Error('octosort:scope=scene (WebGPU): render after destroy');
     if (objects.length === 0) return counters;
-    const built = await this.entryFor(objects);
-    if (this.destroyed) return counters;
+    const scene = this.sceneFor(objects);
+    // wholeOutside (core/scene-tree/whole.ts): the tree this camera needs, built now if it is not there yet.
+    const needed = neededSceneTree(this.world.update(IDENTITY, frame.view, frame.projection).cameraModel, scene.whole?.tree.bounds ?? scene.kd?.tree.bounds ?? scene.bounds, this.wholeOptions !== null);
+    if (!scene[needed]) await this.build(scene, needed);
+    // Destroyed, or the objects changed while this frame waited (its tree is not kept): nothing drawn.
+    if (this.destroyed || this.scene !== scene) return counters;
     const device = this.ctx.device;
-    // The world-space view (model = identity): the camera for wholeOutside's choice and the plan.
+    // The world-space view (model = identity): the camera for wholeOutside's choice and the plan
+    // (again: another frame may have updated it while this one waited).
     const w = this.world.update(IDENTITY, frame.view, frame.projection);
-    const entry = built.whole && drawsWholeCell(w.cameraModel, built.whole.tree) ? built.whole : built;
+    const kind = drawnSceneTree(w.cameraModel, scene.kd?.tree ?? null, scene.whole?.tree ?? null)!;
+    const entry = kind === 'whole' ? scene.whole! : scene.kd!;
     const mv = entry.modelViews;
     for (let k = 0; k < entry.set.size; k++) mv.set(this.objectView.update(entry.set.matrix(k), frame.view, frame.projection).modelView, k * 16);
     device.queue.writeBuffer(this.objects, 0, mv.buffer as ArrayBuffer, mv.byteOffset, mv.byteLength);
@@ -220,45 +242,53 @@ export class WebGpuSceneOctosortMethod implements WebGpuMethod {
     pass.end();
     device.queue.submit([encoder.finish()]);
     counters.passes = 1;
-    counters.extra = { ...sceneFrameExtra(entry.tree, s), multiDraw: false, clip: this.useClipDistance ? 'distance' : 'discard', wholeCell: entry !== built };
+    counters.extra = { ...sceneFrameExtra(entry.tree, s), multiDraw: false, clip: this.useClipDistance ? 'distance' : 'discard', wholeCell: kind === 'whole',
+      sceneTrees: scene.kd && scene.whole ? 'kd+whole' : kind };
     return counters;
   }
 
-  /** The partition for these objects: kept while the set matches, else built (page thread, or awaited from the builder). */
-  private async entryFor(objects: readonly WebGpuObject[]): Promise<SceneEntry> {
-    if (this.entry?.set.matches(objects)) return this.entry;
-    this.dropEntry();
-    const pending = this.pending?.set.matches(objects) ? this.pending : (this.pending = this.startBuild(new SceneSet<WebGpuMesh>(objects)));
-    let trees: SceneTrees;
-    try {
-      trees = await pending.trees;
-    } finally {
-      // The next frame builds again after a failure (a bad scene throws on every frame, as on WebGL2).
-      if (this.pending === pending) this.pending = null;
-    }
-    // Another frame may have made the entry for the same set while this one waited.
-    if (this.entry?.set === pending.set) return this.entry;
-    this.dropEntry();
-    return (this.entry = this.upload(pending.set, trees.tree, trees.whole));
+  /** The trees of these objects: kept while the set matches, else a new set with none built yet. */
+  private sceneFor(objects: readonly WebGpuObject[]): SceneTrees {
+    if (this.scene?.set.matches(objects)) return this.scene;
+    this.dropScene();
+    const set = new SceneSet<WebGpuMesh>(objects);
+    const input: SceneTreeObject[] = set.meshes.map((m, k) => ({ mesh: m.model.mesh, modelMatrix: set.matrix(k) }));
+    return (this.scene = { set, input, bounds: sceneObjectsBounds(input), kd: null, whole: null, pending: { kd: null, whole: null } });
   }
 
-  private startBuild(set: SceneSet<WebGpuMesh>): { set: SceneSet<WebGpuMesh>; trees: Promise<SceneTrees> } {
-    const input: SceneTreeObject[] = set.meshes.map((m, k) => ({ mesh: m.model.mesh, modelMatrix: set.matrix(k) }));
+  /** One tree of the scene on the device (page thread, or awaited from the builder); frames needing it meanwhile share the build. */
+  private build(scene: SceneTrees, kind: SceneTreeKind): Promise<SceneEntry | null> {
+    const inFlight = scene.pending[kind];
+    if (inFlight) return inFlight;
     const limits = { maxObjects: MAX_SCENE_OBJECTS, memoryBudget: this.options.sceneBudgetMB * 1e6 };
     // The same trees as WebGL2's scope=scene builds (core/scene-tree/whole.ts).
-    const treeOptions = sceneTreeOptionsOf(this.options);
-    const wholeOptions = wholeSceneTreeOptionsOf(this.options);
-    if (this.options.sceneBuild === 'worker') {
-      const build = this.builder!;
-      return { set, trees: Promise.all([build(input, { ...treeOptions, ...limits }), wholeOptions ? build(input, { ...wholeOptions, ...limits }) : null]).then(([tree, whole]) => ({ tree, whole })) };
+    const options = kind === 'whole' ? this.wholeOptions! : sceneTreeOptionsOf(this.options);
+    // The same tree built on this page for another method (WebGL2's or WebGPU's, other drawing options) is taken as it is.
+    const cached = sceneTrees.get(scene.input, options);
+    let tree: Promise<SceneTree>;
+    if (this.options.sceneBuild === 'worker' && !cached) {
+      tree = this.builder!(scene.input, { ...options, ...limits }).then((t) => (sceneTrees.put(scene.input, options, t), t));
+    } else {
+      // On this thread: checked (a cached tree too: against this method's own limits) and built before render returns its promise.
+      checkSceneObjects(scene.input, limits);
+      const t = cached ?? buildSceneTree(scene.input, options);
+      if (!cached) sceneTrees.put(scene.input, options, t);
+      tree = Promise.resolve(t);
     }
-    // On this thread: checked and built before render returns its promise.
-    checkSceneObjects(input, limits);
-    return { set, trees: Promise.resolve({ tree: buildSceneTree(input, treeOptions), whole: wholeOptions ? buildSceneTree(input, wholeOptions) : null }) };
+    const entry = tree.then((t) => {
+      // A scene dropped meanwhile (other objects, a released mesh, destroy) gets nothing on the device.
+      if (this.scene !== scene || this.destroyed) return null;
+      return (scene[kind] = this.upload(scene.set, t));
+    }).finally(() => {
+      // The next frame builds again after a failure (a bad scene throws on every frame, as on WebGL2).
+      scene.pending[kind] = null;
+    });
+    scene.pending[kind] = entry;
+    return entry;
   }
 
   /** The tree's index and vertex data on the device (the bytes WebGL2's scope=scene uploads). */
-  private upload(set: SceneSet<WebGpuMesh>, tree: SceneTree, wholeTree: SceneTree | null = null): SceneEntry {
+  private upload(set: SceneSet<WebGpuMesh>, tree: SceneTree): SceneEntry {
     const layout = this.pieces ? scenePieceLayout(tree) : null;
     const indexData = layout ? scenePieceOrderIndices(tree, layout) : sceneOrderIndices(tree);
     const vertexData = layout ? scenePieceVertexData(tree, layout) : sceneVertexData(tree);
@@ -267,27 +297,25 @@ export class WebGpuSceneOctosortMethod implements WebGpuMethod {
     for (const [what, bytes] of [['index data (26 orders per cell)', indexData.byteLength], ['vertex data', vertexData.byteLength]] as const) {
       if (bytes > max) throw new RangeError(`octosort:scope=scene (WebGPU): the scene's ${what} needs ${bytes.toLocaleString('en-US')} bytes, over this device's maxBufferSize (${max.toLocaleString('en-US')}); try fewer triangles or scope=object`);
     }
-    // The whole tree first: a refusal of its size leaves nothing on the device.
-    const whole = wholeTree ? this.upload(set, wholeTree) : null;
     const indices = createBufferWith(device, 'octosort:scene:orders', indexData, GPUBufferUsage.INDEX);
     const vertices = createBufferWith(device, 'octosort:scene:vertices', vertexData, GPUBufferUsage.VERTEX);
-    return { set, tree, indices, format: indexData.BYTES_PER_ELEMENT === 2 ? 'uint16' : 'uint32', vertices, modelViews: new Float32Array(16 * set.size), whole };
+    return { set, tree, indices, format: indexData.BYTES_PER_ELEMENT === 2 ? 'uint16' : 'uint32', vertices, modelViews: new Float32Array(16 * set.size) };
   }
 
-  private dropEntry(): void {
-    const e = this.entry;
+  private dropScene(): void {
+    const e = this.scene;
     if (!e) return;
-    this.entry = null;
-    for (const d of e.whole ? [e, e.whole] : [e]) {
-      d.indices.destroy();
-      d.vertices.destroy();
+    this.scene = null;
+    for (const d of [e.kd, e.whole]) {
+      d?.indices.destroy();
+      d?.vertices.destroy();
     }
   }
 
   destroy(): void {
     if (this.destroyed) return;
     this.destroyed = true;
-    this.dropEntry();
+    this.dropScene();
     this.objects.destroy();
     this.draws.destroy();
   }
