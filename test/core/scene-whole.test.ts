@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { buildSceneTree, PART_SPLIT_SETTINGS } from '../../src/core/scene-tree/build';
-import { drawsWholeCell, eyeInsideBounds, sceneTreeOptionsOf, WHOLE_SCENE_LEAF, wholeSceneTreeOptions, wholeSceneTreeOptionsOf } from '../../src/core/scene-tree/whole';
+import { drawnSceneTree, drawsWholeCell, eyeInsideBounds, neededSceneTree, sceneObjectsBounds, sceneTreeOptionsOf, WHOLE_SCENE_LEAF, wholeSceneTreeOptions, wholeSceneTreeOptionsOf } from '../../src/core/scene-tree/whole';
 import { octosortOptions } from '../../src/core/octosort-options';
 import { sphereModel } from '../../src/core/scenes/sphere';
 
@@ -58,5 +58,31 @@ describe('wholeOutside in core', () => {
     expect(drawsWholeCell([b0.max[0], 0.5, 0.5], wholeTree)).toBe(false);
     expect(drawsWholeCell([0.5, 0.5, 0.5], wholeTree)).toBe(false);
     expect(drawsWholeCell([9, 9, 9], null)).toBe(false);
+
+    // Each tree built when a frame first needs it: before either exists the objects' own box
+    // decides, and it is the box both trees get (the same float32 world vertices).
+    const box = sceneObjectsBounds(objects);
+    expect(box).toEqual({ min: [...b0.min], max: [...b0.max] });
+    expect(box).toEqual({ min: [...kdTree.bounds.min], max: [...kdTree.bounds.max] });
+    const outside = [b0.max[0] + 1, 0.5, 0.5], inside = [0.1, 0.1, 0.1], onFace = [b0.max[0], 0.5, 0.5];
+    expect(neededSceneTree(outside, box, true)).toBe('whole');
+    expect(neededSceneTree(onFace, box, true)).toBe('kd');
+    expect(neededSceneTree(inside, box, true)).toBe('kd');
+    expect(neededSceneTree(outside, box, false)).toBe('kd');
+    // What a frame draws among the trees built: the one cell only from outside its box; the kd
+    // cells otherwise; the one cell from inside only while the kd tree is not there yet.
+    expect(drawnSceneTree(outside, kdTree, wholeTree)).toBe('whole');
+    expect(drawnSceneTree(inside, kdTree, wholeTree)).toBe('kd');
+    expect(drawnSceneTree(outside, kdTree, null)).toBe('kd');
+    expect(drawnSceneTree(inside, null, wholeTree)).toBe('whole');
+    expect(drawnSceneTree(outside, null, wholeTree)).toBe('whole');
+    expect(drawnSceneTree(inside, null, null)).toBeNull();
+  });
+
+  it('the objects\' box counts only the vertices the triangles use, in world space', () => {
+    const mesh = { positions: new Float32Array([0, 0, 0, 1, 0, 0, 0, 1, 0, 50, 50, 50]), normals: new Float32Array(12), indices: new Uint32Array([0, 1, 2]), bounds: { min: [0, 0, 0], max: [50, 50, 50] } };
+    const moved = [2, 0, 0, 0, 0, 2, 0, 0, 0, 0, 2, 0, 0.1, -3, 5, 1];
+    const b = sceneObjectsBounds([{ mesh, modelMatrix: moved }] as unknown as Parameters<typeof sceneObjectsBounds>[0]);
+    expect(b).toEqual({ min: [Math.fround(0.1), -3, 5], max: [Math.fround(2.1), -1, 5] });
   });
 });
