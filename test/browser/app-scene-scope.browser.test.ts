@@ -44,7 +44,7 @@ const screenshot = async (): Promise<PNG> => PNG.sync.read(await s.page.screensh
 const menuSelect = (name: string) => s.page.locator('#menu .lil-controller', { has: s.page.locator('.lil-name', { hasText: new RegExp(`^${name}$`) }) }).locator('select');
 
 describe('demo: octosort:scope=scene in the menu', () => {
-  it('lists the assembly scene and the scope=scene entry, renders it from the menu, and reports its counters', async () => {
+  it('lists the assembly scene and the scope=scene entry, renders it from the menu, reports its counters, and builds the kd cells only once the camera goes inside', async () => {
     await s.open('/index.html?method=octosort&scene=assembly&camera=orbit&alpha=0.5');
     await s.page.waitForFunction(() => !(window as unknown as { octosortDemo: DemoTestHook }).octosortDemo.state().loading, null, { timeout: 90_000 });
     await settle(2);
@@ -92,9 +92,11 @@ describe('demo: octosort:scope=scene in the menu', () => {
     const x = st.extra!;
     expect(x.scope).toBe('scene');
     // The orbit camera is outside the assembly's box: the default draws the one-cell tree
-    // (wholeOutside=one, core/scene-tree/whole.ts), built in the worker beside the kd tree.
+    // (wholeOutside=one, core/scene-tree/whole.ts), built in the worker; the kd cells are not
+    // built until a frame needs them (below).
     expect(x.wholeCell).toBe(true);
     expect(x.cells).toBe(1);
+    expect(x.sceneTrees).toBe('whole');
     expect(x.cellsDrawn as number).toBeGreaterThan(0);
     expect(x.cellsDrawn as number).toBeLessThanOrEqual(x.cells as number);
     // The orbit camera is outside the assembly: every drawn cell is one plain range, and a run
@@ -106,6 +108,32 @@ describe('demo: octosort:scope=scene in the menu', () => {
     // The per-object order is visibly wrong on the assembly; the scene's order is not the same image.
     expect(differingPixels(objectImage, await screenshot())).toBeGreaterThan(200);
     await expect.poll(() => new URL(s.page.url()).searchParams.get('method')).toBe('octosort:scope=scene');
+
+    // Zoomed into the middle of the assembly (the orbit's closest distance): now the kd cells are
+    // needed and built in the worker, the frames meanwhile drawing the one cell from inside
+    // (its camera cell clipped: exact, at more triangles), then the kd cells.
+    await s.page.mouse.move(475, 200);
+    await s.page.mouse.wheel(0, -5000);
+    const inside = await s.page.evaluate(async () => {
+      const hook = (window as unknown as { octosortDemo: DemoTestHook }).octosortDemo;
+      const seen: string[] = [];
+      const t0 = performance.now();
+      while (performance.now() - t0 < 90_000) {
+        const e = hook.stats().extra;
+        const state = `${String(e?.sceneTrees)} ${e?.wholeCell ? 'whole' : 'kd'} clipped ${Number(e?.clippedCells) > 0}`;
+        if (seen.at(-1) !== state) seen.push(state);
+        if (e?.sceneTrees === 'kd+whole') break;
+        await new Promise((r) => setTimeout(r, 30));
+      }
+      return seen;
+    });
+    expect(inside).toContain('whole whole clipped true');
+    expect(inside.at(-1)).toBe('kd+whole kd clipped true');
+    await settle(2);
+    const inStats = await demo<Stats>('stats()');
+    expect(inStats.extra).toMatchObject({ scope: 'scene', wholeCell: false, sceneTrees: 'kd+whole' });
+    expect(inStats.extra!.cells as number).toBeGreaterThan(1);
+    expect((await demo<State>('state()')).error).toBeNull();
     expect(s.errors).toEqual([]);
   });
 
