@@ -10,6 +10,9 @@ import { octosort, octosortScene, type OctosortMesh, type OctosortScene } from '
 import { bytesToBase64 } from './base64';
 import { positionMaterial, setCameraMatrices, threeMeshOf } from './three-scene';
 import type { OctosortWorker } from '../src/worker/client';
+import type { SceneTree } from '../src/core/scene-tree/build';
+import { mainThreadSceneBuilder, workerSceneBuilder, type SceneTreeBuilder } from '../src/worker/scene-builder';
+import { createDefaultWorker } from '../src/three/default-worker';
 import type { SceneCheckRequest, SceneCheckResult, SceneShot } from './three-api';
 
 /** The project's `position` shading as a scene material: clamp(p * 0.5 + 0.5) of the model-space position, premultiplied. */
@@ -24,6 +27,32 @@ function positionSceneMaterial(alpha: number): THREE.ShaderMaterial {
 }
 
 const COLOURS = [0xff4040, 0x40ff40, 0x4060ff, 0xffff40, 0xff40ff, 0x40ffff];
+
+/**
+ * The trees built by this page's checks, by scene, where built and build options: every
+ * OctosortScene made by a later check of the same scene and options takes the tree already
+ * built (a builder handing it back), so the suite builds each tree once (the rasters of one
+ * check, the pieceClip and wholeOutside checks, the default material's). The first build of each
+ * runs where the check asks (octosort/three's default: a module worker; worker: false this thread).
+ */
+const builtTrees = new Map<string, Promise<SceneTree>>();
+// The adapter's own default: one module worker (createDefaultWorker), this thread only if it fails to load.
+const pageWorker = workerSceneBuilder(createDefaultWorker, 'octosort/three (three.html)');
+function sharedTrees(scene: string, onThread: boolean): OctosortWorker {
+  const build: SceneTreeBuilder = onThread ? mainThreadSceneBuilder : pageWorker;
+  const buildScene: SceneTreeBuilder = (objects, options) => {
+    const { onProgress: _progress, ...rest } = options;
+    const key = `${scene}|${onThread ? 'thread' : 'worker'}|${JSON.stringify(rest)}`;
+    let tree = builtTrees.get(key);
+    if (!tree) {
+      tree = build(objects, options);
+      builtTrees.set(key, tree);
+      tree.catch(() => builtTrees.delete(key));
+    }
+    return tree;
+  };
+  return { buildScene } as unknown as OctosortWorker;
+}
 
 export async function sceneCheck(renderer: THREE.WebGLRenderer, req: SceneCheckRequest): Promise<SceneCheckResult> {
   const gl = renderer.getContext() as WebGL2RenderingContext;
@@ -58,16 +87,13 @@ export async function sceneCheck(renderer: THREE.WebGLRenderer, req: SceneCheckR
   const t0 = performance.now();
   let buildMs = 0, pieceClip = false;
   if (req.mode === 'scene' || req.mode === 'basic') {
-    // One tree for every raster: the later scenes take the first one's (a builder that hands it
-    // back), so a check of both rasters costs one build. Each scene is disposed before the next
-    // is made (a live one's object would be a mesh of the group).
+    // One tree for every raster (their build options are the same): the later scenes take the
+    // first one's (sharedTrees), so a check of both rasters costs one build. Each scene is
+    // disposed before the next is made (a live one's object would be a mesh of the group).
     const rasters = req.rasters ?? ['neutral'];
-    // The shared-tree builder below hands back the kd tree only: no second (whole) tree through it.
-    if (req.wholeOutside && req.wholeOutside !== 'off' && rasters.length > 1) throw new Error('sceneCheck: wholeOutside takes one raster');
+    const worker = { worker: sharedTrees(req.scene, req.worker === false) };
     for (const [i, raster] of rasters.entries()) {
-      const tree = sceneObject?.sceneTree;
       sceneObject?.dispose();
-      const worker = tree ? { worker: { buildScene: () => Promise.resolve(tree) } as unknown as OctosortWorker } : req.worker === false ? { worker: false as const } : {};
       sceneObject = await octosortScene(group, { ...(req.mode === 'scene' ? { material: positionSceneMaterial(req.alpha) } : {}), raster, ...(req.pieceClip !== undefined ? { pieceClip: req.pieceClip } : {}), ...(req.wholeOutside ? { wholeOutside: req.wholeOutside } : {}), ...worker });
       if (i === 0) buildMs = performance.now() - t0;
       rasterShots[raster] = shoot(sceneObject);
