@@ -11,6 +11,10 @@ export interface DrawExtras {
   clipMarginPerW?: number;
   rayTest?: boolean;
   triangleBase?: number;
+  /** Option pieceClip: the piece band in model units per clip w (windowToRayMatrix of pieceClipMarginPx); 0 by default. */
+  pieceMarginPerW?: number;
+  /** Count shading without the piece test (countKeepsPieceTest off: every rasterised fragment counted). */
+  skipPieceTest?: boolean;
 }
 
 /**
@@ -65,6 +69,8 @@ export class DrawUniforms {
     f[b + 51] = bottomUp ? 0 : target.height;
     u[b + 52] = extras.triangleBase ?? 0;
     f[b + 53] = bottomUp ? 1 : -1;
+    f[b + 54] = extras.pieceMarginPerW ?? 0;
+    u[b + 55] = extras.skipPieceTest ? 1 : 0;
     this.count++;
     return offset;
   }

@@ -5,6 +5,10 @@
 // unsplit mesh. Count shading (each fragment adds 1/255 to red) shows it pixel by pixel; the
 // re-tessellated drawing (raster=retess) must differ somewhere at the same views, or the test
 // could not fail. Its image is then WebGL2's raster-neutral image of the same request.
+// Option pieceClip is on by default (as on WebGL2): each source is clipped to its piece plus a
+// 1/16-px band by clip distances, so the rasteriser skips most of the source outside the piece;
+// the counts must still equal none's, and the fragments rasterised (piece test skipped) drop to
+// about none's.
 // SwiftShader on both (render.html and webgpu.html side by side in one browser).
 import { describe, expect, it } from 'vitest';
 import type { RenderRequest } from '../../app/render-api';
@@ -26,13 +30,20 @@ const VIEWS: ViewSpec[] = [
   { kind: 'look', eye: [0.1, 0.05, 0.12], target: [1, 0.4, 0.3] },
 ];
 
-async function counts(scene: string, view: ViewSpec, method: string, methodOptions: MethodOptions, prepare?: 'all'): Promise<Uint8Array> {
+/** Count shading's red channel (fragments per pixel); `extra` is the frame's counters.extra. */
+async function countsWith(scene: string, view: ViewSpec, method: string, methodOptions: MethodOptions, prepare?: 'all'): Promise<{ red: Uint8Array; extra: Record<string, unknown> }> {
   const r = await gpu().render({ scene, view, width: SIZE, height: SIZE, alpha: 1, background: 'dark', shading: 'count', method, methodOptions, prepare });
   const p = decodePixels(r.pixels);
   const red = new Uint8Array(SIZE * SIZE);
   for (let i = 0; i < red.length; i++) red[i] = p[i * 4];
-  return red;
+  return { red, extra: (r.info.counters.extra ?? {}) as Record<string, unknown> };
 }
+
+async function counts(scene: string, view: ViewSpec, method: string, methodOptions: MethodOptions, prepare?: 'all'): Promise<Uint8Array> {
+  return (await countsWith(scene, view, method, methodOptions, prepare)).red;
+}
+
+const sum = (a: Uint8Array): number => a.reduce((n, x) => n + x, 0);
 
 function differing(a: Uint8Array, b: Uint8Array): number {
   let n = 0;
@@ -48,7 +59,9 @@ describe('WebGPU octosort, prepare=all, raster-neutral: fragment counts equal th
         // The ray test applied in count mode too: each pixel then counts none's fragments exactly.
         const opts = { countKeepsRayTest: true };
         const plain = await counts(scene, view, 'none', {});
-        const neutral = await counts(scene, view, 'octosort', opts, 'all');
+        // pieceClip is the default: the clipped sources still count none's fragments.
+        const { red: neutral, extra } = await countsWith(scene, view, 'octosort', opts, 'all');
+        expect(extra.pieceClip, `${scene} ${JSON.stringify(view)}`).toBe(true);
         const retess = await counts(scene, view, 'octosort', { ...opts, raster: 'retess' }, 'all');
         for (const c of plain) if (c) covered++;
         expect(plain.reduce((m, c) => Math.max(m, c), 0)).toBeLessThan(255);
@@ -71,6 +84,8 @@ describe('WebGPU octosort, prepare=all, raster-neutral: the image is WebGL2\'s',
         const req: RenderRequest = { scene, view, width: SIZE, height: SIZE, alpha: 0.5, background: 'dark', shading: 'position', method: 'octosort', prepare: 'all' };
         const gl = await session().render(req);
         const wg = await gpu().render(req);
+        // Both with pieceClip (the default), each its own backend's clip distances.
+        expect(wg.info.counters.extra?.pieceClip).toBe(true);
         const a = agreement(gl, wg);
         const where = `${scene} ${JSON.stringify(view)} ${JSON.stringify(a)}`;
         expect(a.covered, where).toBeGreaterThan(0.03 * a.pixels);
@@ -84,12 +99,43 @@ describe('WebGPU octosort, prepare=all, raster-neutral: the image is WebGL2\'s',
   });
 });
 
+describe('WebGPU octosort, prepare=all, pieceClip: the fragments rasterised', () => {
+  // countKeepsPieceTest=false: every fragment the rasteriser produces is counted (the piece
+  // test skipped), the ray test kept (so octant passes do not overlap): the fragment cost.
+  // Without the clip every piece rasterises its whole source (stress:boxes: 24 triangles cut
+  // into 284 pieces; WebGL2's 12.8x over 20 views); with it about none's (the band's excess).
+  for (const [scene, views, without] of [['stress:boxes', [VIEWS[0], VIEWS[2]], 4], ['teapot', [VIEWS[0], VIEWS[2]], 1.2]] as const) {
+    it(`${scene}: at most 1.02x none's fragments with pieceClip, over ${without}x without; never fewer than none's at a pixel`, async () => {
+      let none = 0, whole = 0, clipped = 0, below = 0;
+      for (const view of views) {
+        const opts = { countKeepsRayTest: true, countKeepsPieceTest: false };
+        const plain = await counts(scene, view, 'none', {});
+        const all = await counts(scene, view, 'octosort', { ...opts, pieceClip: false }, 'all');
+        const { red: clip, extra } = await countsWith(scene, view, 'octosort', opts, 'all');
+        expect(extra.pieceClip).toBe(true);
+        expect(all.reduce((m, c) => Math.max(m, c), 0)).toBeLessThan(255);
+        for (let i = 0; i < plain.length; i++) if (clip[i] < plain[i] || all[i] < plain[i]) below++;
+        none += sum(plain);
+        whole += sum(all);
+        clipped += sum(clip);
+      }
+      const cost = `${scene}: without pieceClip ${(whole / none).toFixed(4)}x none, with ${(clipped / none).toFixed(4)}x`;
+      expect(none, cost).toBeGreaterThan(1000);
+      expect(whole, cost).toBeGreaterThan(without * none);
+      expect(clipped, cost).toBeLessThanOrEqual(1.02 * none);
+      expect(below, cost).toBe(0);
+      expect((await gpu().status()).errors).toEqual([]);
+    });
+  }
+});
+
 describe('WebGPU octosort, prepare=all: the method\'s GPU bytes count the piece stream', () => {
-  it('raster=neutral holds 216 bytes per piece more than raster=retess (teapot)', async () => {
+  it('raster=neutral holds 216 bytes per piece more than raster=retess, 252 with pieceClip\'s edge scales (teapot)', async () => {
     // Explicit raster options: method instances of their own (the page keeps one per method and
     // options), so each holds the teapot's buffers alone.
     const req: RenderRequest = { scene: 'teapot', view: VIEWS[0], width: 64, height: 64, alpha: 0.5, background: 'dark', shading: 'position', method: 'octosort', prepare: 'all' };
-    const neutral = await gpu().render({ ...req, methodOptions: { raster: 'neutral' } });
+    const neutral = await gpu().render({ ...req, methodOptions: { raster: 'neutral', pieceClip: false } });
+    const clipped = await gpu().render({ ...req, methodOptions: { raster: 'neutral' } });
     const retess = await gpu().render({ ...req, methodOptions: { raster: 'retess' } });
     const pieces = neutral.info.objects[0].triangles;
     // Measured split: 15,173 pieces; under 65,536 piece vertices both index the same 16-bit
@@ -97,6 +143,9 @@ describe('WebGPU octosort, prepare=all: the method\'s GPU bytes count the piece 
     expect(3 * pieces).toBeLessThanOrEqual(65536);
     expect(pieces).toBeGreaterThan(10712);
     expect(neutral.info.methodBytes - retess.info.methodBytes).toBe(216 * pieces);
+    // pieceClip (the default): 36 bytes per piece more, as WebGL2 counts (PIECE_EDGE_SCALE_BYTES_PER_PIECE).
+    expect(clipped.info.counters.extra?.pieceClip).toBe(true);
+    expect(clipped.info.methodBytes - neutral.info.methodBytes).toBe(36 * pieces);
   });
 });
 
@@ -123,7 +172,18 @@ describe('WebGPU octosort, prepare=all, raster-neutral, outside orders in reside
 });
 
 describe('WebGPU octosort, prepare=all, raster-neutral, without clip-distances', () => {
-  it('the piece pipelines discard by the ray test and draw WebGL2 clip=discard\'s image (teapot, inside)', async () => {
+  it('the piece pipelines discard by the ray test and draw WebGL2 clip=discard\'s image (teapot, inside); no piece clip: the fallback', async () => {
+    // With clip-distances first: pieceClip's image and the fragments rasterised without the clip.
+    const base: RenderRequest = { scene: 'teapot', view: VIEWS[2], width: SIZE, height: SIZE, alpha: 0.5, background: 'dark', shading: 'position', method: 'octosort', prepare: 'all' };
+    const withClip = await gpu().render(base);
+    expect(withClip.info.counters.extra?.pieceClip).toBe(true);
+    const costOpts = { countKeepsRayTest: true, countKeepsPieceTest: false };
+    const unclipped = await counts('teapot', VIEWS[2], 'octosort', { ...costOpts, pieceClip: false }, 'all');
+    const warnings: string[] = [];
+    const onConsole = (m: { type(): string; text(): string }) => {
+      if (m.type() === 'warning') warnings.push(m.text());
+    };
+    gpu().page.on('console', onConsole);
     const st = await gpu().restart(['clip-distances']);
     expect(st.caps?.clipDistances).toBe(false);
     const req: RenderRequest = { scene: 'teapot', view: VIEWS[2], width: SIZE, height: SIZE, alpha: 0.5, background: 'dark', shading: 'position', method: 'octosort', prepare: 'all' };
@@ -133,6 +193,16 @@ describe('WebGPU octosort, prepare=all, raster-neutral, without clip-distances',
     const a = agreement(gl, wg);
     expect(a.covered, JSON.stringify(a)).toBeGreaterThan(0.03 * a.pixels);
     expect(a.coveredWithin, JSON.stringify(a)).toBe(a.covered);
+    // The fallback: no piece clip, the same image as with it, every source rasterised whole
+    // again (exactly pieceClip=false's fragments), and one clear notice on the console.
+    expect(wg.info.counters.extra?.pieceClip).toBe(false);
+    const same = agreement(withClip, wg);
+    expect(same.coveredWithin, JSON.stringify(same)).toBe(same.covered);
+    const fallbackCost = await countsWith('teapot', VIEWS[2], 'octosort', costOpts, 'all');
+    expect(fallbackCost.extra.pieceClip).toBe(false);
+    expect(differing(unclipped, fallbackCost.red)).toBe(0);
+    gpu().page.off('console', onConsole);
+    expect(warnings.filter((w) => /pieceClip needs the clip-distances feature/.test(w)).length).toBeGreaterThanOrEqual(1);
     const back = await gpu().restart([]);
     expect(back.caps?.clipDistances).toBe(true);
     expect(back.errors).toEqual([]);

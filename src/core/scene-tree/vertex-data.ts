@@ -1,6 +1,7 @@
 import type { SceneTree } from './build';
 import { scenePieceLayout, type ScenePieceLayout } from './pieces';
 import { PIECE_CLIP_FLOATS } from '../split/piece-clip';
+import { pieceEdgeScales } from '../split/piece-edge-scales';
 
 // The scene's vertex buffers, as every backend uploads them (octosort/webgl's SceneDrawer and
 // octosort/webgpu's scope=scene draw the same bytes): sceneVertexData for the cut scene drawn
@@ -73,3 +74,22 @@ export function scenePieceVertexData(tree: SceneTree, layout: ScenePieceLayout =
   return out;
 }
 
+/**
+ * For option pieceClip (octosort/webgl's SceneDrawer `pieceClip`, octosort/webgpu's
+ * scope=scene): a second vertex buffer beside scenePieceVertexData's, 3 floats per stream vertex (the same stream order; bind it at location 7 of scene.vert's layout, or
+ * wherever the app's shader reads it): each edge test's gradient length in world units
+ * (core pieceEdgeScales over the uncut scene, world space), which the vertex stage multiplies
+ * by the margin to push the clip distances out. 0 on the shared vertices (their tests never
+ * clip).
+ */
+export function scenePieceEdgeScales(tree: SceneTree, layout: ScenePieceLayout = scenePieceLayout(tree)): Float32Array {
+  const out = new Float32Array(layout.vertexCount * 3);
+  const o = tree.original;
+  // Per tree triangle (9 floats: 3 corners x 3 edges), laid out as its piece's 3 vertices.
+  const perTriangle = pieceEdgeScales({ positions: o.positions, indices: o.indices }, tree.source, layout.planes);
+  for (let t = 0; t < tree.triangleCount; t++) {
+    const p = layout.piece[t];
+    if (p >= 0) out.set(perTriangle.subarray(t * 9, t * 9 + 9), 9 * p);
+  }
+  return out;
+}

@@ -11,7 +11,7 @@ import { scenePassOffset } from '../../core/scene-tree/draw-ranges';
 import { scenePieceLayout, scenePieceOrderIndices } from '../../core/scene-tree/pieces';
 import { ScenePlan, planScene } from '../../core/scene-tree/plan';
 import { drawsWholeCell, sceneTreeOptionsOf, wholeSceneTreeOptionsOf } from '../../core/scene-tree/whole';
-import { SCENE_PIECE_VERTEX_LAYOUT, SCENE_VERTEX_FLOATS, scenePieceVertexData, sceneVertexData } from '../../core/scene-tree/vertex-data';
+import { SCENE_PIECE_VERTEX_LAYOUT, SCENE_VERTEX_FLOATS, scenePieceEdgeScales, scenePieceVertexData, sceneVertexData } from '../../core/scene-tree/vertex-data';
 import type { SceneTreeObject } from '../../core/scene-tree/world-geometry';
 import { SceneSet } from '../../methods/scene-set';
 import type { SceneTreeBuilder } from '../../worker/scene-builder';
@@ -23,7 +23,7 @@ import { meshPipeline, overTarget } from '../pipelines';
 import pieceEdgeWgsl from '../shaders/piece-edge.wgsl?raw';
 import sceneWgsl from '../shaders/octosort-scene.wgsl?raw';
 import type { Frame, WebGpuMethod, WebGpuObject, WebGpuTarget } from '../types';
-import { octosortModule } from './octosort-pieces';
+import { edgeScaleBuffer, octosortModule, PIECE_CLIP_FALLBACK, pieceClipMissing } from './octosort-pieces';
 
 const IDENTITY = new Float32Array([1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]);
 /** Bytes of the per-object model-view array (octosort-scene.wgsl's sceneObjects). */
@@ -34,7 +34,7 @@ const OBJECTS_BYTES = MAX_SCENE_OBJECTS * 64;
  * layouts, the first 10 floats shared (model position, model normal, world position, object
  * id), the piece stream's edge tests after them.
  */
-function sceneVertexBuffers(pieces: boolean): GPUVertexBufferLayout[] {
+function sceneVertexBuffers(pieces: boolean, pieceClip: boolean): GPUVertexBufferLayout[] {
   const L = SCENE_PIECE_VERTEX_LAYOUT;
   const attributes: GPUVertexAttribute[] = [
     { shaderLocation: 0, offset: L.position * 4, format: 'float32x3' },
@@ -49,7 +49,9 @@ function sceneVertexBuffers(pieces: boolean): GPUVertexBufferLayout[] {
       { shaderLocation: 6, offset: L.edge2 * 4, format: 'float32x4' },
     );
   }
-  return [{ arrayStride: (pieces ? L.floats : SCENE_VERTEX_FLOATS) * 4, attributes }];
+  const stream: GPUVertexBufferLayout = { arrayStride: (pieces ? L.floats : SCENE_VERTEX_FLOATS) * 4, attributes };
+  // pieceClip: scenePieceEdgeScales in a buffer of its own (12 bytes per stream vertex), as WebGL2's location 7.
+  return pieceClip ? [stream, edgeScaleBuffer(7)] : [stream];
 }
 
 /** A partition on the device: the tree, its index data (26 orders per cell) and vertex stream. */
@@ -59,6 +61,8 @@ interface SceneEntry {
   readonly indices: GPUBuffer;
   readonly format: GPUIndexFormat;
   readonly vertices: GPUBuffer;
+  /** Option pieceClip: scenePieceEdgeScales (vertex buffer 1), else null. */
+  readonly edgeScales: GPUBuffer | null;
   /** 16 floats per object, in the tree's object-id order, written every frame. */
   readonly modelViews: Float32Array;
   /** wholeOutside: the scene as one cell (its own index and vertex data), drawn for cameras outside its box; else null. */
@@ -93,13 +97,17 @@ interface SceneTrees {
  * once the tree has arrived (the page keeps running meanwhile). After a device loss the method
  * is made again, and the tree with it. Option wholeOutside as on WebGL2 (core/scene-tree/whole.ts):
  * a second, one-cell tree drawn for a camera outside the scene's box (`extra.wholeCell`).
- * Not on WebGPU: option pieceClip (drawn as without it,
- * as WebGL2 draws without the extension).
+ * Option pieceClip (default on, raster=neutral) as on WebGL2: each source clipped to its piece
+ * plus a band of pieceClipMarginPx by three more clip distances (piece-clip-distances.wgsl,
+ * scenePieceEdgeScales), in plain and clipped cells alike; without `clip-distances` (or with
+ * clip=discard) the piece test alone, the same image (`extra.pieceClip` false, one warning).
  */
 export class WebGpuSceneOctosortMethod implements WebGpuMethod {
   readonly id = 'octosort';
   readonly useClipDistance: boolean;
   private readonly pieces: boolean;
+  /** Option pieceClip with raster=neutral, where the device clips (clip-distances, not clip=discard). */
+  readonly pieceClip: boolean;
   private readonly draws: DrawUniforms;
   private readonly plain: GPURenderPipeline;
   private readonly clipped: GPURenderPipeline;
@@ -113,6 +121,7 @@ export class WebGpuSceneOctosortMethod implements WebGpuMethod {
   private readonly objectView = new ObjectView();
   private readonly plan = new ScenePlan();
   private readonly windowToRay = new Float32Array(9);
+  private readonly pieceRayScratch = new Float32Array(9);
   private entry: SceneEntry | null = null;
   /** A build in flight (sceneBuild=worker) and the set it is for. */
   private pending: { readonly set: SceneSet<WebGpuMesh>; readonly trees: Promise<SceneTrees> } | null = null;
@@ -127,6 +136,8 @@ export class WebGpuSceneOctosortMethod implements WebGpuMethod {
     if (options.sceneBuild === 'worker' && !builder) throw new Error('octosort (WebGPU): sceneBuild=worker needs a scene builder (an OctosortWorker\'s buildScene) passed to WebGpuSceneOctosortMethod; the method spec alone builds on the page thread (sceneBuild=thread)');
     this.useClipDistance = options.clip !== 'discard' && ctx.caps.clipDistances;
     this.pieces = options.raster === 'neutral';
+    this.pieceClip = this.pieces && options.pieceClip && this.useClipDistance;
+    if (this.pieces && pieceClipMissing(options, ctx)) console.warn(PIECE_CLIP_FALLBACK);
     this.planOptions = { ...ALL_CULLING, cullByBounds: options.cullByBounds, cullByFrustum: options.cullByFrustum, rangeLimit: options.rangeLimit };
     const device = ctx.device;
     this.draws = new DrawUniforms(device, 'octosort:scene');
@@ -137,18 +148,18 @@ export class WebGpuSceneOctosortMethod implements WebGpuMethod {
     this.objects = device.createBuffer({ label: 'octosort:scene:objects', size: OBJECTS_BYTES, usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST });
     this.objectsGroup = device.createBindGroup({ layout: this.objectsLayout, entries: [{ binding: 0, resource: { buffer: this.objects } }] });
     const body = `${pieceEdgeWgsl}\nconst SCENE_OBJECTS: u32 = ${MAX_SCENE_OBJECTS}u;\n${sceneWgsl}`;
-    const flags = { pieces: this.pieces };
+    const flags = { pieces: this.pieces, pieceClip: this.pieceClip };
     const clippedModule = octosortModule(device, 'octosort:scene', body, this.useClipDistance, flags);
     const plainModule = this.useClipDistance ? octosortModule(device, 'octosort:scene:plain', body, false, flags) : clippedModule;
     const layouts = [this.draws.layout, this.objectsLayout];
-    const buffers = sceneVertexBuffers(this.pieces);
+    const buffers = sceneVertexBuffers(this.pieces, this.pieceClip);
     this.clipped = meshPipeline(device, 'octosort:scene', clippedModule, layouts, format, undefined, undefined, buffers);
     this.plain = meshPipeline(device, 'octosort:scene:plain', plainModule, layouts, format, undefined, undefined, buffers);
   }
 
   get byteLength(): number {
     const e = this.entry;
-    const bytes = (d: SceneEntry): number => d.indices.size + d.vertices.size + (d.whole ? bytes(d.whole) : 0);
+    const bytes = (d: SceneEntry): number => d.indices.size + d.vertices.size + (d.edgeScales?.size ?? 0) + (d.whole ? bytes(d.whole) : 0);
     return this.draws.byteLength + this.objects.size + (e ? bytes(e) : 0);
   }
 
@@ -182,12 +193,15 @@ export class WebGpuSceneOctosortMethod implements WebGpuMethod {
     // The plan exactly as SceneDrawer.plan makes it (world view, model = identity).
     const s = planScene(entry.tree, { camera: w.cameraModel, viewProjection: w.mvp, options: this.planOptions, plainSinglePass: this.options.plainSinglePass, outside: this.options.outside !== 'off' }, this.plan);
     this.draws.begin();
-    const plainRecord = this.draws.push(frame, w, target);
+    // pieceClip's band in world units per clip w (the edge scales are world lengths), plain and clipped cells alike.
+    const pieceMarginPerW = this.pieceClip ? windowToRayMatrix(w.modelView, frame.projection, target.width, target.height, this.options.pieceClipMarginPx, this.pieceRayScratch) : 0;
+    const pieceExtras = { pieceMarginPerW, skipPieceTest: frame.shading === 'count' && !this.options.countKeepsPieceTest };
+    const plainRecord = this.draws.push(frame, w, target, pieceExtras);
     let clippedRecord = -1;
     if (s.clippedCells > 0) {
       const margin = windowToRayMatrix(w.modelView, frame.projection, target.width, target.height, this.options.clipMarginPx, this.windowToRay);
       const rayTest = frame.shading !== 'count' || this.options.countKeepsRayTest;
-      clippedRecord = this.draws.push(frame, w, target, { windowToRay: this.windowToRay, clipMarginPerW: margin, rayTest });
+      clippedRecord = this.draws.push(frame, w, target, { windowToRay: this.windowToRay, clipMarginPerW: margin, rayTest, ...pieceExtras });
     }
     const group = this.draws.upload();
 
@@ -195,6 +209,7 @@ export class WebGpuSceneOctosortMethod implements WebGpuMethod {
     const pass = overTarget(encoder, target.view, 'octosort:scene');
     pass.setBindGroup(1, this.objectsGroup);
     pass.setVertexBuffer(0, entry.vertices);
+    if (entry.edgeScales) pass.setVertexBuffer(1, entry.edgeScales);
     pass.setIndexBuffer(entry.indices, entry.format);
     let current: GPURenderPipeline | null = null;
     for (let i = 0; i < s.count; i++) {
@@ -220,7 +235,7 @@ export class WebGpuSceneOctosortMethod implements WebGpuMethod {
     pass.end();
     device.queue.submit([encoder.finish()]);
     counters.passes = 1;
-    counters.extra = { ...sceneFrameExtra(entry.tree, s), multiDraw: false, clip: this.useClipDistance ? 'distance' : 'discard', wholeCell: entry !== built };
+    counters.extra = { ...sceneFrameExtra(entry.tree, s), multiDraw: false, clip: this.useClipDistance ? 'distance' : 'discard', wholeCell: entry !== built, pieceClip: this.pieceClip };
     return counters;
   }
 
@@ -262,6 +277,7 @@ export class WebGpuSceneOctosortMethod implements WebGpuMethod {
     const layout = this.pieces ? scenePieceLayout(tree) : null;
     const indexData = layout ? scenePieceOrderIndices(tree, layout) : sceneOrderIndices(tree);
     const vertexData = layout ? scenePieceVertexData(tree, layout) : sceneVertexData(tree);
+    const edgeScaleData = layout && this.pieceClip ? scenePieceEdgeScales(tree, layout) : null;
     const device = this.ctx.device;
     const max = device.limits.maxBufferSize;
     for (const [what, bytes] of [['index data (26 orders per cell)', indexData.byteLength], ['vertex data', vertexData.byteLength]] as const) {
@@ -271,7 +287,8 @@ export class WebGpuSceneOctosortMethod implements WebGpuMethod {
     const whole = wholeTree ? this.upload(set, wholeTree) : null;
     const indices = createBufferWith(device, 'octosort:scene:orders', indexData, GPUBufferUsage.INDEX);
     const vertices = createBufferWith(device, 'octosort:scene:vertices', vertexData, GPUBufferUsage.VERTEX);
-    return { set, tree, indices, format: indexData.BYTES_PER_ELEMENT === 2 ? 'uint16' : 'uint32', vertices, modelViews: new Float32Array(16 * set.size), whole };
+    const edgeScales = edgeScaleData ? createBufferWith(device, 'octosort:scene:edge-scales', edgeScaleData, GPUBufferUsage.VERTEX) : null;
+    return { set, tree, indices, format: indexData.BYTES_PER_ELEMENT === 2 ? 'uint16' : 'uint32', vertices, edgeScales, modelViews: new Float32Array(16 * set.size), whole };
   }
 
   private dropEntry(): void {
@@ -281,6 +298,7 @@ export class WebGpuSceneOctosortMethod implements WebGpuMethod {
     for (const d of e.whole ? [e, e.whole] : [e]) {
       d.indices.destroy();
       d.vertices.destroy();
+      d.edgeScales?.destroy();
     }
   }
 

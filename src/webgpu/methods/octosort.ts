@@ -18,7 +18,7 @@ import type { WebGpuMesh } from '../mesh';
 import { meshPipeline, overTarget } from '../pipelines';
 import type { Frame, MethodOptions, WebGpuMethod, WebGpuMethodDescriptor, WebGpuObject, WebGpuTarget } from '../types';
 import { plainPipeline, targetFormat } from './none';
-import { octosortMeshModule, piecePipelines, WebGpuPieceVertices } from './octosort-pieces';
+import { octosortMeshModule, PIECE_CLIP_FALLBACK, pieceClipMissing, piecePipelines, WebGpuPieceVertices } from './octosort-pieces';
 import { WebGpuSceneOctosortMethod } from './octosort-scene';
 
 interface OrderedMesh {
@@ -55,7 +55,12 @@ interface OrderedMesh {
  *
  * A mesh split by preprocessing (a PreparedModel with `pieces`) is drawn raster-neutrally by
  * default (option `raster`, as WebGL2: octosort-pieces.ts): orders over the piece vertex stream
- * (pieceMeshOrders, 3 vertices per piece) and the piece pipelines, for plain plans too.
+ * (pieceMeshOrders, 3 vertices per piece) and the piece pipelines, for plain plans too. Option
+ * pieceClip (default on, as WebGL2) clips each source to its piece plus a band of
+ * pieceClipMarginPx with three more clip distances (piece-clip-distances.wgsl), so the
+ * rasteriser skips most of the source outside the piece; it needs `clip-distances` (and not
+ * clip=discard), else the piece test alone draws the same image with more fragments
+ * (`extra.pieceClip` false and one console warning).
  *
  * Counters are WebGL2's (passes, drawCalls, triangles, extra.octantPasses, ...): one draw
  * per pass, as WebGL2 without multi-draw.
@@ -63,6 +68,8 @@ interface OrderedMesh {
 export class WebGpuOctosortMethod implements WebGpuMethod {
   readonly id = 'octosort';
   readonly useClipDistance: boolean;
+  /** Option pieceClip where the device can clip (clip-distances, not clip=discard): split meshes clip each source to its piece. */
+  readonly pieceClip: boolean;
   private readonly draws: DrawUniforms;
   private readonly clipped: GPURenderPipeline;
   private readonly plain: GPURenderPipeline;
@@ -70,6 +77,7 @@ export class WebGpuOctosortMethod implements WebGpuMethod {
   private readonly plan = new PassPlan();
   private readonly planOptions: PlanOptions;
   private readonly windowToRay = new Float32Array(9);
+  private readonly pieceRayScratch = new Float32Array(9);
   private readonly meshes = new Map<WebGpuMesh, OrderedMesh>();
   private outsideSource: OutsideOrderSource | null = null;
   /** The piece pipelines (raster-neutral split meshes); made on first need. */
@@ -79,6 +87,7 @@ export class WebGpuOctosortMethod implements WebGpuMethod {
   constructor(private readonly ctx: WebGpuContext, private readonly options: OctosortOptions, format: GPUTextureFormat) {
     if (options.clip === 'distance' && !ctx.caps.clipDistances) throw new Error('octosort (WebGPU): clip=distance needs the clip-distances feature');
     this.useClipDistance = options.clip !== 'discard' && ctx.caps.clipDistances;
+    this.pieceClip = options.pieceClip && this.useClipDistance;
     this.planOptions = { ...ALL_CULLING, cullByBounds: options.cullByBounds, cullByFrustum: options.cullByFrustum, rangeLimit: options.rangeLimit };
     const device = ctx.device;
     this.draws = new DrawUniforms(device, 'octosort');
@@ -112,8 +121,9 @@ export class WebGpuOctosortMethod implements WebGpuMethod {
       const outsideOrders = built.orders.outside;
       outsideIndices = () => outsideOrders!.indices!;
       orderMesh = built.soup;
-      pieces = new WebGpuPieceVertices(device, label, split, mesh.model.mesh);
-      this.pieceDraw ??= piecePipelines(device, this.draws, this.format, this.useClipDistance);
+      pieces = new WebGpuPieceVertices(device, label, split, mesh.model.mesh, this.pieceClip);
+      if (!this.pieceDraw && pieceClipMissing(this.options, this.ctx)) console.warn(PIECE_CLIP_FALLBACK);
+      this.pieceDraw ??= piecePipelines(device, this.draws, this.format, this.useClipDistance, this.pieceClip);
     } else {
       orders = fixedOrdersWithKeys(mesh.model, this.options.orders);
       vertexCount = mesh.vertexCount;
@@ -174,6 +184,8 @@ export class WebGpuOctosortMethod implements WebGpuMethod {
     const counters = emptyCounters();
     let octantPasses = 0, culledByBounds = 0, culledByFrustum = 0, culledByRange = 0, singlePassObjects = 0, outsideObjects = 0, outsideMissing = 0;
     const rayTest = frame.shading !== 'count' || this.options.countKeepsRayTest;
+    const skipPieceTest = frame.shading === 'count' && !this.options.countKeepsPieceTest;
+    let piecesClipped = false;
     // Plan every object first (the uniforms are one upload), then encode.
     const planned: Array<{ o: WebGpuObject; m: OrderedMesh; offset: number; plain: boolean; passes: Array<{ octant: number; first: number; count: number }> }> = [];
     this.draws.begin();
@@ -194,7 +206,12 @@ export class WebGpuOctosortMethod implements WebGpuMethod {
       if (plain) singlePassObjects++;
       let margin = 0;
       if (!plain) margin = windowToRayMatrix(u.modelView, frame.projection, target.width, target.height, this.options.clipMarginPx, this.windowToRay);
-      const offset = this.draws.push(frame, u, target, plain ? {} : { windowToRay: this.windowToRay, clipMarginPerW: margin, rayTest });
+      // pieceClip: its own on-screen band (pieceClipMarginPx), for plain plans too; model units, as the edge scales.
+      const pieceClips = !!m.pieces && this.pieceClip;
+      piecesClipped ||= pieceClips;
+      const pieceMarginPerW = pieceClips ? windowToRayMatrix(u.modelView, frame.projection, target.width, target.height, this.options.pieceClipMarginPx, this.pieceRayScratch) : 0;
+      const pieceExtras = m.pieces ? { pieceMarginPerW, skipPieceTest } : {};
+      const offset = this.draws.push(frame, u, target, plain ? pieceExtras : { windowToRay: this.windowToRay, clipMarginPerW: margin, rayTest, ...pieceExtras });
       planned.push({ o, m, offset, plain, passes: plan.passes.map((p) => ({ octant: p.octant, first: p.first, count: p.count })) });
       octantPasses += n;
     }
@@ -230,6 +247,7 @@ export class WebGpuOctosortMethod implements WebGpuMethod {
       outsideMissing,
       clip: this.useClipDistance ? 'distance' : 'discard',
       multiDraw: false,
+      pieceClip: piecesClipped,
     };
     return counters;
   }

@@ -15,9 +15,13 @@
 // interpolates the same (u, v) at a pixel (same triangle, same corner values, same clipping
 // within a pass), which is what makes the cut exact.
 //
-// Lines marked //#clip as in octosort.wgsl; the plain pipeline (single-pass objects, outside
-// orders) is built without them.
-//#clip enable clip_distances;
+// Lines marked //#clip as in octosort.wgsl (the octant's clip distances); the plain pipeline
+// (single-pass objects, outside orders) is built without them. Lines marked //#pieceClip with
+// option pieceClip (piece-clip-distances.wgsl: each source clipped to its piece plus a band,
+// in plain and clipped pipelines alike), //#clipOut where either writes clip distances: the
+// method prepends CLIP_DISTANCES (3 or 6) and PIECE_CLIP_FIRST (0, or 3 after the octant's),
+// octosort-pieces.ts octosortModule. The edge scales come in a second vertex buffer.
+//#clipOut enable clip_distances;
 
 struct PieceVertexIn {
   @location(0) position: vec3f,
@@ -25,6 +29,7 @@ struct PieceVertexIn {
   @location(2) edge0: vec4f,
   @location(3) edge1: vec4f,
   @location(4) edge2: vec4f,
+//#pieceClip   @location(5) edgeScale: vec3f,
 }
 
 struct PieceOut {
@@ -35,7 +40,7 @@ struct PieceOut {
   @location(3) @interpolate(flat) edge0: vec4f,
   @location(4) @interpolate(flat) edge1: vec4f,
   @location(5) @interpolate(flat) edge2: vec4f,
-//#clip   @builtin(clip_distances) clip: array<f32, 3>,
+//#clipOut   @builtin(clip_distances) clip: array<f32, CLIP_DISTANCES>,
 }
 
 struct PieceIn {
@@ -60,14 +65,20 @@ fn vs_main(v: PieceVertexIn, @builtin(vertex_index) id: u32, @builtin(instance_i
   out.edge1 = v.edge1;
   out.edge2 = v.edge2;
 //#clip   let d = octantClipDistances(octant, v.position, out.position.w);
-//#clip   out.clip = array<f32, 3>(d.x, d.y, d.z);
+//#clip   out.clip[0] = d.x;
+//#clip   out.clip[1] = d.y;
+//#clip   out.clip[2] = d.z;
+//#pieceClip   let q = pieceClipDistances(v.edge0, v.edge1, v.edge2, v.edgeScale, out.pieceRef, out.position.w);
+//#pieceClip   out.clip[PIECE_CLIP_FIRST] = q.x;
+//#pieceClip   out.clip[PIECE_CLIP_FIRST + 1u] = q.y;
+//#pieceClip   out.clip[PIECE_CLIP_FIRST + 2u] = q.z;
   return out;
 }
 
 @fragment
 fn fs_main(in: PieceIn) -> @location(0) vec4f {
-  let keeps = pieceEdgeKeeps(in.edge0, in.pieceRef) && pieceEdgeKeeps(in.edge1, in.pieceRef) && pieceEdgeKeeps(in.edge2, in.pieceRef);
-  if (!keeps) {
+  // skipPieceTest: count shading's fragment cost (countKeepsPieceTest off), never an image.
+  if (draw.skipPieceTest == 0u && !pieceKeeps(in.edge0, in.edge1, in.edge2, in.pieceRef)) {
     discard;
   }
   if (!octantRayKeeps(in.position, in.octant)) {

@@ -13,10 +13,13 @@
 //
 // Lines marked //#clip as in octosort.wgsl (clipped cells with the clip-distances feature);
 // lines marked //#pieces only with raster=neutral (each piece drawn as its source triangle,
-// the piece test keeping its part, as octosort-piece.wgsl). The Draw record (group 0) is the
-// frame's world-space view (model = identity): the camera, windowToRay and rayTest; its
-// modelView is not used for vertices, each picks its own object's below.
-//#clip enable clip_distances;
+// the piece test keeping its part, as octosort-piece.wgsl); //#pieceClip and //#clipOut as in
+// octosort-piece.wgsl (option pieceClip: each source clipped to its piece plus a band, in
+// plain and clipped cells alike; the edge scales, world units, at location 7 in a second
+// vertex buffer). The Draw record (group 0) is the frame's world-space view (model =
+// identity): the camera, windowToRay, rayTest and the piece band; its modelView is not used
+// for vertices, each picks its own object's below.
+//#clipOut enable clip_distances;
 
 // Each object's model-view, by object id (group 1; SCENE_OBJECTS is prepended by the method:
 // core MAX_SCENE_OBJECTS, the WebGL2 bound, so one scene draws on both backends).
@@ -30,6 +33,7 @@ struct SceneVertexIn {
 //#pieces   @location(4) edge0: vec4f,
 //#pieces   @location(5) edge1: vec4f,
 //#pieces   @location(6) edge2: vec4f,
+//#pieceClip   @location(7) edgeScale: vec3f,
 }
 
 struct SceneOut {
@@ -40,7 +44,7 @@ struct SceneOut {
 //#pieces   @location(3) @interpolate(flat) edge0: vec4f,
 //#pieces   @location(4) @interpolate(flat) edge1: vec4f,
 //#pieces   @location(5) @interpolate(flat) edge2: vec4f,
-//#clip   @builtin(clip_distances) clip: array<f32, 3>,
+//#clipOut   @builtin(clip_distances) clip: array<f32, CLIP_DISTANCES>,
 }
 
 // The fragment stage's view of SceneOut (clip distances are vertex-only).
@@ -71,13 +75,19 @@ fn vs_main(v: SceneVertexIn, @builtin(vertex_index) id: u32, @builtin(instance_i
 //#pieces   out.edge1 = v.edge1;
 //#pieces   out.edge2 = v.edge2;
 //#clip   let d = octantClipDistances(octant, v.world, out.position.w);
-//#clip   out.clip = array<f32, 3>(d.x, d.y, d.z);
+//#clip   out.clip[0] = d.x;
+//#clip   out.clip[1] = d.y;
+//#clip   out.clip[2] = d.z;
+//#pieceClip   let q = pieceClipDistances(v.edge0, v.edge1, v.edge2, v.edgeScale, out.pieceRef, out.position.w);
+//#pieceClip   out.clip[PIECE_CLIP_FIRST] = q.x;
+//#pieceClip   out.clip[PIECE_CLIP_FIRST + 1u] = q.y;
+//#pieceClip   out.clip[PIECE_CLIP_FIRST + 2u] = q.z;
   return out;
 }
 
 @fragment
 fn fs_main(in: SceneIn) -> @location(0) vec4f {
-//#pieces   if (!pieceKeeps(in.edge0, in.edge1, in.edge2, in.pieceRef)) {
+//#pieces   if (draw.skipPieceTest == 0u && !pieceKeeps(in.edge0, in.edge1, in.edge2, in.pieceRef)) {
 //#pieces     discard;
 //#pieces   }
   if (!octantRayKeeps(in.position, in.octant)) {

@@ -16,6 +16,11 @@
 //   208 triangleBase   u32 (abuffer: the object's first triangle in the frame)
 //   212 windowYScale   f32 +1: the target holds rows bottom up (WebGL's orientation), -1: top
 //                      down (WebGPU's, for presenting); clip y is multiplied by -windowYScale
+//   216 pieceMarginPerW f32 option pieceClip: the piece band (pieceClipMarginPx) in model
+//                      units per clip w (piece-clip-distances.wgsl); 0 where no piece clips
+//   220 skipPieceTest  u32 1: the piece test keeps every fragment (count shading with
+//                      countKeepsPieceTest off, the fragment cost; never an image)
+// 224 bytes in all (the struct's size, mat4's 16-byte alignment): the binding's minBindingSize.
 struct Draw {
   modelView: mat4x4f,
   projection: mat4x4f,
@@ -28,6 +33,8 @@ struct Draw {
   windowYOffset: f32,
   triangleBase: u32,
   windowYScale: f32,
+  pieceMarginPerW: f32,
+  skipPieceTest: u32,
 }
 
 @group(0) @binding(0) var<uniform> draw: Draw;
