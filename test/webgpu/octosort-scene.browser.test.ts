@@ -47,7 +47,15 @@ async function sameAsWebGl(req: RenderRequest): Promise<{ gl: RenderResult; wg: 
   // No multi-draw on WebGPU: one drawIndexed per planned range.
   expect(wg.info.counters.drawCalls, label).toBe(wg.info.counters.extra?.cellPasses);
   expect(wg.info.counters.extra).toMatchObject({ multiDraw: false, clip: 'distance' });
+  // pieceClip (the default) wherever the scene is drawn raster-neutrally: WebGL2's image with WebGPU's own clip distances.
+  expect(wg.info.counters.extra?.pieceClip, label).toBe(req.methodOptions?.raster !== 'retess');
   return { gl, wg };
+}
+
+function differing(a: Uint8Array, b: Uint8Array): number {
+  let n = 0;
+  for (let i = 0; i < a.length; i++) if (a[i] !== b[i]) n++;
+  return n;
 }
 
 /** Covered pixels (lit in either image) whose largest RGB difference exceeds 1/255, as a fraction. */
@@ -128,7 +136,64 @@ describe('WebGPU octosort:scope=scene equals WebGL2 octosort:scope=scene', () =>
     expect(discard.info.counters.extra?.clip).toBe('discard');
     const d = agreement(await session().render({ ...req, methodOptions: { ...options, clip: 'discard' } }), discard);
     expect(d.coveredWithin, JSON.stringify(d)).toBe(d.covered);
+    // raster=neutral without clip-distances: no piece clip (the piece test alone), WebGL2 clip=discard's image.
+    const neutralReq = { ...req, methodOptions: { ...SCENE, leafTriangles: 512 } };
+    const neutral = await gpu().render(neutralReq);
+    expect(neutral.info.counters.extra).toMatchObject({ clip: 'discard', pieceClip: false });
+    const n = agreement(await session().render({ ...neutralReq, methodOptions: { ...SCENE, leafTriangles: 512, clip: 'discard' } }), neutral);
+    expect(n.covered).toBeGreaterThan(1000);
+    expect(n.coveredWithin, JSON.stringify(n)).toBe(n.covered);
     await gpu().restart([]);
+    expect((await gpu().status()).errors).toEqual([]);
+  });
+
+  // pieceClip (the default): each source clipped to its piece plus a 1/16-px band by three
+  // more clip distances, in plain and clipped cells. Count shading (ray test kept) equals
+  // none's pixel for pixel; with the piece test skipped (countKeepsPieceTest=false) every
+  // rasterised fragment is counted: at most 1.02x none's with the clip, far more without it.
+  // Small scenes (a tree build per method instance and, inline, per request): stress:boxes
+  // (interpenetrating boxes: the intersection cut makes many pieces of few sources) and two
+  // interpenetrating spheres cut into cells (leaf 512), outside (split edges as contours) and
+  // inside (the camera's cell as clipped octant passes).
+  it('pieceClip: none\'s fragments pixel for pixel, at most 1.02x none\'s rasterised (over 1.1x without); stress:boxes and two spheres, outside and inside', async () => {
+    const sphere = sphereModel(32, 24).mesh;
+    const model = (name: string, m: number[]) => ({ name, positions: Array.from(sphere.positions), indices: Array.from(sphere.indices), modelMatrix: m });
+    const spheres = { radius: 1.5, models: [model('left', [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -0.3, 0, 0, 1]), model('right', [0, 1, 0, 0, -1, 0, 0, 0, 0, 0, 1, 0, 0.3, 0, 0, 1])] };
+    const cases = [
+      { scene: 'stress:boxes', inline: undefined, options: SCENE, views: [testPathViews(24)[5], { kind: 'look', eye: [0.1, 0.05, 0.12], target: [1, 0.4, 0.3] }] as ViewSpec[] },
+      { scene: 'inline', inline: spheres, options: { ...SCENE, leafTriangles: 512 }, views: [testPathViews(24)[5], { kind: 'look', eye: [0.05, 0.1, 0.2], target: [1, -0.2, 0.4] }] as ViewSpec[] },
+    ];
+    const sum = (a: Uint8Array): number => a.reduce((n, x) => n + x, 0);
+    for (const { scene, inline, options, views } of cases) {
+      let none = 0, whole = 0, clipped = 0, below = 0, clippedCells = 0;
+      for (const view of views) {
+        const label = `${scene} ${formatViewSpec(view)}`;
+        const count = async (method: string, methodOptions: RenderRequest['methodOptions']) => {
+          const r = await gpu().render({ ...request(scene, view, methodOptions), method, shading: 'count', alpha: 1, ...(inline ? { inline } : {}) });
+          const p = decodePixels(r.pixels);
+          return { red: Uint8Array.from({ length: p.length / 4 }, (_, i) => p[i * 4]), extra: r.info.counters.extra ?? {} };
+        };
+        const opts = { ...options, countKeepsRayTest: true };
+        const plain = (await count('none', {})).red;
+        const kept = await count('octosort', opts);
+        expect(kept.extra.pieceClip, label).toBe(true);
+        clippedCells += Number(kept.extra.clippedCells);
+        expect(differing(plain, kept.red), label).toBe(0);
+        const all = (await count('octosort', { ...opts, countKeepsPieceTest: false, pieceClip: false })).red;
+        const clip = (await count('octosort', { ...opts, countKeepsPieceTest: false })).red;
+        expect(all.reduce((m, c) => Math.max(m, c), 0), label).toBeLessThan(255);
+        for (let i = 0; i < plain.length; i++) if (clip[i] < plain[i]) below++;
+        none += sum(plain);
+        whole += sum(all);
+        clipped += sum(clip);
+      }
+      const cost = `${scene}: without pieceClip ${(whole / none).toFixed(4)}x none, with ${(clipped / none).toFixed(4)}x`;
+      expect(none, cost).toBeGreaterThan(1000);
+      expect(clippedCells, `${scene}: the inside view has a clipped cell`).toBeGreaterThanOrEqual(1);
+      expect(whole, cost).toBeGreaterThan(1.1 * none);
+      expect(clipped, cost).toBeLessThanOrEqual(1.02 * none);
+      expect(below, cost).toBe(0);
+    }
     expect((await gpu().status()).errors).toEqual([]);
   });
 
