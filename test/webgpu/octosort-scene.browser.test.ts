@@ -194,6 +194,14 @@ describe('WebGPU octosort:scope=scene equals WebGL2 octosort:scope=scene', () =>
       expect(clipped, cost).toBeLessThanOrEqual(1.02 * none);
       expect(below, cost).toBe(0);
     }
+    // Memory as WebGL2 counts it: pieceClip's edge scales (12 B per piece-stream vertex) are the
+    // whole difference in the method's bytes, on both backends alike (stress:boxes, outside).
+    const bytes = async (page: { render(r: RenderRequest): Promise<RenderResult> }, methodOptions: RenderRequest['methodOptions']) => (await page.render(request('stress:boxes', cases[0].views[0], methodOptions))).info.methodBytes;
+    const glExtra = (await bytes(session(), SCENE)) - (await bytes(session(), { ...SCENE, pieceClip: false }));
+    const wgExtra = (await bytes(gpu(), SCENE)) - (await bytes(gpu(), { ...SCENE, pieceClip: false }));
+    expect(glExtra).toBeGreaterThan(0);
+    expect(glExtra % 12).toBe(0);
+    expect(wgExtra).toBe(glExtra);
     expect((await gpu().status()).errors).toEqual([]);
   });
 
