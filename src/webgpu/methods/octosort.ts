@@ -192,6 +192,8 @@ export class WebGpuOctosortMethod implements WebGpuMethod {
     for (const o of objects) {
       const m = this.meshes.get(o.mesh);
       if (!m) throw new Error(`octosort (WebGPU): mesh ${o.mesh.model.name} was not prepared`);
+      // extra.pieceClip: a split mesh in the frame is clipped to its pieces (culled or not).
+      piecesClipped ||= !!m.pieces && this.pieceClip;
       const u = this.matrices.updateFor(frame, o);
       const plan = planObject(u, m.bounds, m.orders, this.planOptions, this.plan, m.outside);
       culledByBounds += plan.culledByBounds;
@@ -208,7 +210,6 @@ export class WebGpuOctosortMethod implements WebGpuMethod {
       if (!plain) margin = windowToRayMatrix(u.modelView, frame.projection, target.width, target.height, this.options.clipMarginPx, this.windowToRay);
       // pieceClip: its own on-screen band (pieceClipMarginPx), for plain plans too; model units, as the edge scales.
       const pieceClips = !!m.pieces && this.pieceClip;
-      piecesClipped ||= pieceClips;
       const pieceMarginPerW = pieceClips ? windowToRayMatrix(u.modelView, frame.projection, target.width, target.height, this.options.pieceClipMarginPx, this.pieceRayScratch) : 0;
       const pieceExtras = m.pieces ? { pieceMarginPerW, skipPieceTest } : {};
       const offset = this.draws.push(frame, u, target, plain ? pieceExtras : { windowToRay: this.windowToRay, clipMarginPerW: margin, rayTest, ...pieceExtras });
