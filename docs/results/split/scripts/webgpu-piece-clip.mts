@@ -9,7 +9,8 @@
 //   kept    pieceClip with the piece test on: pixels whose count differs from none's ("off")
 // The ray test is kept in count shading (countKeepsRayTest), so octant passes do not overlap.
 //   npx tsx docs/results/split/scripts/webgpu-piece-clip.mts OUT.jsonl SIZE VIEWS SCENE...
-// SCOPE=scene (env): octosort:scope=scene (wholeOutside as by default) instead of prepare=all.
+// SCOPE=scene (env): octosort:scope=scene (wholeOutside as by default) instead of prepare=all;
+// OPTIONS='{"wholeOutside":"off"}' (env, JSON): more method options for every octosort kind.
 import { appendFileSync } from 'node:fs';
 import type { RenderRequest, RenderResult } from '../../../../app/render-api';
 import type { OctosortWebGpuApi } from '../../../../app/webgpu-api';
@@ -20,6 +21,7 @@ import { insideViews, testPathViews, type ViewSpec } from '../../../../src/core/
 const [out, size, nViews, ...scenes] = process.argv.slice(2);
 const n = Number(size);
 const scope = process.env.SCOPE === 'scene' ? 'scene' : 'object';
+const extraOptions = JSON.parse(process.env.OPTIONS ?? '{}') as Record<string, unknown>;
 
 const session = await HeadlessSession.start();
 await session.openRenderPage();
@@ -35,7 +37,7 @@ try {
       ...testPathViews(Number(nViews)),
       ...insideViews({ objects: desc.objects.map((x) => ({ modelMatrix: new Float32Array(x.modelMatrix) })) }, Number(nViews)),
     ];
-    const base = scope === 'scene' ? { method: 'octosort', methodOptions: { scope: 'scene', countKeepsRayTest: true } } : { method: 'octosort', methodOptions: { countKeepsRayTest: true }, prepare: 'all' as const };
+    const base = scope === 'scene' ? { method: 'octosort', methodOptions: { scope: 'scene', countKeepsRayTest: true, ...extraOptions } } : { method: 'octosort', methodOptions: { countKeepsRayTest: true, ...extraOptions }, prepare: 'all' as const };
     const kinds: Record<string, Pick<RenderRequest, 'method' | 'methodOptions' | 'prepare'>> = {
       none: { method: 'none', methodOptions: {} },
       before: { ...base, methodOptions: { ...base.methodOptions, countKeepsPieceTest: false, pieceClip: false } },
@@ -70,7 +72,7 @@ try {
       perView.push({ ...row, off: viewOff });
     }
     const result = {
-      scene, scope, size: n, views: views.length, renderer, pieceClip, fragments: sums, saturated, off,
+      scene, scope, options: extraOptions, size: n, views: views.length, renderer, pieceClip, fragments: sums, saturated, off,
       beforeOverNone: sums.before / sums.none, afterOverNone: sums.after / sums.none, perView, seconds: (Date.now() - t0) / 1000,
     };
     appendFileSync(out, JSON.stringify(result) + '\n');
