@@ -565,7 +565,7 @@ describe('constrained triangulation', () => {
   });
 });
 
-describe('speed (logged, not asserted)', () => {
+describe('at scale (times logged; the results asserted)', () => {
   it('1M-triangle sphere: no intersection, untouched', () => {
     const m = uvSphere(1000, 501);
     expect(m.indices.length / 3).toBe(1_000_000);
