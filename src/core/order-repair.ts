@@ -183,6 +183,11 @@ export interface OrderRepairReport {
   readonly steps: number;
   /** Triangle keys changed (summed over the octant pairs). */
   readonly movedKeys: number;
+  /**
+   * Neighbour entries pass 2 held (6 bytes each, the largest part of its memory): bound (b)'s
+   * neighbours of the triangles in wrong edges that pass bound (a) for some order pair.
+   */
+  readonly neighbourEntries: number;
 }
 
 /** One octant pair's constraint edges (with `keepConstraints`). */
@@ -234,7 +239,8 @@ interface RepairGeometry {
   readonly T: number;
   readonly c: Float32Array;
   readonly radius: Float64Array;
-  readonly canon: Uint32Array;
+  /** weldByPosition's id of each corner, canon[ix[3t + k]]: each corner's welded vertex id, so the shared-corner count reads one array. */
+  readonly corners: Uint32Array;
   /** The keys being repaired (4T, as RepairedOctantKeys.keys). */
   readonly keys: Float32Array;
   /** The unrepaired keys: the move bounds and bound (a) are about these. */
@@ -249,13 +255,27 @@ interface RepairGeometry {
  * (they never occlude: left out, neighbours or not).
  */
 function nearPair(g: RepairGeometry, t: number, u: number, factor: number): 0 | 1 | 2 | 3 {
-  const { c, radius, canon, ix, eta } = g;
-  const l1 = Math.abs(c[t * 3] - c[u * 3]) + Math.abs(c[t * 3 + 1] - c[u * 3 + 1]) + Math.abs(c[t * 3 + 2] - c[u * 3 + 2]);
-  if (l1 > factor * (radius[t] + radius[u]) + 2 * eta) return 0;
-  let shared = 0;
-  for (let a = 0; a < 3; a++) for (let b = 0; b < 3; b++) if (canon[ix[t * 3 + a]] === canon[ix[u * 3 + b]]) shared++;
+  if (!withinReach(g, t, u, factor)) return 0;
   if (coplanar(g, t, u)) return 3;
-  return shared < 2 ? 1 : 2;
+  return sharesEdge(g, t, u) ? 2 : 1;
+}
+
+/** Bound (b)'s distance test of nearPair (symmetric in t, u: |a - b| = |b - a| in IEEE arithmetic). */
+function withinReach(g: RepairGeometry, t: number, u: number, factor: number): boolean {
+  const { c, radius, eta } = g;
+  const l1 = Math.abs(c[t * 3] - c[u * 3]) + Math.abs(c[t * 3 + 1] - c[u * 3 + 1]) + Math.abs(c[t * 3 + 2] - c[u * 3 + 2]);
+  return !(l1 > factor * (radius[t] + radius[u]) + 2 * eta);
+}
+
+/** Whether t and u share at least two corner positions (edge neighbours). */
+function sharesEdge(g: RepairGeometry, t: number, u: number): boolean {
+  const k = g.corners, a0 = k[t * 3], a1 = k[t * 3 + 1], a2 = k[t * 3 + 2];
+  let shared = 0;
+  for (let b = u * 3; b < u * 3 + 3; b++) {
+    const v = k[b];
+    shared += (v === a0 ? 1 : 0) + (v === a1 ? 1 : 0) + (v === a2 ? 1 : 0);
+  }
+  return shared >= 2;
 }
 
 /**
@@ -338,7 +358,10 @@ function repairKeys(positions: Float32Array, indices: Uint32Array, family: Order
     for (let t = 0; t < T; t++) keys[o * T + t] = sx * c[t * 3] + sy * c[t * 3 + 1] + sz * c[t * 3 + 2];
   }
   const scale = magnitude > 0 ? magnitude : 1;
-  const g: RepairGeometry = { p, ix, T, c, radius, canon: options.weld ?? weldByPosition(p), keys, original: keys.slice(), eta: scale * 2 ** -16, eps: scale * 2 ** -20 };
+  const canon = options.weld ?? weldByPosition(p);
+  const corners = new Uint32Array(3 * T);
+  for (let k = 0; k < 3 * T; k++) corners[k] = canon[ix[k]];
+  const g: RepairGeometry = { p, ix, T, c, radius, corners, keys, original: keys.slice(), eta: scale * 2 ** -16, eps: scale * 2 ** -20 };
 
   // Candidate search: boxes of half-size f r about the centroids, rounded outwards to float32
   // (f = 3 for bound (b), f = 2 for pass 1's wrong pairs, see the module comment).
@@ -397,7 +420,13 @@ function repairKeys(positions: Float32Array, indices: Uint32Array, family: Order
   // Bound (b)'s neighbours of every triangle, for all order pairs: one self-join of the boxes
   // of half-size (1 + 2F) r, only when some edge is wrong (per-triangle queries found every
   // pair twice and cost more than the risk tests).
-  const rows = wrongUnderKey > 0 && bvh ? nearRows(g, bvh, 1 + 2 * reach) : null;
+  let rows: NeighbourRows | null = null;
+  if (wrongUnderKey > 0 && bvh) {
+    const needed = new Uint8Array(T);
+    for (const w of wrong) for (let i = 0; i < 2 * w.length; i++) needed[w.data[i]] = 1;
+    rows = nearRows(g, bvh, 1 + 2 * reach, needed, P);
+  }
+  const neighbourEntries = rows ? rows.ids.length : 0;
   const greedy = rows ? new GreedyRepair(g, rows, ev, tFar, uFar) : null;
   for (let o = 0; o < P; o++) {
     if (wrong[o].length === 0 || !greedy) {
@@ -408,14 +437,16 @@ function repairKeys(positions: Float32Array, indices: Uint32Array, family: Order
     // Greedy repair, one wrong edge at a time (sweeps until no progress, at most 3).
     const w = wrong[o];
     const done = new Uint8Array(w.length);
+    const failedAt = new Int32Array(w.length).fill(-1);
     for (let sweep = 0, progress = true; sweep < 3 && progress; sweep++) {
       progress = false;
       for (let i = 0; i < w.length; i++) {
         if (done[i]) continue;
         const first = w.data[i * 2], later = w.data[i * 2 + 1];
         if (keys[o * T + first] > keys[o * T + later]) { done[i] = 1; continue; }
+        if (failedAt[i] >= 0 && greedy.unchangedSince(first, later, failedAt[i])) continue;
         const moved = greedy.repairEdge(first, later);
-        if (moved > 0) { done[i] = 1; progress = true; movedKeys += moved; steps++; }
+        if (moved > 0) { done[i] = 1; progress = true; movedKeys += moved; steps++; } else failedAt[i] = greedy.now;
       }
     }
     constraints += greedy.constraints.size;
@@ -436,42 +467,77 @@ function repairKeys(positions: Float32Array, indices: Uint32Array, family: Order
     }
   }
   const report: OrderRepairReport = {
-    candidatePairs, edgeNeighbours, wrongUnderKey, repaired, unrepaired, constraints, conflicts, steps, movedKeys,
+    candidatePairs, edgeNeighbours, wrongUnderKey, repaired, unrepaired, constraints, conflicts, steps, movedKeys, neighbourEntries,
   };
   return options.keepConstraints ? { keys, report, constraints: kept } : { keys, report };
 }
 
-/** Rows of neighbour ids (CSR): row t is ids[start[t]] .. ids[start[t + 1] - 1]; an edge neighbour u is stored as ~u. */
+/**
+ * Rows of neighbour ids (CSR): row t is ids[start[t]] .. ids[end[t] - 1]; an edge neighbour u is
+ * stored as ~u. reorder[i] has bit o set where the entry passes bound (a) for order pair o
+ * (mayReorder with the unrepaired keys; symmetric in the pair, so computed once per pair).
+ */
 interface NeighbourRows {
   readonly start: Int32Array;
+  readonly end: Int32Array;
   readonly ids: Int32Array;
+  readonly reorder: Uint16Array;
+  /**
+   * Triangles t whose row holds u while u's row does not hold t (nearPair's coplanarity test is
+   * not symmetric in float64; rare): notify[u] lists them, so a move of u reaches their rows too.
+   */
+  readonly notify: ReadonlyMap<number, readonly number[]>;
+}
+
+/** Bits o (o < P) where the pair passes bound (a) for order pair o: mayReorder, the same expression. */
+function reorderMask(g: RepairGeometry, t: number, u: number, P: number): number {
+  const orig = g.original, T = g.T, R = g.radius[t] + g.radius[u] + g.eta;
+  let mask = 0;
+  for (let o = 0, base = 0; o < P; o++, base += T) if (Math.abs(orig[base + t] - orig[base + u]) <= R) mask |= 1 << o;
+  return mask;
 }
 
 /**
- * Bound (b)'s neighbours (nearPair 1 or 2 at `factor`) of every triangle, from one self-join.
- * Each row's entries come from nearPair(g, t, u) itself (its coplanarity test is not symmetric
- * in float64). Row order does not matter: the greedy step only takes minima, maxima and
- * "any" over a row.
+ * Bound (b)'s neighbours (nearPair 1 or 2 at `factor`) of the triangles pass 2 can move (`needed`:
+ * those in a wrong edge), keeping only entries that pass bound (a) for some order pair: the
+ * greedy step reads nothing else (GreedyRepair.row filters by bound (a) for its pair, and only a
+ * wrong edge's two triangles are ever capped). Memory: the self-join is streamed twice, once to
+ * count each row and once to fill it, so only the final rows are held (6 bytes per entry), not the
+ * join's pair list (which held every pair in both directions and grew by doubling: about 4x
+ * more). Each row's entries come from nearPair(g, t, u) itself (its coplanarity test is not
+ * symmetric in float64). Row order does not matter: the greedy step only takes minima, maxima
+ * and "any" over a row.
  */
-function nearRows(g: RepairGeometry, bvh: Bvh, factor: number): NeighbourRows {
-  const found = new PairList(); // (row, entry), entry ~u for an edge neighbour
+function nearRows(g: RepairGeometry, bvh: Bvh, factor: number, needed: Uint8Array, P: number): NeighbourRows {
+  const T = g.T;
+  const start = new Int32Array(T + 1);
+  // Pass 1: an upper bound per row (coplanar pairs, dropped below, are still counted).
   overlappingPairs(bvh, (pairs, count) => {
     for (let i = 0; i < count; i++) {
       const t = pairs[i * 2], u = pairs[i * 2 + 1];
-      const tu = nearPair(g, t, u, factor);
-      if (tu === 0) continue; // the distance test is symmetric
-      if (tu === 1 || tu === 2) found.push(t, tu === 1 ? u : ~u >>> 0);
-      const ut = nearPair(g, u, t, factor);
-      if (ut === 1 || ut === 2) found.push(u, ut === 1 ? t : ~t >>> 0);
+      if (!(needed[t] | needed[u]) || !withinReach(g, t, u, factor) || reorderMask(g, t, u, P) === 0) continue;
+      start[t + 1] += needed[t]; start[u + 1] += needed[u];
     }
   });
-  const start = new Int32Array(g.T + 1);
-  const f = found.data, n = found.length;
-  for (let i = 0; i < n; i++) start[f[i * 2] + 1]++;
-  for (let t = 0; t < g.T; t++) start[t + 1] += start[t];
-  const fill = start.slice(0, g.T), ids = new Int32Array(start[g.T]);
-  for (let i = 0; i < n; i++) ids[fill[f[i * 2]]++] = f[i * 2 + 1] | 0;
-  return { start, ids };
+  for (let t = 0; t < T; t++) start[t + 1] += start[t];
+  const end = start.slice(0, T), ids = new Int32Array(start[T]), reorder = new Uint16Array(start[T]);
+  const notify = new Map<number, number[]>();
+  const tell = (u: number, t: number): void => { const list = notify.get(u); if (list) list.push(t); else notify.set(u, [t]); };
+  overlappingPairs(bvh, (pairs, count) => {
+    for (let i = 0; i < count; i++) {
+      const t = pairs[i * 2], u = pairs[i * 2 + 1];
+      if (!(needed[t] | needed[u]) || !withinReach(g, t, u, factor)) continue;
+      const mask = reorderMask(g, t, u, P);
+      if (mask === 0) continue;
+      const tu = nearPair(g, t, u, factor), ut = nearPair(g, u, t, factor);
+      const inT = tu === 1 || tu === 2, inU = ut === 1 || ut === 2;
+      if (needed[t] && inT) { reorder[end[t]] = mask; ids[end[t]++] = tu === 1 ? u : ~u; }
+      if (needed[u] && inU) { reorder[end[u]] = mask; ids[end[u]++] = ut === 1 ? t : ~t; }
+      if (inT && !inU) tell(u, t);
+      if (inU && !inT) tell(t, u);
+    }
+  });
+  return { start, end, ids, reorder, notify };
 }
 
 /** Set of (first, later) pairs keyed by the unordered pair: the constraint edges tested in pass 2. */
@@ -520,6 +586,15 @@ class GreedyRepair {
   private ids = new Int32Array(4096);
   private dirs = new Int8Array(4096);
   private used = 0;
+  /**
+   * Per triangle, the step count (`stamp`) at which its key or the key of a triangle in its row
+   * last changed, in this order pair. A step is a function of its two triangles' keys and their
+   * rows' keys (the directions are fixed, cached answers), so an edge whose step failed at stamp
+   * s fails again while neither triangle is touched after s: retries of such edges are skipped
+   * (exact: the same keys; the identity test checks it).
+   */
+  private readonly touched: Int32Array;
+  private stamp = 0;
   constraints = new EdgeSet();
 
   constructor(
@@ -528,11 +603,31 @@ class GreedyRepair {
   ) {
     this.rowStart = new Int32Array(g.T).fill(-1);
     this.rowCount = new Int32Array(g.T);
+    this.touched = new Int32Array(g.T);
+  }
+
+  /** The stamp now: record it when a step fails, and pass it to `unchangedSince` before retrying. */
+  get now(): number { return this.stamp; }
+
+  /** Whether nothing the step of edge (first, later) reads has changed since stamp `at`. */
+  unchangedSince(first: number, later: number, at: number): boolean {
+    return this.touched[first] <= at && this.touched[later] <= at;
+  }
+
+  /** After a step moved m's key: m and every triangle whose row holds m are touched. */
+  private touch(m: number): void {
+    const s = this.stamp, touched = this.touched, ids = this.ids, s0 = this.row(m), s1 = s0 + this.rowCount[m];
+    touched[m] = s;
+    for (let i = s0; i < s1; i++) { const v = ids[i]; touched[v < 0 ? ~v : v] = s; }
+    const also = this.rows.notify.get(m);
+    if (also) for (const t of also) touched[t] = s;
   }
 
   begin(o: number): void {
     this.o = o; this.base = o * this.g.T;
     this.rowStart.fill(-1);
+    this.touched.fill(0);
+    this.stamp = 0;
     this.used = 0;
     this.constraints = new EdgeSet();
   }
@@ -541,8 +636,8 @@ class GreedyRepair {
   private row(t: number): number {
     let s = this.rowStart[t];
     if (s >= 0) return s;
-    const { start, ids } = this.rows, g = this.g;
-    const r0 = start[t], r1 = start[t + 1];
+    const { start, end, ids, reorder } = this.rows, bit = 1 << this.o;
+    const r0 = start[t], r1 = end[t];
     if (this.used + (r1 - r0) > this.ids.length) {
       const n = Math.max(this.ids.length * 2, this.used + (r1 - r0));
       const a = new Int32Array(n); a.set(this.ids.subarray(0, this.used)); this.ids = a;
@@ -550,11 +645,9 @@ class GreedyRepair {
     }
     s = this.used;
     let n = s;
-    const orig = g.original, base = this.base, radius = g.radius, eta = g.eta, kt = orig[base + t];
     for (let i = r0; i < r1; i++) {
-      const v = ids[i], u = v < 0 ? ~v : v;
-      // mayReorder(g, t, u, o), the same expression.
-      if (Math.abs(kt - orig[base + u]) <= radius[t] + radius[u] + eta) { this.ids[n] = v; this.dirs[n] = DIRECTION_UNKNOWN; n++; }
+      // mayReorder(g, t, u, o), computed when the rows were built.
+      if (reorder[i] & bit) { this.ids[n] = ids[i]; this.dirs[n] = DIRECTION_UNKNOWN; n++; }
     }
     this.rowStart[t] = s; this.rowCount[t] = n - s; this.used = n;
     return s;
@@ -660,6 +753,9 @@ class GreedyRepair {
     const moved = (f32f !== kf ? 1 : 0) + (f32l !== kl ? 1 : 0);
     key[base + first] = f32f;
     key[base + later] = f32l;
+    this.stamp++;
+    if (f32f !== kf) this.touch(first);
+    if (f32l !== kl) this.touch(later);
     return moved;
   }
 }

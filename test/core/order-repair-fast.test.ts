@@ -20,7 +20,7 @@ function expectSameRepair(fast: RepairedOctantKeys, slow: RepairedOctantKeys, la
   let differing = 0, firstAt = -1;
   for (let i = 0; i < a.length; i++) if (a[i] !== b[i]) { differing++; if (firstAt < 0) firstAt = i; }
   expect(differing, `${label}: keys differing (first at ${firstAt})`).toBe(0);
-  expect({ ...fast.report, constraints: 0 }, label).toEqual({ ...slow.report, constraints: 0 });
+  expect({ ...fast.report, constraints: 0, neighbourEntries: 0 }, label).toEqual({ ...slow.report, constraints: 0, neighbourEntries: 0 });
 }
 
 /** Random stacked jittered triangles, some sharing corners (ties, coplanar and corner-neighbour cases). */

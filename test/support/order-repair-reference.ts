@@ -397,6 +397,7 @@ function repairKeys(positions: Float32Array, indices: Uint32Array, family: Order
   }
   const report: OrderRepairReport = {
     candidatePairs, edgeNeighbours, wrongUnderKey, repaired, unrepaired, constraints, conflicts, steps, movedKeys,
+    neighbourEntries: 0, // a field added later (z17r, the fast path's memory); not part of the frozen repair
   };
   return options.keepConstraints ? { keys, report, constraints: kept } : { keys, report };
 }
