@@ -446,7 +446,7 @@ function repairKeys(positions: Float32Array, indices: Uint32Array, family: Order
         if (keys[o * T + first] > keys[o * T + later]) { done[i] = 1; continue; }
         if (failedAt[i] >= 0 && greedy.unchangedSince(first, later, failedAt[i])) continue;
         const moved = greedy.repairEdge(first, later);
-        if (moved > 0) { done[i] = 1; progress = true; movedKeys += moved; steps++; } else failedAt[i] = greedy.now;
+        if (moved > 0) { done[i] = 1; progress = true; movedKeys += moved; steps++; } else failedAt[i] = greedy.failed(first, later);
       }
     }
     constraints += greedy.constraints.size;
@@ -497,46 +497,64 @@ function reorderMask(g: RepairGeometry, t: number, u: number, P: number): number
   return mask;
 }
 
+/** Pairs per block of nearRows' staging list. */
+const ROW_BLOCK = 1 << 15;
+
 /**
  * Bound (b)'s neighbours (nearPair 1 or 2 at `factor`) of the triangles pass 2 can move (`needed`:
  * those in a wrong edge), keeping only entries that pass bound (a) for some order pair: the
  * greedy step reads nothing else (GreedyRepair.row filters by bound (a) for its pair, and only a
- * wrong edge's two triangles are ever capped). Memory: the self-join is streamed twice, once to
- * count each row and once to fill it, so only the final rows are held (6 bytes per entry), not the
- * join's pair list (which held every pair in both directions and grew by doubling: about 4x
- * more). Each row's entries come from nearPair(g, t, u) itself (its coplanarity test is not
- * symmetric in float64). Row order does not matter: the greedy step only takes minima, maxima
- * and "any" over a row.
+ * wrong edge's two triangles are ever capped). Memory: the self-join's kept pairs are staged
+ * once each (not once per direction) in fixed blocks (no doubling copies), 12 bytes per pair,
+ * and each block is dropped as soon as it is copied into the rows (6 bytes per entry), so the
+ * peak is about the rows plus the staged pairs, not the join's full two-way pair list. Each
+ * row's entries come from nearPair(g, t, u) itself (its coplanarity test is not symmetric in
+ * float64). Row order does not matter: the greedy step only takes minima, maxima and "any"
+ * over a row.
  */
 function nearRows(g: RepairGeometry, bvh: Bvh, factor: number, needed: Uint8Array, P: number): NeighbourRows {
   const T = g.T;
   const start = new Int32Array(T + 1);
-  // Pass 1: an upper bound per row (coplanar pairs, dropped below, are still counted).
-  overlappingPairs(bvh, (pairs, count) => {
-    for (let i = 0; i < count; i++) {
-      const t = pairs[i * 2], u = pairs[i * 2 + 1];
-      if (!(needed[t] | needed[u]) || !withinReach(g, t, u, factor) || reorderMask(g, t, u, P) === 0) continue;
-      start[t + 1] += needed[t]; start[u + 1] += needed[u];
-    }
-  });
-  for (let t = 0; t < T; t++) start[t + 1] += start[t];
-  const end = start.slice(0, T), ids = new Int32Array(start[T]), reorder = new Uint16Array(start[T]);
+  // Staged pairs: (t, u) with flags (bit 0: u in t's row, bit 1: t in u's row, bit 2: edge
+  // neighbours) and the bound-(a) mask.
+  const pairBlocks: (Uint32Array | null)[] = [], infoBlocks: (Uint32Array | null)[] = [];
+  let pairs = new Uint32Array(2 * ROW_BLOCK), info = new Uint32Array(ROW_BLOCK), fill = 0;
   const notify = new Map<number, number[]>();
   const tell = (u: number, t: number): void => { const list = notify.get(u); if (list) list.push(t); else notify.set(u, [t]); };
-  overlappingPairs(bvh, (pairs, count) => {
+  overlappingPairs(bvh, (found, count) => {
     for (let i = 0; i < count; i++) {
-      const t = pairs[i * 2], u = pairs[i * 2 + 1];
+      const t = found[i * 2], u = found[i * 2 + 1];
       if (!(needed[t] | needed[u]) || !withinReach(g, t, u, factor)) continue;
       const mask = reorderMask(g, t, u, P);
       if (mask === 0) continue;
       const tu = nearPair(g, t, u, factor), ut = nearPair(g, u, t, factor);
-      const inT = tu === 1 || tu === 2, inU = ut === 1 || ut === 2;
-      if (needed[t] && inT) { reorder[end[t]] = mask; ids[end[t]++] = tu === 1 ? u : ~u; }
-      if (needed[u] && inU) { reorder[end[u]] = mask; ids[end[u]++] = ut === 1 ? t : ~t; }
-      if (inT && !inU) tell(u, t);
-      if (inU && !inT) tell(t, u);
+      const inT = (tu === 1 || tu === 2) && needed[t] === 1, inU = (ut === 1 || ut === 2) && needed[u] === 1;
+      if ((tu === 1 || tu === 2) && !(ut === 1 || ut === 2)) tell(u, t);
+      if ((ut === 1 || ut === 2) && !(tu === 1 || tu === 2)) tell(t, u);
+      if (!inT && !inU) continue;
+      // nearPair's edge-neighbour answer (2) is symmetric: it depends on the shared corners only.
+      info[fill] = (inT ? 1 : 0) | (inU ? 2 : 0) | (tu === 2 || ut === 2 ? 4 : 0) | (mask << 3);
+      pairs[fill * 2] = t; pairs[fill * 2 + 1] = u;
+      if (inT) start[t + 1]++;
+      if (inU) start[u + 1]++;
+      if (++fill === ROW_BLOCK) {
+        pairBlocks.push(pairs); infoBlocks.push(info);
+        pairs = new Uint32Array(2 * ROW_BLOCK); info = new Uint32Array(ROW_BLOCK); fill = 0;
+      }
     }
   });
+  pairBlocks.push(pairs.subarray(0, 2 * fill)); infoBlocks.push(info.subarray(0, fill));
+  for (let t = 0; t < T; t++) start[t + 1] += start[t];
+  const end = start.slice(0, T), ids = new Int32Array(start[T]), reorder = new Uint16Array(start[T]);
+  for (let b = 0; b < pairBlocks.length; b++) {
+    const pb = pairBlocks[b]!, ib = infoBlocks[b]!;
+    for (let i = 0; i < ib.length; i++) {
+      const t = pb[i * 2], u = pb[i * 2 + 1], f = ib[i], mask = f >>> 3, edge = (f & 4) !== 0;
+      if (f & 1) { reorder[end[t]] = mask; ids[end[t]++] = edge ? ~u : u; }
+      if (f & 2) { reorder[end[u]] = mask; ids[end[u]++] = edge ? ~t : t; }
+    }
+    pairBlocks[b] = null; infoBlocks[b] = null; // copied: let the block go
+  }
   return { start, end, ids, reorder, notify };
 }
 
@@ -587,13 +605,19 @@ class GreedyRepair {
   private dirs = new Int8Array(4096);
   private used = 0;
   /**
-   * Per triangle, the step count (`stamp`) at which its key or the key of a triangle in its row
-   * last changed, in this order pair. A step is a function of its two triangles' keys and their
-   * rows' keys (the directions are fixed, cached answers), so an edge whose step failed at stamp
-   * s fails again while neither triangle is touched after s: retries of such edges are skipped
-   * (exact: the same keys; the identity test checks it).
+   * Per triangle, the step count (`stamp`) at which its key, or the key of a triangle in its row
+   * that can matter to one of its failed steps, last changed, in this order pair. A step of edge
+   * (first, later) is a function of the two keys kf <= kl and of the keys of their rows' entries
+   * that lie in W = [kf - 4ε, kl + 4ε] (the caps read [kf, kl + 2ε] and [kf - 2ε, kl], the
+   * re-checks lie inside, float32 rounding adds at most ε/16; the directions are fixed, cached
+   * answers). So an edge whose step failed at stamp s fails again while neither triangle is
+   * touched after s, where a neighbour's move from key a to b touches t only if a or b lies in
+   * `window` (the hull of the W of t's failed steps): such retries are skipped (exact: the same
+   * keys; the identity test checks it).
    */
   private readonly touched: Int32Array;
+  private readonly windowLo: Float64Array;
+  private readonly windowHi: Float64Array;
   private stamp = 0;
   constraints = new EdgeSet();
 
@@ -604,29 +628,46 @@ class GreedyRepair {
     this.rowStart = new Int32Array(g.T).fill(-1);
     this.rowCount = new Int32Array(g.T);
     this.touched = new Int32Array(g.T);
+    this.windowLo = new Float64Array(g.T);
+    this.windowHi = new Float64Array(g.T);
   }
 
-  /** The stamp now: record it when a step fails, and pass it to `unchangedSince` before retrying. */
-  get now(): number { return this.stamp; }
+  /** Records that the step of edge (first, later) failed now: returns the stamp for `unchangedSince`. */
+  failed(first: number, later: number): number {
+    const key = this.g.keys, base = this.base, e4 = 4 * this.g.eps;
+    const lo = key[base + first] - e4, hi = key[base + later] + e4;
+    const wl = this.windowLo, wh = this.windowHi;
+    if (lo < wl[first]) wl[first] = lo;
+    if (hi > wh[first]) wh[first] = hi;
+    if (lo < wl[later]) wl[later] = lo;
+    if (hi > wh[later]) wh[later] = hi;
+    return this.stamp;
+  }
 
   /** Whether nothing the step of edge (first, later) reads has changed since stamp `at`. */
   unchangedSince(first: number, later: number, at: number): boolean {
     return this.touched[first] <= at && this.touched[later] <= at;
   }
 
-  /** After a step moved m's key: m and every triangle whose row holds m are touched. */
-  private touch(m: number): void {
+  /** After a step moved m's key from a to b: m, and every triangle whose row holds m and whose window holds a or b, are touched. */
+  private touch(m: number, a: number, b: number): void {
     const s = this.stamp, touched = this.touched, ids = this.ids, s0 = this.row(m), s1 = s0 + this.rowCount[m];
+    const lo = this.windowLo, hi = this.windowHi;
     touched[m] = s;
-    for (let i = s0; i < s1; i++) { const v = ids[i]; touched[v < 0 ? ~v : v] = s; }
+    for (let i = s0; i < s1; i++) {
+      const v = ids[i], t = v < 0 ? ~v : v;
+      if ((a >= lo[t] && a <= hi[t]) || (b >= lo[t] && b <= hi[t])) touched[t] = s;
+    }
     const also = this.rows.notify.get(m);
-    if (also) for (const t of also) touched[t] = s;
+    if (also) for (const t of also) if ((a >= lo[t] && a <= hi[t]) || (b >= lo[t] && b <= hi[t])) touched[t] = s;
   }
 
   begin(o: number): void {
     this.o = o; this.base = o * this.g.T;
     this.rowStart.fill(-1);
     this.touched.fill(0);
+    this.windowLo.fill(Infinity);
+    this.windowHi.fill(-Infinity);
     this.stamp = 0;
     this.used = 0;
     this.constraints = new EdgeSet();
@@ -681,17 +722,25 @@ class GreedyRepair {
   private cap(t: number, kt: number, to: number, up: boolean, first: number, later: number): number {
     const s = this.row(t), e = s + this.rowCount[t], key = this.g.keys, base = this.base, eps = this.g.eps, ids = this.ids;
     let bound = to;
-    for (let i = s; i < e; i++) {
-      const v = ids[i], u = v < 0 ? ~v : v;
-      const ku = key[base + u];
-      if (up ? !(ku >= kt && ku <= bound + eps) : !(ku <= kt && ku >= bound - eps)) continue;
-      if (u === first || u === later) continue;
-      const d = this.direction(t, i);
-      if (d === 2) continue;
-      // Up: u must be drawn first (d < 0) and is (ku > kt), or u is a conflict or an edge
-      // neighbour (its order is kept, a tie included): stay below ku. Down: the mirror.
-      if (up && ((d < 0 && ku > kt) || d === 0)) bound = Math.min(bound, ku - eps);
-      if (!up && ((d > 0 && ku < kt) || d === 0)) bound = Math.max(bound, ku + eps);
+    // Up: u must be drawn first (d < 0) and is (ku > kt), or u is a conflict or an edge
+    // neighbour (its order is kept, a tie included): stay below ku. Down: the mirror. (Two
+    // loops: the direction is fixed per call, and this scan is pass 2's hottest loop.)
+    if (up) {
+      for (let i = s; i < e; i++) {
+        const v = ids[i], u = v < 0 ? ~v : v;
+        const ku = key[base + u];
+        if (!(ku >= kt && ku <= bound + eps) || u === first || u === later) continue;
+        const d = this.direction(t, i);
+        if ((d === -1 && ku > kt) || d === 0) bound = Math.min(bound, ku - eps);
+      }
+    } else {
+      for (let i = s; i < e; i++) {
+        const v = ids[i], u = v < 0 ? ~v : v;
+        const ku = key[base + u];
+        if (!(ku <= kt && ku >= bound - eps) || u === first || u === later) continue;
+        const d = this.direction(t, i);
+        if ((d === 1 && ku < kt) || d === 0) bound = Math.max(bound, ku + eps);
+      }
     }
     return bound;
   }
@@ -754,8 +803,8 @@ class GreedyRepair {
     key[base + first] = f32f;
     key[base + later] = f32l;
     this.stamp++;
-    if (f32f !== kf) this.touch(first);
-    if (f32l !== kl) this.touch(later);
+    if (f32f !== kf) this.touch(first, kf, f32f);
+    if (f32l !== kl) this.touch(later, kl, f32l);
     return moved;
   }
 }

@@ -136,8 +136,9 @@ export class PairSeparability {
   /** Loads the pair (t, u): box differences now, everything else when asked. */
   load(t: number, u: number): void {
     this.t = t; this.u = u;
-    this.fwd.fill(NOT_YET);
-    this.rev.fill(NOT_YET);
+    // A loop, not fill(): for 4-18 cones the builtin's call costs more than the stores.
+    const fwd = this.fwd, rev = this.rev;
+    for (let c = 0; c < fwd.length; c++) { fwd[c] = NOT_YET; rev[c] = NOT_YET; }
     this.diffsLoaded = false;
     this.octantsDone = false;
     const box = this.box, bt = t * 6, bu = u * 6, hi = this.hiBox, lo = this.loBox;
