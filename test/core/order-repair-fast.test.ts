@@ -6,6 +6,7 @@ import { generateBuiltin } from '../../src/core/scenes/builtins';
 import { stressModel, type StressKind } from '../../src/core/scenes/stress';
 import { OCTANT_PAIR_CONES, OUTSIDE_PAIR_CONES, separableInCone } from '../../src/core/split/order-risk';
 import { PairSeparability } from '../../src/core/split/pair-separability';
+import { triangleCentroids } from '../../src/core/sort/triangle-keys';
 import { referenceRepairOctantKeys, referenceRepairOutsideKeys } from '../support/order-repair-reference';
 
 // The fast order repair (PairSeparability's batched risk tests, the self-joined neighbour rows,
@@ -103,4 +104,42 @@ describe('fast order repair', () => {
       },
     ), { numRuns: 30 });
   });
+
+  it('holds only the neighbour entries pass 2 can read: within bound (a) for some order pair, far fewer than the bound-(b) pairs', () => {
+    // Brute force over all pairs of a stress mesh, with the module's bounds: B counts the
+    // directed bound-(b) pairs (3 radii, L1: what pass 2 held before, in a doubling pair list),
+    // A those of them that also pass bound (a) for some octant pair (a superset of what the
+    // rows may hold: the rows also leave out coplanar pairs and triangles in no wrong edge).
+    const mesh = stressModel('stacked-layers').mesh;
+    const { positions: p, indices: ix } = mesh, T = ix.length / 3;
+    const c = triangleCentroids(mesh), radius = new Float64Array(T);
+    let scale = 0;
+    for (let t = 0; t < T; t++) {
+      for (let k = 0; k < 3; k++) {
+        const v = ix[t * 3 + k] * 3;
+        radius[t] = Math.max(radius[t], Math.abs(p[v] - c[t * 3]) + Math.abs(p[v + 1] - c[t * 3 + 1]) + Math.abs(p[v + 2] - c[t * 3 + 2]));
+      }
+      scale = Math.max(scale, Math.abs(c[t * 3]) + Math.abs(c[t * 3 + 1]) + Math.abs(c[t * 3 + 2]) + radius[t]);
+    }
+    const eta = scale * 2 ** -16;
+    const key = (o: number, t: number): number => Math.fround((o & 1 ? 1 : -1) * c[t * 3] + (o & 2 ? 1 : -1) * c[t * 3 + 1] - c[t * 3 + 2]);
+    let B = 0, A = 0;
+    for (let t = 0; t < T; t++) {
+      if (radius[t] === 0) continue;
+      for (let u = t + 1; u < T; u++) {
+        if (radius[u] === 0) continue;
+        const l1 = Math.abs(c[t * 3] - c[u * 3]) + Math.abs(c[t * 3 + 1] - c[u * 3 + 1]) + Math.abs(c[t * 3 + 2] - c[u * 3 + 2]);
+        if (l1 > 3 * (radius[t] + radius[u]) + 2 * eta) continue;
+        B += 2;
+        for (let o = 0; o < 4; o++) if (Math.abs(key(o, t) - key(o, u)) <= radius[t] + radius[u] + eta) { A += 2; break; }
+      }
+    }
+    const { report } = repairOctantKeys(p, ix);
+    expect(report.wrongUnderKey).toBeGreaterThan(0);
+    expect(report.neighbourEntries).toBeGreaterThan(0);
+    expect(report.neighbourEntries).toBeLessThanOrEqual(A);
+    // The filter is worth it here (measured: A is 0.68 of B, the rows hold 0.64 of B).
+    expect(A).toBeLessThan(0.8 * B);
+  });
 });
+
