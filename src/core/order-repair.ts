@@ -219,6 +219,13 @@ export interface OrderRepairOptions {
   readonly countConflicts?: boolean;
   /** weldByPosition(positions), when the caller has it (the scene tree's cells share one vertex array). */
   readonly weld?: Uint32Array;
+  /**
+   * Memory against time while pass 2 builds its neighbour rows: at most this many neighbour
+   * pairs (12 bytes each) are staged from one walk of the self-join; beyond it the join is
+   * walked a second time instead (slower, only the rows held). Default 4M (48 MiB). The keys
+   * are the same either way.
+   */
+  readonly rowStagingPairs?: number;
 }
 
 /** Growable list of uint32 pairs. */
@@ -327,6 +334,8 @@ export function repairOutsideKeys(positions: Float32Array, indices: Uint32Array,
 function repairKeys(positions: Float32Array, indices: Uint32Array, family: OrderFamily, options: OrderRepairOptions): RepairedOctantKeys {
   const T = indices.length / 3;
   const P = family.keys.length, reach = family.reach;
+  const staging = options.rowStagingPairs;
+  if (staging !== undefined && !(Number.isInteger(staging) && staging >= 0)) throw new RangeError(`order repair: rowStagingPairs ${String(staging)} is not a non-negative integer`);
   // The risk test of the loaded pair (t, u) for order pair o: "t far, u near" (separable(t, u))
   // and "u far, t near", each in all of o's cones; every answer is `separable`'s own.
   const ev = new PairSeparability(positions, indices, family.cones, family.coneSigns), coneStart = family.coneStart;
@@ -424,7 +433,7 @@ function repairKeys(positions: Float32Array, indices: Uint32Array, family: Order
   if (wrongUnderKey > 0 && bvh) {
     const needed = new Uint8Array(T);
     for (const w of wrong) for (let i = 0; i < 2 * w.length; i++) needed[w.data[i]] = 1;
-    rows = nearRows(g, bvh, 1 + 2 * reach, needed, P);
+    rows = nearRows(g, bvh, 1 + 2 * reach, needed, P, options.rowStagingPairs ?? ROW_STAGING_PAIRS);
   }
   const neighbourEntries = rows ? rows.ids.length : 0;
   const greedy = rows ? new GreedyRepair(g, rows, ev, tFar, uFar) : null;
@@ -500,61 +509,79 @@ function reorderMask(g: RepairGeometry, t: number, u: number, P: number): number
 /** Pairs per block of nearRows' staging list. */
 const ROW_BLOCK = 1 << 15;
 
+/** Default of OrderRepairOptions.rowStagingPairs: 4M pairs, 48 MiB. */
+const ROW_STAGING_PAIRS = 1 << 22;
+
 /**
  * Bound (b)'s neighbours (nearPair 1 or 2 at `factor`) of the triangles pass 2 can move (`needed`:
  * those in a wrong edge), keeping only entries that pass bound (a) for some order pair: the
  * greedy step reads nothing else (GreedyRepair.row filters by bound (a) for its pair, and only a
- * wrong edge's two triangles are ever capped). Memory: the self-join's kept pairs are staged
- * once each (not once per direction) in fixed blocks (no doubling copies), 12 bytes per pair,
- * and each block is dropped as soon as it is copied into the rows (6 bytes per entry), so the
- * peak is about the rows plus the staged pairs, not the join's full two-way pair list. Each
- * row's entries come from nearPair(g, t, u) itself (its coplanarity test is not symmetric in
- * float64). Row order does not matter: the greedy step only takes minima, maxima and "any"
- * over a row.
+ * wrong edge's two triangles are ever capped).
+ *
+ * Memory. The self-join is streamed, never held: one walk counts each row (and, up to
+ * `stagingPairs`, stages the kept pairs once each, 12 bytes per pair, in fixed blocks); the
+ * rows are then allocated at their exact size (6 bytes per entry) and filled from the staged
+ * blocks, each dropped once copied, or, when the staging budget ran out, from a second walk of
+ * the join (the same tests). Before, the join's pairs were collected in both directions in a
+ * doubling list (8 bytes per entry, up to 3x that while growing) and then copied into rows.
+ *
+ * Each row's entries come from nearPair(g, t, u) itself (its coplanarity test is not
+ * symmetric in float64). Row order does not matter: the greedy step only takes minima, maxima
+ * and "any" over a row.
  */
-function nearRows(g: RepairGeometry, bvh: Bvh, factor: number, needed: Uint8Array, P: number): NeighbourRows {
+function nearRows(g: RepairGeometry, bvh: Bvh, factor: number, needed: Uint8Array, P: number, stagingPairs: number): NeighbourRows {
   const T = g.T;
   const start = new Int32Array(T + 1);
-  // Staged pairs: (t, u) with flags (bit 0: u in t's row, bit 1: t in u's row, bit 2: edge
-  // neighbours) and the bound-(a) mask.
-  const pairBlocks: (Uint32Array | null)[] = [], infoBlocks: (Uint32Array | null)[] = [];
-  let pairs = new Uint32Array(2 * ROW_BLOCK), info = new Uint32Array(ROW_BLOCK), fill = 0;
   const notify = new Map<number, number[]>();
   const tell = (u: number, t: number): void => { const list = notify.get(u); if (list) list.push(t); else notify.set(u, [t]); };
-  overlappingPairs(bvh, (found, count) => {
-    for (let i = 0; i < count; i++) {
-      const t = found[i * 2], u = found[i * 2 + 1];
-      if (!(needed[t] | needed[u]) || !withinReach(g, t, u, factor)) continue;
-      const mask = reorderMask(g, t, u, P);
-      if (mask === 0) continue;
-      const tu = nearPair(g, t, u, factor), ut = nearPair(g, u, t, factor);
-      const inT = (tu === 1 || tu === 2) && needed[t] === 1, inU = (ut === 1 || ut === 2) && needed[u] === 1;
-      if ((tu === 1 || tu === 2) && !(ut === 1 || ut === 2)) tell(u, t);
-      if ((ut === 1 || ut === 2) && !(tu === 1 || tu === 2)) tell(t, u);
-      if (!inT && !inU) continue;
-      // nearPair's edge-neighbour answer (2) is symmetric: it depends on the shared corners only.
-      info[fill] = (inT ? 1 : 0) | (inU ? 2 : 0) | (tu === 2 || ut === 2 ? 4 : 0) | (mask << 3);
-      pairs[fill * 2] = t; pairs[fill * 2 + 1] = u;
-      if (inT) start[t + 1]++;
-      if (inU) start[u + 1]++;
-      if (++fill === ROW_BLOCK) {
-        pairBlocks.push(pairs); infoBlocks.push(info);
-        pairs = new Uint32Array(2 * ROW_BLOCK); info = new Uint32Array(ROW_BLOCK); fill = 0;
+  // The kept pairs of the join, as (t, u, flags) to `visit`: bit 0 u in t's row, bit 1 t in
+  // u's row, bit 2 edge neighbours, bits 3.. the bound-(a) mask.
+  const walk = (visit: (t: number, u: number, flags: number) => void, first: boolean): void => {
+    overlappingPairs(bvh, (found, count) => {
+      for (let i = 0; i < count; i++) {
+        const t = found[i * 2], u = found[i * 2 + 1];
+        if (!(needed[t] | needed[u]) || !withinReach(g, t, u, factor)) continue;
+        const mask = reorderMask(g, t, u, P);
+        if (mask === 0) continue;
+        const tu = nearPair(g, t, u, factor), ut = nearPair(g, u, t, factor);
+        const rowT = tu === 1 || tu === 2, rowU = ut === 1 || ut === 2;
+        if (first && rowT && !rowU) tell(u, t);
+        if (first && rowU && !rowT) tell(t, u);
+        const inT = rowT && needed[t] === 1, inU = rowU && needed[u] === 1;
+        // nearPair's edge-neighbour answer (2) depends on the shared corners only: symmetric.
+        if (inT || inU) visit(t, u, (inT ? 1 : 0) | (inU ? 2 : 0) | (tu === 2 || ut === 2 ? 4 : 0) | (mask << 3));
       }
+    });
+  };
+  const pairBlocks: (Uint32Array | null)[] = [], infoBlocks: (Uint32Array | null)[] = [];
+  let pairs = new Uint32Array(2 * ROW_BLOCK), info = new Uint32Array(ROW_BLOCK), fill = 0, staged = 0, staging = stagingPairs > 0;
+  walk((t, u, flags) => {
+    if (flags & 1) start[t + 1]++;
+    if (flags & 2) start[u + 1]++;
+    if (!staging) return;
+    if (staged === stagingPairs) { staging = false; pairBlocks.length = 0; infoBlocks.length = 0; return; }
+    info[fill] = flags; pairs[fill * 2] = t; pairs[fill * 2 + 1] = u;
+    staged++;
+    if (++fill === ROW_BLOCK) {
+      pairBlocks.push(pairs); infoBlocks.push(info);
+      pairs = new Uint32Array(2 * ROW_BLOCK); info = new Uint32Array(ROW_BLOCK); fill = 0;
     }
-  });
-  pairBlocks.push(pairs.subarray(0, 2 * fill)); infoBlocks.push(info.subarray(0, fill));
+  }, true);
   for (let t = 0; t < T; t++) start[t + 1] += start[t];
   const end = start.slice(0, T), ids = new Int32Array(start[T]), reorder = new Uint16Array(start[T]);
-  for (let b = 0; b < pairBlocks.length; b++) {
-    const pb = pairBlocks[b]!, ib = infoBlocks[b]!;
-    for (let i = 0; i < ib.length; i++) {
-      const t = pb[i * 2], u = pb[i * 2 + 1], f = ib[i], mask = f >>> 3, edge = (f & 4) !== 0;
-      if (f & 1) { reorder[end[t]] = mask; ids[end[t]++] = edge ? ~u : u; }
-      if (f & 2) { reorder[end[u]] = mask; ids[end[u]++] = edge ? ~t : t; }
+  const put = (t: number, u: number, f: number): void => {
+    const mask = f >>> 3, edge = (f & 4) !== 0;
+    if (f & 1) { reorder[end[t]] = mask; ids[end[t]++] = edge ? ~u : u; }
+    if (f & 2) { reorder[end[u]] = mask; ids[end[u]++] = edge ? ~t : t; }
+  };
+  if (staging) {
+    pairBlocks.push(pairs.subarray(0, 2 * fill)); infoBlocks.push(info.subarray(0, fill));
+    for (let b = 0; b < pairBlocks.length; b++) {
+      const pb = pairBlocks[b]!, ib = infoBlocks[b]!;
+      for (let i = 0; i < ib.length; i++) put(pb[i * 2], pb[i * 2 + 1], ib[i]);
+      pairBlocks[b] = null; infoBlocks[b] = null; // copied: let the block go
     }
-    pairBlocks[b] = null; infoBlocks[b] = null; // copied: let the block go
-  }
+  } else walk(put, false);
   return { start, end, ids, reorder, notify };
 }
 

@@ -84,6 +84,18 @@ describe('fast order repair', () => {
     }
   });
 
+  it('gives the same keys when the neighbour rows come from a second walk of the self-join (no staging, or staging cut off)', () => {
+    const mesh = stressModel('cad-strips').mesh;
+    const slow = referenceRepairOctantKeys(mesh.positions, mesh.indices);
+    const staged = repairOctantKeys(mesh.positions, mesh.indices);
+    for (const rowStagingPairs of [0, 100]) {
+      const fast = repairOctantKeys(mesh.positions, mesh.indices, { rowStagingPairs });
+      expectSameRepair(fast, slow, `cad-strips, rowStagingPairs ${rowStagingPairs}`);
+      expect(fast.report.neighbourEntries).toBe(staged.report.neighbourEntries);
+    }
+    expect(() => repairOctantKeys(mesh.positions, mesh.indices, { rowStagingPairs: -1 })).toThrow(/rowStagingPairs/);
+  });
+
   it('repairs the outside orders exactly as the reference path', () => {
     for (const kind of ['cad-strips', 'boxes'] as StressKind[]) {
       const mesh = stressModel(kind).mesh;

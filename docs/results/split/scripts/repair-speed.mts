@@ -35,10 +35,15 @@ for (const scene of args) {
     const t1 = cpuMs();
     const head = `${scene}#${i} ${T} ${family} fast ${Math.round(t1 - t0)} ms (${((1000 * (t1 - t0)) / T).toFixed(1)} us/tri)`;
     if (noRef >= 0) {
+      // Peak first (the key-order builds below allocate too), then the key orders for scale:
+      // the same family alone, and buildMeshOrders' defaults (octant + outside orders as 'auto').
+      const peak = process.resourceUsage().maxRSS * 1024;
       const k0 = cpuMs();
       buildMeshOrders(o.model.mesh, { outside: family === 'outside' ? 'all' : 'off' });
       const k1 = cpuMs();
-      console.log(`${head}, key orders ${Math.round(k1 - k0)} ms, rss before ${mib(rssBefore)}, peak rss ${mib(process.resourceUsage().maxRSS * 1024)}, report ${JSON.stringify(fast.report)}`);
+      buildMeshOrders(o.model.mesh);
+      const k2 = cpuMs();
+      console.log(`${head}, key orders ${Math.round(k1 - k0)} ms (defaults: ${Math.round(k2 - k1)} ms), rss before ${mib(rssBefore)}, peak rss ${mib(peak)}, report ${JSON.stringify(fast.report)}`);
       continue;
     }
     const slow = (family === 'octant' ? referenceRepairOctantKeys : referenceRepairOutsideKeys)(p, ix, { weld });
