@@ -3,7 +3,7 @@
 // keys are bit-identical. One line per object and family; with --no-reference the reference is
 // skipped and the line gives the key-order build (buildMeshOrders, orders 'key') for scale and
 // the process's peak resident memory (run one mesh per process for a clean peak).
-//   npx tsx docs/results/split/scripts/repair-speed.mts [--family octant|outside] [--no-reference] SCENE|FILE.obj...
+//   npx tsx docs/results/split/scripts/repair-speed.mts [--family octant|outside] [--no-reference] [--staging PAIRS] SCENE|FILE.obj...
 import { readFileSync } from 'node:fs';
 import { basename } from 'node:path';
 import { loadScene } from '../../../../src/io/scenes';
@@ -20,6 +20,9 @@ const family = at >= 0 ? args.splice(at, 2)[1] : 'octant';
 if (family !== 'octant' && family !== 'outside') throw new Error(`--family: octant or outside, not ${family}`);
 const noRef = args.indexOf('--no-reference');
 if (noRef >= 0) args.splice(noRef, 1);
+// --staging N: OrderRepairOptions.rowStagingPairs (z17r; the fast path only).
+const st = args.indexOf('--staging');
+const rowStagingPairs = st >= 0 ? Number(args.splice(st, 2)[1]) : undefined;
 const cpuMs = (): number => { const u = process.cpuUsage(); return (u.user + u.system) / 1000; };
 const mib = (bytes: number): string => `${(bytes / 2 ** 20).toFixed(0)} MiB`;
 for (const scene of args) {
@@ -31,7 +34,7 @@ for (const scene of args) {
     const weld = weldByPosition(p);
     const rssBefore = process.memoryUsage().rss;
     const t0 = cpuMs();
-    const fast = (family === 'octant' ? repairOctantKeys : repairOutsideKeys)(p, ix, { weld });
+    const fast = (family === 'octant' ? repairOctantKeys : repairOutsideKeys)(p, ix, rowStagingPairs === undefined ? { weld } : { weld, rowStagingPairs });
     const t1 = cpuMs();
     const head = `${scene}#${i} ${T} ${family} fast ${Math.round(t1 - t0)} ms (${((1000 * (t1 - t0)) / T).toFixed(1)} us/tri)`;
     if (noRef >= 0) {
