@@ -119,6 +119,12 @@
 // bit. The report's `constraints` counts the edges pass 2 tested, so it depends on how lazily
 // it tests (fewer now); the keys do not.
 //
+// Memory (z17r). Pass 2 holds only the neighbour rows it can read (triangles in a wrong edge,
+// entries within bound (a) for some order pair, 6 bytes each) and streams the self-join into
+// them (nearRows): the join itself is never held, at most `rowStagingPairs` of its pairs are
+// staged. Retries whose inputs did not change are skipped (GreedyRepair.touched). Both give the
+// same keys (the identity test); neither changes the cost much (docs/notes/issue-17.md).
+//
 // Reach data (orders.ts) is the suffix maximum along the final order, whatever the keys were,
 // so range limiting stays conservative; nothing downstream assumes the keys are s·centroid
 // except baked files: a file stores repaired orders with `repaired: true`, and its reader checks
