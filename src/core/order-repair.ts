@@ -252,7 +252,7 @@ interface RepairGeometry {
   readonly T: number;
   readonly c: Float32Array;
   readonly radius: Float64Array;
-  /** weldByPosition's id of each corner, canon[ix[3t + k]]: each corner's welded vertex id, so the shared-corner count reads one array. */
+  /** Each corner's welded vertex id (weldByPosition's, canon[ix[3t + k]]), so the shared-corner count reads one array. */
   readonly corners: Uint32Array;
   /** The keys being repaired (4T, as RepairedOctantKeys.keys). */
   readonly keys: Float32Array;
