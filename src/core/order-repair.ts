@@ -119,6 +119,12 @@
 // bit. The report's `constraints` counts the edges pass 2 tested, so it depends on how lazily
 // it tests (fewer now); the keys do not.
 //
+// Memory (z17r). Pass 2 holds only the neighbour rows it can read (triangles in a wrong edge,
+// entries within bound (a) for some order pair, 6 bytes each) and streams the self-join into
+// them (nearRows): the join itself is never held, at most `rowStagingPairs` of its pairs are
+// staged. Retries whose inputs did not change are skipped (GreedyRepair.touched). Both give the
+// same keys (the identity test); neither changes the cost much (docs/notes/issue-17.md).
+//
 // Reach data (orders.ts) is the suffix maximum along the final order, whatever the keys were,
 // so range limiting stays conservative; nothing downstream assumes the keys are s·centroid
 // except baked files: a file stores repaired orders with `repaired: true`, and its reader checks
@@ -183,6 +189,11 @@ export interface OrderRepairReport {
   readonly steps: number;
   /** Triangle keys changed (summed over the octant pairs). */
   readonly movedKeys: number;
+  /**
+   * Neighbour entries pass 2 held (6 bytes each, the largest part of its memory): bound (b)'s
+   * neighbours of the triangles in wrong edges that pass bound (a) for some order pair.
+   */
+  readonly neighbourEntries: number;
 }
 
 /** One octant pair's constraint edges (with `keepConstraints`). */
@@ -214,6 +225,13 @@ export interface OrderRepairOptions {
   readonly countConflicts?: boolean;
   /** weldByPosition(positions), when the caller has it (the scene tree's cells share one vertex array). */
   readonly weld?: Uint32Array;
+  /**
+   * Memory against time while pass 2 builds its neighbour rows: at most this many neighbour
+   * pairs (12 bytes each) are staged from one walk of the self-join; beyond it the join is
+   * walked a second time instead (slower, only the rows held). Default 4M (48 MiB). The keys
+   * are the same either way.
+   */
+  readonly rowStagingPairs?: number;
 }
 
 /** Growable list of uint32 pairs. */
@@ -234,7 +252,8 @@ interface RepairGeometry {
   readonly T: number;
   readonly c: Float32Array;
   readonly radius: Float64Array;
-  readonly canon: Uint32Array;
+  /** Each corner's welded vertex id (weldByPosition's, canon[ix[3t + k]]), so the shared-corner count reads one array. */
+  readonly corners: Uint32Array;
   /** The keys being repaired (4T, as RepairedOctantKeys.keys). */
   readonly keys: Float32Array;
   /** The unrepaired keys: the move bounds and bound (a) are about these. */
@@ -249,13 +268,27 @@ interface RepairGeometry {
  * (they never occlude: left out, neighbours or not).
  */
 function nearPair(g: RepairGeometry, t: number, u: number, factor: number): 0 | 1 | 2 | 3 {
-  const { c, radius, canon, ix, eta } = g;
-  const l1 = Math.abs(c[t * 3] - c[u * 3]) + Math.abs(c[t * 3 + 1] - c[u * 3 + 1]) + Math.abs(c[t * 3 + 2] - c[u * 3 + 2]);
-  if (l1 > factor * (radius[t] + radius[u]) + 2 * eta) return 0;
-  let shared = 0;
-  for (let a = 0; a < 3; a++) for (let b = 0; b < 3; b++) if (canon[ix[t * 3 + a]] === canon[ix[u * 3 + b]]) shared++;
+  if (!withinReach(g, t, u, factor)) return 0;
   if (coplanar(g, t, u)) return 3;
-  return shared < 2 ? 1 : 2;
+  return sharesEdge(g, t, u) ? 2 : 1;
+}
+
+/** Bound (b)'s distance test of nearPair (symmetric in t, u: |a - b| = |b - a| in IEEE arithmetic). */
+function withinReach(g: RepairGeometry, t: number, u: number, factor: number): boolean {
+  const { c, radius, eta } = g;
+  const l1 = Math.abs(c[t * 3] - c[u * 3]) + Math.abs(c[t * 3 + 1] - c[u * 3 + 1]) + Math.abs(c[t * 3 + 2] - c[u * 3 + 2]);
+  return !(l1 > factor * (radius[t] + radius[u]) + 2 * eta);
+}
+
+/** Whether t and u share at least two corner positions (edge neighbours). */
+function sharesEdge(g: RepairGeometry, t: number, u: number): boolean {
+  const k = g.corners, a0 = k[t * 3], a1 = k[t * 3 + 1], a2 = k[t * 3 + 2];
+  let shared = 0;
+  for (let b = u * 3; b < u * 3 + 3; b++) {
+    const v = k[b];
+    shared += (v === a0 ? 1 : 0) + (v === a1 ? 1 : 0) + (v === a2 ? 1 : 0);
+  }
+  return shared >= 2;
 }
 
 /**
@@ -307,6 +340,8 @@ export function repairOutsideKeys(positions: Float32Array, indices: Uint32Array,
 function repairKeys(positions: Float32Array, indices: Uint32Array, family: OrderFamily, options: OrderRepairOptions): RepairedOctantKeys {
   const T = indices.length / 3;
   const P = family.keys.length, reach = family.reach;
+  const staging = options.rowStagingPairs;
+  if (staging !== undefined && !(Number.isInteger(staging) && staging >= 0)) throw new RangeError(`order repair: rowStagingPairs ${String(staging)} is not a non-negative integer`);
   // The risk test of the loaded pair (t, u) for order pair o: "t far, u near" (separable(t, u))
   // and "u far, t near", each in all of o's cones; every answer is `separable`'s own.
   const ev = new PairSeparability(positions, indices, family.cones, family.coneSigns), coneStart = family.coneStart;
@@ -338,7 +373,10 @@ function repairKeys(positions: Float32Array, indices: Uint32Array, family: Order
     for (let t = 0; t < T; t++) keys[o * T + t] = sx * c[t * 3] + sy * c[t * 3 + 1] + sz * c[t * 3 + 2];
   }
   const scale = magnitude > 0 ? magnitude : 1;
-  const g: RepairGeometry = { p, ix, T, c, radius, canon: options.weld ?? weldByPosition(p), keys, original: keys.slice(), eta: scale * 2 ** -16, eps: scale * 2 ** -20 };
+  const canon = options.weld ?? weldByPosition(p);
+  const corners = new Uint32Array(3 * T);
+  for (let k = 0; k < 3 * T; k++) corners[k] = canon[ix[k]];
+  const g: RepairGeometry = { p, ix, T, c, radius, corners, keys, original: keys.slice(), eta: scale * 2 ** -16, eps: scale * 2 ** -20 };
 
   // Candidate search: boxes of half-size f r about the centroids, rounded outwards to float32
   // (f = 3 for bound (b), f = 2 for pass 1's wrong pairs, see the module comment).
@@ -397,7 +435,13 @@ function repairKeys(positions: Float32Array, indices: Uint32Array, family: Order
   // Bound (b)'s neighbours of every triangle, for all order pairs: one self-join of the boxes
   // of half-size (1 + 2F) r, only when some edge is wrong (per-triangle queries found every
   // pair twice and cost more than the risk tests).
-  const rows = wrongUnderKey > 0 && bvh ? nearRows(g, bvh, 1 + 2 * reach) : null;
+  let rows: NeighbourRows | null = null;
+  if (wrongUnderKey > 0 && bvh) {
+    const needed = new Uint8Array(T);
+    for (const w of wrong) for (let i = 0; i < 2 * w.length; i++) needed[w.data[i]] = 1;
+    rows = nearRows(g, bvh, 1 + 2 * reach, needed, P, options.rowStagingPairs ?? ROW_STAGING_PAIRS);
+  }
+  const neighbourEntries = rows ? rows.ids.length : 0;
   const greedy = rows ? new GreedyRepair(g, rows, ev, tFar, uFar) : null;
   for (let o = 0; o < P; o++) {
     if (wrong[o].length === 0 || !greedy) {
@@ -408,14 +452,16 @@ function repairKeys(positions: Float32Array, indices: Uint32Array, family: Order
     // Greedy repair, one wrong edge at a time (sweeps until no progress, at most 3).
     const w = wrong[o];
     const done = new Uint8Array(w.length);
+    const failedAt = new Int32Array(w.length).fill(-1);
     for (let sweep = 0, progress = true; sweep < 3 && progress; sweep++) {
       progress = false;
       for (let i = 0; i < w.length; i++) {
         if (done[i]) continue;
         const first = w.data[i * 2], later = w.data[i * 2 + 1];
         if (keys[o * T + first] > keys[o * T + later]) { done[i] = 1; continue; }
+        if (failedAt[i] >= 0 && greedy.unchangedSince(first, later, failedAt[i])) continue;
         const moved = greedy.repairEdge(first, later);
-        if (moved > 0) { done[i] = 1; progress = true; movedKeys += moved; steps++; }
+        if (moved > 0) { done[i] = 1; progress = true; movedKeys += moved; steps++; } else failedAt[i] = greedy.failed(first, later);
       }
     }
     constraints += greedy.constraints.size;
@@ -436,42 +482,113 @@ function repairKeys(positions: Float32Array, indices: Uint32Array, family: Order
     }
   }
   const report: OrderRepairReport = {
-    candidatePairs, edgeNeighbours, wrongUnderKey, repaired, unrepaired, constraints, conflicts, steps, movedKeys,
+    candidatePairs, edgeNeighbours, wrongUnderKey, repaired, unrepaired, constraints, conflicts, steps, movedKeys, neighbourEntries,
   };
   return options.keepConstraints ? { keys, report, constraints: kept } : { keys, report };
 }
 
-/** Rows of neighbour ids (CSR): row t is ids[start[t]] .. ids[start[t + 1] - 1]; an edge neighbour u is stored as ~u. */
+/**
+ * Rows of neighbour ids (CSR): row t is ids[start[t]] .. ids[end[t] - 1]; an edge neighbour u is
+ * stored as ~u. reorder[i] has bit o set where the entry passes bound (a) for order pair o
+ * (mayReorder with the unrepaired keys; symmetric in the pair, so computed once per pair).
+ */
 interface NeighbourRows {
   readonly start: Int32Array;
+  readonly end: Int32Array;
   readonly ids: Int32Array;
+  readonly reorder: Uint16Array;
+  /**
+   * Triangles t whose row holds u while u's row does not hold t (nearPair's coplanarity test is
+   * not symmetric in float64; rare): notify[u] lists them, so a move of u reaches their rows too.
+   */
+  readonly notify: ReadonlyMap<number, readonly number[]>;
 }
 
+/** Bits o (o < P) where the pair passes bound (a) for order pair o: mayReorder, the same expression. */
+function reorderMask(g: RepairGeometry, t: number, u: number, P: number): number {
+  const orig = g.original, T = g.T, R = g.radius[t] + g.radius[u] + g.eta;
+  let mask = 0;
+  for (let o = 0, base = 0; o < P; o++, base += T) if (Math.abs(orig[base + t] - orig[base + u]) <= R) mask |= 1 << o;
+  return mask;
+}
+
+/** Pairs per block of nearRows' staging list. */
+const ROW_BLOCK = 1 << 15;
+
+/** Default of OrderRepairOptions.rowStagingPairs: 4M pairs, 48 MiB. */
+const ROW_STAGING_PAIRS = 1 << 22;
+
 /**
- * Bound (b)'s neighbours (nearPair 1 or 2 at `factor`) of every triangle, from one self-join.
- * Each row's entries come from nearPair(g, t, u) itself (its coplanarity test is not symmetric
- * in float64). Row order does not matter: the greedy step only takes minima, maxima and
- * "any" over a row.
+ * Bound (b)'s neighbours (nearPair 1 or 2 at `factor`) of the triangles pass 2 can move (`needed`:
+ * those in a wrong edge), keeping only entries that pass bound (a) for some order pair: the
+ * greedy step reads nothing else (GreedyRepair.row filters by bound (a) for its pair, and only a
+ * wrong edge's two triangles are ever capped).
+ *
+ * Memory. The self-join is streamed, never held: one walk counts each row (and, up to
+ * `stagingPairs`, stages the kept pairs once each, 12 bytes per pair, in fixed blocks); the
+ * rows are then allocated at their exact size (6 bytes per entry) and filled from the staged
+ * blocks, each dropped once copied, or, when the staging budget ran out, from a second walk of
+ * the join (the same tests). Before, the join's pairs were collected in both directions in a
+ * doubling list (8 bytes per entry, up to 3x that while growing) and then copied into rows.
+ *
+ * Each row's entries come from nearPair(g, t, u) itself (its coplanarity test is not
+ * symmetric in float64). Row order does not matter: the greedy step only takes minima, maxima
+ * and "any" over a row.
  */
-function nearRows(g: RepairGeometry, bvh: Bvh, factor: number): NeighbourRows {
-  const found = new PairList(); // (row, entry), entry ~u for an edge neighbour
-  overlappingPairs(bvh, (pairs, count) => {
-    for (let i = 0; i < count; i++) {
-      const t = pairs[i * 2], u = pairs[i * 2 + 1];
-      const tu = nearPair(g, t, u, factor);
-      if (tu === 0) continue; // the distance test is symmetric
-      if (tu === 1 || tu === 2) found.push(t, tu === 1 ? u : ~u >>> 0);
-      const ut = nearPair(g, u, t, factor);
-      if (ut === 1 || ut === 2) found.push(u, ut === 1 ? t : ~t >>> 0);
+function nearRows(g: RepairGeometry, bvh: Bvh, factor: number, needed: Uint8Array, P: number, stagingPairs: number): NeighbourRows {
+  const T = g.T;
+  const start = new Int32Array(T + 1);
+  const notify = new Map<number, number[]>();
+  const tell = (u: number, t: number): void => { const list = notify.get(u); if (list) list.push(t); else notify.set(u, [t]); };
+  // The kept pairs of the join, as (t, u, flags) to `visit`: bit 0 u in t's row, bit 1 t in
+  // u's row, bit 2 edge neighbours, bits 3.. the bound-(a) mask.
+  const walk = (visit: (t: number, u: number, flags: number) => void, first: boolean): void => {
+    overlappingPairs(bvh, (found, count) => {
+      for (let i = 0; i < count; i++) {
+        const t = found[i * 2], u = found[i * 2 + 1];
+        if (!(needed[t] | needed[u]) || !withinReach(g, t, u, factor)) continue;
+        const mask = reorderMask(g, t, u, P);
+        if (mask === 0) continue;
+        const tu = nearPair(g, t, u, factor), ut = nearPair(g, u, t, factor);
+        const rowT = tu === 1 || tu === 2, rowU = ut === 1 || ut === 2;
+        if (first && rowT && !rowU) tell(u, t);
+        if (first && rowU && !rowT) tell(t, u);
+        const inT = rowT && needed[t] === 1, inU = rowU && needed[u] === 1;
+        // nearPair's edge-neighbour answer (2) depends on the shared corners only: symmetric.
+        if (inT || inU) visit(t, u, (inT ? 1 : 0) | (inU ? 2 : 0) | (tu === 2 || ut === 2 ? 4 : 0) | (mask << 3));
+      }
+    });
+  };
+  const pairBlocks: (Uint32Array | null)[] = [], infoBlocks: (Uint32Array | null)[] = [];
+  let pairs = new Uint32Array(2 * ROW_BLOCK), info = new Uint32Array(ROW_BLOCK), fill = 0, staged = 0, staging = stagingPairs > 0;
+  walk((t, u, flags) => {
+    if (flags & 1) start[t + 1]++;
+    if (flags & 2) start[u + 1]++;
+    if (!staging) return;
+    if (staged === stagingPairs) { staging = false; pairBlocks.length = 0; infoBlocks.length = 0; return; }
+    info[fill] = flags; pairs[fill * 2] = t; pairs[fill * 2 + 1] = u;
+    staged++;
+    if (++fill === ROW_BLOCK) {
+      pairBlocks.push(pairs); infoBlocks.push(info);
+      pairs = new Uint32Array(2 * ROW_BLOCK); info = new Uint32Array(ROW_BLOCK); fill = 0;
     }
-  });
-  const start = new Int32Array(g.T + 1);
-  const f = found.data, n = found.length;
-  for (let i = 0; i < n; i++) start[f[i * 2] + 1]++;
-  for (let t = 0; t < g.T; t++) start[t + 1] += start[t];
-  const fill = start.slice(0, g.T), ids = new Int32Array(start[g.T]);
-  for (let i = 0; i < n; i++) ids[fill[f[i * 2]]++] = f[i * 2 + 1] | 0;
-  return { start, ids };
+  }, true);
+  for (let t = 0; t < T; t++) start[t + 1] += start[t];
+  const end = start.slice(0, T), ids = new Int32Array(start[T]), reorder = new Uint16Array(start[T]);
+  const put = (t: number, u: number, f: number): void => {
+    const mask = f >>> 3, edge = (f & 4) !== 0;
+    if (f & 1) { reorder[end[t]] = mask; ids[end[t]++] = edge ? ~u : u; }
+    if (f & 2) { reorder[end[u]] = mask; ids[end[u]++] = edge ? ~t : t; }
+  };
+  if (staging) {
+    pairBlocks.push(pairs.subarray(0, 2 * fill)); infoBlocks.push(info.subarray(0, fill));
+    for (let b = 0; b < pairBlocks.length; b++) {
+      const pb = pairBlocks[b]!, ib = infoBlocks[b]!;
+      for (let i = 0; i < ib.length; i++) put(pb[i * 2], pb[i * 2 + 1], ib[i]);
+      pairBlocks[b] = null; infoBlocks[b] = null; // copied: let the block go
+    }
+  } else walk(put, false);
+  return { start, end, ids, reorder, notify };
 }
 
 /** Set of (first, later) pairs keyed by the unordered pair: the constraint edges tested in pass 2. */
@@ -520,6 +637,21 @@ class GreedyRepair {
   private ids = new Int32Array(4096);
   private dirs = new Int8Array(4096);
   private used = 0;
+  /**
+   * Per triangle, the step count (`stamp`) at which its key, or the key of a triangle in its row
+   * that can matter to one of its failed steps, last changed, in this order pair. A step of edge
+   * (first, later) is a function of the two keys kf <= kl and of the keys of their rows' entries
+   * that lie in W = [kf - 4ε, kl + 4ε] (the caps read [kf, kl + 2ε] and [kf - 2ε, kl], the
+   * re-checks lie inside, float32 rounding adds at most ε/16; the directions are fixed, cached
+   * answers). So an edge whose step failed at stamp s fails again while neither triangle is
+   * touched after s, where a neighbour's move from key a to b touches t only if a or b lies in
+   * `window` (the hull of the W of t's failed steps): such retries are skipped (exact: the same
+   * keys; the identity test checks it).
+   */
+  private readonly touched: Int32Array;
+  private readonly windowLo: Float64Array;
+  private readonly windowHi: Float64Array;
+  private stamp = 0;
   constraints = new EdgeSet();
 
   constructor(
@@ -528,11 +660,48 @@ class GreedyRepair {
   ) {
     this.rowStart = new Int32Array(g.T).fill(-1);
     this.rowCount = new Int32Array(g.T);
+    this.touched = new Int32Array(g.T);
+    this.windowLo = new Float64Array(g.T);
+    this.windowHi = new Float64Array(g.T);
+  }
+
+  /** Records that the step of edge (first, later) failed now: returns the stamp for `unchangedSince`. */
+  failed(first: number, later: number): number {
+    const key = this.g.keys, base = this.base, e4 = 4 * this.g.eps;
+    const lo = key[base + first] - e4, hi = key[base + later] + e4;
+    const wl = this.windowLo, wh = this.windowHi;
+    if (lo < wl[first]) wl[first] = lo;
+    if (hi > wh[first]) wh[first] = hi;
+    if (lo < wl[later]) wl[later] = lo;
+    if (hi > wh[later]) wh[later] = hi;
+    return this.stamp;
+  }
+
+  /** Whether nothing the step of edge (first, later) reads has changed since stamp `at`. */
+  unchangedSince(first: number, later: number, at: number): boolean {
+    return this.touched[first] <= at && this.touched[later] <= at;
+  }
+
+  /** After a step moved m's key from a to b: m, and every triangle whose row holds m and whose window holds a or b, are touched. */
+  private touch(m: number, a: number, b: number): void {
+    const s = this.stamp, touched = this.touched, ids = this.ids, s0 = this.row(m), s1 = s0 + this.rowCount[m];
+    const lo = this.windowLo, hi = this.windowHi;
+    touched[m] = s;
+    for (let i = s0; i < s1; i++) {
+      const v = ids[i], t = v < 0 ? ~v : v;
+      if ((a >= lo[t] && a <= hi[t]) || (b >= lo[t] && b <= hi[t])) touched[t] = s;
+    }
+    const also = this.rows.notify.get(m);
+    if (also) for (const t of also) if ((a >= lo[t] && a <= hi[t]) || (b >= lo[t] && b <= hi[t])) touched[t] = s;
   }
 
   begin(o: number): void {
     this.o = o; this.base = o * this.g.T;
     this.rowStart.fill(-1);
+    this.touched.fill(0);
+    this.windowLo.fill(Infinity);
+    this.windowHi.fill(-Infinity);
+    this.stamp = 0;
     this.used = 0;
     this.constraints = new EdgeSet();
   }
@@ -541,8 +710,8 @@ class GreedyRepair {
   private row(t: number): number {
     let s = this.rowStart[t];
     if (s >= 0) return s;
-    const { start, ids } = this.rows, g = this.g;
-    const r0 = start[t], r1 = start[t + 1];
+    const { start, end, ids, reorder } = this.rows, bit = 1 << this.o;
+    const r0 = start[t], r1 = end[t];
     if (this.used + (r1 - r0) > this.ids.length) {
       const n = Math.max(this.ids.length * 2, this.used + (r1 - r0));
       const a = new Int32Array(n); a.set(this.ids.subarray(0, this.used)); this.ids = a;
@@ -550,11 +719,9 @@ class GreedyRepair {
     }
     s = this.used;
     let n = s;
-    const orig = g.original, base = this.base, radius = g.radius, eta = g.eta, kt = orig[base + t];
     for (let i = r0; i < r1; i++) {
-      const v = ids[i], u = v < 0 ? ~v : v;
-      // mayReorder(g, t, u, o), the same expression.
-      if (Math.abs(kt - orig[base + u]) <= radius[t] + radius[u] + eta) { this.ids[n] = v; this.dirs[n] = DIRECTION_UNKNOWN; n++; }
+      // mayReorder(g, t, u, o), computed when the rows were built.
+      if (reorder[i] & bit) { this.ids[n] = ids[i]; this.dirs[n] = DIRECTION_UNKNOWN; n++; }
     }
     this.rowStart[t] = s; this.rowCount[t] = n - s; this.used = n;
     return s;
@@ -588,17 +755,25 @@ class GreedyRepair {
   private cap(t: number, kt: number, to: number, up: boolean, first: number, later: number): number {
     const s = this.row(t), e = s + this.rowCount[t], key = this.g.keys, base = this.base, eps = this.g.eps, ids = this.ids;
     let bound = to;
-    for (let i = s; i < e; i++) {
-      const v = ids[i], u = v < 0 ? ~v : v;
-      const ku = key[base + u];
-      if (up ? !(ku >= kt && ku <= bound + eps) : !(ku <= kt && ku >= bound - eps)) continue;
-      if (u === first || u === later) continue;
-      const d = this.direction(t, i);
-      if (d === 2) continue;
-      // Up: u must be drawn first (d < 0) and is (ku > kt), or u is a conflict or an edge
-      // neighbour (its order is kept, a tie included): stay below ku. Down: the mirror.
-      if (up && ((d < 0 && ku > kt) || d === 0)) bound = Math.min(bound, ku - eps);
-      if (!up && ((d > 0 && ku < kt) || d === 0)) bound = Math.max(bound, ku + eps);
+    // Up: u must be drawn first (d < 0) and is (ku > kt), or u is a conflict or an edge
+    // neighbour (its order is kept, a tie included): stay below ku. Down: the mirror. (Two
+    // loops: the direction is fixed per call, and this scan is pass 2's hottest loop.)
+    if (up) {
+      for (let i = s; i < e; i++) {
+        const v = ids[i], u = v < 0 ? ~v : v;
+        const ku = key[base + u];
+        if (!(ku >= kt && ku <= bound + eps) || u === first || u === later) continue;
+        const d = this.direction(t, i);
+        if ((d === -1 && ku > kt) || d === 0) bound = Math.min(bound, ku - eps);
+      }
+    } else {
+      for (let i = s; i < e; i++) {
+        const v = ids[i], u = v < 0 ? ~v : v;
+        const ku = key[base + u];
+        if (!(ku <= kt && ku >= bound - eps) || u === first || u === later) continue;
+        const d = this.direction(t, i);
+        if ((d === 1 && ku < kt) || d === 0) bound = Math.max(bound, ku + eps);
+      }
     }
     return bound;
   }
@@ -660,6 +835,9 @@ class GreedyRepair {
     const moved = (f32f !== kf ? 1 : 0) + (f32l !== kl ? 1 : 0);
     key[base + first] = f32f;
     key[base + later] = f32l;
+    this.stamp++;
+    if (f32f !== kf) this.touch(first, kf, f32f);
+    if (f32l !== kl) this.touch(later, kl, f32l);
     return moved;
   }
 }
