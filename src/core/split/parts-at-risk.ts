@@ -23,9 +23,10 @@
 // Where two parts interpenetrate, the pieces along the intersection curve stay at risk at
 // every size (their gap goes to zero): the rounds bound, and the minimum edge, stop it there.
 
-import { buildBvh, queryBox, triangleBoxes, weldByPosition } from './bvh';
+import { buildBvh, overlappingPairs, triangleBoxes, weldByPosition } from './bvh';
 import { bisectTriangles } from './long-edges';
-import { OrderRisk } from './order-risk';
+import { OCTANT_PAIR_CONES, OrderRisk } from './order-risk';
+import { PairSeparability } from './pair-separability';
 import { triangleDistance } from './triangle-distance';
 
 export interface PartSplitOptions {
@@ -105,6 +106,24 @@ export function flagPartsAtRisk(p: Float32Array, ix: Uint32Array, part: Uint32Ar
   const flags = new Uint8Array(n);
   const L = longestEdges(p, ix);
   const risk = new OrderRisk(p, ix);
+  // OrderRisk.pairAtRisk's answers, most of them without the clipping (pair-separability.ts
+  // answers `separable` bit for bit from boxes and corner-difference statistics): the
+  // candidate pairs number about 1.5M per round on the assembly, and this test was most of
+  // the build.
+  const separability = new PairSeparability(p, ix, OCTANT_PAIR_CONES.map((o) => o.cones[0]), OCTANT_PAIR_CONES.map((o) => o.sign));
+  const c = risk.centroids;
+  const atRisk = (t: number, u: number): boolean => {
+    separability.load(t, u);
+    for (let o = 0; o < OCTANT_PAIR_CONES.length; o++) {
+      const [sx, sy, sz] = OCTANT_PAIR_CONES[o].sign;
+      // As pairAtRisk: order s draws the larger key first; a tie counts as both orders.
+      const kt = Math.fround(sx * c[t * 3] + sy * c[t * 3 + 1] + sz * c[t * 3 + 2]);
+      const ku = Math.fround(sx * c[u * 3] + sy * c[u * 3 + 1] + sz * c[u * 3 + 2]);
+      if (kt >= ku && !separability.forward(o)) return true;
+      if (ku >= kt && !separability.reverse(o)) return true;
+    }
+    return false;
+  };
   const canon = weldByPosition(p);
   const boxes = triangleBoxes(p, ix);
   const ids: number[] = [];
@@ -120,35 +139,30 @@ export function flagPartsAtRisk(p: Float32Array, ix: Uint32Array, part: Uint32Ar
   }
   // Only flat triangles: they draw no fragment, so no order can be wrong.
   if (ids.length === 0) return { flags, flagged: 0, pairs: 0 };
-  const bvh = buildBvh(boxes, Uint32Array.from(ids));
-  let found = new Uint32Array(256);
-  const scratch = { stack: new Int32Array(256) };
   let flagged = 0, pairs = 0;
   const flag = (t: number): void => {
     if (!flags[t] && L[t] > minEdge) { flags[t] = 1; flagged++; }
   };
-  for (const t of ids) {
-    let count = queryBox(bvh, boxes, t * 6, found, scratch);
-    while (count === found.length) {
-      found = new Uint32Array(found.length * 2);
-      count = queryBox(bvh, boxes, t * 6, found, scratch);
-    }
+  // Every box-overlapping pair once (the BVH self-join). The flags do not depend on the
+  // order pairs come in (a pair is skipped only when it could flag nothing new), only the
+  // `pairs` count does.
+  overlappingPairs(buildBvh(boxes, Uint32Array.from(ids)), (found, count) => {
     for (let i = 0; i < count; i++) {
-      const u = found[i];
-      // Each pair once (from its smaller id), parts that differ, not edge neighbours.
-      if (u <= t || part[u] === part[t]) continue;
+      const t = found[i * 2], u = found[i * 2 + 1];
+      // Parts that differ, not edge neighbours.
+      if (part[u] === part[t]) continue;
       // Both already flagged, or neither can be split: nothing to decide.
       const big = L[t] >= L[u] ? t : u, small = big === t ? u : t;
       if (L[big] < minRatio * L[small]) continue;
       if ((flags[big] || L[big] <= minEdge) && (flags[small] || L[small] < both * L[big] || L[small] <= minEdge)) continue;
       const shared = sharedCorners(canon, ix, t, u);
-      if (shared >= 2 || (skipTouching && shared > 0) || !risk.pairAtRisk(t, u)) continue;
+      if (shared >= 2 || (skipTouching && shared > 0) || !atRisk(t, u)) continue;
       if (skipTouching && !(triangleDistance(p, ix, t, u) > 0)) continue;
       pairs++;
       flag(big);
       if (L[small] >= both * L[big]) flag(small);
     }
-  }
+  });
   return { flags, flagged, pairs };
 }
 

@@ -20,7 +20,9 @@ const scene = assemblyScene({ sponge: generateBuiltin('sponge'), sphere: generat
 // ORDERS=repaired builds the cells' octant orders with order repair (core/order-repair.ts).
 // PREPARE=all|long|none: the whole-scene preprocessing (SceneTreeOptions.prepare; default intersections).
 // PARTS=rounds[,minEdgeOfMedian] or PARTS=off: the cross-part at-risk split (SceneTreeOptions.partSplit).
+// LEAF=n: SceneTreeOptions.leafTriangles (default: the build's).
 const tree = buildSceneTree(scene.objects.map((o) => ({ mesh: o.model.mesh, modelMatrix: o.modelMatrix })), {
+  ...(process.env.LEAF ? { leafTriangles: Number(process.env.LEAF) } : {}),
   orders: process.env.ORDERS === 'repaired' ? 'repaired' : 'key', cutSides: process.env.CUTSIDES === 'one' ? 'one' : 'both', ...(process.env.PREPARE ? { prepare: process.env.PREPARE as SplitMode } : {}), ...partSplitFromEnv(),
 });
 console.log(`tree: ${tree.report.sourceTriangles} -> ${tree.report.afterIntersections} after preprocessing (${tree.report.partsSplit} split across parts in ${tree.report.partRounds} rounds) -> ${tree.triangleCount} after cuts, ${tree.cells.length} cells, ${(tree.report.ms / 1000).toFixed(1)} s`);
