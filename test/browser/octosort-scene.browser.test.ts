@@ -185,7 +185,11 @@ describe('octosort:scope=scene drawn raster-neutrally: fragment counts equal the
         const all = await counts(scene, view, 'octosort', { ...opts, countKeepsPieceTest: false, pieceClip: false });
         // pieceClip is the default.
         const clip = await counts(scene, view, 'octosort', { ...opts, countKeepsPieceTest: false });
-        expect(all.reduce((m, c) => Math.max(m, c), 0)).toBeLessThan(255);
+        // The counts with pieceClip never saturate (every pixel's count is exact); without it
+        // the cross-part split's pieces (the default: many pieces of one source, each
+        // rasterising the whole source) can reach 255 on the assembly, which only makes
+        // `whole` a lower bound and the comparison below stricter.
+        expect(clip.reduce((m, c) => Math.max(m, c), 0)).toBeLessThan(255);
         for (let i = 0; i < plain.length; i++) if (clip[i] < plain[i]) below++;
         none += sum(plain);
         whole += sum(all);

@@ -29,7 +29,7 @@ import { ATTRIBUTES, MODEL_NORMAL, MODEL_POSITION, worldGeometry, type ScenePart
 export type SplitRule = 'median' | 'fewest-cuts' | 'sweep';
 
 export interface SceneTreeOptions {
-  /** A cell is not split further at or below this many triangles. Default defaultLeafTriangles(the scene's triangles). */
+  /** A cell is not split further at or below this many triangles. Default defaultLeafTriangles(the scene's triangles, whether the cross-part split runs). */
   readonly leafTriangles?: number;
   /**
    * How the plane is chosen: 'sweep' (default): every plane through a triangle's extreme
@@ -120,10 +120,21 @@ export const DEFAULT_LEAF_TRIANGLES = 8192;
  * part of a big scene (measured: 1.34M triangles, leaf 8192 1.14x growth, 0.28x inside work;
  * 32768 1.08x, 0.41x).
  */
-export function defaultLeafTriangles(triangles: number): number {
+export function defaultLeafTriangles(triangles: number, partSplit = false): number {
   const target = triangles / 40;
-  return Math.max(DEFAULT_LEAF_TRIANGLES, 2 ** Math.round(Math.log2(Math.max(1, target))));
+  return Math.max(DEFAULT_LEAF_TRIANGLES, 2 ** Math.round(Math.log2(Math.max(1, target)))) / (partSplit ? PART_SPLIT_LEAF_DIVISOR : 1);
 }
+
+/**
+ * With the cross-part split the default leaf is this many times smaller. Why: the split makes
+ * the cells denser (1.80x the unsplit triangles on the assembly instead of 1.28x), and a camera
+ * inside the box draws its own cell and the cells its rays graze with octant passes of nearly
+ * their whole orders, so inside work follows the cell size: assembly, 200 inside views, leaf
+ * 8192 / 4096 / 2048: 1.118x / 0.856x / 0.690x the unsplit triangles (another 200: 1.066x /
+ * 0.815x), for 1.80x / 1.87x / 1.98x triangles in the cells; the misordered pixels of the CPU
+ * reference 0.092% / 0.068% / 0.070% (docs/notes/issue-15.md, z15r).
+ */
+export const PART_SPLIT_LEAF_DIVISOR = 2;
 
 export interface SceneCell {
   /** First triangle in SceneTree.indices; the cell's triangles are [first, first + count). */
@@ -202,7 +213,8 @@ interface BuildNode {
 /** Builds the partition and every cell's orders (about the cost of the orders of the whole scene, plus the cuts). */
 export function buildSceneTree(objects: readonly SceneTreeObject[], options: SceneTreeOptions = {}): SceneTree {
   const t0 = clock.now();
-  const leaf = options.leafTriangles ?? defaultLeafTriangles(objects.reduce((n, o) => n + o.mesh.indices.length / 3, 0));
+  const partSplit = checkPartSplit(options.partSplit === undefined ? DEFAULT_PART_SPLIT : options.partSplit, options.prepare ?? 'intersections');
+  const leaf = options.leafTriangles ?? defaultLeafTriangles(objects.reduce((n, o) => n + o.mesh.indices.length / 3, 0), partSplit !== null && partSplit.maxRounds > 0);
   if (!(Number.isInteger(leaf) && leaf >= 1)) throw new RangeError(`scene tree: leafTriangles=${leaf} must be an integer >= 1`);
   const rule = options.rule ?? 'sweep';
   if (rule !== 'median' && rule !== 'fewest-cuts' && rule !== 'sweep') throw new RangeError(`scene tree: rule '${String(rule)}' must be median, fewest-cuts or sweep`);
@@ -217,7 +229,7 @@ export function buildSceneTree(objects: readonly SceneTreeObject[], options: Sce
   if (!(Number.isInteger(maxDepth) && maxDepth >= 0 && maxDepth <= 48)) throw new RangeError(`scene tree: maxDepth=${maxDepth} must be an integer in 0..48`);
   const progress = options.onProgress ?? (() => {});
   progress('intersections', 0);
-  const { geometry: g, original, report: worldReport } = worldGeometry(objects, options.prepare ?? 'intersections', cutSides, checkPartSplit(options.partSplit === undefined ? DEFAULT_PART_SPLIT : options.partSplit, options.prepare ?? 'intersections'));
+  const { geometry: g, original, report: worldReport } = worldGeometry(objects, options.prepare ?? 'intersections', cutSides, partSplit);
   progress('intersections', 1);
   progress('partition', 0);
 

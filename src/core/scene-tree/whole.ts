@@ -33,8 +33,10 @@ export function sceneTreeOptionsOf(options: OctosortOptions): SceneTreeOptions {
   return {
     ...(options.leafTriangles !== undefined ? { leafTriangles: options.leafTriangles } : {}),
     prepare: options.scenePrepare, orders: options.orders, cutSides: options.cutSides,
-    // Rounds absent: the build's default (DEFAULT_PART_SPLIT); 0: off; N: the preset with N rounds.
-    ...(rounds === undefined ? {} : { partSplit: rounds === 0 ? null : { ...PART_SPLIT_SETTINGS, maxRounds: rounds, minEdgeOfMedian: options.scenePartMinEdge ?? PART_SPLIT_SETTINGS.minEdgeOfMedian } }),
+    // Rounds absent: the preset (the method's default: with wholeOutside and the smaller cells
+    // that the split brings, the one setting that meets the issue's image and work targets
+    // inside and outside, docs/notes/issue-15.md, z15r); 0: off; N: the preset with N rounds.
+    partSplit: rounds === 0 ? null : { ...PART_SPLIT_SETTINGS, maxRounds: rounds ?? PART_SPLIT_SETTINGS.maxRounds, minEdgeOfMedian: options.scenePartMinEdge ?? PART_SPLIT_SETTINGS.minEdgeOfMedian },
   };
 }
 
