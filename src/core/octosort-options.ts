@@ -114,7 +114,7 @@ export interface OctosortOptions {
   /**
    * scope=scene: rounds of the cross-part at-risk split (SceneTreeOptions.partSplit,
    * core/split/parts-at-risk.ts: pieces of different objects that an octant's key can misorder
-   * are bisected); 0 turns it off; undefined: the preset's 2 rounds (PART_SPLIT_SETTINGS, the
+   * are bisected); 0 turns it off; undefined: the preset's 3 rounds (PART_SPLIT_SETTINGS, the
    * method's default since z15r: sceneTreeOptionsOf).
    */
   scenePartRounds: number | undefined;

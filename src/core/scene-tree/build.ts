@@ -81,20 +81,22 @@ export interface SceneTreeOptions {
 }
 
 /**
- * The cross-part split's settings (docs/notes/issue-15.md, "The cross-part at-risk split"):
- * 2 rounds, no triangle split below a quarter of the scene's median edge, the larger
- * triangle of a pair only, touching pairs included. Measured on the
- * assembly (SwiftShader, 256x256, against peel): inside views 0.271% -> 0.072% of covered
- * pixels over 1/255 at alpha 0.5, 0.072% -> 0.022% at alpha 1, the Test path 0.062% -> 0.030%
- * and 0.016% -> 0.009%, for 1.80x triangles instead of 1.28x (default scene 1.20x instead of 1.09x). (refineBoth > 1: never both.)
+ * The cross-part split's settings (docs/notes/issue-15.md, "The cross-part at-risk split" and
+ * "The split by default (z15r)"): 3 rounds, no triangle split below a quarter of the scene's
+ * median edge, the larger triangle of a pair only, touching pairs included; octosort:scope=scene's
+ * default (with cells of half the leaf size, PART_SPLIT_LEAF_DIVISOR). Measured on the assembly
+ * (SwiftShader, 256x256, against peel, 16 inside views): 0.370% -> 0.074% of covered pixels over
+ * 1/255 at alpha 0.5, 0.132% -> 0.033% at alpha 1 (2 rounds: 0.103% / 0.039%), for 2.12x the
+ * unsplit triangles in the kd cells instead of 1.28x; inside work 0.946x / 0.898x on two
+ * 200-view samples. (refineBoth > 1: never both.)
  */
-export const PART_SPLIT_SETTINGS: ScenePartSplit = { maxRounds: 2, minEdgeOfMedian: 0.25, refineBoth: 2, skipTouching: false };
+export const PART_SPLIT_SETTINGS: ScenePartSplit = { maxRounds: 3, minEdgeOfMedian: 0.25, refineBoth: 2, skipTouching: false };
 
 /**
- * The cross-part split by default: off, for its growth. With PART_SPLIT_SETTINGS the assembly
- * needs 1.80x its triangles instead of 1.28x and the default scene 1.20x instead of 1.09x (the
- * issue's work target is 1.10x), and raster-neutral drawing rasterises 1.49x the fragments by area
- * on the assembly (docs/notes/issue-15.md).
+ * The cross-part split by default in buildSceneTree: off, for its growth (octosort:scope=scene
+ * asks for PART_SPLIT_SETTINGS itself, core/scene-tree/whole.ts). With PART_SPLIT_SETTINGS the assembly
+ * needs 2.12x its triangles instead of 1.28x (the kd cells only; from outside the method draws
+ * the whole-scene cell, which never gets the split), and a build several times as long.
  */
 export const DEFAULT_PART_SPLIT: ScenePartSplit | null = null;
 

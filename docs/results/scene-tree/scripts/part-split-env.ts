@@ -1,4 +1,4 @@
-// PARTS=off | preset (PART_SPLIT_SETTINGS, the method's scenePartRounds=2) | rounds[,minEdgeOfMedian[,refineBoth[,keep|skip[,minRatio]]]]: SceneTreeOptions.partSplit for the measuring scripts
+// PARTS=off | preset (PART_SPLIT_SETTINGS: 3 rounds since z15r, the scope=scene default; 2 before) | rounds[,minEdgeOfMedian[,refineBoth[,keep|skip[,minRatio]]]]: SceneTreeOptions.partSplit for the measuring scripts
 // (unset: the build's default).
 import { PART_SPLIT_SETTINGS, type SceneTreeOptions } from '../../../../src/core/scene-tree/index';
 

@@ -8,7 +8,7 @@
 // default (count shading, ray test kept, piece test skipped) over `none`'s, coverage check.
 // Copy to test/browser/NAME.browser.test.ts (fix the imports back to ../../src, ../support) and
 // run it with vitest; SIZE=512 for 512x512 (default 256), SCENES=assembly to run one scene,
-// COUNTS=0 for the images only.
+// COUNTS=0 for the images only, IMAGES=0 for the fragments only, COUNT_RUNS=split2,split3 (default) the runs counted.
 import { beforeAll, it } from 'vitest';
 import type { RenderRequest, RenderResult } from '../../../../app/render-api';
 import type { Scene } from '../../../../src/core/scene';
@@ -51,7 +51,8 @@ it('measure', { timeout: 1_800_000 }, async () => {
     split2: { method: 'octosort', options: { scope: 'scene' } },
     split3: { method: 'octosort', options: { scope: 'scene', scenePartRounds: 3 } },
   };
-  const countRuns = ['split2'];
+  const countRuns = (process.env.COUNT_RUNS ?? 'split2,split3').split(',');
+  const images = process.env.IMAGES !== '0';
   const inside = Number(process.env.INSIDE ?? 16);
   for (const scene of (process.env.SCENES ?? 'assembly,default').split(',')) {
     for (const [kind, views] of [['test', testPathViews(8)], ['inside', insideViews(scenes[scene], inside, 11)]] as Array<[string, ViewSpec[]]>) {
@@ -62,7 +63,7 @@ it('measure', { timeout: 1_800_000 }, async () => {
       const frag: Record<string, { all: number; coverageOff: number; saturated: number }> = {};
       let none = 0;
       for (const [vi, v] of views.entries()) {
-        for (const alpha of [0.5, 1]) {
+        for (const alpha of images ? [0.5, 1] : []) {
           const truth = await render(scene, v, 'peel', alpha, 'position');
           const perView: string[] = [];
           for (const [name, r] of Object.entries(runs)) {

@@ -19,6 +19,6 @@ const [n, seed] = (process.env.VIEWS ?? '16,11').split(',').map(Number);
 for (const [i, v] of insideViews(scene, n, seed).entries()) {
   const cam = cameraForView(v, scene.radius, 1);
   const vp = mat4.multiply(mat4.create(), cam.projection, cam.view);
-  const f = (tree: typeof on) => { const r = sceneDrawRanks(tree, planScene(tree, { camera: cam.eye, viewProjection: vp }), cam.eye, vp, size); return (100 * r.badPixels / r.covered).toFixed(3) + '% ' + r.badPixels; };
+  const f = (tree: typeof on) => { const r = sceneDrawRanks(tree, planScene(tree, { camera: cam.eye, viewProjection: vp }), cam.eye, vp, size); return (100 * r.badPixels / r.covered).toFixed(3) + '% ' + r.badPixels + (r.notDrawn ? ' NOTDRAWN ' + r.notDrawn : '') + (r.crossCell + r.crossPass ? ' CROSS ' + JSON.stringify(r.pairs.filter((p) => p.cellFar !== p.cellNear || p.passFar !== p.passNear)) : ''); };
   console.log(i, f(off), f(on));
 }
