@@ -91,6 +91,9 @@ describe('scope=scene: the cross-part at-risk split', () => {
     // scope=scene's default is the preset; 0 turns it off; the leaf halves only with the split.
     expect(sceneTreeOptionsOf(octosortOptions({ scope: 'scene' })).partSplit).toEqual(PART_SPLIT_SETTINGS);
     expect(sceneTreeOptionsOf(octosortOptions({ scope: 'scene', scenePartRounds: '0' })).partSplit).toBeNull();
+    // scenePrepare=none leaves nothing to split along: off by default there, an error when asked for.
+    expect(sceneTreeOptionsOf(octosortOptions({ scope: 'scene', scenePrepare: 'none' })).partSplit).toBeNull();
+    expect(() => buildSceneTree(parts.slice(3), sceneTreeOptionsOf(octosortOptions({ scope: 'scene', scenePrepare: 'none', scenePartRounds: '2' })))).toThrow(/partSplit needs a preprocessing/);
     expect(defaultLeafTriangles(58_000, true)).toBe(defaultLeafTriangles(58_000) / 2);
     expect(() => octosortOptions({ scenePartRounds: '-1' })).toThrow(/scenePartRounds=-1 is not an integer in 0..16/);
     expect(() => buildSceneTree(parts.slice(3), { partSplit: { ...PART_SPLIT_SETTINGS, maxRounds: 1.5 } })).toThrow(/maxRounds/);

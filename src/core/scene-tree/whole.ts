@@ -35,8 +35,11 @@ export function sceneTreeOptionsOf(options: OctosortOptions): SceneTreeOptions {
     prepare: options.scenePrepare, orders: options.orders, cutSides: options.cutSides,
     // Rounds absent: the preset (the method's default: with wholeOutside and the smaller cells
     // that the split brings, the one setting that meets the issue's image and work targets
-    // inside and outside, docs/notes/issue-15.md, z15r); 0: off; N: the preset with N rounds.
-    partSplit: rounds === 0 ? null : { ...PART_SPLIT_SETTINGS, maxRounds: rounds ?? PART_SPLIT_SETTINGS.maxRounds, minEdgeOfMedian: options.scenePartMinEdge ?? PART_SPLIT_SETTINGS.minEdgeOfMedian },
+    // inside and outside, docs/notes/issue-15.md, z15r), off with scenePrepare=none (the split
+    // needs the preprocessing's reference coordinates; asked for explicitly, that is an
+    // error); 0: off; N: the preset with N rounds.
+    partSplit: rounds === 0 || (rounds === undefined && options.scenePrepare === 'none') ? null
+      : { ...PART_SPLIT_SETTINGS, maxRounds: rounds ?? PART_SPLIT_SETTINGS.maxRounds, minEdgeOfMedian: options.scenePartMinEdge ?? PART_SPLIT_SETTINGS.minEdgeOfMedian },
   };
 }
 
