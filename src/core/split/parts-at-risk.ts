@@ -148,7 +148,9 @@ export function flagPartsAtRisk(p: Float32Array, ix: Uint32Array, part: Uint32Ar
   // `pairs` count does.
   overlappingPairs(buildBvh(boxes, Uint32Array.from(ids)), (found, count) => {
     for (let i = 0; i < count; i++) {
-      const t = found[i * 2], u = found[i * 2 + 1];
+      // Smaller id first, as the per-triangle queries had it: of two equally long triangles
+      // the first is the one flagged, so the flags are those of the order-free rule below.
+      const a = found[i * 2], b = found[i * 2 + 1], t = a < b ? a : b, u = a < b ? b : a;
       // Parts that differ, not edge neighbours.
       if (part[u] === part[t]) continue;
       // Both already flagged, or neither can be split: nothing to decide.
