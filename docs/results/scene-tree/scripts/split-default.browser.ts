@@ -8,7 +8,7 @@
 // default (count shading, ray test kept, piece test skipped) over `none`'s, coverage check.
 // Copy to test/browser/NAME.browser.test.ts (fix the imports back to ../../src, ../support) and
 // run it with vitest; SIZE=512 for 512x512 (default 256), SCENES=assembly to run one scene,
-// COUNTS=0 for the images only, IMAGES=0 for the fragments only, COUNT_RUNS=split2,split3 (default) the runs counted.
+// COUNTS=0 for the images only, IMAGES=0 for the fragments only, COUNT_RUNS=split2,split3 (default) the runs counted, RUNS=before,split3 the image runs.
 import { beforeAll, it } from 'vitest';
 import type { RenderRequest, RenderResult } from '../../../../app/render-api';
 import type { Scene } from '../../../../src/core/scene';
@@ -51,6 +51,8 @@ it('measure', { timeout: 1_800_000 }, async () => {
     split2: { method: 'octosort', options: { scope: 'scene' } },
     split3: { method: 'octosort', options: { scope: 'scene', scenePartRounds: 3 } },
   };
+  // RUNS=before,split3: only those image runs.
+  for (const k of Object.keys(runs)) if (process.env.RUNS && !process.env.RUNS.split(',').includes(k)) delete runs[k];
   const countRuns = (process.env.COUNT_RUNS ?? 'split2,split3').split(',');
   const images = process.env.IMAGES !== '0';
   const inside = Number(process.env.INSIDE ?? 16);
