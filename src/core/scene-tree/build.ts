@@ -29,7 +29,7 @@ import { ATTRIBUTES, MODEL_NORMAL, MODEL_POSITION, worldGeometry, type ScenePart
 export type SplitRule = 'median' | 'fewest-cuts' | 'sweep';
 
 export interface SceneTreeOptions {
-  /** A cell is not split further at or below this many triangles. Default defaultLeafTriangles(the scene's triangles). */
+  /** A cell is not split further at or below this many triangles. Default defaultLeafTriangles(the scene's triangles, whether the cross-part split runs). */
   readonly leafTriangles?: number;
   /**
    * How the plane is chosen: 'sweep' (default): every plane through a triangle's extreme
@@ -81,20 +81,22 @@ export interface SceneTreeOptions {
 }
 
 /**
- * The cross-part split's settings (docs/notes/issue-15.md, "The cross-part at-risk split"):
- * 2 rounds, no triangle split below a quarter of the scene's median edge, the larger
- * triangle of a pair only, touching pairs included. Measured on the
- * assembly (SwiftShader, 256x256, against peel): inside views 0.271% -> 0.072% of covered
- * pixels over 1/255 at alpha 0.5, 0.072% -> 0.022% at alpha 1, the Test path 0.062% -> 0.030%
- * and 0.016% -> 0.009%, for 1.80x triangles instead of 1.28x (default scene 1.20x instead of 1.09x). (refineBoth > 1: never both.)
+ * The cross-part split's settings (docs/notes/issue-15.md, "The cross-part at-risk split" and
+ * "The split by default (z15r)"): 3 rounds, no triangle split below a quarter of the scene's
+ * median edge, the larger triangle of a pair only, touching pairs included; octosort:scope=scene's
+ * default (with cells of half the leaf size, PART_SPLIT_LEAF_DIVISOR). Measured on the assembly
+ * (SwiftShader, 256x256, against peel, 16 inside views): 0.370% -> 0.074% of covered pixels over
+ * 1/255 at alpha 0.5, 0.132% -> 0.033% at alpha 1 (2 rounds: 0.103% / 0.039%), for 2.12x the
+ * unsplit triangles in the kd cells instead of 1.28x; inside work 0.946x / 0.898x on two
+ * 200-view samples. (refineBoth > 1: never both.)
  */
-export const PART_SPLIT_SETTINGS: ScenePartSplit = { maxRounds: 2, minEdgeOfMedian: 0.25, refineBoth: 2, skipTouching: false };
+export const PART_SPLIT_SETTINGS: ScenePartSplit = { maxRounds: 3, minEdgeOfMedian: 0.25, refineBoth: 2, skipTouching: false };
 
 /**
- * The cross-part split by default: off, for its growth. With PART_SPLIT_SETTINGS the assembly
- * needs 1.80x its triangles instead of 1.28x and the default scene 1.20x instead of 1.09x (the
- * issue's work target is 1.10x), and raster-neutral drawing rasterises 1.49x the fragments by area
- * on the assembly (docs/notes/issue-15.md).
+ * The cross-part split by default in buildSceneTree: off, for its growth (octosort:scope=scene
+ * asks for PART_SPLIT_SETTINGS itself, core/scene-tree/whole.ts). With PART_SPLIT_SETTINGS the assembly
+ * needs 2.12x its triangles instead of 1.28x (the kd cells only; from outside the method draws
+ * the whole-scene cell, which never gets the split), and a build several times as long.
  */
 export const DEFAULT_PART_SPLIT: ScenePartSplit | null = null;
 
@@ -120,10 +122,21 @@ export const DEFAULT_LEAF_TRIANGLES = 8192;
  * part of a big scene (measured: 1.34M triangles, leaf 8192 1.14x growth, 0.28x inside work;
  * 32768 1.08x, 0.41x).
  */
-export function defaultLeafTriangles(triangles: number): number {
+export function defaultLeafTriangles(triangles: number, partSplit = false): number {
   const target = triangles / 40;
-  return Math.max(DEFAULT_LEAF_TRIANGLES, 2 ** Math.round(Math.log2(Math.max(1, target))));
+  return Math.max(DEFAULT_LEAF_TRIANGLES, 2 ** Math.round(Math.log2(Math.max(1, target)))) / (partSplit ? PART_SPLIT_LEAF_DIVISOR : 1);
 }
+
+/**
+ * With the cross-part split the default leaf is this many times smaller. Why: the split makes
+ * the cells denser (1.80x the unsplit triangles on the assembly instead of 1.28x), and a camera
+ * inside the box draws its own cell and the cells its rays graze with octant passes of nearly
+ * their whole orders, so inside work follows the cell size: assembly, 200 inside views, leaf
+ * 8192 / 4096 / 2048: 1.118x / 0.856x / 0.690x the unsplit triangles (another 200: 1.066x /
+ * 0.815x), for 1.80x / 1.87x / 1.98x triangles in the cells; the misordered pixels of the CPU
+ * reference 0.092% / 0.068% / 0.070% (docs/notes/issue-15.md, z15r).
+ */
+export const PART_SPLIT_LEAF_DIVISOR = 2;
 
 export interface SceneCell {
   /** First triangle in SceneTree.indices; the cell's triangles are [first, first + count). */
@@ -202,7 +215,8 @@ interface BuildNode {
 /** Builds the partition and every cell's orders (about the cost of the orders of the whole scene, plus the cuts). */
 export function buildSceneTree(objects: readonly SceneTreeObject[], options: SceneTreeOptions = {}): SceneTree {
   const t0 = clock.now();
-  const leaf = options.leafTriangles ?? defaultLeafTriangles(objects.reduce((n, o) => n + o.mesh.indices.length / 3, 0));
+  const partSplit = checkPartSplit(options.partSplit === undefined ? DEFAULT_PART_SPLIT : options.partSplit, options.prepare ?? 'intersections');
+  const leaf = options.leafTriangles ?? defaultLeafTriangles(objects.reduce((n, o) => n + o.mesh.indices.length / 3, 0), partSplit !== null && partSplit.maxRounds > 0);
   if (!(Number.isInteger(leaf) && leaf >= 1)) throw new RangeError(`scene tree: leafTriangles=${leaf} must be an integer >= 1`);
   const rule = options.rule ?? 'sweep';
   if (rule !== 'median' && rule !== 'fewest-cuts' && rule !== 'sweep') throw new RangeError(`scene tree: rule '${String(rule)}' must be median, fewest-cuts or sweep`);
@@ -217,7 +231,7 @@ export function buildSceneTree(objects: readonly SceneTreeObject[], options: Sce
   if (!(Number.isInteger(maxDepth) && maxDepth >= 0 && maxDepth <= 48)) throw new RangeError(`scene tree: maxDepth=${maxDepth} must be an integer in 0..48`);
   const progress = options.onProgress ?? (() => {});
   progress('intersections', 0);
-  const { geometry: g, original, report: worldReport } = worldGeometry(objects, options.prepare ?? 'intersections', cutSides, checkPartSplit(options.partSplit === undefined ? DEFAULT_PART_SPLIT : options.partSplit, options.prepare ?? 'intersections'));
+  const { geometry: g, original, report: worldReport } = worldGeometry(objects, options.prepare ?? 'intersections', cutSides, partSplit);
   progress('intersections', 1);
   progress('partition', 0);
 
