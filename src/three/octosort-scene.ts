@@ -9,7 +9,7 @@ import type { OctosortFeatureOptions } from '../webgl/features';
 import { SceneDrawer } from '../webgl/scene-drawer';
 import { SCENE_PIECE_VERTEX_LAYOUT, scenePieceEdgeScales, scenePieceVertexData } from '../webgl/scene-pieces';
 import { DEFAULT_PIECE_CLIP_MARGIN_PX } from '../core/octosort-options';
-import { drawsWholeCell, wholeSceneTreeOptions } from '../core/scene-tree/whole';
+import { defaultScenePartSplit, drawsWholeCell, wholeSceneTreeOptions } from '../core/scene-tree/whole';
 import type { OctosortWorker } from '../worker/client';
 import { mainThreadSceneBuilder, workerSceneBuilder, type SceneTreeBuilder } from '../worker/scene-builder';
 import { createDefaultWorker } from './default-worker';
@@ -58,8 +58,10 @@ export interface OctosortSceneOptions extends OctosortFeatureOptions {
   readonly rule?: SplitRule;
   readonly prepare?: SplitMode;
   /**
-   * The cross-part at-risk split (SceneTreeOptions.partSplit): absent or null off (the default),
-   * PART_SPLIT_SETTINGS (from `octosort`) for the setting measured on the assembly.
+   * The cross-part at-risk split (SceneTreeOptions.partSplit): absent, PART_SPLIT_SETTINGS (from
+   * `octosort`; none with prepare 'none'), the methods' default, which with its smaller cells
+   * meets the image and work targets inside the assembly (docs/notes/issue-15.md); null turns
+   * it off (fewer triangles in the cells and a faster build, inside views less exact).
    */
   readonly partSplit?: ScenePartSplit | null;
   /**
@@ -163,6 +165,9 @@ export class OctosortScene {
   private disposed = false;
   private restoreListener: (() => void) | null = null;
   private renderer: WebGLRenderer | null = null;
+  /** The render() (info.render.frame) and camera the object uniforms were last filled for. */
+  private filledFrame = -1;
+  private filledCamera: Camera | null = null;
 
   constructor(readonly group: Object3D, private readonly options: OctosortSceneOptions = {}) {
     this.label = `octosort/three scene(${group.name || group.uuid.slice(0, 8)})`;
@@ -223,7 +228,8 @@ export class OctosortScene {
       ...(o.leafTriangles !== undefined ? { leafTriangles: o.leafTriangles } : {}),
       ...(o.rule !== undefined ? { rule: o.rule } : {}),
       ...(o.prepare !== undefined ? { prepare: o.prepare } : {}),
-      ...(o.partSplit !== undefined ? { partSplit: o.partSplit } : {}),
+      // Absent: the methods' default (core/scene-tree/whole.ts), so a three.js scene is cut as the demo's is.
+      partSplit: o.partSplit !== undefined ? o.partSplit : defaultScenePartSplit(o.prepare ?? 'intersections'),
       ...(o.memoryBudget !== undefined ? { memoryBudget: o.memoryBudget } : {}),
     };
     // wholeOutside: the same build options as one cell, the intersection cut asked, no cross-part split (core/scene-tree/whole.ts).
@@ -283,18 +289,13 @@ export class OctosortScene {
     if (!(camera as { isPerspectiveCamera?: boolean }).isPerspectiveCamera) throw new OctosortThreeError(`${this.label}: only perspective cameras are supported`);
     const view = camera.matrixWorldInverse.elements, projection = camera.projectionMatrix.elements;
     const wholeCell = drawsWholeCell(this.worldView.update(IDENTITY, view, projection).cameraModel, this.whole?.tree ?? null);
-    // Filled by both objects, whichever three draws first: they share the material, and three
-    // uploads a material's uniforms only for the first object of a run drawn with it.
-    const mv = this.uniforms.octosortModelView.value, colour = this.uniforms.octosortColor.value;
-    this.meshes.forEach((m, k) => {
-      mv.set(this.view.update(this.matrices[k], view, projection).modelView, 16 * k);
-      const mat = m.material as Material & { color?: { r: number; g: number; b: number } };
-      const c = mat.color;
-      colour[4 * k] = c ? c.r : 1;
-      colour[4 * k + 1] = c ? c.g : 1;
-      colour[4 * k + 2] = c ? c.b : 1;
-      colour[4 * k + 3] = mat.opacity;
-    });
+    // Filled once per render() and camera, by whichever object three draws first: both share the
+    // material, and three uploads a material's uniforms only for the first object of a run drawn
+    // with it (info.render.frame counts render() calls, also with autoReset off).
+    const frame = renderer.info.render.frame;
+    if (frame !== this.filledFrame || camera !== this.filledCamera) this.fillObjectUniforms(view, projection);
+    this.filledFrame = frame;
+    this.filledCamera = camera;
     if (wholeCell !== (d === this.whole)) return;
     if (!d.drawer || this.renderer !== renderer) this.makeDrawers(renderer);
     const drawer = d.drawer!;
@@ -308,6 +309,20 @@ export class OctosortScene {
     this.frame.calls = 0;
     this.frame.wholeCell = wholeCell;
     d.pending = s.count > 0;
+  }
+
+  /** Each mesh's model-view and colour into the shared uniforms (the camera's view this render). */
+  private fillObjectUniforms(view: ArrayLike<number>, projection: ArrayLike<number>): void {
+    const mv = this.uniforms.octosortModelView.value, colour = this.uniforms.octosortColor.value;
+    this.meshes.forEach((m, k) => {
+      mv.set(this.view.update(this.matrices[k], view, projection).modelView, 16 * k);
+      const mat = m.material as Material & { color?: { r: number; g: number; b: number } };
+      const c = mat.color;
+      colour[4 * k] = c ? c.r : 1;
+      colour[4 * k + 1] = c ? c.g : 1;
+      colour[4 * k + 2] = c ? c.b : 1;
+      colour[4 * k + 3] = mat.opacity;
+    });
   }
 
   private afterRender(d: TreeDraw, renderer: WebGLRenderer): void {

@@ -1,8 +1,8 @@
 import type { Bounds } from '../mesh';
 import type { OctosortOptions } from '../octosort-options';
-import type { CutSides } from '../split/index';
+import type { CutSides, SplitMode } from '../split/index';
 import { PART_SPLIT_SETTINGS, type SceneTree, type SceneTreeOptions } from './build';
-import type { SceneTreeObject } from './world-geometry';
+import type { ScenePartSplit, SceneTreeObject } from './world-geometry';
 
 /**
  * wholeOutside (octosort:scope=scene/wholeOutside=both|one, octosort/three's option of that
@@ -42,6 +42,16 @@ export function sceneTreeOptionsOf(options: OctosortOptions): SceneTreeOptions {
     partSplit: rounds === 0 || (rounds === undefined && options.scenePrepare === 'none') ? null
       : { ...PART_SPLIT_SETTINGS, maxRounds: rounds ?? PART_SPLIT_SETTINGS.maxRounds, minEdgeOfMedian: options.scenePartMinEdge ?? PART_SPLIT_SETTINGS.minEdgeOfMedian },
   };
+}
+
+/**
+ * The cross-part split a scene gets when its options do not name one (the methods' and
+ * octosort/three's default): PART_SPLIT_SETTINGS, or none with prepare 'none' (the split needs
+ * the preprocessing's reference coordinates). buildSceneTree's own default stays
+ * DEFAULT_PART_SPLIT (off), so a direct call builds what it asks for.
+ */
+export function defaultScenePartSplit(prepare: SplitMode | undefined): ScenePartSplit | null {
+  return prepare === 'none' ? null : PART_SPLIT_SETTINGS;
 }
 
 /** The whole tree's build options of a method's OctosortOptions, or null with wholeOutside=off. */
