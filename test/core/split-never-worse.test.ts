@@ -6,7 +6,9 @@
 import { describe, expect, it } from 'vitest';
 import { cameraForView, type ViewSpec } from '../../src/core/view';
 import { loadScene } from '../../src/io/scenes';
-import { prepareMesh, type CloseLayerSettings, type PrepareMeshOptions } from '../../src/core/split/index';
+import { DEFAULT_CLOSE_LAYERS, prepareMesh, type CloseLayerSettings, type PrepareMeshOptions } from '../../src/core/split/index';
+import { defaultCloseMinEdge, splitCloseLayers } from '../../src/core/split/close-layers';
+import { introducedMisorders } from '../../src/core/split/close-order-check';
 import { neutralDrawData, neutralFrame } from '../support/neutral-draw';
 
 async function frames(sceneName: string, options: PrepareMeshOptions | null, views: readonly ViewSpec[], size: number, alpha: number) {
@@ -60,5 +62,28 @@ describe('prepare=all never worse than none: the fixed causes (CPU twin of the G
     // ... and with the partners split it is better than no split at both.
     for (let i = 0; i < views.length; i++) expect(partners.perView[i]).toBeLessThan(none.perView[i]);
     expect(partners.notKeptOnce).toBe(0);
+    // orderCheck leaves whole every triangle whose bisection would misorder a facing layer
+    // that the key ordered right unsplit: never worse than none at either view (here it
+    // rejects every close-layer split of the sheet, so it is none's image).
+    const checked = await frames('stress:folded-sheet', { mode: 'all', closeLayers: { ...DEFAULT_CLOSE_LAYERS, orderCheck: true } }, views, 512, 1);
+    for (let i = 0; i < views.length; i++) expect(checked.perView[i]).toBeLessThanOrEqual(none.perView[i]);
+    expect(checked.notKeptOnce).toBe(0);
+  }, 120_000);
+
+  it('orderCheck: a kept close-layer bisection introduces no definite misorder against an unsplit layer', async () => {
+    // The invariant the option promises, on a stress mesh where the one-sided split was worse
+    // than none (folded-sheet; thin-shell behaves alike but takes longer): without the check the round's bisection does introduce such pairs
+    // (so this can fail), with it the bisection that remains introduces none.
+    for (const name of ['stress:folded-sheet']) {
+      const mesh = (await loadScene(name)).objects[0].model.mesh;
+      const { positions: p, normals: n, indices: ix } = mesh;
+      const base = { factor: 4, minEdge: defaultCloseMinEdge(p, ix), maxRounds: 1, minFacing: 0.5, onlyAtRisk: true };
+      const plain = splitCloseLayers(p, n, ix, base);
+      expect(plain.split).toBeGreaterThan(0);
+      expect(introducedMisorders(p, ix, plain.positions, plain.indices, plain.origin, 0.5).length).toBeGreaterThan(0);
+      const checked = splitCloseLayers(p, n, ix, { ...base, orderCheck: true });
+      expect(checked.rejected).toBeGreaterThan(0);
+      expect(introducedMisorders(p, ix, checked.positions, checked.indices, checked.origin, 0.5)).toEqual([]);
+    }
   }, 120_000);
 });

@@ -34,6 +34,8 @@ export interface NeutralObject {
   readonly modelMatrix: Mat4;
   /** The split drawn raster-neutrally, or null: the unsplit mesh, each triangle its own piece. */
   readonly prepared: PreparedMesh | null;
+  /** The octant and outside orders by key (default) or repaired (`orders: 'repaired'`, core/order-repair.ts). */
+  readonly orders?: 'key' | 'repaired';
 }
 
 /** What a frame needs of one object, built once per (object, split): orders and piece tests. */
@@ -67,7 +69,7 @@ export function neutralDrawData(object: NeutralObject): NeutralDrawData {
   for (let t = 0; t < P; t++) piecesOf[at[source[t]]++] = t;
   const planes = prepared ? rasterNeutralGeometry(original, prepared.mesh, prepared.source, prepared.reference).planes : null;
   const input = pieceOrderInput(split);
-  const orders = buildMeshOrders(input, { outside: 'all' });
+  const orders = buildMeshOrders(input, { outside: 'all', orders: object.orders ?? 'key' });
   const octantRank = new Uint32Array(8 * P);
   orders.orders.triangleOrder.forEach((ord, o) => { for (let r = 0; r < P; r++) octantRank[o * P + ord[r]] = r; });
   const outside = orders.outside as OutsideRanks;

@@ -20,6 +20,7 @@ import { bisectTriangles, select } from './long-edges';
 import { triangleCentroids } from '../sort/triangle-keys';
 import { closest, triangleDistance } from './triangle-distance';
 import { OrderRisk } from './order-risk';
+import { introducedMisorders } from './close-order-check';
 
 export interface CloseLayerOptions {
   /** Split a triangle while its longest edge exceeds this many times its gap to another layer. */
@@ -47,6 +48,13 @@ export interface CloseLayerOptions {
    * ordered right unsplit comes out wrong (CloseLayerSettings.partners). Default false.
    */
   readonly splitPartners?: boolean;
+  /**
+   * Keep a round's bisection of a triangle only if none of its pieces forms, with a piece of
+   * a nearby triangle, a pair that some fixed order (octant or outside) draws wrong for every
+   * camera it serves while the unsplit pair was not drawn so (close-order-check.ts); such
+   * triangles are left whole (their flags cleared and the round redone). Default false.
+   */
+  readonly orderCheck?: boolean;
 }
 
 export interface CloseLayerResult {
@@ -64,6 +72,8 @@ export interface CloseLayerResult {
   readonly pairsMeasured: number;
   /** Pairs close enough to be flagged that every octant's key orders right (left whole, onlyAtRisk). */
   readonly safePairs: number;
+  /** Flags cleared by `orderCheck` (over all rounds): bisections that would have introduced a misorder. */
+  readonly rejected: number;
 }
 
 /** Longest edge of every triangle. */
@@ -302,19 +312,104 @@ export function splitCloseLayers(positions: Float32Array, normals: Float32Array,
   let origin: Uint32Array = new Uint32Array(indices.length / 3);
   for (let t = 0; t < origin.length; t++) origin[t] = t;
   const splitFlag = new Uint8Array(indices.length / 3);
-  let rounds = 0, pairsMeasured = 0, safePairs = 0;
+  let rounds = 0, pairsMeasured = 0, safePairs = 0, rejected = 0;
   while (rounds < options.maxRounds) {
     const f = flagCloseLayers(pos, idx, options.factor, options.minEdge, options.minFacing, options.onlyAtRisk ?? false, options.riskOutside ?? false, options.splitPartners ?? false);
     pairsMeasured += f.pairsMeasured;
     safePairs += f.safePairs;
     if (f.flagged === 0) break;
-    const r = bisectTriangles(pos, nrm, idx, origin, f.flags, splitFlag, R);
-    pos = r.positions; nrm = r.normals; idx = r.indices; origin = r.origin; R = r.ref;
+    const r = options.orderCheck ? checkedBisection(pos, nrm, idx, f.flags, options.minFacing, R) : null;
+    if (options.orderCheck) rejected += r?.rejected ?? 0;
+    const b = options.orderCheck ? r?.bisected : bisectTriangles(pos, nrm, idx, identity(idx.length / 3), f.flags, new Uint8Array(idx.length / 3), R);
+    if (!b) break;
+    // The bisection ran with round-local parents: compose with the stage's origin.
+    const kids = new Uint32Array(idx.length / 3);
+    for (let i = 0; i < b.origin.length; i++) kids[b.origin[i]]++;
+    for (let t = 0; t < kids.length; t++) if (kids[t] > 1) splitFlag[origin[t]] = 1;
+    const o2 = new Uint32Array(b.origin.length);
+    for (let i = 0; i < o2.length; i++) o2[i] = origin[b.origin[i]];
+    pos = b.positions; nrm = b.normals; idx = b.indices; origin = o2; R = b.ref;
     rounds++;
   }
   let split = 0;
   for (let t = 0; t < splitFlag.length; t++) split += splitFlag[t];
-  return { positions: pos, normals: nrm, indices: idx, origin, split, rounds, pairsMeasured, safePairs, ...(R ? { ref: R } : {}) };
+  return { positions: pos, normals: nrm, indices: idx, origin, split, rounds, pairsMeasured, safePairs, rejected, ...(R ? { ref: R } : {}) };
+}
+
+/** Passes of "check, clear the flags behind a misordering split, bisect again" per bisection round at most. */
+const MAX_CHECK_PASSES = 6;
+
+/**
+ * One round's bisection under `orderCheck`: bisect the flagged triangles, find the split
+ * triangles whose pieces leave an unsplit facing layer definitely misordered where the two
+ * unsplit triangles were not (close-order-check.ts), clear their flags and bisect again, until
+ * none is left. A bad triangle split only because a flagged neighbour's bisection spread to
+ * it (longest-edge refinement stays conforming) has no flag of its own: then the flags of the
+ * triangles around it are cleared, one more vertex ring on every later pass. Flags only ever
+ * clear, so this ends; null when every flag was cleared.
+ */
+function checkedBisection(pos: Float32Array, nrm: Float32Array, idx: Uint32Array, flags0: Uint8Array, minFacing: number, ref?: Float64Array):
+  { bisected: ReturnType<typeof bisectTriangles> | null; rejected: number } {
+  const nt = idx.length / 3;
+  const flags = flags0.slice();
+  const parent = identity(nt);
+  const canon = weldByPosition(pos);
+  let ring: VertexRing | null = null;
+  let rejected = 0;
+  for (let pass = 0; ; pass++) {
+    let any = false;
+    for (let t = 0; t < nt && !any; t++) any = flags[t] !== 0;
+    if (!any) return { bisected: null, rejected };
+    const b = bisectTriangles(pos, nrm, idx, parent, flags, new Uint8Array(nt), ref);
+    const bad = introducedMisorders(pos, idx, b.positions, b.indices, b.origin, minFacing);
+    if (bad.length === 0 || pass >= MAX_CHECK_PASSES) return { bisected: b, rejected };
+    ring ??= vertexRing(canon, idx);
+    let cleared = 0;
+    for (let i = 0; i < bad.length; i += 2) {
+      const t = bad[i];
+      if (flags[t]) { flags[t] = 0; cleared++; rejected++; continue; }
+      for (const u of around(ring, idx, canon, t, 1 + pass)) if (flags[u]) { flags[u] = 0; cleared++; rejected++; }
+    }
+    if (cleared === 0) return { bisected: b, rejected };
+  }
+}
+
+/** Triangles of each welded vertex (compressed rows). */
+interface VertexRing { readonly start: Uint32Array; readonly tris: Uint32Array }
+
+function vertexRing(canon: Uint32Array, idx: Uint32Array): VertexRing {
+  const nv = canon.length;
+  const start = new Uint32Array(nv + 1);
+  for (let i = 0; i < idx.length; i++) start[canon[idx[i]] + 1]++;
+  for (let v = 0; v < nv; v++) start[v + 1] += start[v];
+  const fill = start.slice(0, nv);
+  const tris = new Uint32Array(idx.length);
+  for (let i = 0; i < idx.length; i++) tris[fill[canon[idx[i]]]++] = (i / 3) | 0;
+  return { start, tris };
+}
+
+/** The triangles within `depth` vertex rings of t (t included). */
+function around(ring: VertexRing, idx: Uint32Array, canon: Uint32Array, t: number, depth: number): number[] {
+  const seen = new Set<number>([t]);
+  let front = [t];
+  for (let d = 0; d < depth; d++) {
+    const next: number[] = [];
+    for (const a of front) for (let k = 0; k < 3; k++) {
+      const v = canon[idx[a * 3 + k]];
+      for (let j = ring.start[v]; j < ring.start[v + 1]; j++) {
+        const u = ring.tris[j];
+        if (!seen.has(u)) { seen.add(u); next.push(u); }
+      }
+    }
+    front = next;
+  }
+  return [...seen];
+}
+
+function identity(n: number): Uint32Array {
+  const o = new Uint32Array(n);
+  for (let t = 0; t < n; t++) o[t] = t;
+  return o;
 }
 
 /**

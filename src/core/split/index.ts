@@ -78,6 +78,12 @@ export interface CloseLayerSettings {
    * itself larger than factor x the gap, so both layers are refined alike. Default false.
    */
   readonly partners?: boolean;
+  /**
+   * Leave a triangle whole when its bisection would make a pair definitely misordered (some
+   * fixed order, octant or outside, draws it wrong for every camera it serves) that was not
+   * misordered unsplit (split/close-order-check.ts). Default false.
+   */
+  readonly orderCheck?: boolean;
 }
 
 /**
@@ -140,6 +146,8 @@ export interface SplitReport {
   readonly longKeptWhole: number;
   /** Close coarse pairs left whole because every octant's key orders them right (splitOnlyAtRisk). */
   readonly closeSafePairs: number;
+  /** Close-layer flags cleared by CloseLayerSettings.orderCheck (bisections that would have misordered a pair). */
+  readonly closeRejected: number;
 }
 
 /**
@@ -215,15 +223,16 @@ export function prepareMesh(mesh: Mesh, options: PrepareMeshOptions): PreparedMe
     cut = r.stats;
   }
   const t2 = clock.now();
-  let closeSplit = 0, closeRounds = 0, closeSafePairs = 0;
+  let closeSplit = 0, closeRounds = 0, closeSafePairs = 0, closeRejected = 0;
   const close = options.closeLayers === undefined ? DEFAULT_CLOSE_LAYERS : options.closeLayers;
   if (options.mode === 'all' && close) {
     const r = splitCloseLayers(positions, normals, indices, {
       factor: close.factor, maxRounds: close.rounds, minFacing: close.minFacing,
       minEdge: close.minEdgeOfMedian * defaultCloseMinEdge(positions, indices), onlyAtRisk: atRisk,
       riskOutside: options.riskOutsideOrders ?? false, splitPartners: close.partners ?? false,
+      orderCheck: close.orderCheck ?? false,
     }, ref);
-    closeSafePairs = r.safePairs;
+    closeSafePairs = r.safePairs; closeRejected = r.rejected;
     if (r.indices !== indices && r.rounds > 0) {
       const prev = source;
       source = prev ? r.origin.map((t) => prev[t]) : r.origin;
@@ -248,7 +257,7 @@ export function prepareMesh(mesh: Mesh, options: PrepareMeshOptions): PreparedMe
       trianglesCut: cut.trianglesCut, sliversDropped: cut.slivers,
       droppedAreaFraction: area > 0 ? cut.droppedArea / area : 0, constraintsFailed: cut.failed,
       candidatePairs: cut.candidates, longMs: t1 - t0, intersectMs: t2 - t1,
-      closeSplit, closeRounds, closeMs: t3 - t2, longKeptWhole, closeSafePairs,
+      closeSplit, closeRounds, closeMs: t3 - t2, longKeptWhole, closeSafePairs, closeRejected,
     },
   };
 }

@@ -9,9 +9,9 @@
 //             separated by | (one preparation for all: 'test*8|inside*8')
 //     ALPHA   one or more, separated by commas (1,0.5)
 //     CONFIG  none | all (prepare=all, defaults) | close:F:M:R[:C[:P]] (prepare=all with the close-layer
-//             split at factor F, minimum M x the median longest edge, R rounds, facing C, P=1: partners split too)
+//             split at factor F, minimum M x the median longest edge, R rounds, facing C, P=1: partners split too, Q=1: orderCheck)
 //             | noclose (prepare=all without the close-layer split)
-//   env PERVIEW=1: per view figures. DIAG=1: pixels wrong (> 2/255) with a config but right with
+//   env ORDERS=repaired: every config's orders repaired (octosort:orders=repaired). PERVIEW=1: per view figures. DIAG=1: pixels wrong (> 2/255) with a config but right with
 //   the first one; the piece pairs drawn out of depth order there, most frequent first, with their
 //   sources and keys (what the split changed).
 import { readFileSync } from 'node:fs';
@@ -39,16 +39,16 @@ function options(cfg: string): PrepareMeshOptions | null {
   if (cfg === 'none') return null;
   if (cfg === 'all') return { mode: 'all' };
   if (cfg === 'noclose') return { mode: 'all', closeLayers: null };
-  const [kind, F, M, R, C, P] = cfg.split(':');
+  const [kind, F, M, R, C, P, Q] = cfg.split(':');
   if (kind !== 'close') throw new Error(`unknown config ${cfg}`);
-  return { mode: 'all', closeLayers: { factor: Number(F), minEdgeOfMedian: Number(M), rounds: Number(R), minFacing: Number(C ?? 0.5), partners: P === '1' } };
+  return { mode: 'all', closeLayers: { factor: Number(F), minEdgeOfMedian: Number(M), rounds: Number(R), minFacing: Number(C ?? 0.5), partners: P === '1', orderCheck: Q === '1' } };
 }
 
 const configs = configsS.split(',');
 const t0 = Date.now();
 const data: NeutralDrawData[][] = configs.map((cfg) => scene.objects.map((o) => {
   const opt = options(cfg);
-  return neutralDrawData({ original: o.model.mesh, modelMatrix: o.modelMatrix, prepared: opt ? prepareMesh(o.model.mesh, opt) : null });
+  return neutralDrawData({ original: o.model.mesh, modelMatrix: o.modelMatrix, prepared: opt ? prepareMesh(o.model.mesh, opt) : null, orders: process.env.ORDERS === 'repaired' ? 'repaired' : 'key' });
 }));
 const tris = (ds: NeutralDrawData[]): number => ds.reduce((s, d) => s + d.pieceCount, 0);
 const tin = scene.objects.reduce((s, o) => s + o.model.mesh.indices.length / 3, 0);
