@@ -65,9 +65,14 @@ describe('prepare=all never worse than none: the fixed causes (CPU twin of the G
     // orderCheck leaves whole every triangle whose bisection would misorder a facing layer
     // that the key ordered right unsplit: never worse than none at either view (here it
     // rejects every close-layer split of the sheet, so it is none's image).
-    const checked = await frames('stress:folded-sheet', { mode: 'all', closeLayers: { ...DEFAULT_CLOSE_LAYERS, orderCheck: true } }, views, 512, 1);
+    const checked = await frames('stress:folded-sheet', { mode: 'all', closeLayers: { ...DEFAULT_CLOSE_LAYERS, orderCheck: 'reject' as const } }, views, 512, 1);
     for (let i = 0; i < views.length; i++) expect(checked.perView[i]).toBeLessThanOrEqual(none.perView[i]);
     expect(checked.notKeptOnce).toBe(0);
+    // orderCheck 'split' bisects the unsplit layer such a split faces instead: better than none.
+    const split = await frames('stress:folded-sheet', { mode: 'all', closeLayers: { ...DEFAULT_CLOSE_LAYERS, orderCheck: 'split' as const } }, views, 512, 1);
+    for (let i = 0; i < views.length; i++) expect(split.perView[i]).toBeLessThan(none.perView[i]);
+    expect(split.pieces).toBeGreaterThan(medianOnly.pieces);
+    expect(split.notKeptOnce).toBe(0);
   }, 120_000);
 
   it('orderCheck: a kept close-layer bisection introduces no definite misorder against an unsplit layer', async () => {
@@ -81,7 +86,7 @@ describe('prepare=all never worse than none: the fixed causes (CPU twin of the G
       const plain = splitCloseLayers(p, n, ix, base);
       expect(plain.split).toBeGreaterThan(0);
       expect(introducedMisorders(p, ix, plain.positions, plain.indices, plain.origin, 0.5).length).toBeGreaterThan(0);
-      const checked = splitCloseLayers(p, n, ix, { ...base, orderCheck: true });
+      const checked = splitCloseLayers(p, n, ix, { ...base, orderCheck: 'reject' as const });
       expect(checked.rejected).toBeGreaterThan(0);
       expect(introducedMisorders(p, ix, checked.positions, checked.indices, checked.origin, 0.5)).toEqual([]);
     }

@@ -49,13 +49,17 @@ export interface CloseLayerOptions {
    */
   readonly splitPartners?: boolean;
   /**
-   * Keep a round's bisection of a triangle only if none of its pieces forms, with a piece of
-   * a nearby triangle, a pair that some fixed order (octant or outside) draws wrong for every
-   * camera it serves while the unsplit pair was not drawn so (close-order-check.ts); such
-   * triangles are left whole (their flags cleared and the round redone). Default false.
+   * What to do with a round's bisection of a triangle when one of its pieces and an unsplit
+   * facing layer come out definitely misordered (some fixed order, octant or outside, draws
+   * them wrong for every camera it serves) although the key ordered the unsplit pair right
+   * (close-order-check.ts): 'reject' leaves the triangle whole (its flag cleared, the round
+   * bisected again), 'split' bisects that unsplit layer too (up to 6 passes). Default: neither.
    */
-  readonly orderCheck?: boolean;
+  readonly orderCheck?: CloseOrderCheck;
 }
+
+/** See CloseLayerOptions.orderCheck. */
+export type CloseOrderCheck = 'reject' | 'split';
 
 export interface CloseLayerResult {
   readonly positions: Float32Array;
@@ -72,7 +76,7 @@ export interface CloseLayerResult {
   readonly pairsMeasured: number;
   /** Pairs close enough to be flagged that every octant's key orders right (left whole, onlyAtRisk). */
   readonly safePairs: number;
-  /** Flags cleared by `orderCheck` (over all rounds): bisections that would have introduced a misorder. */
+  /** Flags cleared (orderCheck 'reject') or added ('split') by the order check, over all rounds. */
   readonly rejected: number;
 }
 
@@ -318,7 +322,7 @@ export function splitCloseLayers(positions: Float32Array, normals: Float32Array,
     pairsMeasured += f.pairsMeasured;
     safePairs += f.safePairs;
     if (f.flagged === 0) break;
-    const r = options.orderCheck ? checkedBisection(pos, nrm, idx, f.flags, options.minFacing, R) : null;
+    const r = options.orderCheck ? checkedBisection(pos, nrm, idx, f.flags, options.minFacing, options.orderCheck, R) : null;
     if (options.orderCheck) rejected += r?.rejected ?? 0;
     const b = options.orderCheck ? r?.bisected : bisectTriangles(pos, nrm, idx, identity(idx.length / 3), f.flags, new Uint8Array(idx.length / 3), R);
     if (!b) break;
@@ -342,13 +346,14 @@ const MAX_CHECK_PASSES = 6;
 /**
  * One round's bisection under `orderCheck`: bisect the flagged triangles, find the split
  * triangles whose pieces leave an unsplit facing layer definitely misordered where the two
- * unsplit triangles were not (close-order-check.ts), clear their flags and bisect again, until
- * none is left. A bad triangle split only because a flagged neighbour's bisection spread to
+ * unsplit triangles were not (close-order-check.ts), and bisect again, until none is left or
+ * MAX_CHECK_PASSES. 'split' flags that unsplit layer (one per offending split and pass; the
+ * last pass's additions are bisected and kept unchecked). 'reject' clears the offender's flag. A bad triangle split only because a flagged neighbour's bisection spread to
  * it (longest-edge refinement stays conforming) has no flag of its own: then the flags of the
  * triangles around it are cleared, one more vertex ring on every later pass. Flags only ever
  * clear, so this ends; null when every flag was cleared.
  */
-function checkedBisection(pos: Float32Array, nrm: Float32Array, idx: Uint32Array, flags0: Uint8Array, minFacing: number, ref?: Float64Array):
+function checkedBisection(pos: Float32Array, nrm: Float32Array, idx: Uint32Array, flags0: Uint8Array, minFacing: number, mode: CloseOrderCheck, ref?: Float64Array):
   { bisected: ReturnType<typeof bisectTriangles> | null; rejected: number } {
   const nt = idx.length / 3;
   const flags = flags0.slice();
@@ -363,6 +368,15 @@ function checkedBisection(pos: Float32Array, nrm: Float32Array, idx: Uint32Array
     const b = bisectTriangles(pos, nrm, idx, parent, flags, new Uint8Array(nt), ref);
     const bad = introducedMisorders(pos, idx, b.positions, b.indices, b.origin, minFacing);
     if (bad.length === 0 || pass >= MAX_CHECK_PASSES) return { bisected: b, rejected };
+    if (mode === 'split') {
+      // Flag the unsplit layer each offending split faces: the two layers' pieces line up again.
+      let added = 0;
+      for (let i = 1; i < bad.length; i += 2) if (!flags[bad[i]]) { flags[bad[i]] = 1; added++; }
+      rejected += added;
+      if (added === 0) return { bisected: b, rejected };
+      if (pass + 1 >= MAX_CHECK_PASSES) return { bisected: bisectTriangles(pos, nrm, idx, parent, flags, new Uint8Array(nt), ref), rejected };
+      continue;
+    }
     ring ??= vertexRing(canon, idx);
     let cleared = 0;
     for (let i = 0; i < bad.length; i += 2) {

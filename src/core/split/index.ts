@@ -15,7 +15,7 @@ import { splitLongAtRisk } from './long-at-risk';
 import { CHAIN, findIntersections, isDegenerate, LOC_EDGE, LOC_INSIDE, SLOT_HI, SLOT_LO, type CutSet } from './intersections';
 import { ConstrainedTriangulation, edgePoint } from './retriangulate';
 import { chooseCutSides } from './cut-sides';
-import { defaultCloseMinEdge, splitCloseLayers } from './close-layers';
+import { defaultCloseMinEdge, splitCloseLayers, type CloseOrderCheck } from './close-layers';
 
 const SEGMENT_CHAIN: readonly (readonly number[])[] = [[SLOT_LO, SLOT_HI], [SLOT_LO, SLOT_HI]];
 
@@ -79,11 +79,13 @@ export interface CloseLayerSettings {
    */
   readonly partners?: boolean;
   /**
-   * Leave a triangle whole when its bisection would make a pair definitely misordered (some
-   * fixed order, octant or outside, draws it wrong for every camera it serves) that was not
-   * misordered unsplit (split/close-order-check.ts). Default false.
+   * When a bisection would leave a piece and an unsplit facing layer definitely misordered
+   * (some fixed order, octant or outside, draws them wrong for every camera it serves) that the
+   * key ordered right unsplit (split/close-order-check.ts): 'reject' leaves the triangle whole,
+   * 'split' bisects the unsplit layer too. Default: neither (measured in docs/notes/issue-17.md,
+   * "What z17n added": neither is better than none of it on every mesh).
    */
-  readonly orderCheck?: boolean;
+  readonly orderCheck?: CloseOrderCheck;
 }
 
 /**
@@ -146,7 +148,7 @@ export interface SplitReport {
   readonly longKeptWhole: number;
   /** Close coarse pairs left whole because every octant's key orders them right (splitOnlyAtRisk). */
   readonly closeSafePairs: number;
-  /** Close-layer flags cleared by CloseLayerSettings.orderCheck (bisections that would have misordered a pair). */
+  /** Close-layer flags cleared (CloseLayerSettings.orderCheck 'reject') or added ('split') by the order check. */
   readonly closeRejected: number;
 }
 
@@ -230,7 +232,7 @@ export function prepareMesh(mesh: Mesh, options: PrepareMeshOptions): PreparedMe
       factor: close.factor, maxRounds: close.rounds, minFacing: close.minFacing,
       minEdge: close.minEdgeOfMedian * defaultCloseMinEdge(positions, indices), onlyAtRisk: atRisk,
       riskOutside: options.riskOutsideOrders ?? false, splitPartners: close.partners ?? false,
-      orderCheck: close.orderCheck ?? false,
+      ...(close.orderCheck ? { orderCheck: close.orderCheck } : {}),
     }, ref);
     closeSafePairs = r.safePairs; closeRejected = r.rejected;
     if (r.indices !== indices && r.rounds > 0) {

@@ -22,7 +22,7 @@ for (const name of process.argv.slice(2)) {
       const plain = splitCloseLayers(p, n, ix, base);
       const bad = introducedMisorders(p, ix, plain.positions, plain.indices, plain.origin, 0.5);
       const t0 = Date.now();
-      const checked = splitCloseLayers(p, n, ix, { ...base, orderCheck: true });
+      const checked = splitCloseLayers(p, n, ix, { ...base, orderCheck: 'reject' as const });
       const ms = Date.now() - t0;
       console.log(`${name}#${k}${partners ? ' partners' : ''}: ${ix.length / 3} tris; split ${plain.split}, of them misordering an unsplit layer ${bad.length / 2}; ` +
         `orderCheck: split ${checked.split}, flags cleared ${checked.rejected}, ${checked.indices.length / 3} tris (${ms} ms)`);

@@ -9,7 +9,7 @@
 //             separated by | (one preparation for all: 'test*8|inside*8')
 //     ALPHA   one or more, separated by commas (1,0.5)
 //     CONFIG  none | all (prepare=all, defaults) | close:F:M:R[:C[:P]] (prepare=all with the close-layer
-//             split at factor F, minimum M x the median longest edge, R rounds, facing C, P=1: partners split too, Q=1: orderCheck)
+//             split at factor F, minimum M x the median longest edge, R rounds, facing C, P=1: partners split too, Q=1: orderCheck 'reject', Q=2: 'split')
 //             | noclose (prepare=all without the close-layer split)
 //   env ORDERS=repaired: every config's orders repaired (octosort:orders=repaired). PERVIEW=1: per view figures. DIAG=1: pixels wrong (> 2/255) with a config but right with
 //   the first one; the piece pairs drawn out of depth order there, most frequent first, with their
@@ -41,7 +41,7 @@ function options(cfg: string): PrepareMeshOptions | null {
   if (cfg === 'noclose') return { mode: 'all', closeLayers: null };
   const [kind, F, M, R, C, P, Q] = cfg.split(':');
   if (kind !== 'close') throw new Error(`unknown config ${cfg}`);
-  return { mode: 'all', closeLayers: { factor: Number(F), minEdgeOfMedian: Number(M), rounds: Number(R), minFacing: Number(C ?? 0.5), partners: P === '1', orderCheck: Q === '1' } };
+  return { mode: 'all', closeLayers: { factor: Number(F), minEdgeOfMedian: Number(M), rounds: Number(R), minFacing: Number(C ?? 0.5), partners: P === '1', ...(Q === '1' ? { orderCheck: 'reject' as const } : Q === '2' ? { orderCheck: 'split' as const } : {}) } };
 }
 
 const configs = configsS.split(',');
