@@ -15,7 +15,7 @@ import { splitLongAtRisk } from './long-at-risk';
 import { CHAIN, findIntersections, isDegenerate, LOC_EDGE, LOC_INSIDE, SLOT_HI, SLOT_LO, type CutSet } from './intersections';
 import { ConstrainedTriangulation, edgePoint } from './retriangulate';
 import { chooseCutSides } from './cut-sides';
-import { defaultCloseMinEdge, splitCloseLayers } from './close-layers';
+import { defaultCloseMinEdge, splitCloseLayers, type CloseOrderCheck } from './close-layers';
 
 const SEGMENT_CHAIN: readonly (readonly number[])[] = [[SLOT_LO, SLOT_HI], [SLOT_LO, SLOT_HI]];
 
@@ -78,6 +78,14 @@ export interface CloseLayerSettings {
    * itself larger than factor x the gap, so both layers are refined alike. Default false.
    */
   readonly partners?: boolean;
+  /**
+   * When a bisection would leave a piece and an unsplit facing layer definitely misordered
+   * (some fixed order, octant or outside, draws them wrong for every camera it serves) that the
+   * key ordered right unsplit (split/close-order-check.ts): 'reject' leaves the triangle whole,
+   * 'split' bisects the unsplit layer too. Default: neither (measured in docs/notes/issue-17.md,
+   * "What z17n added": neither is better than none of it on every mesh).
+   */
+  readonly orderCheck?: CloseOrderCheck;
 }
 
 /**
@@ -140,6 +148,8 @@ export interface SplitReport {
   readonly longKeptWhole: number;
   /** Close coarse pairs left whole because every octant's key orders them right (splitOnlyAtRisk). */
   readonly closeSafePairs: number;
+  /** Close-layer flags cleared (CloseLayerSettings.orderCheck 'reject') or added ('split') by the order check. */
+  readonly closeRejected: number;
 }
 
 /**
@@ -215,15 +225,16 @@ export function prepareMesh(mesh: Mesh, options: PrepareMeshOptions): PreparedMe
     cut = r.stats;
   }
   const t2 = clock.now();
-  let closeSplit = 0, closeRounds = 0, closeSafePairs = 0;
+  let closeSplit = 0, closeRounds = 0, closeSafePairs = 0, closeRejected = 0;
   const close = options.closeLayers === undefined ? DEFAULT_CLOSE_LAYERS : options.closeLayers;
   if (options.mode === 'all' && close) {
     const r = splitCloseLayers(positions, normals, indices, {
       factor: close.factor, maxRounds: close.rounds, minFacing: close.minFacing,
       minEdge: close.minEdgeOfMedian * defaultCloseMinEdge(positions, indices), onlyAtRisk: atRisk,
       riskOutside: options.riskOutsideOrders ?? false, splitPartners: close.partners ?? false,
+      ...(close.orderCheck ? { orderCheck: close.orderCheck } : {}),
     }, ref);
-    closeSafePairs = r.safePairs;
+    closeSafePairs = r.safePairs; closeRejected = r.rejected;
     if (r.indices !== indices && r.rounds > 0) {
       const prev = source;
       source = prev ? r.origin.map((t) => prev[t]) : r.origin;
@@ -248,7 +259,7 @@ export function prepareMesh(mesh: Mesh, options: PrepareMeshOptions): PreparedMe
       trianglesCut: cut.trianglesCut, sliversDropped: cut.slivers,
       droppedAreaFraction: area > 0 ? cut.droppedArea / area : 0, constraintsFailed: cut.failed,
       candidatePairs: cut.candidates, longMs: t1 - t0, intersectMs: t2 - t1,
-      closeSplit, closeRounds, closeMs: t3 - t2, longKeptWhole, closeSafePairs,
+      closeSplit, closeRounds, closeMs: t3 - t2, longKeptWhole, closeSafePairs, closeRejected,
     },
   };
 }
