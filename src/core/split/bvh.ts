@@ -174,8 +174,11 @@ const CHUNK = 16384;
  * simultaneous descent of the tree against itself: (node, node) expands into its children's
  * three pairs, (a, b) descends the larger node, so every triangle pair is reached along exactly
  * one path and no de-duplication is needed. Returns the number of box-overlapping pairs.
+ * `descend(a, b)` (optional; a === b for a node against itself): false prunes that node pair,
+ * for a caller that knows none of its triangle pairs can matter (the pairs below it are then
+ * neither handed over nor counted).
  */
-export function overlappingPairs(bvh: Bvh, sink: (pairs: Uint32Array, count: number) => void): number {
+export function overlappingPairs(bvh: Bvh, sink: (pairs: Uint32Array, count: number) => void, descend?: (a: number, b: number) => boolean): number {
   const { nodeBox, nodeLeft, nodeStart, nodeSize, order, leafBoxes: lb6 } = bvh;
   if (bvh.nodeCount === 0 || nodeSize[0] === 0) return 0;
   const buf = new Uint32Array(CHUNK * 2);
@@ -185,6 +188,7 @@ export function overlappingPairs(bvh: Bvh, sink: (pairs: Uint32Array, count: num
   stack[sp++] = 0; stack[sp++] = 0;
   while (sp > 0) {
     const b = stack[--sp], a = stack[--sp];
+    if (descend && !descend(a, b)) continue;
     if (sp + 6 > stack.length) { const s = new Int32Array(stack.length * 2); s.set(stack); stack = s; }
     const la = nodeLeft[a], lb = nodeLeft[b];
     if (a === b) {

@@ -23,7 +23,7 @@
 // Where two parts interpenetrate, the pieces along the intersection curve stay at risk at
 // every size (their gap goes to zero): the rounds bound, and the minimum edge, stop it there.
 
-import { buildBvh, overlappingPairs, triangleBoxes, weldByPosition } from './bvh';
+import { buildBvh, overlappingPairs, triangleBoxes, weldByPosition, type Bvh } from './bvh';
 import { bisectTriangles } from './long-edges';
 import { OCTANT_PAIR_CONES, OrderRisk } from './order-risk';
 import { PairSeparability } from './pair-separability';
@@ -44,6 +44,12 @@ export interface PartSplitOptions {
   readonly minRatio?: number;
   /** Leave pairs that touch (a shared corner, or distance 0: they cross or meet at an intersection curve). Default false. */
   readonly skipTouching?: boolean;
+  /**
+   * Test every pair again in every round instead of only the pairs with a piece that the
+   * previous round changed (default false). The flags, and so the output, are the same either
+   * way (see `changedTriangles`); this is the reference path the tests compare with.
+   */
+  readonly retestAll?: boolean;
 }
 
 export interface PartSplitResult {
@@ -100,8 +106,11 @@ function sharedCorners(canon: Uint32Array, ix: Uint32Array, t: number, u: number
  * by the L1 radius overlap: a misordered pair is never farther apart) that some octant's key
  * can misorder (OrderRisk.pairAtRisk), the larger one, and the smaller when nearly as large,
  * unless at most minEdge long. Edge neighbours are skipped (no split separates them).
+ * With `changed` (per triangle, 1: changed by the previous round, see changedTriangles) only
+ * the pairs with at least one changed triangle are tested; the others could flag nothing.
  */
-export function flagPartsAtRisk(p: Float32Array, ix: Uint32Array, part: Uint32Array, minEdge: number, both = REFINE_BOTH, skipTouching = false, minRatio = 0): { flags: Uint8Array; flagged: number; pairs: number } {
+export function flagPartsAtRisk(p: Float32Array, ix: Uint32Array, part: Uint32Array, minEdge: number, both = REFINE_BOTH, skipTouching = false, minRatio = 0,
+  changed?: Uint8Array): { flags: Uint8Array; flagged: number; pairs: number } {
   const n = ix.length / 3;
   const flags = new Uint8Array(n);
   const L = longestEdges(p, ix);
@@ -143,29 +152,75 @@ export function flagPartsAtRisk(p: Float32Array, ix: Uint32Array, part: Uint32Ar
   const flag = (t: number): void => {
     if (!flags[t] && L[t] > minEdge) { flags[t] = 1; flagged++; }
   };
-  // Every box-overlapping pair once (the BVH self-join). The flags do not depend on the
-  // order pairs come in (a pair is skipped only when it could flag nothing new), only the
-  // `pairs` count does.
-  overlappingPairs(buildBvh(boxes, Uint32Array.from(ids)), (found, count) => {
+  // The flags do not depend on the order pairs come in (a pair is skipped only when it could
+  // flag nothing new), only the `pairs` count does.
+  const decide = (a: number, b: number): void => {
+    // Smaller id first, as the per-triangle queries had it: of two equally long triangles
+    // the first is the one flagged, so the flags are those of the order-free rule below.
+    const t = a < b ? a : b, u = a < b ? b : a;
+    // Parts that differ, not edge neighbours.
+    if (part[u] === part[t]) return;
+    // Both already flagged, or neither can be split: nothing to decide.
+    const big = L[t] >= L[u] ? t : u, small = big === t ? u : t;
+    if (L[big] < minRatio * L[small]) return;
+    if ((flags[big] || L[big] <= minEdge) && (flags[small] || L[small] < both * L[big] || L[small] <= minEdge)) return;
+    const shared = sharedCorners(canon, ix, t, u);
+    if (shared >= 2 || (skipTouching && shared > 0) || !atRisk(t, u)) return;
+    if (skipTouching && !(triangleDistance(p, ix, t, u) > 0)) return;
+    pairs++;
+    flag(big);
+    if (L[small] >= both * L[big]) flag(small);
+  };
+  const bvh = buildBvh(boxes, Uint32Array.from(ids));
+  // Node pairs that cannot hold a pair to decide are pruned (exact: each test below is one
+  // `decide` would make on every triangle pair under them): both nodes of one and the same
+  // part; every triangle of both at most minEdge long (none can be flagged); with `changed`,
+  // no changed triangle in either.
+  const { nodePart, nodeLong, nodeChanged } = nodeSummaries(bvh, part, L, changed);
+  const descend = (a: number, b: number): boolean => {
+    if (nodePart[a] >= 0 && nodePart[a] === nodePart[b]) return false;
+    if (nodeLong[a] <= minEdge && nodeLong[b] <= minEdge) return false;
+    return !nodeChanged || nodeChanged[a] + nodeChanged[b] > 0;
+  };
+  overlappingPairs(bvh, (found, count) => {
     for (let i = 0; i < count; i++) {
-      // Smaller id first, as the per-triangle queries had it: of two equally long triangles
-      // the first is the one flagged, so the flags are those of the order-free rule below.
-      const a = found[i * 2], b = found[i * 2 + 1], t = a < b ? a : b, u = a < b ? b : a;
-      // Parts that differ, not edge neighbours.
-      if (part[u] === part[t]) continue;
-      // Both already flagged, or neither can be split: nothing to decide.
-      const big = L[t] >= L[u] ? t : u, small = big === t ? u : t;
-      if (L[big] < minRatio * L[small]) continue;
-      if ((flags[big] || L[big] <= minEdge) && (flags[small] || L[small] < both * L[big] || L[small] <= minEdge)) continue;
-      const shared = sharedCorners(canon, ix, t, u);
-      if (shared >= 2 || (skipTouching && shared > 0) || !atRisk(t, u)) continue;
-      if (skipTouching && !(triangleDistance(p, ix, t, u) > 0)) continue;
-      pairs++;
-      flag(big);
-      if (L[small] >= both * L[big]) flag(small);
+      const t = found[i * 2], u = found[i * 2 + 1];
+      if (!changed || changed[t] || changed[u]) decide(t, u);
     }
-  });
+  }, descend);
   return { flags, flagged, pairs };
+}
+
+/**
+ * Per BVH node: its triangles' part if they all have one (else -1), their longest edge's
+ * maximum, and with `changed` whether any of them changed (1) or not (0). Children are at
+ * nodeLeft and nodeLeft + 1 with higher indices than their parent (buildBvh), so one pass from
+ * the last node up fills every parent after its children.
+ */
+function nodeSummaries(bvh: Bvh, part: Uint32Array, L: Float64Array, changed?: Uint8Array): { nodePart: Int32Array; nodeLong: Float64Array; nodeChanged?: Uint8Array } {
+  const { nodeCount, nodeLeft, nodeStart, nodeSize, order } = bvh;
+  const nodePart = new Int32Array(nodeCount), nodeLong = new Float64Array(nodeCount);
+  const nodeChanged = changed ? new Uint8Array(nodeCount) : undefined;
+  for (let k = nodeCount - 1; k >= 0; k--) {
+    const l = nodeLeft[k];
+    if (l >= 0) {
+      nodePart[k] = nodePart[l] === nodePart[l + 1] ? nodePart[l] : -1;
+      nodeLong[k] = Math.max(nodeLong[l], nodeLong[l + 1]);
+      if (nodeChanged) nodeChanged[k] = nodeChanged[l] | nodeChanged[l + 1];
+      continue;
+    }
+    const s0 = nodeStart[k], s1 = s0 + nodeSize[k];
+    let p = s1 > s0 ? part[order[s0]] : -1, m = 0, c = 0;
+    for (let i = s0; i < s1; i++) {
+      const t = order[i];
+      if (part[t] !== p) p = -1;
+      m = Math.max(m, L[t]);
+      if (changed) c |= changed[t];
+    }
+    nodePart[k] = p; nodeLong[k] = m;
+    if (nodeChanged) nodeChanged[k] = c;
+  }
+  return { nodePart, nodeLong, nodeChanged };
 }
 
 /**
@@ -185,12 +240,16 @@ export function splitPartsAtRisk(positions: Float32Array, normals: Float32Array,
   const splitFlag = new Uint8Array(n0);
   let rounds = 0, remaining = 0, pairsAtRisk = 0;
   let parts = part;
+  // Per triangle of the current mesh, 1 where the last bisection changed it (undefined: the
+  // first round, or retestAll: every pair tested).
+  let changed: Uint8Array | undefined;
   for (;;) {
-    const f = flagPartsAtRisk(pos, idx, parts, options.minEdge, options.refineBoth ?? REFINE_BOTH, options.skipTouching ?? false, options.minRatio ?? 0);
+    const f = flagPartsAtRisk(pos, idx, parts, options.minEdge, options.refineBoth ?? REFINE_BOTH, options.skipTouching ?? false, options.minRatio ?? 0, changed);
     if (rounds === 0) pairsAtRisk = f.pairs;
     if (f.flagged === 0) break;
     if (rounds >= options.maxRounds) { remaining = f.flagged; break; }
     const r = bisectTriangles(pos, nrm, idx, origin, f.flags, splitFlag, R);
+    if (!options.retestAll) changed = changedTriangles(idx, pos.length / 3, r.indices);
     pos = r.positions; nrm = r.normals; idx = r.indices; origin = r.origin; R = r.ref;
     parts = origin.map((t) => part[t]);
     rounds++;
@@ -198,4 +257,45 @@ export function splitPartsAtRisk(positions: Float32Array, normals: Float32Array,
   let split = 0;
   for (let t = 0; t < splitFlag.length; t++) split += splitFlag[t];
   return { positions: pos, normals: nrm, indices: idx, origin, split, rounds, pairsAtRisk, remaining, ...(R ? { ref: R } : {}) };
+}
+
+/**
+ * Per triangle of a bisection's output (`after`, from `before` with `vertices` vertices), 1
+ * unless it is a triangle of `before` with the very same corners in the same order.
+ *
+ * Why the pairs of two unchanged triangles need no new test: a pair's flags are a function of
+ * its two triangles alone (their corners in order: keys, L1 radii, longest edges, the exact
+ * `separable` answers of PairSeparability, whose slack only picks the path, shared corners by
+ * position), of their parts (inherited) and of the options; boxes that overlapped still do.
+ * Every flagged triangle is bisected (its longest edge is marked), so if the pair had flagged
+ * either one in the round before, that one would have changed. It flagged neither then, so it
+ * flags neither now, and the round's flags (the union over pairs, order-free) are those of
+ * the pairs with a changed triangle. Same order matters: bisectMarkedEdges re-emits an
+ * unsplit triangle rotated to start at its longest edge, and a rotated triangle's float
+ * centroid ((a + b + c) / 3) may round differently, so a rotated one counts as changed (most
+ * unsplit triangles in the first round, none after: the rotation is idempotent).
+ *
+ * The output lists the pieces in the order of their inputs, 1 triangle for an unsplit input
+ * and 2-4 for a split one, each with a midpoint (index >= vertices); so the outputs without
+ * a midpoint are the unsplit inputs, in order, and a walk pairs them up. (A split input with
+ * the same 3 corners as an unsplit one cannot exist: the same corners are the same edges and
+ * the same marks.)
+ */
+export function changedTriangles(before: Uint32Array, vertices: number, after: Uint32Array): Uint8Array {
+  const n = after.length / 3, nb = before.length / 3;
+  const changed = new Uint8Array(n);
+  let t = 0;
+  for (let j = 0; j < n; j++) {
+    const a = after[j * 3], b = after[j * 3 + 1], c = after[j * 3 + 2];
+    if (a >= vertices || b >= vertices || c >= vertices) { changed[j] = 1; continue; }
+    // The next input that is a rotation of (a, b, c).
+    for (; t < nb; t++) {
+      const x = before[t * 3], y = before[t * 3 + 1], z = before[t * 3 + 2];
+      if ((x === a && y === b && z === c) || (x === b && y === c && z === a) || (x === c && y === a && z === b)) break;
+    }
+    if (t === nb) throw new Error(`parts at risk: output triangle ${j} without a midpoint matches no input triangle (bisection order changed?)`);
+    changed[j] = before[t * 3] === a && before[t * 3 + 1] === b ? 0 : 1;
+    t++;
+  }
+  return changed;
 }
