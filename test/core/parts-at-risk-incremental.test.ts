@@ -34,8 +34,8 @@ describe('cross-part split: incremental rounds', () => {
   const minEdge = 0.02;
 
   it('flags, round by round, exactly what a full re-test of every pair flags, some of them unchanged triangles beside changed ones', () => {
-    let pos = s.positions, nrm = s.normals, idx = s.indices, parts = s.part;
-    let origin = Uint32Array.from(s.part, (_, t) => t);
+    let pos: Float32Array = s.positions, nrm: Float32Array = s.normals, idx: Uint32Array = s.indices, parts: Uint32Array = s.part;
+    let origin: Uint32Array = Uint32Array.from(s.part, (_, t) => t);
     const splitFlag = new Uint8Array(s.part.length);
     let changed: Uint8Array | undefined;
     let rounds = 0, unchangedFlagged = 0, unchanged = 0;
