@@ -121,7 +121,7 @@ export function worldGeometry(objects: readonly SceneTreeObject[], prepare: Spli
       const surface = surfacesOf(world, indices);
       const objectOf = split.source.map((t) => surface[t]);
       const minEdge = parts.minEdgeOfMedian * medianEdgeLength(world, indices);
-      const q = splitPartsAtRisk(split.positions, split.normals, split.indices, objectOf, { ...parts, minEdge }, split.reference);
+      const q = splitPartsAtRisk(split.positions, split.normals, split.indices, objectOf, { ...parts, minEdge, countRemaining: false }, split.reference);
       partsSplit = q.split;
       partRounds = q.rounds;
       if (q.indices !== split.indices) split = { positions: q.positions, normals: q.normals, indices: q.indices, source: q.origin.map((t) => split.source[t]), reference: q.ref! };

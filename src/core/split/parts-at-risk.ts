@@ -50,6 +50,12 @@ export interface PartSplitOptions {
    * way (see `changedTriangles`); this is the reference path the tests compare with.
    */
   readonly retestAll?: boolean;
+  /**
+   * Whether a last flagging pass counts `remaining` after the round bound (default true). It is
+   * a whole pass of risk tests (about a third of the split's time on the assembly) for a figure
+   * only reports read: the scene build turns it off (remaining is then 0).
+   */
+  readonly countRemaining?: boolean;
 }
 
 export interface PartSplitResult {
@@ -68,7 +74,7 @@ export interface PartSplitResult {
    * triangles were already flagged by another is not tested, so a lower bound of all at risk).
    */
   readonly pairsAtRisk: number;
-  /** Triangles still flagged when the round bound stopped the split. */
+  /** Triangles still flagged when the round bound stopped the split (0 with countRemaining false). */
   readonly remaining: number;
 }
 
@@ -244,6 +250,7 @@ export function splitPartsAtRisk(positions: Float32Array, normals: Float32Array,
   // first round, or retestAll: every pair tested).
   let changed: Uint8Array | undefined;
   for (;;) {
+    if (rounds >= options.maxRounds && options.countRemaining === false) break;
     const f = flagPartsAtRisk(pos, idx, parts, options.minEdge, options.refineBoth ?? REFINE_BOTH, options.skipTouching ?? false, options.minRatio ?? 0, changed);
     if (rounds === 0) pairsAtRisk = f.pairs;
     if (f.flagged === 0) break;
