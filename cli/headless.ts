@@ -1,7 +1,7 @@
 import type { Page } from 'playwright-core';
 import type { OctosortWebGpuApi, WebGpuStatus } from '../app/webgpu-api';
 import type { OctosortPageApi, RenderRequest, RenderResult, SceneDescription, SceneRequest } from '../app/render-api';
-import { launchChromium, type LaunchedBrowser } from './chromium';
+import type { LaunchedBrowser } from './chromium';
 import { startServer } from './server';
 
 /**
@@ -53,6 +53,9 @@ export class HeadlessSession {
     const { url, close } = await devServer();
     let launched: LaunchedBrowser | null = null;
     try {
+      // playwright-core takes about 1.5 s to import: only a run that starts a browser pays it,
+      // not one that ends at an argument error (the CLI imports this module for every command).
+      const { launchChromium } = await import('./chromium');
       launched = await launchChromium(options.extraArgs);
       const page = await launched.browser.newPage();
       if (options.initScript) await page.addInitScript(options.initScript);

@@ -11,6 +11,7 @@ import { oneOf, parseAlpha, parseFlags, parseList, parseSize, UsageError } from 
 import { HeadlessSession } from './headless';
 import { parseMethodSpec as parseSpec, type MethodSpec } from '../src/methods/method-spec';
 import { sceneFields } from './scene-arg';
+import { checkMethodId } from './method-ids';
 import { loadScene } from '../src/io/scenes';
 import { renderReference } from '../src/core/reference/render';
 import type { Scene } from '../src/core/scene';
@@ -145,9 +146,14 @@ export function parseQualityFlags(argv: string[]): QualityOptions {
   if (/^(inside:)?\d+$/.test(views) ? Number(views.replace('inside:', '')) < 1 : !viewList(views)) {
     throw new UsageError(`--views '${views}' is not N, inside:N or a list of views separated by ';'`);
   }
+  const methods = parseList(String(f.methods ?? (backend === 'webgpu' ? 'none,octosort,gpusort,abuffer' : 'none,sort,wboit,mcfo,dualpeel'))).map(parseMethodSpec);
+  const truthSpec = parseMethodSpec(truth.spec);
+  // In Node, before any browser starts: a misspelt id fails at once with the page's message.
+  checkMethodId(truthSpec.id, truth.backend);
+  for (const m of methods) checkMethodId(m.id, backend);
   return {
-    methods: parseList(String(f.methods ?? (backend === 'webgpu' ? 'none,octosort,gpusort,abuffer' : 'none,sort,wboit,mcfo,dualpeel'))).map(parseMethodSpec),
-    truth: parseMethodSpec(truth.spec),
+    methods,
+    truth: truthSpec,
     backend,
     truthBackend: truth.backend,
     scene: sceneFields(String(f.scene ?? 'default')),

@@ -8,6 +8,7 @@ import { oneOf, parseAlpha, parseFlags, parseSize, UsageError } from './args';
 import { HeadlessSession } from './headless';
 import { parseMethodSpec, parseOptionValue } from '../src/methods/method-spec';
 import { sceneFields } from './scene-arg';
+import { checkMethodId } from './method-ids';
 
 export const RENDER_USAGE = `octosort render [--method ID] [--scene default|NAME|FILE] [--view test:FRAME|orbit:YAW,PITCH,DIST]
                 [--size WxH] [--alpha A] [--background dark|light] [--shading lit|position]
@@ -51,7 +52,12 @@ export function renderRequestFromFlags(f: Record<string, unknown>): RenderReques
   };
 }
 
-export async function renderCommand(argv: string[]): Promise<number> {
+/**
+ * Every check the render command can make in Node (flags, method id, view, scene file, size),
+ * so a bad argument fails in milliseconds with its one-line message, before a dev server and
+ * Chromium start.
+ */
+export function parseRenderFlags(argv: string[]): { backend: 'webgl' | 'webgpu'; out: string; req: RenderRequest } {
   const f = parseFlags(argv, {
     method: { type: 'string' },
     scene: { type: 'string' },
@@ -71,6 +77,12 @@ export async function renderCommand(argv: string[]): Promise<number> {
   const out = String(f.out);
   if (extname(out).toLowerCase() !== '.png') throw new UsageError(`--out ${out}: must end in .png`);
   const req = renderRequestFromFlags(f);
+  checkMethodId(req.method, backend);
+  return { backend, out, req };
+}
+
+export async function renderCommand(argv: string[]): Promise<number> {
+  const { backend, out, req } = parseRenderFlags(argv);
   const session = await HeadlessSession.start();
   try {
     let result;

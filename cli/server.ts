@@ -1,6 +1,6 @@
 import { fileURLToPath } from 'node:url';
 import { dirname, resolve } from 'node:path';
-import { createServer, type ViteDevServer } from 'vite';
+import type { ViteDevServer } from 'vite';
 
 export const PROJECT_ROOT = resolve(dirname(fileURLToPath(import.meta.url)), '..');
 
@@ -9,6 +9,9 @@ export const PROJECT_ROOT = resolve(dirname(fileURLToPath(import.meta.url)), '..
  * path as `npm start`). Returns the base URL.
  */
 export async function startServer(): Promise<{ url: string; server: ViteDevServer }> {
+  // Loaded here, not at the top: Vite takes about 2 s to import, and the CLI imports this
+  // module (PROJECT_ROOT) also on runs that end at an argument error, before any server.
+  const { createServer } = await import('vite');
   const server = await createServer({
     root: PROJECT_ROOT,
     configFile: resolve(PROJECT_ROOT, 'vite.config.ts'),
