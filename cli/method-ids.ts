@@ -1,7 +1,7 @@
 // The method ids each backend's page registers, known here so that the CLI can reject an
 // unknown --method in Node, before it starts a dev server and Chromium (seconds) only to
 // find the typo. The page's registry stays the authority: the commands still check the ids
-// the page reports, and test/cli/method-ids.test.ts fails if these lists drift from
+// the page reports, and test/cli/args-in-node.test.ts fails if these lists drift from
 // src/methods/all.ts and src/webgpu/registry.ts. (The method modules import GLSL/WGSL with
 // Vite's `?raw`, which the CLI's tsx cannot load, so the registry itself is not imported.)
 import { UsageError } from './args';

@@ -12,6 +12,7 @@ import { HeadlessSession } from './headless';
 import { parseMethodSpec as parseSpec, type MethodSpec } from '../src/methods/method-spec';
 import { sceneFields } from './scene-arg';
 import { checkMethodId } from './method-ids';
+import { CpuReferenceImages } from './cpu-reference';
 import { loadScene } from '../src/io/scenes';
 import { renderReference } from '../src/core/reference/render';
 import type { Scene } from '../src/core/scene';
@@ -68,6 +69,12 @@ export interface QualityOptions {
   prepare: SplitMode;
   /** Cross-check every view against the CPU reference renderer (see QUALITY_USAGE). */
   cpuCheck: boolean;
+  /**
+   * With cpuCheck: the CPU reference images to reuse and add to. Pass one instance to runs of
+   * the same scene and views that differ only in methods or truth, and each view is rendered
+   * on the CPU once (the slow part of a --cpu-check run). Absent: this run's own.
+   */
+  cpuReferences?: CpuReferenceImages;
   /** Where the methods render (default webgl). */
   backend?: QualityBackend;
   /** Where the truth renders (default webgl, whatever the methods' backend). */
@@ -151,6 +158,8 @@ export function parseQualityFlags(argv: string[]): QualityOptions {
   // In Node, before any browser starts: a misspelt id fails at once with the page's message.
   checkMethodId(truthSpec.id, truth.backend);
   for (const m of methods) checkMethodId(m.id, backend);
+  const shading = oneOf('shading', String(f.shading ?? 'position'), ['lit', 'position'] as const);
+  if (f['cpu-check'] === true) checkCpuCheckShading(shading);
   return {
     methods,
     truth: truthSpec,
@@ -162,7 +171,7 @@ export function parseQualityFlags(argv: string[]): QualityOptions {
     height,
     alpha: parseAlpha(String(f.alpha ?? '0.5')),
     background: oneOf<BackgroundName>('background', String(f.background ?? 'dark'), ['dark', 'light']),
-    shading: oneOf('shading', String(f.shading ?? 'position'), ['lit', 'position'] as const),
+    shading,
     strips: Math.max(0, Number(f.strips ?? 3)),
     out: String(f.out),
     prepare: oneOf('prepare', String(f.prepare ?? 'none'), SPLIT_MODES),
@@ -233,9 +242,13 @@ function pctOver(a: RgbaImage, b: RgbaImage, mask: Uint8Array, threshold: number
   return n ? (100 * over) / n : 0;
 }
 
+/** The CPU reference draws position shading only. */
+function checkCpuCheckShading(shading: ShadingMode): void {
+  if (shading !== 'position') throw new UsageError('--cpu-check needs --shading position');
+}
+
 /** The scene as the page loads it (unsplit, like the truth), for the CPU reference. */
 async function cpuScene(o: QualityOptions): Promise<Scene> {
-  if (o.shading !== 'position') throw new UsageError('--cpu-check needs --shading position');
   const f = o.scene.file;
   const file = f ? { name: f.name, data: new Uint8Array(Buffer.from(f.base64, 'base64')).buffer } : undefined;
   return loadScene(o.scene.scene, file);
@@ -297,16 +310,20 @@ async function measureQuality(o: QualityOptions, session: HeadlessSession, rende
   let renderer = '';
   let methodRenderer = '';
   const splits = new Map<string, QualityReport['prepared'][string]>();
-  const scene = o.cpuCheck ? await cpuScene(o) : null;
+  // Checked here, not only in parseQualityFlags, for callers that build QualityOptions themselves.
+  if (o.cpuCheck) checkCpuCheckShading(o.shading);
+  const references = o.cpuCheck ? o.cpuReferences ?? new CpuReferenceImages() : null;
+  const scene = references ? await references.scene(o.scene, () => cpuScene(o)) : null;
   for (const [vi, view] of views.entries()) {
     const truthResult = await renderers.truth({ ...base, method: o.truth.id, methodOptions: o.truth.options, prepare: o.truth.prepare, riskOutsideOrders: o.truth.riskOutsideOrders, view });
     renderer = truthResult.info.renderer;
     const truth = toImage(o.width, o.height, truthResult.pixels);
     // SwiftShader snaps window coordinates to 1/16 pixel (SUBPIXEL_BITS 4): so does the reference.
-    const cpu = scene && renderReference({
+    const refView = { view: truthResult.info.viewMatrix, projection: truthResult.info.projectionMatrix, width: o.width, height: o.height, alpha: o.alpha, background: bg };
+    const cpu = scene && references && references.image(o.scene, refView, () => renderReference({
       objects: scene.objects, view: truthResult.info.viewMatrix, projection: truthResult.info.projectionMatrix,
       width: o.width, height: o.height, alpha: o.alpha, background: [bg[0] / 255, bg[1] / 255, bg[2] / 255], subpixelBits: 4,
-    });
+    }));
     const images: RgbaImage[] = [];
     const work: Array<{ passes: number; triangles: number }> = [];
     for (const m of o.methods) {

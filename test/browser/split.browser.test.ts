@@ -22,6 +22,7 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import type { RenderRequest } from '../../app/render-api';
+import { CpuReferenceImages } from '../../cli/cpu-reference';
 import { runQuality } from '../../cli/quality';
 import { parseMethodSpec } from '../../src/methods/method-spec';
 import type { RgbaImage } from '../../src/core/image';
@@ -97,10 +98,13 @@ describe('intersection split: the teapot seen through the spout, alpha 1', () =>
 });
 
 describe('octosort quality --cpu-check: errors of the truth told apart from the method\'s', () => {
+  // Both runs share the scene and views; only the truth differs, so the CPU reference images
+  // (the slow part) are rendered by the first run and reused by the second.
+  const cpuReferences = new CpuReferenceImages();
   const qualityRun = (truth: string) => runQuality({
     methods: [parseMethodSpec('sort'), parseMethodSpec('none')], truth: parseMethodSpec(truth),
     scene: { scene: 'default' }, views: '12', width: 256, height: 256, alpha: 0.5, background: 'dark',
-    shading: 'position', strips: 0, out: mkdtempSync(join(tmpdir(), 'octosort-split-')), prepare: 'none', cpuCheck: true,
+    shading: 'position', strips: 0, out: mkdtempSync(join(tmpdir(), 'octosort-split-')), prepare: 'none', cpuCheck: true, cpuReferences,
   }, session());
 
   it('default scene, alpha 0.5: classic peeling (ties merged) is off the CPU reference where a surface folds; peel keeping ties is not', async () => {
@@ -120,5 +124,8 @@ describe('octosort quality --cpu-check: errors of the truth told apart from the 
     const [sortK] = kept.summary;
     expect(sortK.cpu!.truthOver2).toBeLessThan(sortM.cpu!.truthOver2 / 5);
     expect(sortK.pctOver2).toBeLessThan(0.01);
+    // The second run reused the first's 12 CPU references (same matrices) instead of rendering them again.
+    expect(cpuReferences.rendered).toBe(12);
+    expect(kept.views).toEqual(merged.views);
   });
 });

@@ -51,5 +51,8 @@ describe('CLI argument checks in Node', () => {
     expect(usageError(() => parseQualityFlags([...base, '--backend', 'webgpu', '--methods', 'none,wboit'])).message).toMatch(/^unknown WebGPU method 'wboit'/);
     expect(parseQualityFlags([...base, '--backend', 'webgpu', '--truth', 'webgpu:abuffer']).methods.map((m) => m.id)).toEqual(['none', 'octosort', 'gpusort', 'abuffer']);
     expect(() => checkMethodId('peel', 'webgl')).not.toThrow();
+    // The CPU reference draws position shading only: said before a browser starts.
+    expect(usageError(() => parseQualityFlags([...base, '--cpu-check', '--shading', 'lit'])).message).toBe('--cpu-check needs --shading position');
+    expect(parseQualityFlags([...base, '--cpu-check']).cpuCheck).toBe(true);
   });
 });
