@@ -13,6 +13,7 @@ import { parseMethodSpec as parseSpec, type MethodSpec } from '../src/methods/me
 import { sceneFields } from './scene-arg';
 import { checkMethodId } from './method-ids';
 import { CpuReferenceImages } from './cpu-reference';
+import { MethodRenders } from './method-renders';
 import { loadScene } from '../src/io/scenes';
 import { renderReference } from '../src/core/reference/render';
 import type { Scene } from '../src/core/scene';
@@ -75,6 +76,11 @@ export interface QualityOptions {
    * on the CPU once (the slow part of a --cpu-check run). Absent: this run's own.
    */
   cpuReferences?: CpuReferenceImages;
+  /**
+   * The methods' render results to reuse and add to: pass one instance to runs that differ
+   * only in the truth, and each method image is rendered once. Absent: every run renders.
+   */
+  methodRenders?: MethodRenders;
   /** Where the methods render (default webgl). */
   backend?: QualityBackend;
   /** Where the truth renders (default webgl, whatever the methods' backend). */
@@ -327,7 +333,8 @@ async function measureQuality(o: QualityOptions, session: HeadlessSession, rende
     const images: RgbaImage[] = [];
     const work: Array<{ passes: number; triangles: number }> = [];
     for (const m of o.methods) {
-      const r = await renderers.method({ ...base, method: m.id, methodOptions: m.options, prepare: m.prepare ?? o.prepare, riskOutsideOrders: m.riskOutsideOrders, view });
+      const req: RenderRequest = { ...base, method: m.id, methodOptions: m.options, prepare: m.prepare ?? o.prepare, riskOutsideOrders: m.riskOutsideOrders, view };
+      const r = await (o.methodRenders ? o.methodRenders.get(o.backend ?? 'webgl', req, renderers.method) : renderers.method(req));
       if (vi === 0) splits.set(m.label, r.info.objects.map((x) => ({ name: x.name, ...x.split })));
       images.push(toImage(o.width, o.height, r.pixels));
       work.push({ passes: r.info.counters.passes, triangles: r.info.counters.triangles });

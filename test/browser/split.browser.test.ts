@@ -23,6 +23,7 @@ import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import type { RenderRequest } from '../../app/render-api';
 import { CpuReferenceImages } from '../../cli/cpu-reference';
+import { MethodRenders } from '../../cli/method-renders';
 import { runQuality } from '../../cli/quality';
 import { parseMethodSpec } from '../../src/methods/method-spec';
 import type { RgbaImage } from '../../src/core/image';
@@ -98,13 +99,14 @@ describe('intersection split: the teapot seen through the spout, alpha 1', () =>
 });
 
 describe('octosort quality --cpu-check: errors of the truth told apart from the method\'s', () => {
-  // Both runs share the scene and views; only the truth differs, so the CPU reference images
-  // (the slow part) are rendered by the first run and reused by the second.
+  // Both runs share the scene, views and methods; only the truth differs, so the CPU reference
+  // images and the methods' images are rendered by the first run and reused by the second.
   const cpuReferences = new CpuReferenceImages();
+  const methodRenders = new MethodRenders();
   const qualityRun = (truth: string) => runQuality({
     methods: [parseMethodSpec('sort'), parseMethodSpec('none')], truth: parseMethodSpec(truth),
     scene: { scene: 'default' }, views: '12', width: 256, height: 256, alpha: 0.5, background: 'dark',
-    shading: 'position', strips: 0, out: mkdtempSync(join(tmpdir(), 'octosort-split-')), prepare: 'none', cpuCheck: true, cpuReferences,
+    shading: 'position', strips: 0, out: mkdtempSync(join(tmpdir(), 'octosort-split-')), prepare: 'none', cpuCheck: true, cpuReferences, methodRenders,
   }, session());
 
   it('default scene, alpha 0.5: classic peeling (ties merged) is off the CPU reference where a surface folds; peel keeping ties is not', async () => {
@@ -126,6 +128,7 @@ describe('octosort quality --cpu-check: errors of the truth told apart from the 
     expect(sortK.pctOver2).toBeLessThan(0.01);
     // The second run reused the first's 12 CPU references (same matrices) instead of rendering them again.
     expect(cpuReferences.rendered).toBe(12);
+    expect(methodRenders.rendered).toBe(24); // sort and none, 12 views, once
     expect(kept.views).toEqual(merged.views);
   });
 });
