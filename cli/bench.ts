@@ -5,6 +5,8 @@ import { DEFAULT_BENCH, DEFAULT_WEBGPU_BENCH_METHODS, type BenchConfig, type Ben
 import { oneOf, parseFlags, parseList, parseSize, UsageError } from './args';
 import { HeadlessSession } from './headless';
 import { sceneFields } from './scene-arg';
+import { checkMethodId } from './method-ids';
+import { parseMethodSpec } from '../src/methods/method-spec';
 import { THREE_METHODS } from '../bench/three-methods';
 import { benchThreeCommand } from './bench-three';
 
@@ -54,6 +56,18 @@ export function parseBenchFlags(argv: string[]) {
   const methods = parseList(String(f.methods ?? defaults.join(',')));
   // Every ratio is to none (three.js rows: to three:single), in the same run.
   if (backend !== 'three' && !methods.includes('none')) methods.unshift('none');
+  // In Node, before a browser starts: the ids the page's createMethod would refuse.
+  if (backend !== 'three') {
+    for (const label of methods) {
+      let id: string;
+      try {
+        id = parseMethodSpec(label).id;
+      } catch (e) {
+        throw new UsageError((e as Error).message);
+      }
+      checkMethodId(id, backend);
+    }
+  }
   const config: BenchConfig = {
     ...(backend === 'webgpu' ? { backend } : {}),
     methods,

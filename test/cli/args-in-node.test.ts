@@ -8,6 +8,7 @@ import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { UsageError } from '../../cli/args';
 import { checkMethodId, WEBGL_METHOD_IDS, WEBGPU_METHOD_IDS } from '../../cli/method-ids';
+import { parseBenchFlags } from '../../cli/bench';
 import { parseQualityFlags } from '../../cli/quality';
 import { parseRenderFlags } from '../../cli/render';
 import { methodIds } from '../../src/methods/registry';
@@ -54,5 +55,15 @@ describe('CLI argument checks in Node', () => {
     // The CPU reference draws position shading only: said before a browser starts.
     expect(usageError(() => parseQualityFlags([...base, '--cpu-check', '--shading', 'lit'])).message).toBe('--cpu-check needs --shading position');
     expect(parseQualityFlags([...base, '--cpu-check']).cpuCheck).toBe(true);
+  });
+
+  it('bench: unknown method ids throw on their backend; three.js labels are not WebGL ids', () => {
+    const base = ['--out', '/tmp/unused'];
+    expect(usageError(() => parseBenchFlags([...base, '--methods', 'sort,octosrot:scope=scene'])).message).toMatch(/^unknown method 'octosrot' \(known: /);
+    expect(usageError(() => parseBenchFlags([...base, '--backend', 'webgpu', '--methods', 'gpusort:batch=on,mcfo'])).message).toMatch(/^unknown WebGPU method 'mcfo'/);
+    expect(usageError(() => parseBenchFlags([...base, '--methods', 'dualpeel:passes'])).message).toMatch(/is not KEY=VALUE/);
+    expect(parseBenchFlags(base).config.methods).toEqual(['none', 'sort', 'wboit', 'mcfo', 'octosort', 'dualpeel']);
+    expect(parseBenchFlags([...base, '--backend', 'webgpu']).config.methods.length).toBeGreaterThan(1);
+    expect(parseBenchFlags([...base, '--backend', 'three']).config.methods[0]).toBe('three:single');
   });
 });
