@@ -11,6 +11,9 @@ import { oneOf, parseAlpha, parseFlags, parseList, parseSize, UsageError } from 
 import { HeadlessSession } from './headless';
 import { parseMethodSpec as parseSpec, type MethodSpec } from '../src/methods/method-spec';
 import { sceneFields } from './scene-arg';
+import { checkMethodId } from './method-ids';
+import { CpuReferenceImages } from './cpu-reference';
+import { MethodRenders } from './method-renders';
 import { loadScene } from '../src/io/scenes';
 import { renderReference } from '../src/core/reference/render';
 import type { Scene } from '../src/core/scene';
@@ -67,6 +70,17 @@ export interface QualityOptions {
   prepare: SplitMode;
   /** Cross-check every view against the CPU reference renderer (see QUALITY_USAGE). */
   cpuCheck: boolean;
+  /**
+   * With cpuCheck: the CPU reference images to reuse and add to. Pass one instance to runs of
+   * the same scene and views that differ only in methods or truth, and each view is rendered
+   * on the CPU once (the slow part of a --cpu-check run). Absent: this run's own.
+   */
+  cpuReferences?: CpuReferenceImages;
+  /**
+   * The methods' render results to reuse and add to: pass one instance to runs that differ
+   * only in the truth, and each method image is rendered once. Absent: every run renders.
+   */
+  methodRenders?: MethodRenders;
   /** Where the methods render (default webgl). */
   backend?: QualityBackend;
   /** Where the truth renders (default webgl, whatever the methods' backend). */
@@ -145,9 +159,16 @@ export function parseQualityFlags(argv: string[]): QualityOptions {
   if (/^(inside:)?\d+$/.test(views) ? Number(views.replace('inside:', '')) < 1 : !viewList(views)) {
     throw new UsageError(`--views '${views}' is not N, inside:N or a list of views separated by ';'`);
   }
+  const methods = parseList(String(f.methods ?? (backend === 'webgpu' ? 'none,octosort,gpusort,abuffer' : 'none,sort,wboit,mcfo,dualpeel'))).map(parseMethodSpec);
+  const truthSpec = parseMethodSpec(truth.spec);
+  // In Node, before any browser starts: a misspelt id fails at once with the page's message.
+  checkMethodId(truthSpec.id, truth.backend);
+  for (const m of methods) checkMethodId(m.id, backend);
+  const shading = oneOf('shading', String(f.shading ?? 'position'), ['lit', 'position'] as const);
+  if (f['cpu-check'] === true) checkCpuCheckShading(shading);
   return {
-    methods: parseList(String(f.methods ?? (backend === 'webgpu' ? 'none,octosort,gpusort,abuffer' : 'none,sort,wboit,mcfo,dualpeel'))).map(parseMethodSpec),
-    truth: parseMethodSpec(truth.spec),
+    methods,
+    truth: truthSpec,
     backend,
     truthBackend: truth.backend,
     scene: sceneFields(String(f.scene ?? 'default')),
@@ -156,7 +177,7 @@ export function parseQualityFlags(argv: string[]): QualityOptions {
     height,
     alpha: parseAlpha(String(f.alpha ?? '0.5')),
     background: oneOf<BackgroundName>('background', String(f.background ?? 'dark'), ['dark', 'light']),
-    shading: oneOf('shading', String(f.shading ?? 'position'), ['lit', 'position'] as const),
+    shading,
     strips: Math.max(0, Number(f.strips ?? 3)),
     out: String(f.out),
     prepare: oneOf('prepare', String(f.prepare ?? 'none'), SPLIT_MODES),
@@ -227,9 +248,13 @@ function pctOver(a: RgbaImage, b: RgbaImage, mask: Uint8Array, threshold: number
   return n ? (100 * over) / n : 0;
 }
 
+/** The CPU reference draws position shading only. */
+function checkCpuCheckShading(shading: ShadingMode): void {
+  if (shading !== 'position') throw new UsageError('--cpu-check needs --shading position');
+}
+
 /** The scene as the page loads it (unsplit, like the truth), for the CPU reference. */
 async function cpuScene(o: QualityOptions): Promise<Scene> {
-  if (o.shading !== 'position') throw new UsageError('--cpu-check needs --shading position');
   const f = o.scene.file;
   const file = f ? { name: f.name, data: new Uint8Array(Buffer.from(f.base64, 'base64')).buffer } : undefined;
   return loadScene(o.scene.scene, file);
@@ -291,20 +316,25 @@ async function measureQuality(o: QualityOptions, session: HeadlessSession, rende
   let renderer = '';
   let methodRenderer = '';
   const splits = new Map<string, QualityReport['prepared'][string]>();
-  const scene = o.cpuCheck ? await cpuScene(o) : null;
+  // Checked here, not only in parseQualityFlags, for callers that build QualityOptions themselves.
+  if (o.cpuCheck) checkCpuCheckShading(o.shading);
+  const references = o.cpuCheck ? o.cpuReferences ?? new CpuReferenceImages() : null;
+  const scene = references ? await references.scene(o.scene, () => cpuScene(o)) : null;
   for (const [vi, view] of views.entries()) {
     const truthResult = await renderers.truth({ ...base, method: o.truth.id, methodOptions: o.truth.options, prepare: o.truth.prepare, riskOutsideOrders: o.truth.riskOutsideOrders, view });
     renderer = truthResult.info.renderer;
     const truth = toImage(o.width, o.height, truthResult.pixels);
     // SwiftShader snaps window coordinates to 1/16 pixel (SUBPIXEL_BITS 4): so does the reference.
-    const cpu = scene && renderReference({
+    const refView = { view: truthResult.info.viewMatrix, projection: truthResult.info.projectionMatrix, width: o.width, height: o.height, alpha: o.alpha, background: bg };
+    const cpu = scene && references && references.image(o.scene, refView, () => renderReference({
       objects: scene.objects, view: truthResult.info.viewMatrix, projection: truthResult.info.projectionMatrix,
       width: o.width, height: o.height, alpha: o.alpha, background: [bg[0] / 255, bg[1] / 255, bg[2] / 255], subpixelBits: 4,
-    });
+    }));
     const images: RgbaImage[] = [];
     const work: Array<{ passes: number; triangles: number }> = [];
     for (const m of o.methods) {
-      const r = await renderers.method({ ...base, method: m.id, methodOptions: m.options, prepare: m.prepare ?? o.prepare, riskOutsideOrders: m.riskOutsideOrders, view });
+      const req: RenderRequest = { ...base, method: m.id, methodOptions: m.options, prepare: m.prepare ?? o.prepare, riskOutsideOrders: m.riskOutsideOrders, view };
+      const r = await (o.methodRenders ? o.methodRenders.get(o.backend ?? 'webgl', req, renderers.method) : renderers.method(req));
       if (vi === 0) splits.set(m.label, r.info.objects.map((x) => ({ name: x.name, ...x.split })));
       images.push(toImage(o.width, o.height, r.pixels));
       work.push({ passes: r.info.counters.passes, triangles: r.info.counters.triangles });
