@@ -21,6 +21,7 @@ import { triangleCentroids } from '../sort/triangle-keys';
 import { closest, triangleDistance } from './triangle-distance';
 import { OrderRisk } from './order-risk';
 import { introducedMisorders } from './close-order-check';
+import { faceNormals, len3, longestEdgeLengths, sharesCorner } from './triangle-measures';
 
 export interface CloseLayerOptions {
   /** Split a triangle while its longest edge exceeds this many times its gap to another layer. */
@@ -78,21 +79,6 @@ export interface CloseLayerResult {
   readonly safePairs: number;
   /** Flags cleared (orderCheck 'reject') or added ('split') by the order check, over all rounds. */
   readonly rejected: number;
-}
-
-/** Longest edge of every triangle. */
-function longestEdgeLengths(p: Float32Array, ix: Uint32Array): Float64Array {
-  const n = ix.length / 3;
-  const out = new Float64Array(n);
-  for (let t = 0; t < n; t++) {
-    let m = 0;
-    for (let k = 0; k < 3; k++) {
-      const a = ix[t * 3 + k] * 3, b = ix[t * 3 + (k + 1) % 3] * 3;
-      m = Math.max(m, len3(p[a] - p[b], p[a + 1] - p[b + 1], p[a + 2] - p[b + 2]));
-    }
-    out[t] = m;
-  }
-  return out;
 }
 
 /**
@@ -196,7 +182,7 @@ export function flagCloseLayers(p: Float32Array, ix: Uint32Array, factor: number
       const far = reach + rad[t] + rad[u];
       if (dx * dx + dy * dy + dz * dz >= far * far) continue;
       if (boxGapSq(boxes, t, u) >= reach * reach) continue;
-      if (touches(canon, ix, t, u)) continue;
+      if (sharesCorner(canon, ix, t, u)) continue;
       // Separation along the line of centroids (projection on any axis bounds the distance
       // from below): rejects the ring just beyond the adjacent triangles, side by side on one
       // surface, which the boxes and the centroid radii cannot.
@@ -284,30 +270,6 @@ function boxGapSq(b: Float32Array, t: number, u: number): number {
     if (g > 0) s += g * g;
   }
   return s;
-}
-
-/** Unit face normals (zero for a degenerate triangle, which then faces nothing). */
-function faceNormals(p: Float32Array, ix: Uint32Array): Float64Array {
-  const n = ix.length / 3;
-  const out = new Float64Array(n * 3);
-  for (let t = 0; t < n; t++) {
-    const a = ix[t * 3] * 3, b = ix[t * 3 + 1] * 3, c = ix[t * 3 + 2] * 3;
-    const ux = p[b] - p[a], uy = p[b + 1] - p[a + 1], uz = p[b + 2] - p[a + 2];
-    const vx = p[c] - p[a], vy = p[c + 1] - p[a + 1], vz = p[c + 2] - p[a + 2];
-    const nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
-    const l = len3(nx, ny, nz);
-    if (l > 0) { out[t * 3] = nx / l; out[t * 3 + 1] = ny / l; out[t * 3 + 2] = nz / l; }
-  }
-  return out;
-}
-
-/** Whether triangles t and u share a corner position. */
-function touches(canon: Uint32Array, ix: Uint32Array, t: number, u: number): boolean {
-  for (let i = 0; i < 3; i++) {
-    const a = canon[ix[t * 3 + i]];
-    if (a === canon[ix[u * 3]] || a === canon[ix[u * 3 + 1]] || a === canon[ix[u * 3 + 2]]) return true;
-  }
-  return false;
 }
 
 export function splitCloseLayers(positions: Float32Array, normals: Float32Array, indices: Uint32Array, options: CloseLayerOptions, ref?: Float64Array): CloseLayerResult {
@@ -437,7 +399,3 @@ export function defaultCloseMinEdge(positions: Float32Array, indices: Uint32Arra
   return nonzero.length ? select(nonzero, nonzero.length >> 1) : 0;
 }
 
-/** |(x, y, z)| without Math.hypot, which V8 runs several times slower (it guards overflow we cannot have here). */
-function len3(x: number, y: number, z: number): number {
-  return Math.sqrt(x * x + y * y + z * z);
-}

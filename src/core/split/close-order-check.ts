@@ -23,6 +23,7 @@
 import { buildBvh, queryBox, triangleBoxes, weldByPosition } from './bvh';
 import { closest, triangleDistance } from './triangle-distance';
 import { triangleCentroids } from '../sort/triangle-keys';
+import { faceNormals, l1Radii, longestEdgeLengths, sharesCorner } from './triangle-measures';
 import { OCTANT_PAIR_CONES, OUTSIDE_PAIR_CONES, OUTSIDE_PAIR_KEYS, OUTSIDE_REACH_FACTOR, separableInCone } from './order-risk';
 
 interface CheckedOrder {
@@ -43,27 +44,31 @@ class KeyedTriangles {
   readonly radius: Float64Array;
   constructor(readonly positions: Float32Array, readonly indices: Uint32Array) {
     this.centroids = triangleCentroids({ positions, indices });
-    const n = indices.length / 3, c = this.centroids, p = positions;
-    this.radius = new Float64Array(n);
-    for (let t = 0; t < n; t++) {
-      let r = 0;
-      for (let k = 0; k < 3; k++) {
-        const v = indices[t * 3 + k] * 3;
-        r = Math.max(r, Math.abs(p[v] - c[t * 3]) + Math.abs(p[v + 1] - c[t * 3 + 1]) + Math.abs(p[v + 2] - c[t * 3 + 2]));
-      }
-      this.radius[t] = r;
-    }
+    this.radius = l1Radii(positions, indices, this.centroids);
+  }
+
+  /** The two keys of the last keysWithinReach call (fields, not a tuple: this runs per pair and order). */
+  private kx = 0;
+  private ky = 0;
+
+  /**
+   * Sets kx, ky (float32 keys s·centroid, as the orders sort) and says whether the pair can be
+   * misordered at all: keys within the sum of L1 radii, centroids within the order's reach.
+   */
+  private keysWithinReach(x: number, y: number, order: CheckedOrder): boolean {
+    const c = this.centroids, r = this.radius[x] + this.radius[y];
+    const [sx, sy, sz] = order.key;
+    this.kx = Math.fround(sx * c[x * 3] + sy * c[x * 3 + 1] + sz * c[x * 3 + 2]);
+    this.ky = Math.fround(sx * c[y * 3] + sy * c[y * 3 + 1] + sz * c[y * 3 + 2]);
+    if (Math.abs(this.kx - this.ky) > r) return false;
+    const l1 = Math.abs(c[x * 3] - c[y * 3]) + Math.abs(c[x * 3 + 1] - c[y * 3 + 1]) + Math.abs(c[x * 3 + 2] - c[y * 3 + 2]);
+    return l1 <= order.reach * r;
   }
 
   /** Whether order pair `order` draws x and y in the wrong order for every camera it serves (see the header). */
   definitelyMisordered(x: number, y: number, order: CheckedOrder): boolean {
-    const c = this.centroids, r = this.radius[x] + this.radius[y];
-    const [sx, sy, sz] = order.key;
-    const kx = Math.fround(sx * c[x * 3] + sy * c[x * 3 + 1] + sz * c[x * 3 + 2]);
-    const ky = Math.fround(sx * c[y * 3] + sy * c[y * 3 + 1] + sz * c[y * 3 + 2]);
-    if (Math.abs(kx - ky) > r) return false;
-    const l1 = Math.abs(c[x * 3] - c[y * 3]) + Math.abs(c[x * 3 + 1] - c[y * 3 + 1]) + Math.abs(c[x * 3 + 2] - c[y * 3 + 2]);
-    if (l1 > order.reach * r) return false;
+    if (!this.keysWithinReach(x, y, order)) return false;
+    const kx = this.kx, ky = this.ky;
     // Order s draws the larger key first (as the farther); a tie draws either first in s or -s.
     const xFirstRight = kx >= ky ? this.separable(x, y, order) : false;
     const yFirstRight = ky >= kx ? this.separable(y, x, order) : false;
@@ -74,13 +79,8 @@ class KeyedTriangles {
 
   /** Whether the key order of x and y under `order` can be wrong for some camera it serves (order-risk.ts pairAtRisk, one order pair). */
   atRisk(x: number, y: number, order: CheckedOrder): boolean {
-    const c = this.centroids, r = this.radius[x] + this.radius[y];
-    const [sx, sy, sz] = order.key;
-    const kx = Math.fround(sx * c[x * 3] + sy * c[x * 3 + 1] + sz * c[x * 3 + 2]);
-    const ky = Math.fround(sx * c[y * 3] + sy * c[y * 3 + 1] + sz * c[y * 3 + 2]);
-    if (Math.abs(kx - ky) > r) return false;
-    const l1 = Math.abs(c[x * 3] - c[y * 3]) + Math.abs(c[x * 3 + 1] - c[y * 3 + 1]) + Math.abs(c[x * 3 + 2] - c[y * 3 + 2]);
-    if (l1 > order.reach * r) return false;
+    if (!this.keysWithinReach(x, y, order)) return false;
+    const kx = this.kx, ky = this.ky;
     if (kx >= ky && !this.separable(x, y, order)) return true;
     return ky >= kx && !this.separable(y, x, order);
   }
@@ -117,7 +117,7 @@ export function introducedMisorders(posIn: Float32Array, idxIn: Uint32Array, pos
   for (let t = 0; t < nIn; t++) if (start[t + 1] - start[t] > 1) splitIds.push(t);
   if (splitIds.length === 0) return [];
   const before = new KeyedTriangles(posIn, idxIn), after = new KeyedTriangles(posOut, idxOut);
-  const L = longestEdges(posIn, idxIn), normal = unitNormals(posIn, idxIn);
+  const L = longestEdgeLengths(posIn, idxIn), normal = faceNormals(posIn, idxIn);
   // Boxes grown by each triangle's longest edge: a judged pair's gap is below the larger one.
   const boxes = triangleBoxes(posIn, idxIn);
   for (let t = 0; t < nIn; t++) for (let k = 0; k < 3; k++) { boxes[t * 6 + k] -= L[t]; boxes[t * 6 + 3 + k] += L[t]; }
@@ -140,7 +140,7 @@ export function introducedMisorders(posIn: Float32Array, idxIn: Uint32Array, pos
     let firstB = -1;
     for (let i = 0; i < count; i++) {
       const b = found[i];
-      if (b === a || touches(canon, idxIn, a, b) || !facingLayers(a, b)) continue;
+      if (b === a || sharesCorner(canon, idxIn, a, b) || !facingLayers(a, b)) continue;
       // Two split layers are refined alike: judged are the pieces against unsplit layers.
       if (start[b + 1] - start[b] > 1) continue;
       if (introduces(a, b) > 0) { firstB = b; break; }
@@ -173,34 +173,3 @@ export function introducedMisorders(posIn: Float32Array, idxIn: Uint32Array, pos
   return out;
 }
 
-function longestEdges(p: Float32Array, ix: Uint32Array): Float64Array {
-  const n = ix.length / 3, out = new Float64Array(n);
-  for (let t = 0; t < n; t++) for (let k = 0; k < 3; k++) {
-    const a = ix[t * 3 + k] * 3, b = ix[t * 3 + (k + 1) % 3] * 3;
-    out[t] = Math.max(out[t], Math.sqrt((p[a] - p[b]) ** 2 + (p[a + 1] - p[b + 1]) ** 2 + (p[a + 2] - p[b + 2]) ** 2));
-  }
-  return out;
-}
-
-/** Unit face normals (zero for a degenerate triangle). */
-function unitNormals(p: Float32Array, ix: Uint32Array): Float64Array {
-  const n = ix.length / 3, out = new Float64Array(n * 3);
-  for (let t = 0; t < n; t++) {
-    const a = ix[t * 3] * 3, b = ix[t * 3 + 1] * 3, c = ix[t * 3 + 2] * 3;
-    const ux = p[b] - p[a], uy = p[b + 1] - p[a + 1], uz = p[b + 2] - p[a + 2];
-    const vx = p[c] - p[a], vy = p[c + 1] - p[a + 1], vz = p[c + 2] - p[a + 2];
-    const nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
-    const l = Math.sqrt(nx * nx + ny * ny + nz * nz);
-    if (l > 0) { out[t * 3] = nx / l; out[t * 3 + 1] = ny / l; out[t * 3 + 2] = nz / l; }
-  }
-  return out;
-}
-
-/** Whether triangles t and u share a corner position. */
-function touches(canon: Uint32Array, ix: Uint32Array, t: number, u: number): boolean {
-  for (let i = 0; i < 3; i++) {
-    const a = canon[ix[t * 3 + i]];
-    if (a === canon[ix[u * 3]] || a === canon[ix[u * 3 + 1]] || a === canon[ix[u * 3 + 2]]) return true;
-  }
-  return false;
-}

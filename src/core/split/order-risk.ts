@@ -52,6 +52,7 @@
 
 import { OUTSIDE_MIN_RAY_COSINE } from '../orders';
 import { triangleCentroids } from '../sort/triangle-keys';
+import { l1Radii } from './triangle-measures';
 
 /**
  * One order's risk test: key vector (F is the larger key s·centroid) and the simplicial cones
@@ -256,16 +257,7 @@ export class OrderRisk {
     this.orders = options.outside ? [...OCTANT_RISK_ORDERS, ...OUTSIDE_RISK_ORDERS] : OCTANT_RISK_ORDERS;
     this.reachFactor = options.outside ? OUTSIDE_REACH_FACTOR : 1;
     this.centroids = triangleCentroids({ positions, indices });
-    const n = indices.length / 3, c = this.centroids, p = positions;
-    this.radius = new Float64Array(n);
-    for (let t = 0; t < n; t++) {
-      let r = 0;
-      for (let k = 0; k < 3; k++) {
-        const v = indices[t * 3 + k] * 3;
-        r = Math.max(r, Math.abs(p[v] - c[t * 3]) + Math.abs(p[v + 1] - c[t * 3 + 1]) + Math.abs(p[v + 2] - c[t * 3 + 2]));
-      }
-      this.radius[t] = r;
-    }
+    this.radius = l1Radii(positions, indices, this.centroids);
   }
 
   /**

@@ -28,6 +28,7 @@ import { bisectTriangles } from './long-edges';
 import { OCTANT_PAIR_CONES, OrderRisk } from './order-risk';
 import { PairSeparability } from './pair-separability';
 import { triangleDistance } from './triangle-distance';
+import { longestEdgeLengths } from './triangle-measures';
 
 export interface PartSplitOptions {
   /** Rounds of flag-and-bisect at most (each about halves a flagged triangle). */
@@ -81,22 +82,6 @@ export interface PartSplitResult {
 /** A partner at least this fraction of the larger triangle's longest edge is split with it. */
 const REFINE_BOTH = 0.7;
 
-/** Longest edge of every triangle. */
-function longestEdges(p: Float32Array, ix: Uint32Array): Float64Array {
-  const n = ix.length / 3;
-  const out = new Float64Array(n);
-  for (let t = 0; t < n; t++) {
-    let m = 0;
-    for (let k = 0; k < 3; k++) {
-      const a = ix[t * 3 + k] * 3, b = ix[t * 3 + (k + 1) % 3] * 3;
-      const dx = p[a] - p[b], dy = p[a + 1] - p[b + 1], dz = p[a + 2] - p[b + 2];
-      m = Math.max(m, dx * dx + dy * dy + dz * dz);
-    }
-    out[t] = Math.sqrt(m);
-  }
-  return out;
-}
-
 /** How many corner positions triangles t and u share (canon: weldByPosition). */
 function sharedCorners(canon: Uint32Array, ix: Uint32Array, t: number, u: number): number {
   let n = 0;
@@ -119,7 +104,7 @@ export function flagPartsAtRisk(p: Float32Array, ix: Uint32Array, part: Uint32Ar
   changed?: Uint8Array): { flags: Uint8Array; flagged: number; pairs: number } {
   const n = ix.length / 3;
   const flags = new Uint8Array(n);
-  const L = longestEdges(p, ix);
+  const L = longestEdgeLengths(p, ix);
   const risk = new OrderRisk(p, ix);
   // OrderRisk.pairAtRisk's answers, most of them without the clipping (pair-separability.ts
   // answers `separable` bit for bit from boxes and corner-difference statistics): the
