@@ -23,8 +23,20 @@ function render(scene: string, view: ViewSpec, method: string, alpha: number, me
   const req: RenderRequest = {
     method, ...(methodOptions ? { methodOptions } : {}), scene, view, width: SIZE, height: SIZE, alpha, background: 'dark', shading: 'position',
   };
-  return session().render(req);
+  if (method !== 'peel') return session().render(req);
+  // Peel (the truth) keeps no state between requests: one image per request, rendered once in
+  // this file (the assembly's Test-path view 5 at alpha 0.5 is the truth of two tests). The
+  // octosort requests are never reused: their counters say which trees exist so far.
+  const key = JSON.stringify(req);
+  let truth = peelTruths.get(key);
+  if (!truth) {
+    truth = session().render(req);
+    peelTruths.set(key, truth);
+    truth.catch(() => peelTruths.delete(key));
+  }
+  return truth;
 }
+const peelTruths = new Map<string, Promise<RenderResult>>();
 
 /** Covered pixels (lit in either image) and those whose largest RGB difference exceeds 1/255. */
 function diff(a: RenderResult, b: RenderResult): { covered: number; off: number } {
@@ -47,12 +59,15 @@ function diff(a: RenderResult, b: RenderResult): { covered: number; off: number 
  * and 0.094%. Hence 0.2% from outside here, 2% from inside (see below). With `objectWorse`,
  * scope=object must be at least 10x worse at alpha 0.5 on those views.
  */
-async function checkScene(scene: string, outside: ViewSpec[], inside: ViewSpec[], objectWorse: boolean): Promise<void> {
+async function checkScene(scene: string, outside: ViewSpec[], inside: ViewSpec[], objectWorse: boolean): Promise<Map<string, RenderResult>> {
+  // The scope=scene frames by view and alpha, for the caller's own counter checks on them.
+  const frames = new Map<string, RenderResult>();
   for (const [kind, views] of [['outside', outside], ['inside', inside]] as const) {
     for (const view of views) {
       for (const alpha of [0.5, 1]) {
         const truth = await render(scene, view, 'peel', alpha);
         const result = await render(scene, view, 'octosort', alpha, { scope: 'scene' });
+        frames.set(frameKey(view, alpha), result);
         const d = diff(truth, result);
         const label = `${scene} ${kind} ${formatViewSpec(view)} alpha ${alpha}: ${d.off}/${d.covered} off`;
         expect(coveredPixels(truth), label).toBeGreaterThan(1000);
@@ -73,25 +88,25 @@ async function checkScene(scene: string, outside: ViewSpec[], inside: ViewSpec[]
     }
   }
   expect(session().errors).toEqual([]);
+  return frames;
 }
+const frameKey = (view: ViewSpec, alpha: number): string => `${formatViewSpec(view)} alpha ${alpha}`;
 
 describe('octosort:scope=scene', () => {
   it('assembly: matches peel from outside, holds the measured level from inside, scope=object far worse', async () => {
     // Inside the core sphere's box (1) and the rabbit's (3): views where scope=object is wrong.
     const inside = insideViews(assembly, 4, 3);
-    await checkScene('assembly', [testPathViews(24)[5], testPathViews(24)[17]], [inside[1], inside[3]], true);
+    const frames = await checkScene('assembly', [testPathViews(24)[5], testPathViews(24)[17]], [inside[1], inside[3]], true);
     // The camera's cell (and only cells near it) drawn clipped; cells behind the camera culled.
-    const r = await render('assembly', inside[3], 'octosort', 0.5, { scope: 'scene' });
+    // (checkScene's own frame of this request: both trees were built by then, as they are now.)
+    const r = frames.get(frameKey(inside[3], 0.5))!;
     const extra = r.info.counters.extra as Record<string, number>;
     expect(extra.clippedCells).toBeGreaterThanOrEqual(1);
     expect(extra.clippedCells).toBeLessThan(extra.cellsDrawn);
     expect(extra.culledCells).toBeGreaterThan(0);
     // An outside view: every cell one plain range, all of them one multi-draw.
+    // (Rendered again here: now with both trees built, the one cell still draws from outside.)
     expect((await render('assembly', testPathViews(24)[5], 'octosort', 0.5, { scope: 'scene' })).info.counters.drawCalls).toBe(1);
-  });
-
-  it('default scene: matches peel from outside, holds the measured level from inside the sphere', async () => {
-    await checkScene('default', [testPathViews(24)[9]], [{ kind: 'look', eye: [-2.0, 0.1, 2.3], target: [-1.2, -0.2, 1.5] }], false);
   });
 
   it('wholeOutside: from outside one whole-scene cell, fewer triangles and within the outside bound of peel; from inside the kd cells', async () => {
@@ -128,6 +143,14 @@ describe('octosort:scope=scene', () => {
     expect(again.pixels).toBe(whole.pixels);
     expect(again.info.methodBytes).toBeGreaterThan(whole.info.methodBytes);
     expect(session().errors).toEqual([]);
+  });
+
+  // After the wholeOutside test, not before: the method of { scope: 'scene' } then moves to the
+  // default scene only once the assembly's tests are done, so the assembly's trees stay held by
+  // a method (the page-wide tree cache holds them weakly) for the wholeOutside test's methods,
+  // and the default scene's trees stay held for the count tests below: each tree built once.
+  it('default scene: matches peel from outside, holds the measured level from inside the sphere', async () => {
+    await checkScene('default', [testPathViews(24)[9]], [{ kind: 'look', eye: [-2.0, 0.1, 2.3], target: [-1.2, -0.2, 1.5] }], false);
   });
 
   it('rejects a bad option with a clear message', async () => {
