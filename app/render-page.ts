@@ -13,7 +13,7 @@ import { renderScene } from '../src/methods/render-scene';
 import type { TransparencyMethod } from '../src/methods/types';
 import { BACKGROUNDS, type ObjectInfo, type OctosortPageApi, type RenderRequest, type RenderResult, type SceneDescription, type SceneRequest } from './render-api';
 import { base64ToBytes, bytesToBase64 } from './base64';
-import { inlineScene } from './inline-scene';
+import { lastInlineScene } from './inline-scene';
 
 const canvas = document.createElement('canvas');
 canvas.width = 1;
@@ -25,7 +25,7 @@ const scenes = new Map<string, Promise<GpuScene>>();
 const methods = new Map<string, TransparencyMethod>();
 
 function gpuScene(req: SceneRequest): Promise<GpuScene> {
-  if (req.inline) return Promise.resolve(new GpuScene(ctx, inlineScene(req.inline)));
+  if (req.inline) return Promise.resolve(new GpuScene(ctx, lastInlineScene(req.inline)));
   const key = `${req.file ? `file:${req.file.name}:${req.file.base64.length}` : req.scene}|${req.prepare ?? 'none'}|${req.riskOutsideOrders ?? ''}`;
   let s = scenes.get(key);
   if (!s) {

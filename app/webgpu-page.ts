@@ -12,7 +12,7 @@ import { WebGpuScene } from '../src/webgpu/scene';
 import type { WebGpuMethod } from '../src/webgpu/types';
 import { radixCheck } from './webgpu-radix-check';
 import { base64ToBytes, bytesToBase64 } from './base64';
-import { inlineScene } from './inline-scene';
+import { lastInlineScene } from './inline-scene';
 import { BACKGROUNDS, type RenderRequest, type RenderResult, type SceneRequest } from './render-api';
 import type { OctosortWebGpuApi, WebGpuStatus } from './webgpu-api';
 
@@ -50,7 +50,7 @@ function sceneKey(req: SceneRequest): string {
 }
 
 function cpuScene(req: SceneRequest): Promise<Scene> {
-  if (req.inline) return Promise.resolve(inlineScene(req.inline));
+  if (req.inline) return Promise.resolve(lastInlineScene(req.inline));
   const key = sceneKey(req);
   let s = cpuScenes.get(key);
   if (!s) {

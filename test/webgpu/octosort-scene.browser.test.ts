@@ -106,8 +106,9 @@ describe('WebGPU octosort:scope=scene equals WebGL2 octosort:scope=scene', () =>
   });
 
   it('raster=retess (the cut scene drawn as it is): two interpenetrating spheres, outside and inside, lit, without clip-distances; a lost device recovers', async () => {
-    // A small hand-made scene (an inline scene is rebuilt for every request: 2 x 1,472 triangles
-    // build in well under a second), cut into several cells and along its intersection.
+    // A small hand-made scene (an inline scene is uploaded for every request; its tree is built
+    // again unless the page's tree cache still has the one of the same geometry, app/inline-scene.ts
+    // lastInlineScene), cut into several cells and along its intersection.
     const sphere = sphereModel(32, 24).mesh;
     // The right one turned a quarter about z: its normals (lit shading) need its own model-view.
     const model = (name: string, m: number[]) => ({ name, positions: Array.from(sphere.positions), indices: Array.from(sphere.indices), modelMatrix: m });
@@ -118,8 +119,8 @@ describe('WebGPU octosort:scope=scene equals WebGL2 octosort:scope=scene', () =>
     expect(Number(outside.wg.info.counters.extra?.cells)).toBeGreaterThan(2);
     const inside = await sameAsWebGl({ ...request('inline', { kind: 'look', eye: [0.05, 0.1, 0.2], target: [1, -0.2, 0.4] }, options), inline });
     expect(inside.wg.info.counters.extra?.clippedCells).toBeGreaterThanOrEqual(1);
-    // A lost device is reported; the next render makes the method (and its tree) again on the
-    // restored device and draws the same image.
+    // A lost device is reported; the next render makes the method again on the restored device
+    // (its tree built or taken from the page's cache, then uploaded) and draws the same image.
     const lost = await gpu().destroyDevice();
     expect(lost.losses.at(-1)?.reason).toBe('destroyed');
     const again = await gpu().render({ ...request('inline', { kind: 'look', eye: [0.05, 0.1, 0.2], target: [1, -0.2, 0.4] }, options), inline });
