@@ -114,6 +114,10 @@ describe('demo: octosort:scope=scene in the menu', () => {
     // (its camera cell clipped: exact, at more triangles), then the kd cells.
     await s.page.mouse.move(475, 200);
     await s.page.mouse.wheel(0, -5000);
+    // Nothing from here on depends on the image size: a quarter of the pixels while the kd tree
+    // builds in the worker, so SwiftShader's frames (the one cell's octant passes from inside)
+    // take less of the 2 cores the build needs. The camera stays where the wheel put it.
+    await s.page.setViewportSize({ width: VIEW.width / 2, height: VIEW.height / 2 });
     const inside = await s.page.evaluate(async () => {
       const hook = (window as unknown as { octosortDemo: DemoTestHook }).octosortDemo;
       const seen: string[] = [];
@@ -135,6 +139,7 @@ describe('demo: octosort:scope=scene in the menu', () => {
     expect(inStats.extra!.cells as number).toBeGreaterThan(1);
     expect((await demo<State>('state()')).error).toBeNull();
     expect(s.errors).toEqual([]);
+    await s.page.setViewportSize(VIEW);
   });
 
   it('a scene over the tree\'s memory budget shows why and keeps drawing with scope=object', async () => {
