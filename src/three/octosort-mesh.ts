@@ -10,6 +10,7 @@ import type { SplitMode } from '../core/split/index';
 import { DrawPlan, planDraws, type DrawPlannerSettings } from '../webgl/draw-plan';
 import { octosortFeatures, type OctosortFeatureOptions, type OctosortFeatures } from '../webgl/features';
 import { LocationCache, PassDraws } from '../webgl/pass-draws';
+import { enableClipDistances, restoreClipDistances } from '../webgl/clip-distance-state';
 import type { OctosortWorker } from '../worker/client';
 import { defaultBuilder, mainThreadBuilder, workerBuilder, type OrderBuilder } from './builder';
 import { OctosortThreeError } from './errors';
@@ -347,13 +348,8 @@ export class OctosortMesh {
     renderer.getCurrentViewport(this.viewport);
     const m = 2 * (this.options.pieceClipMarginPx ?? DEFAULT_PIECE_CLIP_MARGIN_PX);
     pixel.set(m / this.viewport.z, m / this.viewport.w);
-    const gl = renderer.getContext() as WebGL2RenderingContext;
-    let was = 0;
-    for (let i = 0; i < 3; i++) {
-      if (gl.isEnabled(clip0 + 3 + i)) was |= 1 << i;
-      else gl.enable(clip0 + 3 + i);
-    }
-    this.pieceClipWasEnabled = was;
+    // As last known per context, not asked each frame (a synchronous GPU wait in Chrome).
+    this.pieceClipWasEnabled = enableClipDistances(renderer.getContext() as WebGL2RenderingContext, clip0 + 3, 3);
   }
 
   private disablePieceClip(renderer: WebGLRenderer): void {
@@ -362,8 +358,7 @@ export class OctosortMesh {
     this.pieceClipWasEnabled = -1;
     const clip0 = this.features(renderer).clipDistance0;
     if (clip0 === null) return;
-    const gl = renderer.getContext() as WebGL2RenderingContext;
-    for (let i = 0; i < 3; i++) if (!(was & (1 << i))) gl.disable(clip0 + 3 + i);
+    restoreClipDistances(renderer.getContext() as WebGL2RenderingContext, clip0 + 3, 3, was);
   }
 
   /** Plans the frame: three's own draw range (a plain plan), or none and the clipped passes pending for afterRender. */

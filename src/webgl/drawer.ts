@@ -7,6 +7,7 @@ import { ALL_CULLING, type PlanOptions } from '../core/plan';
 import { DrawPlan, planDraws, type DrawPlannerSettings, type DrawView } from './draw-plan';
 import { LocationCache, PassDraws, type IndexLayout } from './pass-draws';
 import { octosortFeatures, type OctosortFeatureOptions, type OctosortFeatures } from './features';
+import { clipDistanceStateChanged } from './clip-distance-state';
 
 /**
  * Outside orders kept in a few resident slots, built on demand (for meshes whose 18 outside
@@ -218,6 +219,8 @@ export class OctosortDrawer {
   /** Recreates the index buffer (after context loss) and looks the extensions up again. */
   restore(): void {
     const gl = this.gl;
+    // Every enable is back to its default (off) in the restored context.
+    clipDistanceStateChanged(gl);
     this.features = octosortFeatures(gl, this.options);
     const b = gl.createBuffer();
     if (!b) {

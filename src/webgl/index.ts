@@ -8,6 +8,7 @@
  * @packageDocumentation
  * @module octosort/webgl
  */
+export { clipDistanceStateChanged } from './clip-distance-state';
 export { OCTOSORT_FRAGMENT_CHUNK, OCTOSORT_UNIFORMS, OCTOSORT_VERTEX_CHUNK } from './chunks';
 export type { DrawOptions, DrawView, OctosortDrawerOptions, OutsideSlotsOption } from './drawer';
 export { DrawPlan, OctosortDrawer } from './drawer';

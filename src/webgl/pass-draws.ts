@@ -2,6 +2,7 @@ import { OCTANTS } from '../core/orders';
 import { OCTOSORT_UNIFORMS } from './chunks';
 import type { DrawPlan } from './draw-plan';
 import type { OctosortFeatures } from './features';
+import { enableClipDistances, restoreClipDistances } from './clip-distance-state';
 
 /** The octosort uniforms of one program (null where the program lacks one). */
 export interface OctosortLocations {
@@ -76,7 +77,8 @@ export class PassDraws {
    * Returns the draw calls.
    *
    * GL state: the 3 clip distances are enabled only around these draws and put back as they
-   * were (global enables: one left on that a later shader does not write is undefined);
+   * were, as clip-distance-state.ts last knew them (global enables: one left on that a later
+   * shader does not write is undefined);
    * octosort_rayTest is left at 0, so a plain draw of the same program by someone else (three's
    * own draw of an outside order) runs without the ray test.
    */
@@ -90,13 +92,8 @@ export class PassDraws {
     if (loc.rayTest) gl.uniform1i(loc.rayTest, rayTest ? 1 : 0);
     gl.uniformMatrix3fv(loc.windowToRay, false, plan.windowToRay);
     const clip0 = features.clipDistance0;
-    let wasEnabled = 0;
-    if (clip0 !== null) {
-      for (let i = 0; i < 3; i++) {
-        if (gl.isEnabled(clip0 + i)) wasEnabled |= 1 << i;
-        else gl.enable(clip0 + i);
-      }
-    }
+    // As last known per context, not asked each frame (a synchronous GPU wait in Chrome).
+    const wasEnabled = clip0 !== null ? enableClipDistances(gl, clip0, 3) : 0;
     let calls: number;
     const multi = features.multiDrawExtension;
     if (multi) {
@@ -110,7 +107,7 @@ export class PassDraws {
       }
       calls = n;
     }
-    if (clip0 !== null) for (let i = 0; i < 3; i++) if (!(wasEnabled & (1 << i))) gl.disable(clip0 + i);
+    if (clip0 !== null) restoreClipDistances(gl, clip0, 3, wasEnabled);
     if (loc.rayTest) gl.uniform1i(loc.rayTest, 0);
     return calls;
   }

@@ -11,6 +11,7 @@ import { scenePieceOrderIndices, type ScenePieceLayout } from '../core/scene-tre
 import { planScene, ScenePlan } from '../core/scene-tree/plan';
 import { LocationCache, PassDraws } from './pass-draws';
 import { octosortFeatures, type OctosortFeatureOptions, type OctosortFeatures } from './features';
+import { clipDistanceStateChanged, enableClipDistances, restoreClipDistances } from './clip-distance-state';
 
 const IDENTITY = new Float32Array([1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]);
 
@@ -186,13 +187,8 @@ export class SceneDrawer {
     let calls = 0;
     // pieceClip: CLIP_DISTANCE3..5 on for the whole draw, each put back as the app had it.
     const piece0 = this.pieceClip ? (this.features.clipDistance0 as number) + 3 : -1;
-    let pieceWasEnabled = 0;
-    if (piece0 >= 0) {
-      for (let i = 0; i < 3; i++) {
-        if (gl.isEnabled(piece0 + i)) pieceWasEnabled |= 1 << i;
-        else gl.enable(piece0 + i);
-      }
-    }
+    // As last known per context, not asked each frame (a synchronous GPU wait in Chrome).
+    const pieceWasEnabled = piece0 >= 0 ? enableClipDistances(gl, piece0, 3) : 0;
     try {
       let i = 0;
       while (i < s.count) {
@@ -216,7 +212,7 @@ export class SceneDrawer {
       }
     } finally {
       gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, previousElements);
-      if (piece0 >= 0) for (let i = 0; i < 3; i++) if (!(pieceWasEnabled & (1 << i))) gl.disable(piece0 + i);
+      if (piece0 >= 0) restoreClipDistances(gl, piece0, 3, pieceWasEnabled);
     }
     return calls;
   }
@@ -263,6 +259,8 @@ export class SceneDrawer {
   /** Recreates the index buffer (after context loss) and looks the extensions up again. */
   restore(): void {
     const gl = this.gl;
+    // Every enable is back to its default (off) in the restored context.
+    clipDistanceStateChanged(gl);
     this.features = octosortFeatures(gl, this.options);
     const b = gl.createBuffer();
     if (!b) {

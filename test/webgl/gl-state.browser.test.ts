@@ -1,7 +1,7 @@
 // The raw WebGL2 API (octosort/webgl) leaves the app's GL state as it found it: the app's
 // program, vertex array and that vertex array's element buffer, the array buffer binding, and
 // the clip-distance enables (off again after octosort's clipped passes, still on where the app
-// had switched one on). Checked with getParameter / isEnabled in Chromium, in every clip and
+// had switched one on and told octosort, clipDistanceStateChanged). Checked with getParameter / isEnabled in Chromium, in every clip and
 // draw mode, with a camera inside the mesh so the plan is clipped octant passes.
 import { describe, expect, it } from 'vitest';
 import { useRenderPage } from '../support/browser';
@@ -106,9 +106,9 @@ const SCRIPT = `async (mode) => {
   let coloured = 0, checksum = 0;
   for (let i = 0; i < pixels.length; i += 4) { if (pixels[i] || pixels[i+1] || pixels[i+2]) coloured++; checksum = (checksum * 31 + pixels[i] + 7 * pixels[i+1] + 13 * pixels[i+2]) >>> 0; }
 
-  // An app that enabled a clip distance itself keeps it enabled.
+  // An app that enabled a clip distance itself (and told octosort) keeps it enabled.
   let appClipKept = true;
-  if (clip0 !== null) { gl.enable(clip0 + 1); drawer.draw(plan); appClipKept = gl.isEnabled(clip0 + 1) && !gl.isEnabled(clip0) && !gl.isEnabled(clip0 + 2); gl.disable(clip0 + 1); }
+  if (clip0 !== null) { gl.enable(clip0 + 1); webgl.clipDistanceStateChanged(gl); drawer.draw(plan); appClipKept = gl.isEnabled(clip0 + 1) && !gl.isEnabled(clip0) && !gl.isEnabled(clip0 + 2); gl.disable(clip0 + 1); webgl.clipDistanceStateChanged(gl); }
 
   // A clipped plan with a program that lacks the chunks: a clear error, state still the app's.
   gl.useProgram(bare);

@@ -1,6 +1,6 @@
 // SceneDrawer's pieceClip (octosort/webgl) leaves the app's GL state as it found it: the
 // clip-distance enables CLIP_DISTANCE3..5 it turns on for the draw are off again afterwards,
-// one the app had switched on stays on, the element buffer binding is the app's, also when a
+// one the app had switched on (and told octosort, clipDistanceStateChanged) stays on, the element buffer binding is the app's, also when a
 // clipped cell's draw throws (a program without the octosort chunks). pieceClip without
 // raster 'neutral' is a clear error, and so is a negative pieceClipMarginPx; the band follows
 // pieceClipMarginPx; on a context without WEBGL_clip_cull_distance pieceClip is off and the
@@ -72,7 +72,7 @@ const SCRIPT = `async (m) => {
   const calls = drawer.draw(plan);
   const afterPlain = enables();
   let appKept = [];
-  if (ext) { gl.enable(c0 + 4); drawer.draw(plan); appKept = enables(); gl.disable(c0 + 4); }
+  if (ext) { gl.enable(c0 + 4); webgl.clipDistanceStateChanged(gl); drawer.draw(plan); appKept = enables(); gl.disable(c0 + 4); webgl.clipDistanceStateChanged(gl); }
   let errorMessage = '';
   const inside = drawer.plan(frame(m.inside));
   try { drawer.draw(inside); } catch (e) { errorMessage = String(e.message); }
