@@ -127,8 +127,9 @@ export function restoreClipDistances(gl: WebGL2RenderingContext, first: number, 
  * what it puts back is what it last knew. An enable the app turned on is off again after
  * octosort's next draw, and one the app turned off that octosort believed on stays on.
  *
- * Not needed for three.js's WebGLRenderer (it never enables CLIP_DISTANCE*), nor after a context
- * loss (the cache is dropped then).
+ * Not needed for three.js's WebGLRenderer (it never enables CLIP_DISTANCE* itself; a material
+ * with `extensions.clipCullDistance` leaves the enables to the app, which then calls this), nor
+ * after a context loss (the cache is dropped then).
  */
 export function clipDistanceStateChanged(gl: WebGL2RenderingContext): void {
   states.delete(gl);
