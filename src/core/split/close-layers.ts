@@ -57,6 +57,16 @@ export interface CloseLayerOptions {
    * bisected again), 'split' bisects that unsplit layer too (up to 6 passes). Default: neither.
    */
   readonly orderCheck?: CloseOrderCheck;
+  /**
+   * Refine the close region to the gap: after a round, every piece of a triangle that round
+   * bisected (flagged, or split by the conforming spread of a neighbour's bisection) may be
+   * flagged in later rounds whatever its size (`minEdge` only decides where a region starts),
+   * and partners are split too. Without it the second round sees the first round's halves
+   * below the median and stops, leaving both layers of a close pair coarser than factor x the
+   * gap; with it the rounds go on until the pieces of both layers are below it (or maxRounds).
+   * Default false (CloseLayerSettings.toGap).
+   */
+  readonly toGap?: boolean;
 }
 
 /** See CloseLayerOptions.orderCheck. */
@@ -88,7 +98,7 @@ export interface CloseLayerResult {
  * be flagged query, so a mesh that is fine everywhere costs one tree and a scan.
  */
 export function flagCloseLayers(p: Float32Array, ix: Uint32Array, factor: number, minEdge: number, minFacing: number,
-  onlyAtRisk = false, riskOutside = false, splitPartners = false): { flags: Uint8Array; flagged: number; pairsMeasured: number; safePairs: number } {
+  onlyAtRisk = false, riskOutside = false, splitPartners = false, region?: Uint8Array): { flags: Uint8Array; flagged: number; pairsMeasured: number; safePairs: number } {
   const n = ix.length / 3;
   const L = longestEdgeLengths(p, ix);
   const flags = new Uint8Array(n);
@@ -96,7 +106,7 @@ export function flagCloseLayers(p: Float32Array, ix: Uint32Array, factor: number
   for (let t = 0; t < n; t++) if (L[t] > 0) ids.push(t);
   let flagged = 0, pairsMeasured = 0;
   let anyLarge = false;
-  for (let t = 0; t < n && !anyLarge; t++) anyLarge = L[t] > minEdge * (1 + 1e-5);
+  for (let t = 0; t < n && !anyLarge; t++) anyLarge = L[t] > minEdge * (1 + 1e-5) || (region !== undefined && region[t] !== 0 && L[t] > 0);
   let safePairs = 0;
   if (!anyLarge) return { flags, flagged, pairsMeasured, safePairs };
   const normal = faceNormals(p, ix);
@@ -128,7 +138,9 @@ export function flagCloseLayers(p: Float32Array, ix: Uint32Array, factor: number
   const coarse = minEdge * (1 + 1e-5);
   for (let t = 0; t < n; t++) {
     const flat = normal[t * 3] === 0 && normal[t * 3 + 1] === 0 && normal[t * 3 + 2] === 0;
-    role[t] = flat ? 0 : L[t] > coarse ? 2 : 1;
+    // In a region being refined to the gap (toGap) every piece may be flagged: the minimum
+    // size only decides where a region starts.
+    role[t] = flat ? 0 : L[t] > coarse || (region !== undefined && region[t] !== 0) ? 2 : 1;
   }
   // One query per BVH leaf (up to 8 neighbouring triangles): the union of its coarse
   // triangles' grown boxes; each triangle then tests the candidates against its own box. A
@@ -279,8 +291,11 @@ export function splitCloseLayers(positions: Float32Array, normals: Float32Array,
   for (let t = 0; t < origin.length; t++) origin[t] = t;
   const splitFlag = new Uint8Array(indices.length / 3);
   let rounds = 0, pairsMeasured = 0, safePairs = 0, rejected = 0;
+  // toGap: per current triangle, 1 when it is a piece of a triangle an earlier round bisected.
+  let region: Uint8Array | undefined = options.toGap ? new Uint8Array(indices.length / 3) : undefined;
+  const partners = (options.splitPartners ?? false) || (options.toGap ?? false);
   while (rounds < options.maxRounds) {
-    const f = flagCloseLayers(pos, idx, options.factor, options.minEdge, options.minFacing, options.onlyAtRisk ?? false, options.riskOutside ?? false, options.splitPartners ?? false);
+    const f = flagCloseLayers(pos, idx, options.factor, options.minEdge, options.minFacing, options.onlyAtRisk ?? false, options.riskOutside ?? false, partners, region);
     pairsMeasured += f.pairsMeasured;
     safePairs += f.safePairs;
     if (f.flagged === 0) break;
@@ -292,6 +307,11 @@ export function splitCloseLayers(positions: Float32Array, normals: Float32Array,
     const kids = new Uint32Array(idx.length / 3);
     for (let i = 0; i < b.origin.length; i++) kids[b.origin[i]]++;
     for (let t = 0; t < kids.length; t++) if (kids[t] > 1) splitFlag[origin[t]] = 1;
+    if (region) {
+      const next = new Uint8Array(b.origin.length);
+      for (let i = 0; i < next.length; i++) next[i] = region[b.origin[i]] || kids[b.origin[i]] > 1 ? 1 : 0;
+      region = next;
+    }
     const o2 = new Uint32Array(b.origin.length);
     for (let i = 0; i < o2.length; i++) o2[i] = origin[b.origin[i]];
     pos = b.positions; nrm = b.normals; idx = b.indices; origin = o2; R = b.ref;

@@ -86,6 +86,18 @@ export interface CloseLayerSettings {
    * "What z17n added": neither is better than none of it on every mesh).
    */
   readonly orderCheck?: CloseOrderCheck;
+  /**
+   * Refine the close region to the gap (close-layers.ts, CloseLayerOptions.toGap): later
+   * rounds split the pieces of earlier rounds' bisections again, whatever their size, while a
+   * facing layer at risk is closer than their longest edge / factor, and partners are split
+   * too. Default false.
+   */
+  readonly toGap?: boolean;
+  /**
+   * The close-layer stage's risk test also counts the 18 outside orders (order-risk.ts), whatever
+   * PrepareMeshOptions.riskOutsideOrders says for the other stages. Default: riskOutsideOrders.
+   */
+  readonly riskOutside?: boolean;
 }
 
 /**
@@ -231,7 +243,8 @@ export function prepareMesh(mesh: Mesh, options: PrepareMeshOptions): PreparedMe
     const r = splitCloseLayers(positions, normals, indices, {
       factor: close.factor, maxRounds: close.rounds, minFacing: close.minFacing,
       minEdge: close.minEdgeOfMedian * defaultCloseMinEdge(positions, indices), onlyAtRisk: atRisk,
-      riskOutside: options.riskOutsideOrders ?? false, splitPartners: close.partners ?? false,
+      riskOutside: close.riskOutside ?? options.riskOutsideOrders ?? false, splitPartners: close.partners ?? false,
+      toGap: close.toGap ?? false,
       ...(close.orderCheck ? { orderCheck: close.orderCheck } : {}),
     }, ref);
     closeSafePairs = r.safePairs; closeRejected = r.rejected;

@@ -20,10 +20,11 @@ import { cameraForView, formatViewSpec, insideViews, parseViewSpec, testPathView
 import { loadScene } from '../../../../src/io/scenes';
 import { loadModelFile } from '../../../../src/io/load';
 import { singleModelScene } from '../../../../src/core/scenes/default-scene';
-import { prepareMesh, type PrepareMeshOptions } from '../../../../src/core/split/index';
+import { prepareMesh } from '../../../../src/core/split/index';
 import { OUTSIDE_DIRECTIONS } from '../../../../src/core/orders';
 import type { Scene } from '../../../../src/core/scene';
 import { neutralDrawData, neutralFrame, type NeutralDrawData } from '../../../../test/support/neutral-draw';
+import { configOptions } from './neutral-configs.mts';
 
 const [sceneArg, sizeS, viewSetsS, alphaS, configsS] = process.argv.slice(2);
 const viewSets = viewSetsS.split('|'), alphas = alphaS.split(',').map(Number);
@@ -35,14 +36,7 @@ const viewsOf = (arg: string) => arg.startsWith('test*') ? testPathViews(Number(
   : arg.startsWith('inside*') ? insideViews(scene, Number(arg.slice(7)))
   : arg.split(';').filter(Boolean).map((s) => parseViewSpec(s.trim()));
 
-function options(cfg: string): PrepareMeshOptions | null {
-  if (cfg === 'none') return null;
-  if (cfg === 'all') return { mode: 'all' };
-  if (cfg === 'noclose') return { mode: 'all', closeLayers: null };
-  const [kind, F, M, R, C, P, Q] = cfg.split(':');
-  if (kind !== 'close') throw new Error(`unknown config ${cfg}`);
-  return { mode: 'all', closeLayers: { factor: Number(F), minEdgeOfMedian: Number(M), rounds: Number(R), minFacing: Number(C ?? 0.5), partners: P === '1', ...(Q === '1' ? { orderCheck: 'reject' as const } : Q === '2' ? { orderCheck: 'split' as const } : {}) } };
-}
+const options = configOptions;
 
 const configs = configsS.split(',');
 const t0 = Date.now();
