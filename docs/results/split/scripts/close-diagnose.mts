@@ -1,15 +1,11 @@
 // Why are the pixels of a prepared mesh still wrong? Every pair of pieces drawn out of depth
 // order at a wrong pixel (> 2/255, CPU twin of the raster-neutral frame, test/support/neutral-draw.ts)
-// is put in one class, by the order it was drawn in (its pair of cones, order-risk.ts):
-//   ambiguous  the two pieces' true order differs between cameras of that order (neither
-//              "far first" nor "near first" is right for all of them): no key orders them,
-//              only a split (or another order) resolves the pair;
-//   definite   "far first" is right for every camera of the order, yet the key drew the near
-//              piece first: a reorder of the keys fixes it, no split needed;
-//   touching   the pieces touch (share a corner, intersect, or are coplanar: distance 0);
-//   other      "near first" is right for every camera of the order, yet at this pixel near was
-//              in front: the camera is outside the order's cones (plan choice, margins).
-// Pixels wrong with no misordered pair at all are counted apart (not ordering).
+// is put in one class (test/support/misorder-class.ts): ambiguous (only a split resolves it),
+// definite (a reorder fixes it), touching (crossing or coplanar pieces), other (the camera
+// outside the order's cones). Pixels wrong with no misordered pair at all: "unordered".
+// Per class: wrong pixels (by the first class of any pair there), pair-pixels, distinct pairs,
+// those sharing a corner, the order kind (octant / outside), and for the ambiguous ones how
+// many of the two sources were split and the larger piece's longest edge over the pieces' gap.
 //
 //   npx tsx docs/results/split/scripts/close-diagnose.mts SCENE SIZE VIEWS ALPHA CONFIG
 //   (arguments as neutral-emulate.mts; one config)
@@ -18,12 +14,10 @@ import { loadScene } from '../../../../src/io/scenes';
 import { loadModelFile } from '../../../../src/io/load';
 import { singleModelScene } from '../../../../src/core/scenes/default-scene';
 import { prepareMesh } from '../../../../src/core/split/index';
-import { OUTSIDE_DIRECTIONS } from '../../../../src/core/orders';
-import { OCTANT_PAIR_CONES, OUTSIDE_PAIR_CONES, OUTSIDE_PAIR_KEYS, separableInCone } from '../../../../src/core/split/order-risk';
 import { triangleDistance } from '../../../../src/core/split/triangle-distance';
 import { weldByPosition } from '../../../../src/core/split/bvh';
-import { sharesCorner } from '../../../../src/core/split/triangle-measures';
 import { neutralDrawData, neutralFrame } from '../../../../test/support/neutral-draw';
+import { misorderClass, type MisorderClass } from '../../../../test/support/misorder-class';
 import { configOptions } from './neutral-configs.mts';
 import { readFileSync } from 'node:fs';
 import { basename } from 'node:path';
@@ -40,47 +34,25 @@ const views = viewsArg.startsWith('test*') ? testPathViews(Number(viewsArg.slice
 const opt = configOptions(cfg);
 const data = scene.objects.map((o) => neutralDrawData({ original: o.model.mesh, modelMatrix: o.modelMatrix, prepared: opt ? prepareMesh(o.model.mesh, opt) : null }));
 
-type Class = 'ambiguous' | 'definite' | 'touching' | 'other';
-const same = (a: readonly number[], b: readonly number[], sign: number): boolean => a.every((x, i) => x === sign * b[i]);
-/** The cones of the order drawn (0..7 octant, 8 + k outside) and whether "far before near" in that order is `separable(far, near)` (true) or `separable(near, far)` over the cones as stored. */
-function conesOf(order: number): { cones: readonly Float64Array[]; flip: boolean } {
-  if (order < 8) {
-    const s = [order & 1 ? 1 : -1, order & 2 ? 1 : -1, order & 4 ? 1 : -1];
-    for (const e of OCTANT_PAIR_CONES) {
-      if (same(e.sign, s, 1)) return { cones: e.cones, flip: false };
-      if (same(e.sign, s, -1)) return { cones: e.cones, flip: true };
-    }
-  } else {
-    const s = OUTSIDE_DIRECTIONS[order - 8];
-    for (const [o, key] of OUTSIDE_PAIR_KEYS.entries()) {
-      if (same(key, s, 1)) return { cones: OUTSIDE_PAIR_CONES[o], flip: false };
-      if (same(key, s, -1)) return { cones: OUTSIDE_PAIR_CONES[o], flip: true };
-    }
-  }
-  throw new Error(`order ${order}: no cone`);
-}
+type Class = MisorderClass;
 const welded = data.map((d) => weldByPosition((d.object.prepared?.mesh ?? d.object.original).positions));
 const memo = new Map<string, Class>();
+/** Pairs (by memo id) whose pieces share a corner position (neighbours on the surface, or a cut's pieces). */
+const adjacentPairs = new Set<string>();
 function classify(object: number, near: number, far: number, order: number): Class {
   const id = `${object}:${near}:${far}:${order}`;
   const got = memo.get(id);
   if (got) return got;
   const mesh = data[object].object.prepared?.mesh ?? data[object].object.original;
-  const p = mesh.positions, ix = mesh.indices;
-  let c: Class;
-  if (sharesCorner(welded[object], ix, near, far) || !(triangleDistance(p, ix, near, far) > 0)) c = 'touching';
-  else {
-    const { cones, flip } = conesOf(order);
-    // In order s, separableInCone(far, near, cone_s) says far-before-near is right for all its cameras; in -s the roles swap.
-    const right = (a: number, b: number): boolean => cones.every((M) => flip ? separableInCone(p, ix, b, a, M) : separableInCone(p, ix, a, b, M));
-    c = right(far, near) ? 'definite' : right(near, far) ? 'other' : 'ambiguous';
-  }
+  const { cls: c, adjacent } = misorderClass(mesh.positions, mesh.indices, welded[object], near, far, order);
+  if (adjacent) adjacentPairs.add(id);
   memo.set(id, c);
   return c;
 }
 
 const pairPixels = { ambiguous: 0, definite: 0, touching: 0, other: 0 };
 const pixelsByClass = { ambiguous: 0, definite: 0, touching: 0, other: 0, unordered: 0 };
+const adjacentPixels = { ambiguous: 0, definite: 0, touching: 0, other: 0 };
 const pairsByClass = { ambiguous: new Set<string>(), definite: new Set<string>(), touching: new Set<string>(), other: new Set<string>() };
 const byOrderKind = { octant: { ambiguous: 0, definite: 0, touching: 0, other: 0 }, outside: { ambiguous: 0, definite: 0, touching: 0, other: 0 } };
 let covered = 0, over2 = 0;
@@ -105,6 +77,7 @@ for (const view of views) {
   for (const q of r.pairs) {
     const c = classify(q.object, q.near, q.far, q.order);
     pairPixels[c]++;
+    if (adjacentPairs.has(`${q.object}:${q.near}:${q.far}:${q.order}`)) adjacentPixels[c]++;
     if (c === 'ambiguous') {
       const d = data[q.object], mesh = d.object.prepared?.mesh ?? d.object.original;
       const pieces = (t: number): number => d.pieceStart[d.source[t] + 1] - d.pieceStart[d.source[t]];
@@ -123,6 +96,7 @@ const tris = data.reduce((s, d) => s + d.pieceCount, 0), tin = scene.objects.red
 console.log(`${sceneArg} ${viewsArg} ${size} a${alpha} ${cfg} growth ${(tris / tin).toFixed(4)} | >2 ${(100 * over2 / covered).toFixed(4)}% (${over2} of ${covered} px)`);
 console.log(`  wrong pixels by first class (ambiguous > definite > touching > other): ${JSON.stringify(pixelsByClass)}`);
 console.log(`  pair-pixels: ${JSON.stringify(pairPixels)}; distinct pairs: ${JSON.stringify(Object.fromEntries(Object.entries(pairsByClass).map(([k, v]) => [k, v.size])))}`);
+console.log(`  of them pairs sharing a corner: ${JSON.stringify(adjacentPixels)}`);
 console.log(`  pair-pixels by order kind: ${JSON.stringify(byOrderKind)}`);
 ambiguousRatio.sort((a, b) => a - b);
 const quant = (f: number): string => ambiguousRatio.length ? ambiguousRatio[Math.min(ambiguousRatio.length - 1, Math.floor(f * ambiguousRatio.length))].toFixed(1) : '-';

@@ -1,8 +1,7 @@
 // Triangle growth and split time of prepare=all per close-layer setting (issue 17's retuning of
 // the close-layer split for raster-neutral drawing), every object of each scene.
 //   npx tsx docs/results/split/scripts/close-growth.mts CONFIG[,CONFIG...] SCENE...
-//     CONFIG  all (the defaults) | close:F:M:R[:C[:P]] (factor, minimum x median longest edge,
-//             rounds, facing, P=1: split partners too) | noclose
+//     CONFIG  as neutral-configs.mts (all, noclose, close:F:M:R[:C[:P[:Q[:G[:O]]]]]); not none
 //     SCENE   a scene name as loadScene takes it, or a model file (.obj, ...)
 import { readFileSync } from 'node:fs';
 import { basename } from 'node:path';
@@ -10,13 +9,13 @@ import { loadScene } from '../../../../src/io/scenes';
 import { loadModelFile } from '../../../../src/io/load';
 import { singleModelScene } from '../../../../src/core/scenes/default-scene';
 import { prepareMesh, type PrepareMeshOptions } from '../../../../src/core/split/index';
+import { configOptions } from './neutral-configs.mts';
 
 const [configsS, ...scenes] = process.argv.slice(2);
 function options(cfg: string): PrepareMeshOptions {
-  if (cfg === 'all') return { mode: 'all' };
-  if (cfg === 'noclose') return { mode: 'all', closeLayers: null };
-  const [, F, M, R, C, P] = cfg.split(':');
-  return { mode: 'all', closeLayers: { factor: Number(F), minEdgeOfMedian: Number(M), rounds: Number(R), minFacing: Number(C ?? 0.5), partners: P === '1' } };
+  const o = configOptions(cfg);
+  if (!o) throw new Error('close-growth: config none has no growth to measure');
+  return o;
 }
 for (const name of scenes) {
   const scene = /\.(obj|stl|ply|glb|gltf)$/.test(name)
