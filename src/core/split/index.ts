@@ -90,7 +90,12 @@ export interface CloseLayerSettings {
    * Refine the close region to the gap (close-layers.ts, CloseLayerOptions.toGap): later
    * rounds split the pieces of earlier rounds' bisections again, whatever their size, while a
    * facing layer at risk is closer than their longest edge / factor, and partners are split
-   * too. Default false.
+   * too, so both layers of a close pair end below factor x the gap. Default false: with
+   * `rounds: 2` it meets 0.01% in 51 of issue 17's 68 configurations against the default's 46
+   * (folded sheets, crossing planes, the cow) and keeps meshes that need no split under 1.01x,
+   * but grows the teapot to 2.3x and Suzanne to 2.0x and leaves the definite misorders of
+   * stacked or CAD layers as they are (docs/notes/issue-17.md, "What a8g added"). Worth it for
+   * meshes made of close layers (shells, folded sheets, stacked panels).
    */
   readonly toGap?: boolean;
   /**
