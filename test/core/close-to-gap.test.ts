@@ -6,7 +6,9 @@ import { mat4 } from 'gl-matrix';
 import { computeBounds, computeVertexNormals, type Mesh } from '../../src/core/mesh';
 import { cameraForView } from '../../src/core/view';
 import { weldByPosition } from '../../src/core/split/bvh';
-import { flagCloseLayers } from '../../src/core/split/close-layers';
+import { defaultCloseMinEdge, flagCloseLayers, splitCloseLayers } from '../../src/core/split/close-layers';
+import { stressModel } from '../../src/core/scenes/stress';
+import { edgeUseHistogram, describeHistogram } from '../support/edge-use';
 import { DEFAULT_CLOSE_LAYERS, prepareMesh } from '../../src/core/split/index';
 import { loadBuiltinModel } from '../../src/io/scenes';
 import type { Mat4, Vec3 } from '../../src/core/vec';
@@ -127,6 +129,23 @@ describe('CloseLayerSettings.toGap: both layers of a close pair refined to the g
     expect(one).toBeGreaterThan(0);
     expect(none).toBeGreaterThan(one);
     expect(gap * 10).toBeLessThan(one);
+  }, 60_000);
+
+  it('keeps a closed mesh closed (thin shell, two rounds: every edge used exactly twice, by position)', () => {
+    const m = stressModel('thin-shell', 1).mesh;
+    const r = splitCloseLayers(m.positions, m.normals, m.indices, {
+      factor: DEFAULT_CLOSE_LAYERS.factor, minEdge: defaultCloseMinEdge(m.positions, m.indices), maxRounds: 2,
+      minFacing: DEFAULT_CLOSE_LAYERS.minFacing, onlyAtRisk: true, toGap: true,
+    });
+    // The second round reached below the median (the region), so more than one round's worth was split.
+    const once = splitCloseLayers(m.positions, m.normals, m.indices, {
+      factor: DEFAULT_CLOSE_LAYERS.factor, minEdge: defaultCloseMinEdge(m.positions, m.indices), maxRounds: 2,
+      minFacing: DEFAULT_CLOSE_LAYERS.minFacing, onlyAtRisk: true,
+    });
+    expect(r.rounds).toBe(2);
+    expect(r.indices.length).toBeGreaterThan(once.indices.length);
+    const h = edgeUseHistogram({ ...m, positions: r.positions, normals: r.normals, indices: r.indices });
+    expect([...h.keys()], describeHistogram(h)).toEqual([2]);
   }, 60_000);
 
   it('leaves meshes that need no split (nearly) whole: growth below 1.01x on the sphere and the bunny', async () => {
