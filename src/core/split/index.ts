@@ -86,6 +86,23 @@ export interface CloseLayerSettings {
    * "What z17n added": neither is better than none of it on every mesh).
    */
   readonly orderCheck?: CloseOrderCheck;
+  /**
+   * Refine the close region to the gap (close-layers.ts, CloseLayerOptions.toGap): later
+   * rounds split the pieces of earlier rounds' bisections again, whatever their size, while a
+   * facing layer at risk is closer than their longest edge / factor, and partners are split
+   * too, so both layers of a close pair end below factor x the gap. Default false: with
+   * `rounds: 2` it meets 0.01% in 51 of issue 17's 68 configurations against the default's 46
+   * (folded sheets, crossing planes, the cow) and keeps meshes that need no split under 1.01x,
+   * but grows the teapot to 2.3x and Suzanne to 2.0x and leaves the definite misorders of
+   * stacked or CAD layers as they are (docs/notes/issue-17.md, "What a8g added"). Worth it for
+   * meshes made of close layers (shells, folded sheets, stacked panels).
+   */
+  readonly toGap?: boolean;
+  /**
+   * The close-layer stage's risk test also counts the 18 outside orders (order-risk.ts), whatever
+   * PrepareMeshOptions.riskOutsideOrders says for the other stages. Default: riskOutsideOrders.
+   */
+  readonly riskOutside?: boolean;
 }
 
 /**
@@ -231,7 +248,8 @@ export function prepareMesh(mesh: Mesh, options: PrepareMeshOptions): PreparedMe
     const r = splitCloseLayers(positions, normals, indices, {
       factor: close.factor, maxRounds: close.rounds, minFacing: close.minFacing,
       minEdge: close.minEdgeOfMedian * defaultCloseMinEdge(positions, indices), onlyAtRisk: atRisk,
-      riskOutside: options.riskOutsideOrders ?? false, splitPartners: close.partners ?? false,
+      riskOutside: close.riskOutside ?? options.riskOutsideOrders ?? false, splitPartners: close.partners ?? false,
+      toGap: close.toGap ?? false,
       ...(close.orderCheck ? { orderCheck: close.orderCheck } : {}),
     }, ref);
     closeSafePairs = r.safePairs; closeRejected = r.rejected;
