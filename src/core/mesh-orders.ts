@@ -1,4 +1,5 @@
 import { buildRepairedOutsideRanks, repairOctantKeys, type OrderRepairReport } from './order-repair';
+import { RadixSorter } from './sort/radix';
 import { weldByPosition } from './split/bvh';
 import { computeBounds, indexBytesFor, indexTypeFor, type Bounds } from './mesh';
 import {
@@ -82,6 +83,19 @@ export interface BuildMeshOrdersOptions {
    */
   readonly orders?: 'key' | 'repaired';
   /**
+   * With orders 'key': the keys to sort by instead of s·centroid, as buildOrderRanks'
+   * `octantKeys` (4T floats; octant o < 4 sorts by octantKeys[o*T + t] descending, 7 - o by the
+   * negation). What a split's chosen piece keys give (core/split/piece-keys.ts). Not with
+   * orders 'repaired' (a RangeError), which makes its own keys.
+   */
+  readonly octantKeys?: Float32Array;
+  /**
+   * With orders 'key': the outside orders' keys, 18T floats (outside order k,
+   * OUTSIDE_DIRECTIONS[k], sorts by outsideKeys[k*T + t] descending, ties in id order). Not
+   * with orders 'repaired'.
+   */
+  readonly outsideKeys?: Float32Array;
+  /**
    * Bytes the build may allocate at its peak (`meshOrdersBuildBytes`); over it the build is
    * refused with a MeshOrdersBudgetError before anything is allocated. Default: no limit.
    */
@@ -157,12 +171,17 @@ export function buildMeshOrders(mesh: OrderInput, options: BuildMeshOrdersOption
   const geometry = { positions: mesh.positions, indices: mesh.indices, normals: new Float32Array(0), bounds };
   const keyMode = options.orders ?? 'key';
   if (keyMode !== 'key' && keyMode !== 'repaired') throw new RangeError(`octosort: orders '${String(keyMode)}' is not 'key' or 'repaired'`);
+  if (keyMode === 'repaired' && (options.octantKeys || options.outsideKeys)) throw new RangeError("octosort: octantKeys / outsideKeys are keys of orders 'key', not of orders 'repaired'");
+  if (options.outsideKeys && options.outsideKeys.length !== OUTSIDE_ORDER_COUNT * triangleCount) {
+    throw new RangeError(`octosort: ${options.outsideKeys.length} outside keys for ${triangleCount} triangles, need ${OUTSIDE_ORDER_COUNT * triangleCount}`);
+  }
   const weld = keyMode === 'repaired' ? weldByPosition(mesh.positions) : undefined;
   const repaired = weld ? repairOctantKeys(mesh.positions, mesh.indices, { weld }) : undefined;
-  const ranks = buildOrderRanks(geometry, repaired ? { octantKeys: repaired.keys } : {});
+  const octantKeys = repaired?.keys ?? options.octantKeys;
+  const ranks = buildOrderRanks(geometry, octantKeys ? { octantKeys } : {});
   // The outside orders: repaired the same way when the octant orders are (one option, all 26).
   const outsideRepaired = weld && wantOutside ? buildRepairedOutsideRanks(geometry, { weld }) : undefined;
-  const outsideOrder = (): Uint32Array => outsideRepaired?.triangleOrder ?? buildOutsideTriangleOrders(geometry);
+  const outsideOrder = (): Uint32Array => outsideRepaired?.triangleOrder ?? (options.outsideKeys ? outsideOrdersFromKeys(options.outsideKeys, triangleCount) : buildOutsideTriangleOrders(geometry));
   const base = repaired
     ? { vertexCount, triangleCount, bounds, repair: repaired.report, ...(outsideRepaired ? { outsideRepair: outsideRepaired.repair } : {}) }
     : { vertexCount, triangleCount, bounds };
@@ -174,6 +193,14 @@ export function buildMeshOrders(mesh: OrderInput, options: BuildMeshOrdersOption
   return wantOutside
     ? { ...base, orders: ranks, triangles, outside: { triangleCount, triangleOrder: outsideOrder() } }
     : { ...base, orders: ranks, triangles };
+}
+
+/** The 18 outside orders (rank tables, buildOutsideTriangleOrders' layout) from 18T keys, the same stable descending sort. */
+function outsideOrdersFromKeys(keys: Float32Array, T: number): Uint32Array {
+  const sorter = new RadixSorter(T);
+  const all = new Uint32Array(OUTSIDE_ORDER_COUNT * T);
+  for (let k = 0; k < OUTSIDE_ORDER_COUNT; k++) all.set(sorter.sort(keys.subarray(k * T, (k + 1) * T), 'descending', new Uint32Array(T)), k * T);
+  return all;
 }
 
 /**

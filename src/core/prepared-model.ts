@@ -1,4 +1,5 @@
 import type { Mesh, Model } from './mesh';
+import type { PieceOrderKeys } from './split/piece-keys';
 import { DEFAULT_LONG_EDGE_FACTOR, prepareMesh, type PrepareMeshOptions, type SplitMode, type SplitReport } from './split/index';
 
 export type { SplitMode } from './split/index';
@@ -16,7 +17,7 @@ export interface PreparedModel extends Model {
    * (PreparedMesh.reference), or, for a baked file, `planes`: the fragment tests made from them
    * (pieceClipPlanes' layout). Absent when nothing was split.
    */
-  readonly pieces?: { readonly original: Mesh; readonly source: Uint32Array; readonly reference?: Float64Array; readonly planes?: Float32Array };
+  readonly pieces?: { readonly original: Mesh; readonly source: Uint32Array; readonly reference?: Float64Array; readonly planes?: Float32Array; readonly keys?: PieceOrderKeys };
 }
 
 /** The split's settings beside its mode, as front ends pass them (PrepareMeshOptions). */
@@ -36,9 +37,9 @@ export function parseSplitMode(text: string): SplitMode {
  */
 export function prepareForOrdering(model: Model, mode: SplitMode, tuning: PrepareTuning = {}): PreparedModel {
   if (mode === 'none') return model;
-  const { mesh, report, source, reference } = prepareMesh(model.mesh, { ...tuning, mode });
+  const { mesh, report, source, reference, keys } = prepareMesh(model.mesh, { ...tuning, mode });
   if (mesh === model.mesh) return { ...model, split: report };
   // Orders that came with the model (a baked file, a worker) belong to the old mesh.
   const { fixedOrders: _f, outsideOrders: _o, orderRanks: _r, outsideRanks: _s, ...rest } = model;
-  return { ...rest, mesh, split: report, pieces: { original: model.mesh, source, reference } };
+  return { ...rest, mesh, split: report, pieces: { original: model.mesh, source, reference, ...(keys ? { keys } : {}) } };
 }

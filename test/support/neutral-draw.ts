@@ -14,10 +14,11 @@
 //     that keeps it). A one-pass plan is the same order (every visible fragment is in it).
 // Objects are drawn back to front (backToFront), as every method does. With `prepared` null the
 // mesh is drawn unsplit (each triangle its own piece): octosort without preprocessing.
-// The orders are the product's: buildMeshOrders over pieceOrderInput(split) (pieceMeshOrders).
+// The orders are the product's: pieceMeshOrders (buildMeshOrders over pieceOrderInput(split),
+// with the split's chosen piece keys when prepareMesh made them, pieceKeys 'chosen').
 import { mat4 } from 'gl-matrix';
 import type { Mesh } from '../../src/core/mesh';
-import { buildMeshOrders } from '../../src/core/mesh-orders';
+import { pieceMeshOrders } from '../../src/core/split/piece-stream';
 import { OUTSIDE_MIN_RAY_COSINE, outsideDirection, outsideRayCosine, type OutsideRanks } from '../../src/core/orders';
 import { renderReference, mul4, transformPositions } from '../../src/core/reference/render';
 import { Rasterizer, type FragmentSink } from '../../src/core/reference/rasterize';
@@ -26,7 +27,7 @@ import { positionColours } from '../../src/core/reference/shading';
 import { toUnorm8 } from '../../src/core/reference/fragments';
 import { backToFront } from '../../src/core/scene';
 import type { PreparedMesh } from '../../src/core/split/index';
-import { pieceKeeps, pieceOrderInput, rasterNeutralGeometry } from '../../src/core/split/piece-clip';
+import { pieceKeeps, rasterNeutralGeometry } from '../../src/core/split/piece-clip';
 import type { Mat4, Vec3 } from '../../src/core/vec';
 
 export interface NeutralObject {
@@ -68,8 +69,7 @@ export function neutralDrawData(object: NeutralObject): NeutralDrawData {
   const at = pieceStart.slice(0, T), piecesOf = new Uint32Array(P);
   for (let t = 0; t < P; t++) piecesOf[at[source[t]]++] = t;
   const planes = prepared ? rasterNeutralGeometry(original, prepared.mesh, prepared.source, prepared.reference).planes : null;
-  const input = pieceOrderInput(split);
-  const orders = buildMeshOrders(input, { outside: 'all', orders: object.orders ?? 'key' });
+  const orders = pieceMeshOrders(split, true, 'ranks', object.orders ?? 'key', prepared?.keys ? { pieces: { keys: prepared.keys } } : {}).orders;
   const octantRank = new Uint32Array(8 * P);
   orders.orders.triangleOrder.forEach((ord, o) => { for (let r = 0; r < P; r++) octantRank[o * P + ord[r]] = r; });
   const outside = orders.outside as OutsideRanks;

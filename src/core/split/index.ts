@@ -16,6 +16,8 @@ import { CHAIN, findIntersections, isDegenerate, LOC_EDGE, LOC_INSIDE, SLOT_HI, 
 import { ConstrainedTriangulation, edgePoint } from './retriangulate';
 import { chooseCutSides } from './cut-sides';
 import { defaultCloseMinEdge, splitCloseLayers, type CloseOrderCheck } from './close-layers';
+import { pieceClipPlanes } from './piece-clip';
+import { choosePieceKeys, type PieceKeyOptions, type PieceKeyReport, type PieceOrderKeys } from './piece-keys';
 
 const SEGMENT_CHAIN: readonly (readonly number[])[] = [[SLOT_LO, SLOT_HI], [SLOT_LO, SLOT_HI]];
 
@@ -63,6 +65,16 @@ export interface PrepareMeshOptions {
    * in its region (order-risk.ts). Default false: the octant orders only.
    */
   readonly riskOutsideOrders?: boolean;
+  /**
+   * The keys a raster-neutral draw sorts the pieces by (split/piece-keys.ts). 'own': every
+   * piece by its own centroid. 'chosen': per (split source, fixed order) either the pieces'
+   * own keys or their source's (which draws that source exactly as the unsplit mesh does), by a
+   * seeded Monte Carlo estimate of the screen area each orders right (`PreparedMesh.keys`;
+   * adds no triangle). Default 'own'.
+   */
+  readonly pieceKeys?: 'own' | 'chosen';
+  /** The sampler's settings with pieceKeys 'chosen' (PieceKeyOptions: samples, seed, passes, ties). */
+  readonly pieceKeyOptions?: PieceKeyOptions;
 }
 
 export interface CloseLayerSettings {
@@ -150,6 +162,8 @@ export interface SplitReport {
   readonly closeSafePairs: number;
   /** Close-layer flags cleared (CloseLayerSettings.orderCheck 'reject') or added ('split') by the order check. */
   readonly closeRejected: number;
+  /** With pieceKeys 'chosen': what the choice did (split/piece-keys.ts) and its time in ms. */
+  readonly pieceKeys?: PieceKeyReport & { readonly ms: number };
 }
 
 /**
@@ -184,6 +198,11 @@ export interface PreparedMesh {
    * source share their corners exactly. What piece-clip.ts builds the fragment tests from.
    */
   readonly reference: Float64Array;
+  /**
+   * With pieceKeys 'chosen' and a split that changed the mesh: the keys the orders sort the
+   * pieces by (buildMeshOrders' octantKeys and outsideKeys; split/piece-keys.ts).
+   */
+  readonly keys?: PieceOrderKeys;
 }
 
 export function prepareMesh(mesh: Mesh, options: PrepareMeshOptions): PreparedMesh {
@@ -248,11 +267,22 @@ export function prepareMesh(mesh: Mesh, options: PrepareMeshOptions): PreparedMe
   const out: Mesh = changed ? { positions, normals, indices, bounds: computeBounds(positions) } : mesh;
   const area = cut.droppedArea > 0 ? totalArea(mesh.positions, mesh.indices) : 0;
   if (!source) source = identity(trianglesIn);
+  const keyMode = options.pieceKeys ?? 'own';
+  if (keyMode !== 'own' && keyMode !== 'chosen') throw new RangeError(`prepare: pieceKeys '${String(keyMode)}' is not 'own' or 'chosen'`);
+  let keys: PieceOrderKeys | undefined, keyReport: (PieceKeyReport & { ms: number }) | undefined;
+  if (keyMode === 'chosen' && changed) {
+    const k0 = clock.now();
+    const chosen = choosePieceKeys({ original: mesh, split: out, source, planes: pieceClipPlanes(mesh, out, source, ref) }, options.pieceKeyOptions);
+    keys = { octant: chosen.octant, outside: chosen.outside };
+    keyReport = { ...chosen.report, ms: clock.now() - k0 };
+  }
   return {
     mesh: out,
     source,
     reference: ref,
+    ...(keys ? { keys } : {}),
     report: {
+      ...(keyReport ? { pieceKeys: keyReport } : {}),
       trianglesIn, trianglesOut: out.indices.length / 3, longSplit,
       intersectingPairs: cut.intersectingPairs, coplanarPairs: cut.coplanarPairs, degenerateSkipped: cut.degenerate,
       ms: t3 - t0, longRounds, longRemaining, medianEdge, longLimit,

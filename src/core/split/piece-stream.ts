@@ -2,6 +2,7 @@ import type { Mesh } from '../mesh';
 import { buildMeshOrders, type MeshOrders } from '../mesh-orders';
 import { expandFixedOrders, outsideOrdersFromTriangleOrders, type OrderRanks, type OutsideOrders, type OutsideRanks } from '../orders';
 import type { PreparedModel } from '../prepared-model';
+import type { PieceOrderKeys } from './piece-keys';
 import { PIECE_CLIP_FLOATS, pieceOrderInput, type RasterNeutralGeometry } from './piece-clip';
 
 // The piece vertex stream of a raster-neutral draw and the orders over it, shared by the
@@ -58,6 +59,8 @@ export function piecesOf(model: PreparedModel): PreparedModel['pieces'] | null {
  * data) are the soup's too: they are used instead of a build when they are what `keys` asks
  * for (key orders for 'key'; orders marked repaired for either, as orderRanksWithKeys does) and
  * hold every order wanted. So a baked split is drawn in its stored orders, repaired ones included.
+ * Otherwise, with `keys` 'key', the pieces' chosen keys (`given.pieces.keys`, prepareMesh's
+ * pieceKeys 'chosen', split/piece-keys.ts) when the split made them, else s·centroid.
  */
 export function pieceMeshOrders(
   split: Mesh, outside: boolean, indexData: 'ranks' | 'expanded' = 'ranks', keys: 'key' | 'repaired' = 'key', given: GivenOrders = {},
@@ -66,7 +69,11 @@ export function pieceMeshOrders(
   const soup: Mesh = { positions: input.positions, normals: new Float32Array(0), indices: input.indices, bounds: input.bounds };
   const stored = storedPieceOrders(split, soup, outside, indexData, keys, given);
   if (stored) return { orders: stored, soup };
-  const orders = buildMeshOrders(soup, { outside: outside ? 'all' : 'off', indexData, orders: keys });
+  const chosen = keys === 'key' ? given.pieces?.keys : undefined;
+  if (chosen && (chosen.octant.length !== 4 * (soup.indices.length / 3) || chosen.outside.length !== 18 * (soup.indices.length / 3))) {
+    throw new RangeError(`raster-neutral orders: chosen piece keys for ${chosen.octant.length / 4} pieces, the split has ${soup.indices.length / 3}`);
+  }
+  const orders = buildMeshOrders(soup, { outside: outside ? 'all' : 'off', indexData, orders: keys, ...(chosen ? { octantKeys: chosen.octant, outsideKeys: chosen.outside } : {}) });
   return { orders, soup };
 }
 
@@ -76,6 +83,8 @@ export interface GivenOrders {
   readonly orderRanks?: OrderRanks;
   readonly outsideOrders?: OutsideOrders;
   readonly outsideRanks?: OutsideRanks;
+  /** The split's pieces, for their chosen keys (PreparedModel.pieces.keys). */
+  readonly pieces?: { readonly keys?: PieceOrderKeys };
 }
 
 /** MeshOrders over the soup from `given`, or null when they do not serve (see pieceMeshOrders). */

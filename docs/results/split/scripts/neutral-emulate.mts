@@ -11,6 +11,8 @@
 //     CONFIG  none | all (prepare=all, defaults) | close:F:M:R[:C[:P]] (prepare=all with the close-layer
 //             split at factor F, minimum M x the median longest edge, R rounds, facing C, P=1: partners split too, Q=1: orderCheck 'reject', Q=2: 'split')
 //             | noclose (prepare=all without the close-layer split)
+//             | keys[:S[:TIES[:MARGIN]]] (prepare=all, pieceKeys 'chosen': S lines per split source, ties 'own' or 'inherit', the own keys' margin)
+//             | inherit (prepare=all, every piece its source's key: must give none's image)
 //   env ORDERS=repaired: every config's orders repaired (octosort:orders=repaired). PERVIEW=1: per view figures. DIAG=1: pixels wrong (> 2/255) with a config but right with
 //   the first one; the piece pairs drawn out of depth order there, most frequent first, with their
 //   sources and keys (what the split changed).
@@ -39,6 +41,11 @@ function options(cfg: string): PrepareMeshOptions | null {
   if (cfg === 'none') return null;
   if (cfg === 'all') return { mode: 'all' };
   if (cfg === 'noclose') return { mode: 'all', closeLayers: null };
+  if (cfg === 'inherit') return { mode: 'all', pieceKeys: 'chosen', pieceKeyOptions: { decide: 'inherit' } };
+  if (cfg.startsWith('keys')) {
+    const [, S, ties, margin] = cfg.split(':');
+    return { mode: 'all', pieceKeys: 'chosen', pieceKeyOptions: { ...(S ? { samples: Number(S) } : {}), ...(ties ? { ties: ties as 'own' | 'inherit' } : {}), ...(margin ? { margin: Number(margin) } : {}) } };
+  }
   const [kind, F, M, R, C, P, Q] = cfg.split(':');
   if (kind !== 'close') throw new Error(`unknown config ${cfg}`);
   return { mode: 'all', closeLayers: { factor: Number(F), minEdgeOfMedian: Number(M), rounds: Number(R), minFacing: Number(C ?? 0.5), partners: P === '1', ...(Q === '1' ? { orderCheck: 'reject' as const } : Q === '2' ? { orderCheck: 'split' as const } : {}) } };
@@ -81,6 +88,8 @@ for (const view of viewsOf(viewsArg)) {
 }
 for (const [ci, c] of configs.entries()) {
   const t = totals[ci];
+  const pk = data[ci].map((d) => d.object.prepared?.report.pieceKeys).filter((r) => r);
+  if (pk.length && viewsArg === viewSets[0] && alpha === alphas[0]) console.log(`${c}: piece keys ${pk.map((r) => `${r!.inherited}/${22 * r!.splitSources} inherited, ${r!.lines} lines, ${r!.constraints} constraints, ${r!.ms.toFixed(0)} ms`).join('; ')}`);
   console.log(`${sceneArg} ${viewsArg} ${size} a${alpha} ${c.padEnd(14)} growth ${(tris(data[ci]) / tin).toFixed(4)} tris ${tris(data[ci])} | ` +
     `>2 ${(100 * t.over2 / t.covered).toFixed(4)}% >8 ${(100 * t.over8 / t.covered).toFixed(4)}% max ${t.max} (${t.covered} px)` +
     (t.notKeptOnce ? ` NOT KEPT ONCE ${t.notKeptOnce}` : ''));
