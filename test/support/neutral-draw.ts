@@ -116,6 +116,8 @@ export interface NeutralFrameReport {
   readonly notKeptOnceAt: { object: number; source: number; u: number; v: number; keptBy: number[]; pixel: number }[];
   /** With collectPairs: per wrong pixel (> 2/255), the pairs of fragments drawn out of depth order. */
   readonly pairs: MisorderedPieces[];
+  /** With keepImage: the composited frame, 3 bytes (unorm8 RGB) per pixel, 0 where nothing was drawn. */
+  readonly image?: Uint8Array;
 }
 
 /** Fragments closer than this in window z are ties, not an order to check. */
@@ -126,7 +128,7 @@ const DEPTH_TIE = 1e-7;
  * the unsplit meshes (float64 depths, 4 sub-pixel bits, position shading, black background).
  */
 export function neutralFrame(objects: readonly NeutralDrawData[], cam: NeutralCamera, size: number, alpha: number,
-  options: { collectPairs?: boolean; truth?: Uint8Array } = {}): NeutralFrameReport {
+  options: { collectPairs?: boolean; truth?: Uint8Array; keepImage?: boolean } = {}): NeutralFrameReport {
   const truthImage = options.truth ?? renderReference({
     objects: objects.map((d) => ({ model: { mesh: d.object.original }, modelMatrix: d.object.modelMatrix })),
     view: cam.view, projection: cam.projection, width: size, height: size, alpha, background: [0, 0, 0], subpixelBits: 4,
@@ -207,6 +209,7 @@ export function neutralFrame(objects: readonly NeutralDrawData[], cam: NeutralCa
   const inv = mat4.invert(mat4.create(), vp as unknown as mat4);
   if (!inv) throw new Error('neutral frame: the view-projection matrix is singular');
   const error = new Uint8Array(px);
+  const image = options.keepImage ? new Uint8Array(px * 3) : undefined;
   const pairs: MisorderedPieces[] = [];
   let covered = 0, over2 = 0, over8 = 0, maxError = 0;
   const orderOf = new Int32Array(objects.length);
@@ -243,6 +246,7 @@ export function neutralFrame(objects: readonly NeutralDrawData[], cam: NeutralCa
     }
     const err = Math.max(Math.abs(toUnorm8(r) - truthImage[to]), Math.abs(toUnorm8(g) - truthImage[to + 1]), Math.abs(toUnorm8(b) - truthImage[to + 2]));
     error[p] = err;
+    if (image) { image[p * 3] = toUnorm8(r); image[p * 3 + 1] = toUnorm8(g); image[p * 3 + 2] = toUnorm8(b); }
     if (err > maxError) maxError = err;
     if (err > 2) over2++;
     if (err > 8) over8++;
@@ -258,5 +262,5 @@ export function neutralFrame(objects: readonly NeutralDrawData[], cam: NeutralCa
       }
     }
   }
-  return { covered, over2, over8, maxError, error, notKeptOnce, notKeptOnceAt, pairs };
+  return { covered, over2, over8, maxError, error, notKeptOnce, notKeptOnceAt, pairs, ...(image ? { image } : {}) };
 }

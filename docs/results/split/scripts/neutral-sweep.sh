@@ -5,5 +5,5 @@
 #   OUT=file SIZE=512 CONFIGS=none,all,close:4:0.5:2 neutral-sweep.sh SCENE...
 cd "${ROOT:-$(dirname "$0")/../../../..}"
 for scene in "$@"; do
-  npx tsx docs/results/split/scripts/neutral-emulate.mts "$scene" "${SIZE:-512}" 'test*8|inside*8' 1,0.5 "${CONFIGS:-none,all}" 2>&1 | grep -E 'growth|Error|prepare' >> "$OUT"
+  npx tsx docs/results/split/scripts/neutral-emulate.mts "$scene" "${SIZE:-512}" 'test*8|inside*8' 1,0.5 "${CONFIGS:-none,all}" 2>&1 | grep -E "growth|Error|prepare|piece keys" >> "$OUT"
 done
