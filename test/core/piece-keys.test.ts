@@ -12,6 +12,7 @@ import { prepareMesh, type PrepareMeshOptions } from '../../src/core/split/index
 import { pieceClipPlanes } from '../../src/core/split/piece-clip';
 import { choosePieceKeys } from '../../src/core/split/piece-keys';
 import { cameraForView, type ViewSpec } from '../../src/core/view';
+import type { Mat4 } from '../../src/core/vec';
 import { loadScene } from '../../src/io/scenes';
 import { neutralDrawData, neutralFrame } from '../support/neutral-draw';
 
@@ -97,7 +98,7 @@ describe('chosen piece keys', () => {
       const prepared = prepareMesh(mesh, { mode: 'all', pieceKeys: 'chosen', pieceKeyOptions: { decide: 'inherit' } });
       if (prepared.mesh === mesh) return;
       split++;
-      const model = [[1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]] as const;
+      const model: Mat4[] = [Float32Array.from([1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1])];
       const none = neutralDrawData({ original: mesh, modelMatrix: model[0], prepared: null });
       const inherit = neutralDrawData({ original: mesh, modelMatrix: model[0], prepared });
       expect(inherit.pieceCount).toBeGreaterThan(none.pieceCount);
