@@ -1,6 +1,7 @@
 import { buildMeshOrders, type BuildMeshOrdersOptions, type MeshOrders } from './mesh-orders';
 import { computeBounds, computeVertexNormals, type Mesh } from './mesh';
 import { prepareMesh, type SplitMode, type SplitReport } from './split/index';
+import type { PieceOrderKeys } from './split/piece-keys';
 
 /** A mesh as an app has it: 3 floats per vertex, 3 indices per triangle; normals optional. */
 export interface MeshInput {
@@ -18,6 +19,13 @@ export interface PrepareOrdersOptions extends BuildMeshOrdersOptions {
    * triangles, so the app must draw the returned mesh.
    */
   readonly prepare?: SplitMode;
+  /**
+   * With a split: the keys the orders sort the pieces by (PrepareMeshOptions.pieceKeys): 'own'
+   * (default) or 'chosen' (per source and order its own pieces' keys or the source's, by sampled
+   * visibility, split/piece-keys.ts). The orders returned are built with them, and
+   * `pieces.keys` holds them.
+   */
+  readonly pieceKeys?: 'own' | 'chosen';
   /** Progress, 0..1 per stage ('prepare' then 'orders'). */
   readonly onProgress?: (stage: 'prepare' | 'orders', fraction: number) => void;
 }
@@ -51,6 +59,8 @@ export interface PreparedPieces {
   readonly original: { readonly positions: Float32Array; readonly normals: Float32Array; readonly indices: Uint32Array };
   readonly reference?: Float64Array;
   readonly planes?: Float32Array;
+  /** With pieceKeys 'chosen': the pieces' keys the orders were built with (PreparedMesh.keys). */
+  readonly keys?: PieceOrderKeys;
 }
 
 /**
@@ -76,17 +86,21 @@ export function prepareOrders(input: MeshInput, options: PrepareOrdersOptions = 
   if (mode !== 'none') {
     progress('prepare', 0);
     const mesh: Mesh = { positions, indices, normals: normals ?? computeVertexNormals(positions, indices), bounds: computeBounds(positions) };
-    const prepared = prepareMesh(mesh, { mode });
+    const prepared = prepareMesh(mesh, { mode, ...(options.pieceKeys ? { pieceKeys: options.pieceKeys } : {}) });
     positions = prepared.mesh.positions;
     indices = prepared.mesh.indices;
     normals = prepared.mesh.normals;
     split = prepared.report;
     sourceTriangles = prepared.mesh === mesh ? null : prepared.source;
-    if (prepared.mesh !== mesh) pieces = { original: { positions: mesh.positions, normals: mesh.normals, indices: mesh.indices }, reference: prepared.reference };
+    if (prepared.mesh !== mesh) pieces = { original: { positions: mesh.positions, normals: mesh.normals, indices: mesh.indices }, reference: prepared.reference, ...(prepared.keys ? { keys: prepared.keys } : {}) };
     progress('prepare', 1);
   }
   progress('orders', 0);
-  const orders = buildMeshOrders({ positions, indices }, options);
+  // Chosen piece keys: the split mesh's triangle t is piece t, so its orders are the pieces'
+  // (pieceMeshOrders draws them as they are), built with the keys (orders 'key' only).
+  const keys = pieces?.keys && (options.orders ?? 'key') === 'key' ? { octantKeys: pieces.keys.octant, outsideKeys: pieces.keys.outside } : {};
+  const { pieceKeys: _k, prepare: _p, onProgress: _o, ...build } = options;
+  const orders = buildMeshOrders({ positions, indices }, { ...build, ...keys });
   progress('orders', 1);
   return { positions, normals, indices, sourceTriangles, pieces, orders, split };
 }

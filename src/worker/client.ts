@@ -22,6 +22,8 @@ export interface WorkerBuildOptions {
   readonly indexData?: 'ranks' | 'expanded';
   /** Refuse a build whose peak would exceed this many bytes (see BuildMeshOrdersOptions.memoryBudget); the promise rejects with the message. */
   readonly memoryBudget?: number;
+  /** With a split: the pieces' keys, 'own' (default) or 'chosen' (see PrepareOrdersOptions.pieceKeys). */
+  readonly pieceKeys?: 'own' | 'chosen';
   readonly onProgress?: (stage: 'prepare' | 'orders', fraction: number) => void;
   /**
    * Transfer the input arrays to the worker instead of copying them (they are detached here
@@ -86,6 +88,7 @@ export class OctosortWorker {
       outside: options.outside ?? 'auto',
       indexData: options.indexData ?? 'ranks',
       ...(options.memoryBudget !== undefined ? { memoryBudget: options.memoryBudget } : {}),
+      ...(options.pieceKeys !== undefined ? { pieceKeys: options.pieceKeys } : {}),
     };
     const transfer = new Set<ArrayBufferLike>([positions.buffer, indices.buffer]);
     if (normals) transfer.add(normals.buffer);

@@ -19,6 +19,8 @@ export interface BuildRequest {
   /** Absent from requests of 0.2.0 clients: the server's default ('ranks') applies. */
   readonly indexData?: 'ranks' | 'expanded';
   readonly memoryBudget?: number;
+  /** Absent: 'own' (PrepareOrdersOptions.pieceKeys). */
+  readonly pieceKeys?: 'own' | 'chosen';
 }
 
 /** A scene build (buildSceneTree): each object's arrays and its model matrix (float64, as the build reads it). */
@@ -55,6 +57,7 @@ export function resultTransferables(r: PreparedOrders): ArrayBuffer[] {
     set.add(o.positions.buffer).add(o.normals.buffer).add(o.indices.buffer);
     if (r.pieces.reference) set.add(r.pieces.reference.buffer);
     if (r.pieces.planes) set.add(r.pieces.planes.buffer);
+    if (r.pieces.keys) set.add(r.pieces.keys.octant.buffer).add(r.pieces.keys.outside.buffer);
   }
   addMeshOrdersBuffers(set, r.orders);
   return [...set] as ArrayBuffer[];

@@ -36,6 +36,7 @@ export function serveOrderRequests(scope: WorkerScopeLike): void {
           outside: request.outside,
           ...(request.indexData ? { indexData: request.indexData } : {}),
           ...(request.memoryBudget !== undefined ? { memoryBudget: request.memoryBudget } : {}),
+          ...(request.pieceKeys !== undefined ? { pieceKeys: request.pieceKeys } : {}),
           onProgress: (stage, fraction) => {
             const now = Date.now();
             if (fraction > 0 && fraction < 1 && now - last < PROGRESS_INTERVAL_MS) return;

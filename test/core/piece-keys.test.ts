@@ -5,7 +5,9 @@
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
 import { computeBounds, type Mesh } from '../../src/core/mesh';
-import { buildMeshOrders } from '../../src/core/mesh-orders';
+import { buildMeshOrders, type MeshOrders } from '../../src/core/mesh-orders';
+import { prepareOrders } from '../../src/core/prepare-orders';
+import { pieceMeshOrders } from '../../src/core/split/piece-stream';
 import { OUTSIDE_DIRECTIONS, OUTSIDE_ORDER_COUNT, type OutsideRanks } from '../../src/core/orders';
 import { triangleCentroids } from '../../src/core/sort/triangle-keys';
 import { prepareMesh, type PrepareMeshOptions } from '../../src/core/split/index';
@@ -50,6 +52,20 @@ describe('chosen piece keys', () => {
     expect(Buffer.from(b.outside.buffer).equals(Buffer.from(a.outside.buffer))).toBe(true);
     expect(b.report).toEqual(a.report);
     expect(Buffer.from(c.outside.buffer).equals(Buffer.from(a.outside.buffer)) && Buffer.from(c.octant.buffer).equals(Buffer.from(a.octant.buffer))).toBe(false);
+  }, 60_000);
+
+  it('one path: prepareOrders (octosort/worker, octosort/three) builds the orders pieceMeshOrders draws in memory, with the chosen keys', async () => {
+    const mesh = (await loadScene('stress:folded-sheet')).objects[0].model.mesh;
+    const input = { positions: mesh.positions, indices: mesh.indices, normals: mesh.normals };
+    const chosen = prepareOrders(input, { prepare: 'all', pieceKeys: 'chosen', outside: 'all' });
+    const own = prepareOrders(input, { prepare: 'all', outside: 'all' });
+    expect(chosen.pieces!.keys).toBeDefined();
+    expect(own.pieces!.keys).toBeUndefined();
+    const split: Mesh = { positions: chosen.positions, normals: chosen.normals!, indices: chosen.indices, bounds: computeBounds(chosen.positions) };
+    const memory = pieceMeshOrders(split, true, 'ranks', 'key', { pieces: { keys: chosen.pieces!.keys! } }).orders;
+    const ranks = (m: MeshOrders) => [...m.orders.triangleOrder.flatMap((x) => [...x]), ...(m.outside as OutsideRanks).triangleOrder];
+    expect(ranks(chosen.orders)).toEqual(ranks(memory));
+    expect(ranks(chosen.orders)).not.toEqual(ranks(own.orders));
   }, 60_000);
 
   it('buildMeshOrders: given keys equal to s·centroid give the key orders; wrong lengths and orders "repaired" are refused', () => {
