@@ -54,6 +54,7 @@ export { prepareMesh } from './core/split/index';
 export { SPLIT_MODES, parseSplitMode } from './core/prepared-model';
 export type { RasterNeutralGeometry, SplitPieces } from './core/split/piece-clip';
 export { PIECE_CLIP_FLOATS, pieceClipPlanes, pieceKeeps, pieceOrderInput, pieceVertexStream, rasterNeutralGeometry, splitPiecesGeometry } from './core/split/piece-clip';
+export type { ChosenPieceKeys, PieceKeyInput, PieceKeyOptions, PieceKeyReport, PieceOrderKeys } from './core/split/piece-keys';
 export { PACKED_PIECE_CLIP_FLOATS, packPieceClipPlanes, unpackPieceClipPlanes } from './core/split/piece-clip-pack';
 
 // The per-frame plan
