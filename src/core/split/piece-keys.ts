@@ -409,26 +409,31 @@ function choose(c: Constraints, own: Float32Array, inh: Float32Array, source: Ui
   for (let k = 0; k < Q * T; k++) at[k + 1] += at[k];
   const list = new Uint32Array(at[Q * T]), put = at.slice(0, Q * T);
   for (let i = 0; i < n; i++) touch(i, (slot) => { list[put[slot]++] = i; });
-  const keyOf = (q: number, t: number, inherit: number): number => (inherit ? inh[q * T + source[t]] : own[q * P + t]);
-  // Satisfied weight of constraint i: all of it when far sorts first. On a key tie the stable
+  // Satisfied weight of a constraint: all of it when far sorts first. On a key tie the stable
   // sort draws the lower piece id first: exact for an outside order; an octant pair's mirror
   // order negates the keys and keeps id order, so a tie is right in one of its two: half.
-  const score = (i: number, q: number, kf: number, kn: number): number =>
-    kf > kn ? c.weight[i] : kf < kn ? 0 : q < OCTANT_PAIRS ? 0.5 * c.weight[i] : c.far[i] < c.near[i] ? c.weight[i] : 0;
+  // (Inlined below: this loop is most of the choice's time.)
+  const { far, near, weight } = c;
   for (let pass = 0; pass < passes; pass++) {
     let changed = 0;
     for (let q = 0; q < Q; q++) {
+      const qT = q * T, qP = q * P, octantPair = q < OCTANT_PAIRS;
       for (let s = 0; s < T; s++) {
         if (!isSplit[s]) continue;
-        const slot = q * T + s;
-        if (at[slot] === at[slot + 1]) continue;
+        const slot = qT + s;
+        const k0 = at[slot], k1 = at[slot + 1];
+        if (k0 === k1) continue;
         let keepOwn = 0, inherit = 0;
-        for (let k = at[slot]; k < at[slot + 1]; k++) {
-          const i = list[k], f = c.far[i], nr = c.near[i];
-          const fMine = source[f] === s, nMine = source[nr] === s;
-          const cf = choice[q * T + source[f]], cn = choice[q * T + source[nr]];
-          keepOwn += score(i, q, keyOf(q, f, fMine ? 0 : cf), keyOf(q, nr, nMine ? 0 : cn));
-          inherit += score(i, q, keyOf(q, f, fMine ? 1 : cf), keyOf(q, nr, nMine ? 1 : cn));
+        for (let k = k0; k < k1; k++) {
+          const i = list[k], f = far[i], nr = near[i], sf = source[f], sn = source[nr], w = weight[i];
+          // Each endpoint's key under both choices of s (the other source at its current choice).
+          const fOwn = sf === s ? own[qP + f] : choice[qT + sf] ? inh[qT + sf] : own[qP + f];
+          const fInh = sf === s ? inh[qT + sf] : fOwn;
+          const nOwn = sn === s ? own[qP + nr] : choice[qT + sn] ? inh[qT + sn] : own[qP + nr];
+          const nInh = sn === s ? inh[qT + sn] : nOwn;
+          const tie = octantPair ? 0.5 * w : f < nr ? w : 0;
+          keepOwn += fOwn > nOwn ? w : fOwn < nOwn ? 0 : tie;
+          inherit += fInh > nInh ? w : fInh < nInh ? 0 : tie;
         }
         // The own keys must win by `margin` of the sampled weight; else the source's key (the fallback that draws it as unsplit).
         const lead = keepOwn - inherit - margin * (keepOwn + inherit);
