@@ -398,17 +398,37 @@ class ConstraintSink {
 function choose(c: Constraints, own: Float32Array, inh: Float32Array, source: Uint32Array, isSplit: Uint8Array, choice: Uint8Array,
   T: number, P: number, passes: number, ties: 'own' | 'inherit', margin: number): void {
   const Q = PIECE_KEY_SETS.length, n = c.far.length;
-  // Constraints by (pair, split source) of either endpoint: CSR over q*T + s.
+  // A constraint whose outcome is the same for every choice of both its sources is
+  // uninformative: it only adds the same amount to both sums of its slots. Its satisfied weight
+  // goes to `base` of those slots at once (the margin counts it), and only the others are listed:
+  // most sampled pairs are far apart in key, so this keeps the passes short, with the same result.
+  const base = new Float64Array(Q * T), touched = new Uint8Array(Q * T);
+  const informative = new Uint8Array(n);
+  const sat = (i: number, q: number, kf: number, kn: number): number =>
+    kf > kn ? c.weight[i] : kf < kn ? 0 : q < OCTANT_PAIRS ? 0.5 * c.weight[i] : c.far[i] < c.near[i] ? c.weight[i] : 0;
   const at = new Uint32Array(Q * T + 1);
-  const touch = (i: number, f: (slot: number) => void): void => {
-    const q = c.pair[i], sf = source[c.far[i]], sn = source[c.near[i]];
-    if (isSplit[sf]) f(q * T + sf);
-    if (isSplit[sn] && sn !== sf) f(q * T + sn);
-  };
-  for (let i = 0; i < n; i++) touch(i, (slot) => { at[slot + 1]++; });
+  for (let i = 0; i < n; i++) {
+    const q = c.pair[i], f = c.far[i], nr = c.near[i], sf = source[f], sn = source[nr];
+    const f0 = inh[q * T + sf], f1 = isSplit[sf] ? own[q * P + f] : f0;
+    const n0 = inh[q * T + sn], n1 = isSplit[sn] ? own[q * P + nr] : n0;
+    const v = sat(i, q, f0, n0);
+    const same = sat(i, q, f0, n1) === v && sat(i, q, f1, n0) === v && sat(i, q, f1, n1) === v;
+    informative[i] = same ? 0 : 1;
+    for (const src of sn !== sf ? [sf, sn] : [sf]) {
+      if (!isSplit[src]) continue;
+      const slot = q * T + src;
+      touched[slot] = 1;
+      if (same) base[slot] += v; else at[slot + 1]++;
+    }
+  }
   for (let k = 0; k < Q * T; k++) at[k + 1] += at[k];
   const list = new Uint32Array(at[Q * T]), put = at.slice(0, Q * T);
-  for (let i = 0; i < n; i++) touch(i, (slot) => { list[put[slot]++] = i; });
+  for (let i = 0; i < n; i++) {
+    if (!informative[i]) continue;
+    const q = c.pair[i], sf = source[c.far[i]], sn = source[c.near[i]];
+    if (isSplit[sf]) list[put[q * T + sf]++] = i;
+    if (isSplit[sn] && sn !== sf) list[put[q * T + sn]++] = i;
+  }
   // Satisfied weight of a constraint: all of it when far sorts first. On a key tie the stable
   // sort draws the lower piece id first: exact for an outside order; an octant pair's mirror
   // order negates the keys and keeps id order, so a tie is right in one of its two: half.
@@ -422,8 +442,8 @@ function choose(c: Constraints, own: Float32Array, inh: Float32Array, source: Ui
         if (!isSplit[s]) continue;
         const slot = qT + s;
         const k0 = at[slot], k1 = at[slot + 1];
-        if (k0 === k1) continue;
-        let keepOwn = 0, inherit = 0;
+        if (!touched[slot]) continue;
+        let keepOwn = base[slot], inherit = base[slot];
         for (let k = k0; k < k1; k++) {
           const i = list[k], f = far[i], nr = near[i], sf = source[f], sn = source[nr], w = weight[i];
           // Each endpoint's key under both choices of s (the other source at its current choice).
