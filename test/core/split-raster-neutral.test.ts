@@ -100,6 +100,27 @@ describe('raster-neutral drawing of the split (count shading, 4 sub-pixel bits)'
   }
 });
 
+describe('toGap on the cut boxes: collapsed bisection pieces left out, the coverage still exact', () => {
+  for (const rounds of [1, 2, 3]) {
+    it(`stress:boxes, toGap at ${rounds} round(s): every source fragment kept by exactly one piece`, () => {
+      SIZE = 256;
+      try {
+        const original = stressModel('boxes', 1).mesh;
+        const p = prepareMesh(original, { mode: 'all', closeLayers: { factor: 4, rounds, minEdgeOfMedian: 1, minFacing: 0.5, toGap: true } });
+        let none = 0, two = 0, fragments = 0;
+        for (const [yaw, pitch] of VIEWS) {
+          const a = rasterNeutral(original, p.mesh, p.source, yaw, pitch, p.reference);
+          none += a.keptByNone; two += a.keptByTwo; fragments += a.sourceFragments;
+        }
+        console.log(`[toGap boxes] ${rounds} rounds: ${p.source.length} pieces, ${fragments} source fragments, kept by none ${none}, by two ${two}`);
+        expect({ none, two }).toEqual({ none: 0, two: 0 });
+      } finally {
+        SIZE = 128;
+      }
+    });
+  }
+});
+
 /** Pieces whose exported reference triangle is clockwise or flat (folded by rounding). */
 function foldedPieces(reference: Float64Array): number {
   let n = 0;

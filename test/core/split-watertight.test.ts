@@ -10,6 +10,7 @@ import { generateBuiltin } from '../../src/core/scenes/builtins';
 import { CLOSED_STRESS_KINDS, stressModel } from '../../src/core/scenes/stress';
 import { prepareMesh, type PreparedMesh, type SplitMode } from '../../src/core/split/index';
 import { splitCloseLayers } from '../../src/core/split/close-layers';
+import { weldByPosition } from '../../src/core/split/bvh';
 import { loadModelFile } from '../../src/io/load';
 import { components, describeHistogram, edgeUseHistogram } from '../support/edge-use';
 
@@ -44,6 +45,21 @@ function expectClosed(name: string, input: Mesh, out: PreparedMesh, partsSimple:
     const h = edgeUseHistogram(out.mesh, (t) => part[out.source[t]] === c);
     expect(onlyTwice(h), `${name}, part ${c}: edge uses ${describeHistogram(h)}`).toBe(true);
   }
+}
+
+/** Triangles with two corners at one position, and triangles with the same three positions as an earlier one. */
+function flawedPieces(m: Mesh): { degenerate: number; duplicates: number } {
+  const canon = weldByPosition(m.positions);
+  const seen = new Set<string>();
+  let degenerate = 0, duplicates = 0;
+  for (let t = 0; t < m.indices.length / 3; t++) {
+    const v = [canon[m.indices[t * 3]], canon[m.indices[t * 3 + 1]], canon[m.indices[t * 3 + 2]]];
+    if (v[0] === v[1] || v[1] === v[2] || v[2] === v[0]) degenerate++;
+    const key = v.sort((a, b) => a - b).join(',');
+    if (seen.has(key)) duplicates++;
+    seen.add(key);
+  }
+  return { degenerate, duplicates };
 }
 
 interface Case { name: string; load: () => Promise<Model>; partsSimple: boolean; needsShared?: boolean }
@@ -82,6 +98,27 @@ describe('the split keeps closed meshes closed (edge use by position)', () => {
       // The crossing curve: edges used by both boxes' pieces.
       expect(whole.get(4) ?? 0).toBeGreaterThan(4);
       expectClosed(`boxes#${seed}`, m, out, true);
+    }
+  });
+
+  // The cut leaves slivers with two corners 1 ulp apart; when both of a sliver's long edges
+  // are marked (toGap and partners split both layers), their midpoints round to one float32
+  // point. The collapsed pieces used to be emitted: degenerate triangles, extra edge uses
+  // ("part 0: edge uses 2:796, 4:16, 6:3") and, bisected again, duplicates drawn twice.
+  it('the cut boxes refined with toGap and with partners: no degenerate or duplicate piece, each box closed', () => {
+    const configs = [
+      ...[1, 2, 3].map((rounds) => ({ rounds, toGap: true })),
+      ...[1, 2].map((rounds) => ({ rounds, partners: true })),
+    ];
+    for (const seed of [1, 2]) {
+      const m = stressModel('boxes', seed).mesh;
+      for (const cfg of configs) {
+        const name = `boxes#${seed} ${JSON.stringify(cfg)}`;
+        const out = prepareMesh(m, { mode: 'all', closeLayers: { factor: 4, minEdgeOfMedian: 1, minFacing: 0.5, ...cfg } });
+        expect(out.report.closeSplit, `${name}: the close-layer split ran`).toBeGreaterThan(0);
+        expect(flawedPieces(out.mesh), name).toEqual({ degenerate: 0, duplicates: 0 });
+        expectClosed(name, m, out, true);
+      }
     }
   });
 

@@ -296,7 +296,17 @@ function bisectMarkedEdges(pos: Float32Array, nrm: Float32Array, idx: Uint32Arra
   // v2 (in its rotated order), then the midpoints m0 (v0 v1), m1 (v1 v2), m2 (v2 v0) at 6..11.
   const r = new Float64Array(12);
   let w = 0;
+  // A piece with two corners at one float32 point is collapsed: its two other edges coincide,
+  // so it covers nothing and adds nothing to the surface; emitted, it would use that edge
+  // twice more (a closed mesh is no longer closed by position) and, bisected again in a
+  // later round, make duplicates (stress:boxes, toGap at 3 rounds). It happens on a sliver of the cut (two corners 1 ulp apart)
+  // whose two long edges are both marked: their midpoints round to one point. Leaving the
+  // piece out is what the cut does with its own collapsed pieces (split/index.ts, collapsed).
+  const samePoint = (a: number, b: number): boolean =>
+    P[a * 3] === P[b * 3] && P[a * 3 + 1] === P[b * 3 + 1] && P[a * 3 + 2] === P[b * 3 + 2];
   const emit = (a: number, b: number, c: number, o: number, ra = 0, rb = 0, rc = 0): void => {
+    // Only pieces (they hold a midpoint): an unsplit input triangle is kept as it came.
+    if ((a >= vIn || b >= vIn || c >= vIn) && (samePoint(a, b) || samePoint(b, c) || samePoint(c, a))) return;
     if (R) {
       R[w * 6] = r[ra * 2]; R[w * 6 + 1] = r[ra * 2 + 1];
       R[w * 6 + 2] = r[rb * 2]; R[w * 6 + 3] = r[rb * 2 + 1];
@@ -337,6 +347,10 @@ function bisectMarkedEdges(pos: Float32Array, nrm: Float32Array, idx: Uint32Arra
     const mark1 = mark[triEdge[t * 3 + (l + 1) % 3]], mark2 = mark[triEdge[t * 3 + (l + 2) % 3]];
     if (mark2) { const m2 = mid(v2, v0); emit(v0, m0, m2, o, 0, 3, 5); emit(m2, m0, v2, o, 5, 3, 2); } else emit(v0, m0, v2, o, 0, 3, 2);
     if (mark1) { const m1 = mid(v1, v2); emit(m0, v1, m1, o, 3, 1, 4); emit(m0, m1, v2, o, 3, 4, 2); } else emit(m0, v1, v2, o, 3, 1, 2);
+  }
+  // Collapsed pieces left out: the arrays were sized for all of them.
+  if (w < outTris) {
+    return { positions: P, normals: N, indices: I.slice(0, w * 3), origin: O.slice(0, w), ...(R ? { ref: R.slice(0, w * 6) } : {}) };
   }
   return { positions: P, normals: N, indices: I, origin: O, ...(R ? { ref: R } : {}) };
 }
