@@ -67,6 +67,16 @@ export interface CloseLayerOptions {
    * Default false (CloseLayerSettings.toGap).
    */
   readonly toGap?: boolean;
+  /**
+   * With onlyAtRisk: a second, smaller factor for close pairs at risk in an outside order (a
+   * camera outside the box, OctosortOptions.outside): a triangle is also flagged while its longest
+   * edge exceeds outsideFactor x its gap to a facing layer that some outside order can draw
+   * wrong (order-risk.ts pairAtRiskOutside), whatever riskOutside says. The outside cones are
+   * wider than an octant, so the key needs pieces smaller against the gap there:
+   * factor / OUTSIDE_CLOSE_SIZE_RATIO (sqrt 3, derived in order-risk.ts) is the size the octant
+   * rule's factor stands for. Undefined: no such tier (the default).
+   */
+  readonly outsideFactor?: number;
 }
 
 /** See CloseLayerOptions.orderCheck. */
@@ -98,7 +108,13 @@ export interface CloseLayerResult {
  * be flagged query, so a mesh that is fine everywhere costs one tree and a scan.
  */
 export function flagCloseLayers(p: Float32Array, ix: Uint32Array, factor: number, minEdge: number, minFacing: number,
-  onlyAtRisk = false, riskOutside = false, splitPartners = false, region?: Uint8Array): { flags: Uint8Array; flagged: number; pairsMeasured: number; safePairs: number } {
+  onlyAtRisk = false, riskOutside = false, splitPartners = false, region?: Uint8Array, outsideFactor?: number): { flags: Uint8Array; flagged: number; pairsMeasured: number; safePairs: number } {
+  if (outsideFactor !== undefined && !(outsideFactor > 0 && outsideFactor <= factor && onlyAtRisk)) {
+    throw new RangeError(`close layers: outsideFactor ${outsideFactor} needs the risk test (onlyAtRisk) and 0 < outsideFactor <= factor (${factor})`);
+  }
+  // The outside tier's reach (L / outsideFactor) is at least the octant rule's (L / factor):
+  // candidates are gathered with it, and each pair is then judged against both.
+  const reachFactor = outsideFactor ?? factor, tiered = outsideFactor !== undefined;
   const n = ix.length / 3;
   const L = longestEdgeLengths(p, ix);
   const flags = new Uint8Array(n);
@@ -156,7 +172,7 @@ export function flagCloseLayers(p: Float32Array, ix: Uint32Array, factor: number
       const t = order[i];
       if (role[t] !== 2) continue;
       any = true;
-      const margin = L[t] / factor;
+      const margin = L[t] / reachFactor;
       for (let k = 0; k < 3; k++) {
         query[k] = Math.min(query[k], boxes[t * 6 + k] - margin);
         query[3 + k] = Math.max(query[3 + k], boxes[t * 6 + 3 + k] + margin);
@@ -171,15 +187,17 @@ export function flagCloseLayers(p: Float32Array, ix: Uint32Array, factor: number
     for (let li = s0; li < s1; li++) {
       const t = order[li];
       if (role[t] !== 2) continue;
-      const margin = L[t] / factor;
+      const margin = L[t] / reachFactor;
       for (let k = 0; k < 3; k++) {
         grown[k] = boxes[t * 6 + k] - margin;
         grown[3 + k] = boxes[t * 6 + 3 + k] + margin;
       }
-      flagAgainst(t, margin, grown, count);
+      flagAgainst(t, L[t] / factor, margin, grown, count);
     }
   }
-  function flagAgainst(t: number, margin: number, grown: Float32Array, count: number): void {
+  // margin: t's octant-rule reach (L / factor); marginO: the outside tier's (L / outsideFactor,
+  // = margin without the tier). The same for u (marginU, marginUO).
+  function flagAgainst(t: number, margin: number, marginO: number, grown: Float32Array, count: number): void {
     for (let i = 0; i < count; i++) {
       const u = found[i];
       if (boxes[u * 6] > grown[3] || boxes[u * 6 + 3] < grown[0] || boxes[u * 6 + 1] > grown[4] ||
@@ -188,7 +206,8 @@ export function flagCloseLayers(p: Float32Array, ix: Uint32Array, factor: number
       const ru = role[u];
       if (u === t || ru === 0 || (ru === 2 && u < t)) continue;
       const marginU = ru === 2 || splitPartners ? L[u] / factor : 0;
-      const reach = margin > marginU ? margin : marginU;
+      const marginUO = ru === 2 || splitPartners ? L[u] / reachFactor : 0;
+      const reach = marginO > marginUO ? marginO : marginUO;
       // (Math.hypot is several times slower than the plain square root in V8.)
       const dx = cen[t * 3] - cen[u * 3], dy = cen[t * 3 + 1] - cen[u * 3 + 1], dz = cen[t * 3 + 2] - cen[u * 3 + 2];
       const far = reach + rad[t] + rad[u];
@@ -219,10 +238,17 @@ export function flagCloseLayers(p: Float32Array, ix: Uint32Array, factor: number
         Math.abs(wx * normal[u * 3] + wy * normal[u * 3 + 1] + wz * normal[u * 3 + 2]),
       );
       if (facing < minFacing) continue;
-      if (!(d < margin && !flags[t]) && !(d < marginU && !flags[u])) continue;
-      if (risk && !risk.pairAtRisk(t, u)) { safePairs++; continue; }
-      if (d < margin && !flags[t]) { flags[t] = 1; flagged++; }
-      if (d < marginU && !flags[u]) { flags[u] = 1; flagged++; }
+      const wantT = d < margin && !flags[t], wantU = d < marginU && !flags[u];
+      // Outside tier: closer than L / outsideFactor (which includes L / factor: a pair the
+      // octant tier finds safe may still be at risk in an outside order).
+      const wantTO = tiered && d < marginO && !flags[t], wantUO = tiered && d < marginUO && !flags[u];
+      if (!wantT && !wantU && !wantTO && !wantUO) continue;
+      const octantRisk = (wantT || wantU) && (!risk || risk.pairAtRisk(t, u));
+      const needOutside = (wantTO && !(wantT && octantRisk)) || (wantUO && !(wantU && octantRisk));
+      const outsideRisk = needOutside && risk !== null && risk.pairAtRiskOutside(t, u);
+      if (!octantRisk && !outsideRisk) { safePairs++; continue; }
+      if (((wantT && octantRisk) || (wantTO && outsideRisk)) && !flags[t]) { flags[t] = 1; flagged++; }
+      if (((wantU && octantRisk) || (wantUO && outsideRisk)) && !flags[u]) { flags[u] = 1; flagged++; }
     }
   }
   return { flags, flagged, pairsMeasured, safePairs };
@@ -295,7 +321,7 @@ export function splitCloseLayers(positions: Float32Array, normals: Float32Array,
   let region: Uint8Array | undefined = options.toGap ? new Uint8Array(indices.length / 3) : undefined;
   const partners = (options.splitPartners ?? false) || (options.toGap ?? false);
   while (rounds < options.maxRounds) {
-    const f = flagCloseLayers(pos, idx, options.factor, options.minEdge, options.minFacing, options.onlyAtRisk ?? false, options.riskOutside ?? false, partners, region);
+    const f = flagCloseLayers(pos, idx, options.factor, options.minEdge, options.minFacing, options.onlyAtRisk ?? false, options.riskOutside ?? false, partners, region, options.outsideFactor);
     pairsMeasured += f.pairsMeasured;
     safePairs += f.safePairs;
     if (f.flagged === 0) break;

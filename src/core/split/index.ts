@@ -103,6 +103,15 @@ export interface CloseLayerSettings {
    * PrepareMeshOptions.riskOutsideOrders says for the other stages. Default: riskOutsideOrders.
    */
   readonly riskOutside?: boolean;
+  /**
+   * A second, smaller factor for close pairs at risk in one of the 18 outside orders
+   * (close-layers.ts, CloseLayerOptions.outsideFactor): the outside orders' view cones are
+   * wider than an octant, so their key needs pieces OUTSIDE_CLOSE_SIZE_RATIO (sqrt 3) times
+   * smaller against the gap (order-risk.ts): `factor / Math.sqrt(3)` is the octant rule's factor
+   * carried over. Needs splitOnlyAtRisk (the default). Default: none (docs/notes/issue-17.md,
+   * "What a8t added").
+   */
+  readonly outsideFactor?: number;
 }
 
 /**
@@ -250,6 +259,7 @@ export function prepareMesh(mesh: Mesh, options: PrepareMeshOptions): PreparedMe
       minEdge: close.minEdgeOfMedian * defaultCloseMinEdge(positions, indices), onlyAtRisk: atRisk,
       riskOutside: close.riskOutside ?? options.riskOutsideOrders ?? false, splitPartners: close.partners ?? false,
       toGap: close.toGap ?? false,
+      ...(close.outsideFactor !== undefined ? { outsideFactor: close.outsideFactor } : {}),
       ...(close.orderCheck ? { orderCheck: close.orderCheck } : {}),
     }, ref);
     closeSafePairs = r.safePairs; closeRejected = r.rejected;

@@ -128,6 +128,26 @@ export function outsideConeContains(s: readonly number[], d: readonly number[], 
  */
 export const OUTSIDE_REACH_FACTOR = 1 + 2 * Math.sqrt(1 / (OUTSIDE_MIN_RAY_COSINE * OUTSIDE_MIN_RAY_COSINE) - 1) + 1e-3;
 
+/**
+ * How much smaller, against the gap, a close pair's triangles must be for the outside orders'
+ * key to order them right than for the octants' (close-layers.ts, CloseLayerOptions.outsideFactor
+ * = factor / this). Why: with unit key direction u = s/|s|, a triangle's key u·c is off from u·p
+ * at any of its points by at most its radius r; a ray with direction d from F to N at gap g has
+ * u·(pN - pF) >= g·cosMin, cosMin the smallest u·d/|d| over the order's view cone. So a misorder
+ * needs rF + rN >= g·cosMin, and the size a pair must reach scales with cosMin. Octant: d in the
+ * orthant, u·d/|d| = |d|_1 / (sqrt 3 |d|_2) >= 1/sqrt 3 (on an axis). Outside, the polyhedral
+ * cones above (the ones the risk test uses): a face's corner generator e_i + a e_j + a e_k
+ * (a = sqrt 3) gives 1/sqrt(1 + 2a^2) = 1/sqrt 7; an edge's s_i e_i ± b e_k (b = sqrt 3.5) with
+ * |s| = sqrt 2 gives 1/(sqrt 2 sqrt(1 + b^2)) = 1/3. The worst ratio is the edge's:
+ * (1/sqrt 3) / (1/3) = sqrt 3 (the face's is sqrt(7/3) = 1.53).
+ */
+export const OUTSIDE_CLOSE_SIZE_RATIO = (() => {
+  const m = OUTSIDE_MIN_RAY_COSINE;
+  const a = Math.sqrt(1 / (m * m) - 1), b = Math.sqrt(1 / (m * m) - 0.5);
+  const octant = 1 / Math.sqrt(3), face = 1 / Math.sqrt(1 + 2 * a * a), edge = 1 / (Math.SQRT2 * Math.sqrt(1 + b * b));
+  return octant / Math.min(face, edge);
+})();
+
 export interface OrderRiskOptions {
   /** Also test the 18 outside orders, each over its region's view directions (default false). */
   readonly outside?: boolean;
@@ -247,6 +267,8 @@ export class OrderRisk {
 
   /** The orders tested: the 4 octant pairs, then with `outside` the 9 outside pairs. */
   private readonly orders: readonly RiskOrder[];
+  /** The 9 outside pairs alone (pairAtRiskOutside), whatever `outside` says. */
+  private readonly outsideOrders: readonly RiskOrder[] = OUTSIDE_RISK_ORDERS;
   /**
    * Factor on the sum of radii that bounds a misordered pair's L1 distance: 1 for the
    * octants, OUTSIDE_REACH_FACTOR with the outside orders (their rays are not in an orthant).
@@ -269,10 +291,19 @@ export class OrderRisk {
    * s·cF >= s·cN, then |pN - pF|_1 = s·(pN - pF) <= (s·pN - s·cN) + (s·cF - s·pF) <= rN + rF.
    */
   pairAtRisk(t: number, u: number): boolean {
-    const { positions: p, indices: ix, centroids: c } = this;
     // (Box gap on each axis is at most the L1 distance; the caller's box query already
     // guaranteed this bound on the boxes, so no extra test here.)
-    for (const { key: [sx, sy, sz], cones } of this.orders) {
+    return this.atRiskIn(this.orders, t, u);
+  }
+
+  /** pairAtRisk over the 18 outside orders only (the octants left out), whatever `outside` says. */
+  pairAtRiskOutside(t: number, u: number): boolean {
+    return this.atRiskIn(this.outsideOrders, t, u);
+  }
+
+  private atRiskIn(orders: readonly RiskOrder[], t: number, u: number): boolean {
+    const { positions: p, indices: ix, centroids: c } = this;
+    for (const { key: [sx, sy, sz], cones } of orders) {
       // Order s draws the larger key first. Order -s draws the other one first, but its
       // condition, (t ⊖ u) ∩ -K = -((u ⊖ t) ∩ K), is the same set: one test per pair.
       const kt = Math.fround(sx * c[t * 3] + sy * c[t * 3 + 1] + sz * c[t * 3 + 2]);
