@@ -89,8 +89,8 @@ describe('CloseLayerSettings.outsideFactor: the outside orders\' own size/gap fa
     expect(withOutside.mesh.indices.length).toBe(m.indices.length);
     expect(tiered.mesh.indices.length).toBeGreaterThan(m.indices.length);
     const none = draw(null), gap = draw(toGap), risk = draw(withOutside), out = draw(tiered);
-    // Measured: none 146 wrong pixels over the 14 views, toGap and riskOutside the same (whole),
-    // the outside tier 6 (10 triangles).
+    // Measured: none 138 wrong pixels over the 14 views, toGap and riskOutside the same (whole),
+    // the outside tier 7 (10 triangles).
     expect(none).toBeGreaterThan(50);
     expect(gap).toBe(none);
     expect(risk).toBe(none);
