@@ -106,7 +106,8 @@ describe('CloseLayerSettings.toGap: both layers of a close pair refined to the g
       expect(notKeptOnce).toBe(0);
       return over2;
     };
-    const fallback = prepareMesh(m, { mode: 'all' });
+    // The one-sided rule (today's DEFAULT_CLOSE_LAYERS, written out): one round, coarse triangles only.
+    const fallback = prepareMesh(m, { mode: 'all', closeLayers: { ...DEFAULT_CLOSE_LAYERS, rounds: 1, toGap: false } });
     const toGap = prepareMesh(m, { mode: 'all', closeLayers: { ...DEFAULT_CLOSE_LAYERS, rounds: 12, toGap: true } });
     // Pieces per layer: the default bisects only the coarse layer; toGap both.
     const pieces = (p: ReturnType<typeof prepareMesh>, coarseLayer: boolean): number => {

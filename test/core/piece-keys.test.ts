@@ -31,7 +31,10 @@ describe('chosen piece keys', () => {
       const data = neutralDrawData({ original: o.model.mesh, modelMatrix: o.modelMatrix, prepared });
       return { prepared, perView: views.map((v) => neutralFrame([data], cameraForView(v, scene.radius, 1), 512, 1)) };
     };
-    const none = run(null), own = run({ mode: 'all' }), chosen = run({ mode: 'all', pieceKeys: 'chosen' });
+    // The one-sided close-layer rule (DEFAULT_CLOSE_LAYERS, written out so that the case stays
+    // this one if the default changes: toGap alone is better than none here).
+    const closeLayers = { factor: 4, rounds: 1, minEdgeOfMedian: 1, minFacing: 0.5 };
+    const none = run(null), own = run({ mode: 'all', closeLayers }), chosen = run({ mode: 'all', closeLayers, pieceKeys: 'chosen' });
     expect(chosen.prepared!.mesh.indices.length).toBe(own.prepared!.mesh.indices.length); // no triangle added
     expect(chosen.prepared!.report.pieceKeys!.inherited).toBeGreaterThan(0);
     for (let i = 0; i < views.length; i++) {

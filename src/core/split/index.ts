@@ -107,7 +107,9 @@ export interface CloseLayerSettings {
    * (folded sheets, crossing planes, the cow) and keeps meshes that need no split under 1.01x,
    * but grows the teapot to 2.3x and Suzanne to 2.0x and leaves the definite misorders of
    * stacked or CAD layers as they are (docs/notes/issue-17.md, "What a8g added"). Worth it for
-   * meshes made of close layers (shells, folded sheets, stacked panels).
+   * meshes made of close layers (shells, folded sheets, stacked panels), not for interpenetrating
+   * parts: pieces along an intersection line touch (gap 0), so each round refines them again
+   * (8 interpenetrating spheres, 115k triangles: 2.16x -> 6.04x, 7 s -> 26 s).
    */
   readonly toGap?: boolean;
   /**

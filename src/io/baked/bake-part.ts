@@ -75,7 +75,13 @@ export function bakePart(name: string, raw: RawGeometry, options: BakePartOption
   const repaired = options.orders === 'repaired';
   // Repaired: the one build the methods use (buildMeshOrders with orders: 'repaired'), on the
   // very mesh the loader will make of the part, so the file holds the orders drawn in memory.
-  const built = repaired ? buildMeshOrders(mesh, { orders: 'repaired', outside: options.outside ? 'all' : 'off' }) : null;
+  // That mesh is made from the stored positions: a vertex the split added comes back from source
+  // units up to an ulp off the in-memory one, and the repair breaks exact key ties (many, where
+  // close layers are refined to the gap) by those bits, so the orders are built on the stored
+  // positions as prepareModel normalises them, the very arithmetic of the loader.
+  const asLoaded = repaired && !stored.sameVertices ? prepareModel(name, name, { positions: stored.positions, indices: mesh.indices }).mesh : mesh;
+  if (asLoaded.indices.length !== mesh.indices.length) throw new Error(`${name}: the loader would drop triangles the bake kept; its repaired orders cannot be baked`);
+  const built = repaired ? buildMeshOrders(asLoaded, { orders: 'repaired', outside: options.outside ? 'all' : 'off' }) : null;
   const first = (built ? built.orders : buildFixedOrders(mesh)).triangleOrder[0];
   // The 8 orders are views of one 8T buffer (see buildOrderRanks).
   const octants = new Uint32Array(first.buffer, first.byteOffset, OCTANTS * T);
