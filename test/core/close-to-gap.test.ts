@@ -106,9 +106,9 @@ describe('CloseLayerSettings.toGap: both layers of a close pair refined to the g
       expect(notKeptOnce).toBe(0);
       return over2;
     };
-    // The one-sided rule (today's DEFAULT_CLOSE_LAYERS, written out): one round, coarse triangles only.
+    // The one-sided rule (the default before toGap): one round, coarse triangles only.
     const fallback = prepareMesh(m, { mode: 'all', closeLayers: { ...DEFAULT_CLOSE_LAYERS, rounds: 1, toGap: false } });
-    const toGap = prepareMesh(m, { mode: 'all', closeLayers: { ...DEFAULT_CLOSE_LAYERS, rounds: 12, toGap: true } });
+    const toGap = prepareMesh(m, { mode: 'all', closeLayers: { ...DEFAULT_CLOSE_LAYERS, rounds: 12, toGap: true, maxGrowth: undefined } });
     // Pieces per layer: the default bisects only the coarse layer; toGap both.
     const pieces = (p: ReturnType<typeof prepareMesh>, coarseLayer: boolean): number => {
       let c = 0;
@@ -152,8 +152,35 @@ describe('CloseLayerSettings.toGap: both layers of a close pair refined to the g
   it('leaves meshes that need no split (nearly) whole: growth below 1.01x on the sphere and the bunny', async () => {
     for (const name of ['sphere', 'bunny']) {
       const m = (await loadBuiltinModel(name)).mesh;
-      const r = prepareMesh(m, { mode: 'all', closeLayers: { ...DEFAULT_CLOSE_LAYERS, rounds: 3, toGap: true } });
+      const r = prepareMesh(m, { mode: 'all', closeLayers: { ...DEFAULT_CLOSE_LAYERS, rounds: 3, toGap: true, maxGrowth: undefined } });
       expect(r.mesh.indices.length / m.indices.length).toBeLessThan(1.01);
     }
+  }, 60_000);
+
+  it('maxGrowth: past the budget the close stage is the one-sided rule, exactly; within it toGap', () => {
+    // stress:boxes (two interpenetrating boxes): pieces along the cut line touch, so toGap
+    // refines them every round (37.6x); the default budget (4x) sends it back to one round of
+    // the one-sided rule.
+    const m = stressModel('boxes', 1).mesh;
+    const oneSided = prepareMesh(m, { mode: 'all', closeLayers: { factor: 4, rounds: 1, minEdgeOfMedian: 1, minFacing: 0.5 } });
+    const byDefault = prepareMesh(m, { mode: 'all' });
+    expect(byDefault.report.closeOverBudget).toBe(true);
+    expect(oneSided.report.closeOverBudget).toBe(false);
+    expect(Array.from(byDefault.mesh.indices)).toEqual(Array.from(oneSided.mesh.indices));
+    expect(Array.from(byDefault.mesh.positions)).toEqual(Array.from(oneSided.mesh.positions));
+    expect(Array.from(byDefault.source)).toEqual(Array.from(oneSided.source));
+    const unbounded = prepareMesh(m, { mode: 'all', closeLayers: { ...DEFAULT_CLOSE_LAYERS, maxGrowth: undefined } });
+    expect(unbounded.report.closeOverBudget).toBe(false);
+    expect(unbounded.report.trianglesOut).toBeGreaterThan(4 * unbounded.report.trianglesIn);
+    const roomy = prepareMesh(m, { mode: 'all', closeLayers: { ...DEFAULT_CLOSE_LAYERS, maxGrowth: 100 } });
+    expect(roomy.report.closeOverBudget).toBe(false);
+    expect(roomy.report.trianglesOut).toBe(unbounded.report.trianglesOut);
+    // Within the budget the default is toGap's result: the thin shell.
+    const shell = stressModel('thin-shell', 1).mesh;
+    const shellDefault = prepareMesh(shell, { mode: 'all' });
+    expect(shellDefault.report.closeOverBudget).toBe(false);
+    expect(shellDefault.report.trianglesOut).toBeLessThanOrEqual(4 * shellDefault.report.trianglesIn);
+    expect(shellDefault.report.trianglesOut).toBe(prepareMesh(shell, { mode: 'all', closeLayers: { ...DEFAULT_CLOSE_LAYERS, maxGrowth: undefined } }).report.trianglesOut);
+    expect(() => prepareMesh(m, { mode: 'all', closeLayers: { ...DEFAULT_CLOSE_LAYERS, maxGrowth: 0.5 } })).toThrow(/maxGrowth must be a number >= 1/);
   }, 60_000);
 });

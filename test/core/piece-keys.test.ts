@@ -31,8 +31,8 @@ describe('chosen piece keys', () => {
       const data = neutralDrawData({ original: o.model.mesh, modelMatrix: o.modelMatrix, prepared });
       return { prepared, perView: views.map((v) => neutralFrame([data], cameraForView(v, scene.radius, 1), 512, 1)) };
     };
-    // The one-sided close-layer rule (DEFAULT_CLOSE_LAYERS, written out so that the case stays
-    // this one if the default changes: toGap alone is better than none here).
+    // The one-sided close-layer rule (the default until the eighth session) makes this case; the
+    // default now refines both layers to the gap and is better than none here by itself.
     const closeLayers = { factor: 4, rounds: 1, minEdgeOfMedian: 1, minFacing: 0.5 };
     const none = run(null), own = run({ mode: 'all', closeLayers }), chosen = run({ mode: 'all', closeLayers, pieceKeys: 'chosen' });
     expect(chosen.prepared!.mesh.indices.length).toBe(own.prepared!.mesh.indices.length); // no triangle added

@@ -50,14 +50,17 @@ describe('preprocessing growth (mode all, default k)', () => {
   });
 
   for (const c of CASES) {
-    it.skipIf(c.needsShared && !haveShared)(`${c.name}: growth under 2x, same area, no failed cut`, async () => {
+    it.skipIf(c.needsShared && !haveShared)(`${c.name}: growth under 2.5x, same area, no failed cut`, async () => {
       const model = await c.load();
       const { mesh, report } = prepareMesh(model.mesh, { mode: 'all' });
       const growth = report.trianglesOut / report.trianglesIn;
       console.log(`[split-growth] ${c.name}: ${report.trianglesIn} -> ${report.trianglesOut} (x${growth.toFixed(3)}), ` +
         `${report.longSplit} long-split, ${report.intersectingPairs} intersecting pairs, ${report.coplanarPairs} coplanar, ` +
         `${report.closeSplit} close-layer split in ${report.closeRounds} rounds (${report.closeMs.toFixed(0)} ms)`);
-      expect(growth).toBeLessThan(2);
+      // A guard against runaway splitting, not a measured figure. It was 2x until the close-layer
+      // default refined both layers to the gap (DEFAULT_CLOSE_LAYERS, eighth session): the
+      // teapot's close shells now grow it to 2.31x and Suzanne to 2.03x.
+      expect(growth).toBeLessThan(2.5);
       expect(report.constraintsFailed).toBe(0);
       expect(report.longRemaining).toBe(0);
       const a0 = totalArea(model.mesh.positions, model.mesh.indices);

@@ -6,7 +6,7 @@
 import { describe, expect, it } from 'vitest';
 import { cameraForView, type ViewSpec } from '../../src/core/view';
 import { loadScene } from '../../src/io/scenes';
-import { DEFAULT_CLOSE_LAYERS, prepareMesh, type CloseLayerSettings, type PrepareMeshOptions } from '../../src/core/split/index';
+import { prepareMesh, type CloseLayerSettings, type PrepareMeshOptions } from '../../src/core/split/index';
 import { defaultCloseMinEdge, splitCloseLayers } from '../../src/core/split/close-layers';
 import { introducedMisorders } from '../../src/core/split/close-order-check';
 import { neutralDrawData, neutralFrame } from '../support/neutral-draw';
@@ -62,14 +62,20 @@ describe('prepare=all never worse than none: the fixed causes (CPU twin of the G
     // ... and with the partners split it is better than no split at both.
     for (let i = 0; i < views.length; i++) expect(partners.perView[i]).toBeLessThan(none.perView[i]);
     expect(partners.notKeptOnce).toBe(0);
+    // The default since the eighth session (DEFAULT_CLOSE_LAYERS: toGap, 2 rounds) refines both
+    // layers to the gap: better than no split at both views.
+    const byDefault = await frames('stress:folded-sheet', { mode: 'all' }, views, 512, 1);
+    for (let i = 0; i < views.length; i++) expect(byDefault.perView[i]).toBeLessThan(none.perView[i]);
+    expect(byDefault.pieces).toBeGreaterThan(partners.pieces);
+    expect(byDefault.notKeptOnce).toBe(0);
     // orderCheck leaves whole every triangle whose bisection would misorder a facing layer
     // that the key ordered right unsplit: never worse than none at either view (here it
     // rejects every close-layer split of the sheet, so it is none's image).
-    const checked = await frames('stress:folded-sheet', { mode: 'all', closeLayers: { ...DEFAULT_CLOSE_LAYERS, orderCheck: 'reject' as const } }, views, 512, 1);
+    const checked = await frames('stress:folded-sheet', { mode: 'all', closeLayers: { ...MEDIAN_ONLY, orderCheck: 'reject' as const } }, views, 512, 1);
     for (let i = 0; i < views.length; i++) expect(checked.perView[i]).toBeLessThanOrEqual(none.perView[i]);
     expect(checked.notKeptOnce).toBe(0);
     // orderCheck 'split' bisects the unsplit layer such a split faces instead: better than none.
-    const split = await frames('stress:folded-sheet', { mode: 'all', closeLayers: { ...DEFAULT_CLOSE_LAYERS, orderCheck: 'split' as const } }, views, 512, 1);
+    const split = await frames('stress:folded-sheet', { mode: 'all', closeLayers: { ...MEDIAN_ONLY, orderCheck: 'split' as const } }, views, 512, 1);
     for (let i = 0; i < views.length; i++) expect(split.perView[i]).toBeLessThan(none.perView[i]);
     expect(split.pieces).toBeGreaterThan(medianOnly.pieces);
     expect(split.notKeptOnce).toBe(0);

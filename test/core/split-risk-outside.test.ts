@@ -192,12 +192,21 @@ describe('the cone of view directions of each outside region', () => {
 
 describe('growth with the outside orders counted', () => {
   it('sphere and bunny: prepare=all still adds under 1%, and never fewer triangles than the octant rule', () => {
+    // With the one-sided close-layer rule (the default until the eighth session) the outside
+    // orders stay under 1%. The default now refines close layers to the gap (toGap, 2 rounds):
+    // the default itself stays under 1% (the growth target), but with riskOutsideOrders on top
+    // the bunny reaches 1.012x (measured), so that opt-in combination is only checked to add.
+    const oneSided = { factor: 4, rounds: 1, minEdgeOfMedian: 1, minFacing: 0.5 };
     for (const name of ['sphere', 'bunny']) {
       const m = generateBuiltin(name).mesh;
-      const octant = prepareMesh(m, { mode: 'all' }).report;
-      const both = prepareMesh(m, { mode: 'all', riskOutsideOrders: true }).report;
+      const octant = prepareMesh(m, { mode: 'all', closeLayers: oneSided }).report;
+      const both = prepareMesh(m, { mode: 'all', closeLayers: oneSided, riskOutsideOrders: true }).report;
       expect(both.trianglesOut / both.trianglesIn, name).toBeLessThan(1.01);
       expect(both.trianglesOut, name).toBeGreaterThanOrEqual(octant.trianglesOut);
+      const byDefault = prepareMesh(m, { mode: 'all' }).report;
+      const byDefaultBoth = prepareMesh(m, { mode: 'all', riskOutsideOrders: true }).report;
+      expect(byDefault.trianglesOut / byDefault.trianglesIn, name).toBeLessThan(1.01);
+      expect(byDefaultBoth.trianglesOut, name).toBeGreaterThanOrEqual(byDefault.trianglesOut);
     }
   });
 });

@@ -586,9 +586,13 @@ describe('at scale (times logged; the results asserted)', () => {
     const r = out.report;
     expect(r.intersectingPairs).toBeGreaterThan(1000);
     expect(r.constraintsFailed).toBe(0);
+    // Pieces along the intersection lines touch, so toGap would refine them every round (6.04x):
+    // the default's growth budget sends the close stage back to the one-sided rule.
+    expect(r.closeOverBudget).toBe(true);
+    expect(r.trianglesOut).toBeLessThan(4 * r.trianglesIn);
     expectAreaPreserved(m, out.mesh);
     console.log(`[split] 8 spheres ${r.trianglesIn} tris: ${r.intersectingPairs} pairs, ${r.trianglesCut} triangles cut, ` +
       `${r.trianglesIn} -> ${r.trianglesOut} (x${(r.trianglesOut / r.trianglesIn).toFixed(3)}), ${r.ms.toFixed(0)} ms, ` +
       `${(r.trianglesIn / (r.ms / 1000) / 1e6).toFixed(2)} M triangles/s, slivers ${r.sliversDropped}`);
-  });
+  }, 180_000);
 });

@@ -68,6 +68,12 @@ export interface CloseLayerOptions {
    */
   readonly toGap?: boolean;
   /**
+   * Stop before a round whose bisection would take the mesh past this many triangles (its
+   * flagged triangles counted: each adds at least one piece), and report `exceeded`: the
+   * caller's growth budget (CloseLayerSettings.maxGrowth). Default: no limit.
+   */
+  readonly maxTriangles?: number;
+  /**
    * With onlyAtRisk: a second, smaller factor for close pairs at risk in an outside order (a
    * camera outside the box, OctosortOptions.outside): a triangle is also flagged while its longest
    * edge exceeds outsideFactor x its gap to a facing layer that some outside order can draw
@@ -99,6 +105,8 @@ export interface CloseLayerResult {
   readonly safePairs: number;
   /** Flags cleared (orderCheck 'reject') or added ('split') by the order check, over all rounds. */
   readonly rejected: number;
+  /** A round was left out because it would have passed `maxTriangles` (the rounds before it are the result). */
+  readonly exceeded: boolean;
 }
 
 /**
@@ -316,7 +324,7 @@ export function splitCloseLayers(positions: Float32Array, normals: Float32Array,
   let origin: Uint32Array = new Uint32Array(indices.length / 3);
   for (let t = 0; t < origin.length; t++) origin[t] = t;
   const splitFlag = new Uint8Array(indices.length / 3);
-  let rounds = 0, pairsMeasured = 0, safePairs = 0, rejected = 0;
+  let rounds = 0, pairsMeasured = 0, safePairs = 0, rejected = 0, exceeded = false;
   // toGap: per current triangle, 1 when it is a piece of a triangle an earlier round bisected.
   let region: Uint8Array | undefined = options.toGap ? new Uint8Array(indices.length / 3) : undefined;
   const partners = (options.splitPartners ?? false) || (options.toGap ?? false);
@@ -325,6 +333,7 @@ export function splitCloseLayers(positions: Float32Array, normals: Float32Array,
     pairsMeasured += f.pairsMeasured;
     safePairs += f.safePairs;
     if (f.flagged === 0) break;
+    if (options.maxTriangles !== undefined && idx.length / 3 + f.flagged > options.maxTriangles) { exceeded = true; break; }
     const r = options.orderCheck ? checkedBisection(pos, nrm, idx, f.flags, options.minFacing, options.orderCheck, R) : null;
     if (options.orderCheck) rejected += r?.rejected ?? 0;
     const b = options.orderCheck ? r?.bisected : bisectTriangles(pos, nrm, idx, identity(idx.length / 3), f.flags, new Uint8Array(idx.length / 3), R);
@@ -345,7 +354,7 @@ export function splitCloseLayers(positions: Float32Array, normals: Float32Array,
   }
   let split = 0;
   for (let t = 0; t < splitFlag.length; t++) split += splitFlag[t];
-  return { positions: pos, normals: nrm, indices: idx, origin, split, rounds, pairsMeasured, safePairs, rejected, ...(R ? { ref: R } : {}) };
+  return { positions: pos, normals: nrm, indices: idx, origin, split, rounds, pairsMeasured, safePairs, rejected, exceeded, ...(R ? { ref: R } : {}) };
 }
 
 /** Passes of "check, clear the flags behind a misordering split, bisect again" per bisection round at most. */

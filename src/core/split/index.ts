@@ -102,16 +102,20 @@ export interface CloseLayerSettings {
    * Refine the close region to the gap (close-layers.ts, CloseLayerOptions.toGap): later
    * rounds split the pieces of earlier rounds' bisections again, whatever their size, while a
    * facing layer at risk is closer than their longest edge / factor, and partners are split
-   * too, so both layers of a close pair end below factor x the gap. Default false: with
-   * `rounds: 2` it meets 0.01% in 51 of issue 17's 68 configurations against the default's 46
-   * (folded sheets, crossing planes, the cow) and keeps meshes that need no split under 1.01x,
-   * but grows the teapot to 2.3x and Suzanne to 2.0x and leaves the definite misorders of
-   * stacked or CAD layers as they are (docs/notes/issue-17.md, "What a8g added"). Worth it for
-   * meshes made of close layers (shells, folded sheets, stacked panels), not for interpenetrating
-   * parts: pieces along an intersection line touch (gap 0), so each round refines them again
-   * (8 interpenetrating spheres, 115k triangles: 2.16x -> 6.04x, 7 s -> 26 s).
+   * too, so both layers of a close pair end below factor x the gap. On in DEFAULT_CLOSE_LAYERS
+   * (2 rounds, within `maxGrowth` 4); absent means off, so settings written out without it keep
+   * the one-sided rule (only triangles coarser than the median, no partners).
    */
   readonly toGap?: boolean;
+  /**
+   * With toGap: the growth budget, in triangles out per triangle into prepareMesh. A round of
+   * the refinement that would pass it is not run, and the close stage is run again with the
+   * one-sided rule instead (toGap off, one round: the rule before toGap). Why: pieces along an
+   * intersection line touch (gap 0), so interpenetrating parts are refined again every round
+   * (8 interpenetrating spheres, 115k triangles: 6.04x with toGap, 2.16x without). Default: no
+   * budget; DEFAULT_CLOSE_LAYERS sets 4.
+   */
+  readonly maxGrowth?: number;
   /**
    * The close-layer stage's risk test also counts the 18 outside orders (order-risk.ts), whatever
    * PrepareMeshOptions.riskOutsideOrders says for the other stages. Default: riskOutsideOrders.
@@ -129,20 +133,32 @@ export interface CloseLayerSettings {
 }
 
 /**
- * Chosen by CPU emulation of octosort against the exact reference (docs/results/split/
- * scripts/emulate.mts), which matched the GPU runs to the pixel. Two effects pull apart:
- * - Ordering (512x512, 24 inside views, alpha 1, where close layers show most): default scene
- *   0.0248% of pixels over 2/255 without the split, 0.0087% with one round (+5% triangles over
- *   the other two stages), 0.0069% with two (+8%); teapot 0.0128% -> 0.0046% (one round, +20%).
- * - Re-tessellation (1024x1024, 24 Test-path views, alpha 0.5): every new vertex on an edge is
- *   snapped to the rasteriser's 1/16-pixel grid on its own, so a split silhouette edge bends by
- *   up to 1/32 pixel and the pixels whose centres lie that close to it change coverage (the
- *   truth is the unsplit mesh). Teapot: 0.0039% from the other stages, 0.0079% with one round
- *   of this split, 0.0156% with two.
- * One round keeps both under the 0.01% target. Factor 8 left 0.0125% (ordering); a minimum of
- * 0.8 x the median cost 3x the time on the 1M sponge, whose triangles all sit at the median.
+ * The close-layer defaults: factor 4, the close region refined to the gap on both layers
+ * (`toGap`) over 2 rounds, within a growth budget of 4x (else the one-sided rule). Why, measured
+ * on the CPU twin of the raster-neutral GPU frame (test/support/neutral-draw.ts, which gives
+ * SwiftShader's figures; SwiftShader itself agrees on folded-sheet, thin-shell and the teapot)
+ * over issue 17's 68 configurations (17 meshes x Test-path / inside views x alpha 1 / 0.5, % of
+ * covered pixels over 2/255 against the unsplit mesh's exact reference; docs/notes/issue-17.md,
+ * "What a8g added" and "The close-layer default of the eighth session"):
+ * - The one-sided rule (1 round, only triangles coarser than the median), the default until
+ *   then, was worse than no split in 3 configurations: its halves' centroids moved past the
+ *   unsplit partner's key. Refining both layers to the gap leaves 1 (thin-shell's Test path at
+ *   alpha 1) and meets 0.01% in 51 against 46. It is worse than the one-sided rule on the
+ *   teapot inside (0.0105% -> 0.0127%, none 0.0201%) and cad-strips inside (0.53% -> 0.79%, none
+ *   0.82%).
+ * - Growth stays below 1.01x on meshes that need no split (bunny 1.0082x, spot 1.0068x,
+ *   stanford-bunny 1.0061x; the sphere 1.0000x); meshes of close layers grow more (teapot
+ *   2.31x, Suzanne 2.03x, cow 1.95x, thin-shell 3.24x, crossing-planes 3.46x), which
+ *   raster-neutral drawing pays in vertices, not fragments. Interpenetrating parts would grow
+ *   without end (pieces along an intersection line touch: 8 spheres 6.04x, stacked-layers 6.3x,
+ *   blobs 10.3x, boxes 37.6x): the budget sends them back to the one-sided rule.
+ * - 3 rounds take thin-shell's Test path closer to none and 4 below it, but grow stanford-bunny
+ *   past 1.01x at 4 (1.0113x) and the teapot to 5.0x.
+ * - Re-tessellation, the reason the old default stopped at one round (every new vertex snaps to
+ *   the rasteriser's grid on its own), no longer applies: octosort draws splits raster-neutrally
+ *   by default. Drawn re-tessellated (`raster: 'retess'`), more rounds cost more contour error.
  */
-export const DEFAULT_CLOSE_LAYERS: CloseLayerSettings = { factor: 4, rounds: 1, minEdgeOfMedian: 1, minFacing: 0.5 };
+export const DEFAULT_CLOSE_LAYERS: CloseLayerSettings = { factor: 4, rounds: 2, minEdgeOfMedian: 1, minFacing: 0.5, toGap: true, maxGrowth: 4 };
 
 export type CutAlong = 'chord' | 'segment';
 export type CutSides = 'both' | 'one';
@@ -190,6 +206,8 @@ export interface SplitReport {
   readonly closeSafePairs: number;
   /** Close-layer flags cleared (CloseLayerSettings.orderCheck 'reject') or added ('split') by the order check. */
   readonly closeRejected: number;
+  /** toGap's growth budget (CloseLayerSettings.maxGrowth) was reached: the close stage ran the one-sided rule instead. */
+  readonly closeOverBudget: boolean;
   /** With pieceKeys 'chosen': what the choice did (split/piece-keys.ts) and its time in ms. */
   readonly pieceKeys?: PieceKeyReport & { readonly ms: number };
 }
@@ -272,17 +290,25 @@ export function prepareMesh(mesh: Mesh, options: PrepareMeshOptions): PreparedMe
     cut = r.stats;
   }
   const t2 = clock.now();
-  let closeSplit = 0, closeRounds = 0, closeSafePairs = 0, closeRejected = 0;
+  let closeSplit = 0, closeRounds = 0, closeSafePairs = 0, closeRejected = 0, closeOverBudget = false;
   const close = options.closeLayers === undefined ? DEFAULT_CLOSE_LAYERS : options.closeLayers;
   if (options.mode === 'all' && close) {
-    const r = splitCloseLayers(positions, normals, indices, {
+    const toGap = close.toGap ?? false;
+    if (close.maxGrowth !== undefined && !(close.maxGrowth >= 1)) throw new RangeError(`octosort: closeLayers.maxGrowth must be a number >= 1 (triangles out per triangle in), got ${close.maxGrowth}`);
+    const base = {
       factor: close.factor, maxRounds: close.rounds, minFacing: close.minFacing,
       minEdge: close.minEdgeOfMedian * defaultCloseMinEdge(positions, indices), onlyAtRisk: atRisk,
       riskOutside: close.riskOutside ?? options.riskOutsideOrders ?? false, splitPartners: close.partners ?? false,
-      toGap: close.toGap ?? false,
+      toGap,
       ...(close.outsideFactor !== undefined ? { outsideFactor: close.outsideFactor } : {}),
       ...(close.orderCheck ? { orderCheck: close.orderCheck } : {}),
-    }, ref);
+    };
+    const budget = toGap && close.maxGrowth !== undefined ? { maxTriangles: close.maxGrowth * trianglesIn } : {};
+    let r = splitCloseLayers(positions, normals, indices, { ...base, ...budget }, ref);
+    if (r.exceeded) {
+      closeOverBudget = true;
+      r = splitCloseLayers(positions, normals, indices, { ...base, toGap: false, maxRounds: 1 }, ref);
+    }
     closeSafePairs = r.safePairs; closeRejected = r.rejected;
     if (r.indices !== indices && r.rounds > 0) {
       const prev = source;
@@ -319,7 +345,7 @@ export function prepareMesh(mesh: Mesh, options: PrepareMeshOptions): PreparedMe
       trianglesCut: cut.trianglesCut, sliversDropped: cut.slivers,
       droppedAreaFraction: area > 0 ? cut.droppedArea / area : 0, constraintsFailed: cut.failed,
       candidatePairs: cut.candidates, longMs: t1 - t0, intersectMs: t2 - t1,
-      closeSplit, closeRounds, closeMs: t3 - t2, longKeptWhole, closeSafePairs, closeRejected,
+      closeSplit, closeRounds, closeMs: t3 - t2, longKeptWhole, closeSafePairs, closeRejected, closeOverBudget,
     },
   };
 }
