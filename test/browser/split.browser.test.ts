@@ -68,9 +68,10 @@ describe('intersection split: the teapot seen through the spout, alpha 1', () =>
     expect(s?.coplanarPairs).toBe(0);
     expect(split.info.objects[0].triangles).toBe(s?.trianglesOut);
     expect(s!.trianglesOut).toBeGreaterThan(plain.info.objects[0].triangles);
-    // Measured 1.42x: 1.19x from the intersection cuts, the rest the close-layer split (the lid in
-    // the rim, the spout and handle ends inside the wall).
-    expect(s!.trianglesOut).toBeLessThan(1.5 * plain.info.objects[0].triangles);
+    // Measured 2.31x (1.42x until the close-layer split refined both layers to the gap, eighth
+    // session): 1.19x from the intersection cuts, the rest the close-layer split (the lid in the
+    // rim, the spout and handle ends inside the wall). A bound against runaway splitting.
+    expect(s!.trianglesOut).toBeLessThan(2.5 * plain.info.objects[0].triangles);
   });
 
   it('position shading: octosort is off peel on the spout before the split and exact after', async () => {

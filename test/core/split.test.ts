@@ -582,17 +582,18 @@ describe('at scale (times logged; the results asserted)', () => {
     const parts: Mesh[] = [];
     for (let i = 0; i < 8; i++) parts.push(uvSphere(120, 61, 0.5, (i % 4) * 0.35, Math.floor(i / 4) * 0.4, 0.1 * i));
     const m = merge(...parts);
-    const out = prepareMesh(m, { mode: 'all' });
+    // The one-sided close-layer rule, written out: the default would try toGap first (pieces
+    // along the intersection lines touch, so it refines them every round, 6.04x) and fall back
+    // to this same result past its 4x budget, at ~30 s more here (close-to-gap.test.ts tests the
+    // fallback on the cut boxes). This test is about the cut at scale.
+    const out = prepareMesh(m, { mode: 'all', closeLayers: { factor: 4, rounds: 1, minEdgeOfMedian: 1, minFacing: 0.5 } });
     const r = out.report;
     expect(r.intersectingPairs).toBeGreaterThan(1000);
     expect(r.constraintsFailed).toBe(0);
-    // Pieces along the intersection lines touch, so toGap would refine them every round (6.04x):
-    // the default's growth budget sends the close stage back to the one-sided rule.
-    expect(r.closeOverBudget).toBe(true);
     expect(r.trianglesOut).toBeLessThan(4 * r.trianglesIn);
     expectAreaPreserved(m, out.mesh);
     console.log(`[split] 8 spheres ${r.trianglesIn} tris: ${r.intersectingPairs} pairs, ${r.trianglesCut} triangles cut, ` +
       `${r.trianglesIn} -> ${r.trianglesOut} (x${(r.trianglesOut / r.trianglesIn).toFixed(3)}), ${r.ms.toFixed(0)} ms, ` +
       `${(r.trianglesIn / (r.ms / 1000) / 1e6).toFixed(2)} M triangles/s, slivers ${r.sliversDropped}`);
-  }, 180_000);
+  });
 });

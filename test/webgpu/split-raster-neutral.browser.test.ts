@@ -113,7 +113,12 @@ describe('WebGPU octosort, prepare=all, pieceClip: the fragments rasterised', ()
         const all = await counts(scene, view, 'octosort', { ...opts, pieceClip: false }, 'all');
         const { red: clip, extra } = await countsWith(scene, view, 'octosort', opts, 'all');
         expect(extra.pieceClip).toBe(true);
-        expect(all.reduce((m, c) => Math.max(m, c), 0)).toBeLessThan(255);
+        // The counts compared exactly must not saturate (8-bit red). Without pieceClip a pixel of
+        // the teapot can pass 255 since the close-layer split refines to the gap (a source drawn
+        // once per piece); a saturated count only lowers `whole`, so "over Nx without" stays a
+        // lower bound.
+        expect(clip.reduce((m, c) => Math.max(m, c), 0)).toBeLessThan(255);
+        expect(plain.reduce((m, c) => Math.max(m, c), 0)).toBeLessThan(255);
         for (let i = 0; i < plain.length; i++) if (clip[i] < plain[i] || all[i] < plain[i]) below++;
         none += sum(plain);
         whole += sum(all);
@@ -130,18 +135,19 @@ describe('WebGPU octosort, prepare=all, pieceClip: the fragments rasterised', ()
 });
 
 describe('WebGPU octosort, prepare=all: the method\'s GPU bytes count the piece stream', () => {
-  it('raster=neutral holds 216 bytes per piece more than raster=retess, 252 with pieceClip\'s edge scales (teapot)', async () => {
+  it('raster=neutral holds 216 bytes per piece more than raster=retess, 252 with pieceClip\'s edge scales (Suzanne)', async () => {
     // Explicit raster options: method instances of their own (the page keeps one per method and
-    // options), so each holds the teapot's buffers alone.
-    const req: RenderRequest = { scene: 'teapot', view: VIEWS[0], width: 64, height: 64, alpha: 0.5, background: 'dark', shading: 'position', method: 'octosort', prepare: 'all' };
+    // options), so each holds the mesh's buffers alone. Suzanne, not the teapot: since the
+    // close-layer split refines to the gap the teapot has 24,734 pieces, past 16-bit indices.
+    const req: RenderRequest = { scene: 'suzanne', view: VIEWS[0], width: 64, height: 64, alpha: 0.5, background: 'dark', shading: 'position', method: 'octosort', prepare: 'all' };
     const neutral = await gpu().render({ ...req, methodOptions: { raster: 'neutral', pieceClip: false } });
     const clipped = await gpu().render({ ...req, methodOptions: { raster: 'neutral' } });
     const retess = await gpu().render({ ...req, methodOptions: { raster: 'retess' } });
     const pieces = neutral.info.objects[0].triangles;
-    // Measured split: 15,173 pieces; under 65,536 piece vertices both index the same 16-bit
-    // orders, so the piece stream is the whole difference.
+    // Measured split: about 8,000 pieces of 3,936 triangles; under 65,536 piece vertices both
+    // index the same 16-bit orders, so the piece stream is the whole difference.
     expect(3 * pieces).toBeLessThanOrEqual(65536);
-    expect(pieces).toBeGreaterThan(10712);
+    expect(pieces).toBeGreaterThan(3936);
     expect(neutral.info.methodBytes - retess.info.methodBytes).toBe(216 * pieces);
     // pieceClip (the default): 36 bytes per piece more, as WebGL2 counts (PIECE_EDGE_SCALE_BYTES_PER_PIECE).
     expect(clipped.info.counters.extra?.pieceClip).toBe(true);
