@@ -43,6 +43,7 @@
 // Memory: 22 keys per piece (88 B per piece) in the result, twice that while it runs, plus the
 // sampled constraints (13 B each, a few per line).
 
+import { triangleDoubleArea } from '../mesh';
 import { OUTSIDE_DIRECTIONS, OUTSIDE_MIN_RAY_COSINE } from '../orders';
 import { triangleCentroids } from '../sort/triangle-keys';
 import { seededRandom } from '../view';
@@ -197,12 +198,12 @@ interface Constraints {
 function sampleConstraints(input: PieceKeyInput, isSplit: Uint8Array, start: Uint32Array, piecesOf: Uint32Array, samples: number, seed: number): Constraints {
   const { original: { positions: p, indices: ix }, planes } = input;
   const T = ix.length / 3;
-  // Area CDF over the split sources.
+  // Area CDF over the split sources (twice the areas: only their ratios matter).
   const ids: number[] = [];
   for (let s = 0; s < T; s++) if (isSplit[s]) ids.push(s);
   const cdf = new Float64Array(ids.length);
   let total = 0;
-  ids.forEach((s, i) => { total += triangleArea(p, ix, s); cdf[i] = total; });
+  ids.forEach((s, i) => { total += triangleDoubleArea(p, ix[s * 3], ix[s * 3 + 1], ix[s * 3 + 2]); cdf[i] = total; });
   const bvh = buildBvh(triangleBoxes(p, ix), Uint32Array.from({ length: T }, (_, t) => t));
   const rand = seededRandom(seed);
   const gauss = (): number => {
@@ -276,13 +277,6 @@ function sampleConstraints(input: PieceKeyInput, isSplit: Uint8Array, start: Uin
     }
   }
   return { ...out.finish(), lines };
-}
-
-function triangleArea(p: Float32Array, ix: Uint32Array, t: number): number {
-  const a = ix[t * 3] * 3, b = ix[t * 3 + 1] * 3, c = ix[t * 3 + 2] * 3;
-  const ux = p[b] - p[a], uy = p[b + 1] - p[a + 1], uz = p[b + 2] - p[a + 2];
-  const vx = p[c] - p[a], vy = p[c + 1] - p[a + 1], vz = p[c + 2] - p[a + 2];
-  return 0.5 * Math.hypot(uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx);
 }
 
 /** The hits of one line: triangle, λ, reference coordinates (u, v) in it, |cos| to the line; `order` sorts them by λ. */
